@@ -1,0 +1,12 @@
+/**
+ * `rumbo sim`: with --commands, an open-loop run of wheel commands (src/cli/sim-open.ts);
+ * without, a closed-loop mission with SLAM and a planner (src/cli/sim-closed.ts).
+ */
+export async function run(args: string[]): Promise<number> {
+  if (args.includes('--commands') || args.some((a) => a.startsWith('--commands='))) {
+    const { runOpenLoop } = await import('../sim-open.js');
+    return runOpenLoop(args);
+  }
+  const { runClosedLoop } = await import('../sim-closed.js');
+  return runClosedLoop(args);
+}

@@ -1,0 +1,7 @@
+export * from './angle.js';
+export * from './pose.js';
+export * from './segment.js';
+export * from './rng.js';
+export * from './types.js';
+export * from './params.js';
+export * from './contracts.js';
