@@ -1,0 +1,139 @@
+import { describe, expect, it } from 'vitest';
+import fc from 'fast-check';
+import { readFileSync } from 'node:fs';
+import { cobsDecode, cobsEncode } from '../../src/serial/link/cobs.js';
+import { crc16, CRC16_CHECK } from '../../src/serial/link/crc16.js';
+import { encodeFrame, LinkDecoder, MAX_ENCODED_FRAME, type DecodedFrame } from '../../src/serial/link/frame.js';
+import { decodePayload, encodePayload, messageFields, MsgType } from '../../src/serial/link/messages.js';
+
+interface Vector {
+  name: string;
+  kind: 'crc' | 'cobs' | 'msg' | 'reject';
+  raw?: string;
+  value?: number;
+  frame?: string;
+  type?: number;
+  seq?: number;
+  fields?: number[];
+  payload?: string;
+  reason?: string;
+}
+const vectors = JSON.parse(readFileSync(new URL('../vectors/link.json', import.meta.url), 'utf8')) as Vector[];
+const bytes = (h: string): Uint8Array => Uint8Array.from(Buffer.from(h, 'hex'));
+const hex = (b: Uint8Array): string => Buffer.from(b).toString('hex');
+
+function decodeAll(b: Uint8Array): { out: DecodedFrame[]; dec: LinkDecoder } {
+  const out: DecodedFrame[] = [];
+  const dec = new LinkDecoder((f) => out.push(f));
+  dec.push(b);
+  return { out, dec };
+}
+
+describe('CRC-16/CCITT-FALSE', () => {
+  it('has the catalogue check value 0x29B1 for "123456789"', () => {
+    expect(crc16(new TextEncoder().encode('123456789'))).toBe(0x29b1);
+    expect(CRC16_CHECK).toBe(0x29b1);
+    const v = vectors.find((x) => x.kind === 'crc')!;
+    expect(v.value).toBe(0x29b1);
+  });
+});
+
+describe('shared link vectors (also read by arduino/tests)', () => {
+  it('has every message type', () => {
+    const types = new Set(vectors.filter((v) => v.kind === 'msg').map((v) => v.type));
+    for (const t of Object.values(MsgType)) expect(types.has(t)).toBe(true);
+  });
+
+  for (const v of vectors.filter((x) => x.kind === 'cobs')) {
+    it(`COBS ${v.name}`, () => {
+      expect(hex(cobsEncode(bytes(v.raw!)))).toBe(v.frame);
+      expect(hex(cobsDecode(bytes(v.frame!))!)).toBe(v.raw);
+    });
+  }
+
+  for (const v of vectors.filter((x) => x.kind === 'msg')) {
+    it(`message ${v.name} decodes to its fields and re-encodes byte for byte`, () => {
+      const { out, dec } = decodeAll(bytes(v.frame!));
+      expect(dec.errors).toBe(0);
+      expect(out).toHaveLength(1);
+      const { seq, msg } = out[0]!;
+      expect(seq).toBe(v.seq);
+      expect(msg.type).toBe(v.type);
+      expect(messageFields(msg)).toEqual(v.fields);
+      expect(hex(encodePayload(msg))).toBe(v.payload);
+      expect(hex(encodeFrame(msg, seq))).toBe(v.frame);
+    });
+  }
+
+  for (const v of vectors.filter((x) => x.kind === 'reject')) {
+    it(`rejects ${v.name} (${v.reason}) and still decodes the next frame`, () => {
+      const { out, dec } = decodeAll(bytes(v.frame!));
+      expect(out.map((f) => f.msg.type)).toEqual([MsgType.STOP]);
+      const s = dec.stats;
+      const counted = { crc: s.crcErrors, message: s.badMessages, cobs: s.cobsErrors, oversize: s.oversize }[v.reason as 'crc'];
+      expect(counted).toBe(1);
+      expect(dec.errors).toBe(1);
+      expect(dec.lastError).not.toBe('');
+    });
+  }
+});
+
+describe('link codec', () => {
+  it('refuses fields that do not fit instead of wrapping them', () => {
+    expect(() => encodePayload({ type: MsgType.DRIVE, driveSeq: 70000, leftUmS: 0, rightUmS: 0 })).toThrow(/driveSeq/);
+    expect(() => encodePayload({ type: MsgType.LDS, deviceTimeUs: 0, frames: new Uint8Array(23) })).toThrow(/XV-11/);
+    expect(decodePayload(0x55, new Uint8Array(0))).toMatch(/unknown message type 0x55/);
+  });
+
+  it('counts lost messages from sequence gaps', () => {
+    const f = (seq: number): Uint8Array => encodeFrame({ type: MsgType.HEARTBEAT, token: seq }, seq);
+    const { out, dec } = decodeAll(Uint8Array.from([...f(65534), ...f(65535), ...f(2), ...f(3)]));
+    expect(out).toHaveLength(4);
+    expect(dec.stats.lost).toBe(2); // 0 and 1 went missing across the wrap
+  });
+
+  const msgFrames = vectors.filter((v) => v.kind === 'msg').map((v) => bytes(v.frame!));
+
+  it('fuzz: garbage, truncation, bit flips and oversize frames never throw, stay bounded, resync within one frame', () => {
+    fc.assert(
+      fc.property(
+        fc.array(
+          fc.record({
+            garbage: fc.uint8Array({ maxLength: 400 }),
+            pick: fc.nat(),
+            cut: fc.integer({ min: 0, max: 400 }),
+            flip: fc.integer({ min: -1, max: 2000 }),
+          }),
+          { maxLength: 20 },
+        ),
+        fc.array(fc.integer({ min: 1, max: 100 }), { minLength: 1, maxLength: 5 }),
+        (parts, chunks) => {
+          const stream: number[] = [];
+          for (const p of parts) {
+            stream.push(...p.garbage);
+            const f = msgFrames[p.pick % msgFrames.length]!.slice();
+            if (p.flip >= 0 && p.flip < f.length * 8) f[p.flip >> 3]! ^= 1 << (p.flip & 7);
+            stream.push(...f.subarray(0, Math.min(f.length, p.cut)));
+          }
+          // Any prefix, then one delimiter and a good frame: that frame must come out.
+          const good = encodeFrame({ type: MsgType.HEARTBEAT, token: 0xc0ffee }, 1);
+          const all = Uint8Array.from([...stream, 0, ...good]);
+          const got: DecodedFrame[] = [];
+          const dec = new LinkDecoder((x) => got.push(x));
+          let o = 0;
+          let k = 0;
+          while (o < all.length) {
+            const n = chunks[k++ % chunks.length]!;
+            dec.push(all.subarray(o, o + n));
+            o += n;
+          }
+          const last = got.at(-1)!;
+          expect(last.msg).toEqual({ type: MsgType.HEARTBEAT, token: 0xc0ffee });
+          // Memory: the decoder's only buffer is fixed at one maximum frame.
+          expect((dec as unknown as { buf: Uint8Array }).buf.length).toBe(MAX_ENCODED_FRAME);
+        },
+      ),
+      { numRuns: 200 },
+    );
+  });
+});
