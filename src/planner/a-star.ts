@@ -1,0 +1,146 @@
+/**
+ * A* on an 8-connected cost grid (Hart, Nilsson & Raphael 1968) with the octile distance
+ * as heuristic. Admissible because every cell costs at least 1 per metre, so the path is
+ * optimal on the grid. Diagonal moves may not cut a blocked corner. Typed arrays, a binary
+ * heap with lazy deletion; no allocation per expansion.
+ */
+
+export interface AStarResult {
+  /** Cell indices from start to goal, or null when no path exists. */
+  path: number[] | null;
+  /** Path cost [m·cost factor]. */
+  cost: number;
+  /** Cells expanded (a measure of the work done). */
+  expanded: number;
+}
+
+const SQRT2 = Math.SQRT2;
+
+/**
+ * cost[i]: traversal factor of cell i (≥ 1, Infinity = blocked). Edge cost is the step
+ * length [cells] times the mean factor of its two cells, scaled by `resolution` [m].
+ */
+export function aStar(
+  cost: Float32Array,
+  width: number,
+  height: number,
+  start: number,
+  goal: number,
+  resolution = 1,
+): AStarResult {
+  const n = width * height;
+  if (start < 0 || goal < 0 || start >= n || goal >= n) return { path: null, cost: Infinity, expanded: 0 };
+  if (!Number.isFinite(cost[start]!) || !Number.isFinite(cost[goal]!)) return { path: null, cost: Infinity, expanded: 0 };
+  const g = new Float64Array(n).fill(Infinity);
+  const parent = new Int32Array(n).fill(-1);
+  const closed = new Uint8Array(n);
+  const heap = new Heap(Math.min(n * 8, 1 << 22));
+  const gx = goal % width;
+  const gy = (goal - gx) / width;
+  const h = (i: number): number => {
+    const x = i % width;
+    const dx = Math.abs(x - gx);
+    const dy = Math.abs((i - x) / width - gy);
+    return dx > dy ? dx - dy + SQRT2 * dy : dy - dx + SQRT2 * dx;
+  };
+  g[start] = 0;
+  heap.push(start, h(start));
+  let expanded = 0;
+  while (heap.size > 0) {
+    const cur = heap.pop();
+    if (closed[cur]) continue;
+    closed[cur] = 1;
+    expanded++;
+    if (cur === goal) break;
+    const cx = cur % width;
+    const cy = (cur - cx) / width;
+    const gc = g[cur]!;
+    const kc = cost[cur]!;
+    for (let dy = -1; dy <= 1; dy++) {
+      const ny = cy + dy;
+      if (ny < 0 || ny >= height) continue;
+      for (let dx = -1; dx <= 1; dx++) {
+        if (dx === 0 && dy === 0) continue;
+        const nx = cx + dx;
+        if (nx < 0 || nx >= width) continue;
+        const ni = ny * width + nx;
+        if (closed[ni]) continue;
+        const kn = cost[ni]!;
+        if (kn === Infinity) continue;
+        let step = 1;
+        if (dx !== 0 && dy !== 0) {
+          // No squeezing diagonally between two blocked cells.
+          if (cost[cy * width + nx] === Infinity || cost[ny * width + cx] === Infinity) continue;
+          step = SQRT2;
+        }
+        const ng = gc + step * 0.5 * (kc + kn);
+        if (ng < g[ni]!) {
+          g[ni] = ng;
+          parent[ni] = cur;
+          heap.push(ni, ng + h(ni));
+        }
+      }
+    }
+  }
+  if (!closed[goal]) return { path: null, cost: Infinity, expanded };
+  const path: number[] = [];
+  for (let i = goal; i !== -1; i = parent[i]!) path.push(i);
+  path.reverse();
+  return { path, cost: g[goal]! * resolution, expanded };
+}
+
+/** Min-heap of (index, key) with lazy deletion; grows when full. */
+class Heap {
+  private idx: Int32Array;
+  private key: Float64Array;
+  size = 0;
+  constructor(capacity: number) {
+    this.idx = new Int32Array(Math.max(16, capacity >> 3));
+    this.key = new Float64Array(this.idx.length);
+  }
+  push(i: number, k: number): void {
+    if (this.size === this.idx.length) {
+      const ni = new Int32Array(this.idx.length * 2);
+      const nk = new Float64Array(this.idx.length * 2);
+      ni.set(this.idx);
+      nk.set(this.key);
+      this.idx = ni;
+      this.key = nk;
+    }
+    let pos = this.size++;
+    const idx = this.idx;
+    const key = this.key;
+    while (pos > 0) {
+      const up = (pos - 1) >> 1;
+      if (key[up]! <= k) break;
+      idx[pos] = idx[up]!;
+      key[pos] = key[up]!;
+      pos = up;
+    }
+    idx[pos] = i;
+    key[pos] = k;
+  }
+  pop(): number {
+    const idx = this.idx;
+    const key = this.key;
+    const top = idx[0]!;
+    const last = --this.size;
+    if (last > 0) {
+      const li = idx[last]!;
+      const lk = key[last]!;
+      let pos = 0;
+      for (;;) {
+        let c = 2 * pos + 1;
+        if (c >= last) break;
+        if (c + 1 < last && key[c + 1]! < key[c]!) c++;
+        if (key[c]! >= lk) break;
+        idx[pos] = idx[c]!;
+        key[pos] = key[c]!;
+        pos = c;
+      }
+      idx[pos] = li;
+      key[pos] = lk;
+    }
+    return top;
+  }
+}
