@@ -1,6 +1,92 @@
+import { existsSync, readFileSync } from 'node:fs';
+import { parseArgs } from 'node:util';
+import type { Pose2 } from '../../core/pose.js';
 import { CliError } from '../errors.js';
+import { readCarmenFileEntries } from '../../io/carmen/node.js';
+import { collectLogTrajectories } from '../../io/carmen/trajectory.js';
+import { scoreTrajectory } from '../../eval/index.js';
+import { parsePosesTsv } from '../../eval/poses-tsv.js';
 
-// Placeholder until its issue lands; replaced by the real command.
-export async function run(_args: string[]): Promise<number> {
-  throw new CliError('not built yet');
+const HELP = `usage: rumbo eval --log <log with TRUEPOS> --est <poses.tsv | odometry> [--min-gap 100] [--max-dist 2]
+
+Scores a trajectory against the TRUEPOS lines of a log (write them with 'rumbo log corrupt').
+--est poses.tsv   one line per scan in log order: index stamp x y theta ('#' lines ignored),
+                  as 'rumbo slam --out' writes it
+--est odometry    score the log's own laser poses (the odometry SLAM starts from)
+Prints JSON: local (consecutive scans) and revisit (scans ≥ --min-gap apart whose true poses are
+within --max-dist m) relative-motion errors after Kümmerle et al. 2009, translation [m] and
+rotation [deg], mean and std; ate: RMSE [m] of positions after the best rigid alignment.`;
+
+export async function run(args: string[]): Promise<number> {
+  const { values } = parseArgs({
+    args,
+    options: {
+      log: { type: 'string' },
+      est: { type: 'string' },
+      'min-gap': { type: 'string' },
+      'max-dist': { type: 'string' },
+      help: { type: 'boolean', short: 'h' },
+    },
+    strict: true,
+  });
+  if (values.help) {
+    process.stdout.write(HELP + '\n');
+    return 0;
+  }
+  if (!values.log) throw new CliError('--log <log with TRUEPOS> is required');
+  if (!values.est) throw new CliError("--est <poses.tsv> (or 'odometry') is required");
+  if (!existsSync(values.log)) throw new CliError(`${values.log}: no such file`);
+  const minIndexGap = values['min-gap'] === undefined ? 100 : Number(values['min-gap']);
+  const maxDistanceM = values['max-dist'] === undefined ? 2 : Number(values['max-dist']);
+  if (!Number.isInteger(minIndexGap) || minIndexGap < 1) throw new CliError(`--min-gap: expected a positive integer, got '${values['min-gap']}'`);
+  if (!(maxDistanceM > 0)) throw new CliError(`--max-dist: expected a positive number, got '${values['max-dist']}'`);
+
+  let log;
+  try {
+    log = await collectLogTrajectories(readCarmenFileEntries(values.log));
+  } catch (e) {
+    throw new CliError(`${values.log}: ${(e as Error).message}`);
+  }
+  if (!log.truth) throw new CliError(`${values.log}: no TRUEPOS lines (make a log with them: rumbo log corrupt)`);
+
+  let est: Pose2[];
+  if (values.est === 'odometry') {
+    est = log.odometry;
+  } else {
+    if (!existsSync(values.est)) throw new CliError(`${values.est}: no such file`);
+    let rows;
+    try {
+      rows = parsePosesTsv(readFileSync(values.est, 'utf8'));
+    } catch (e) {
+      throw new CliError(`${values.est}: ${(e as Error).message}`);
+    }
+    if (rows.length !== log.stamps.length) {
+      throw new CliError(`${values.est}: ${rows.length} poses, but ${values.log} has ${log.stamps.length} scans (need one pose per scan, in log order)`);
+    }
+    for (let i = 0; i < rows.length; i++) {
+      if (Math.abs(rows[i]!.stamp - log.stamps[i]!) > 1e-3) {
+        throw new CliError(`${values.est}: pose ${i} has stamp ${rows[i]!.stamp} but scan ${i} (line ${log.lines[i]}) has ${log.stamps[i]}`);
+      }
+    }
+    est = rows.map((r) => r.pose);
+  }
+  const s = scoreTrajectory(est, log.truth, { minIndexGap, maxDistanceM });
+  const r = (x: number, d = 4): number => Number(x.toFixed(d));
+  const rel = (e: typeof s.local) => ({
+    trans: { mean: r(e.trans.mean, 4), std: r(e.trans.std, 4) },
+    rot: { mean: r(e.rot.mean, 3), std: r(e.rot.std, 3) },
+    count: e.count,
+  });
+  const out = {
+    log: values.log,
+    est: values.est,
+    poses: s.poses,
+    units: { trans: 'm', rot: 'deg', ate: 'm' },
+    local: rel(s.local),
+    revisit: rel(s.revisit),
+    ate: { rmse: r(s.ate.rmse), mean: r(s.ate.mean), max: r(s.ate.max) },
+  };
+  process.stdout.write(JSON.stringify(out, null, 2) + '\n');
+  return 0;
 }
+

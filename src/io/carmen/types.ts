@@ -50,6 +50,8 @@ export type CarmenRecord =
 /** A line the reader could not parse: where and why (1-based line number, field name). */
 export interface CarmenError {
   line: number;
+  /** Message kind of the line (FLASER, ODOM, …) when it could be read. */
+  kind?: string;
   field?: string;
   message: string;
 }

@@ -1,0 +1,89 @@
+import type { Pose2 } from '../../core/pose.js';
+import type { CarmenRecord, CarmenStampInfo } from './types.js';
+
+/**
+ * Writes CARMEN log lines (the inverse of parseCarmenLine). Doubles print in JavaScript's
+ * shortest round-trip form; ranges and remissions (Float32) in the fewest digits that read back
+ * to the same float32, so a read → write → read round trip is exact.
+ */
+
+function num(v: number): string {
+  if (Number.isNaN(v)) return 'nan';
+  if (v === Infinity) return 'inf';
+  if (v === -Infinity) return '-inf';
+  return String(v);
+}
+
+function f32(v: number): string {
+  if (!Number.isFinite(v)) return num(v);
+  for (let k = 3; k < 10; k++) {
+    const s = Number(v.toPrecision(k));
+    if (Math.fround(s) === v) return String(s);
+  }
+  return String(v);
+}
+
+function floats(a: Float32Array): string {
+  const parts = new Array<string>(a.length);
+  for (let i = 0; i < a.length; i++) parts[i] = f32(a[i]!);
+  return parts.join(' ');
+}
+
+function pose(p: Pose2): string {
+  return `${num(p.x)} ${num(p.y)} ${num(p.theta)}`;
+}
+
+function stamps(s: CarmenStampInfo): string {
+  return `${num(s.stamp)} ${s.host === '' ? 'nohost' : s.host} ${num(s.loggerStamp)}`;
+}
+
+/** One record as one log line, without the newline. */
+export function formatCarmenRecord(rec: CarmenRecord): string {
+  switch (rec.type) {
+    case 'COMMENT':
+      return rec.text === '' ? '#' : `# ${rec.text}`;
+    case 'OTHER':
+      return rec.fields.length ? `${rec.name} ${rec.fields.join(' ')}` : rec.name;
+    case 'PARAM':
+      return rec.stamp === undefined
+        ? `PARAM ${rec.name} ${rec.value}`
+        : `PARAM ${rec.name} ${rec.value} ${stamps({ stamp: rec.stamp, host: rec.host ?? '', loggerStamp: rec.loggerStamp ?? rec.stamp })}`;
+    case 'ODOM':
+      return `ODOM ${pose(rec.pose)} ${num(rec.tv)} ${num(rec.rv)} ${num(rec.accel)} ${stamps(rec)}`;
+    case 'TRUEPOS':
+      return `TRUEPOS ${pose(rec.truePose)} ${pose(rec.odomPose)} ${stamps(rec)}`;
+    case 'FLASER':
+    case 'RLASER':
+      return `${rec.type} ${rec.ranges.length}${rec.ranges.length ? ' ' + floats(rec.ranges) : ''} ${pose(rec.laserPose)} ${pose(rec.odomPose)} ${stamps(rec)}`;
+    case 'ROBOTLASER1': {
+      const head = [rec.laserType, rec.startAngle, rec.fov, rec.angularResolution, rec.maxRange, rec.accuracy, rec.remissionMode].map(num).join(' ');
+      const r = rec.ranges.length ? ` ${floats(rec.ranges)}` : '';
+      const e = rec.remissions.length ? ` ${floats(rec.remissions)}` : '';
+      const tail = [rec.tv, rec.rv, rec.forwardSafetyDist, rec.sideSafetyDist, rec.turnAxis].map(num).join(' ');
+      return `ROBOTLASER1 ${head} ${rec.ranges.length}${r} ${rec.remissions.length}${e} ${pose(rec.laserPose)} ${pose(rec.robotPose)} ${tail} ${stamps(rec)}`;
+    }
+  }
+}
+
+/**
+ * Streams records out as text, one line each, through `write` (awaited, so a slow sink applies
+ * back-pressure). Lines are batched to keep the number of writes low on big logs.
+ */
+export async function writeCarmen(
+  records: Iterable<CarmenRecord> | AsyncIterable<CarmenRecord>,
+  write: (text: string) => void | Promise<void>,
+  batchLines = 256,
+): Promise<number> {
+  let buf: string[] = [];
+  let n = 0;
+  for await (const rec of records) {
+    buf.push(formatCarmenRecord(rec));
+    n++;
+    if (buf.length >= batchLines) {
+      await write(buf.join('\n') + '\n');
+      buf = [];
+    }
+  }
+  if (buf.length) await write(buf.join('\n') + '\n');
+  return n;
+}
