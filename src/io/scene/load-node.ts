@@ -1,0 +1,39 @@
+/**
+ * Node-only: a scene from a CLI argument that is either a preset name or a file path.
+ * Kept apart from the pure parser so the browser bundle never imports node:fs.
+ */
+import { readFileSync } from 'node:fs';
+import type { Scene } from './types.js';
+import { formatSceneError } from './types.js';
+import { parseScene } from './parse.js';
+import { getPreset, isPresetName, PRESET_NAMES } from './presets.js';
+
+/** A scene that could not be loaded; the message names the file and says what and where. */
+export class SceneLoadError extends Error {
+  constructor(message: string) {
+    super(message);
+    this.name = 'SceneLoadError';
+  }
+}
+
+/**
+ * Loads `arg` as a preset (seed-floor, office, maze) or a rumbo-scene JSON file. Throws
+ * SceneLoadError with one line such as `my.json: walls[3][2]: expected a number`.
+ */
+export function loadSceneArg(arg: string): { scene: Scene; source: string } {
+  if (isPresetName(arg)) return { scene: getPreset(arg)!, source: arg };
+  let text: string;
+  try {
+    text = readFileSync(arg, 'utf8');
+  } catch (e) {
+    const code = (e as NodeJS.ErrnoException).code;
+    const why = code === 'ENOENT' ? 'no such file' : code === 'EISDIR' ? 'is a directory' : ((e as Error).message ?? String(e));
+    throw new SceneLoadError(`${arg}: ${why} (and not a preset: ${PRESET_NAMES.join(', ')})`);
+  }
+  const r = parseScene(text);
+  if (!r.ok) {
+    const more = r.errors.length > 1 ? ` (and ${r.errors.length - 1} more)` : '';
+    throw new SceneLoadError(`${arg}: ${formatSceneError(r.errors[0]!)}${more}`);
+  }
+  return { scene: r.scene, source: arg };
+}

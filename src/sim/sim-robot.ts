@@ -1,0 +1,68 @@
+/**
+ * SimRobot: the simulator behind the Robot interface (src/core/contracts.ts), so the Pilot,
+ * SLAM and planners cannot tell it from the real robot. `next()` advances the physics to the
+ * next LDS revolution (every 1/rateHz of simulated time) and returns that scan, the
+ * odometry at its stamp and, unlike the real robot, the ground truth.
+ */
+import type { Robot, RobotGone, RobotSample } from '../core/contracts.js';
+import type { RobotParams } from '../core/params.js';
+import type { DriveCommand } from '../core/types.js';
+import type { Scene } from '../io/scene/types.js';
+import { Simulator, type SimulatorOptions } from './simulator.js';
+
+export interface SimRobotOptions extends SimulatorOptions {
+  /** Simulated seconds after which next() reports the robot gone (default: never). */
+  maxSeconds?: number;
+}
+
+export class SimRobot implements Robot {
+  readonly sim: Simulator;
+  readonly params: RobotParams;
+  private revolutions = 0;
+  private closed = false;
+  private readonly maxSeconds: number;
+
+  /** Builds a simulator for the scene, or drives one you already have. */
+  constructor(scene: Scene | Simulator, opts: SimRobotOptions = {}) {
+    this.sim = scene instanceof Simulator ? scene : new Simulator(scene, opts);
+    this.params = this.sim.robot;
+    this.maxSeconds = opts.maxSeconds ?? Infinity;
+    this.revolutions = Math.floor(this.sim.time * this.sim.lidar.rateHz + 1e-9);
+  }
+
+  /** Synchronous core of next(): advances to the next revolution and samples it. */
+  nextSync(): RobotSample | RobotGone {
+    if (this.closed) return { kind: 'disconnected', reason: 'closed' };
+    const t = (this.revolutions + 1) / this.sim.lidar.rateHz;
+    if (t > this.maxSeconds + 1e-9) return { kind: 'disconnected', reason: `time limit of ${this.maxSeconds} s reached` };
+    this.revolutions++;
+    // The first tick at or after the revolution's end (exact when physicsHz is a multiple of rateHz).
+    const target = Math.ceil(t / this.sim.dt - 1e-9);
+    while (this.sim.tickCount < target) this.sim.step();
+    const scan = this.sim.scan();
+    return {
+      kind: 'scan',
+      scan,
+      odometry: { stamp: scan.stamp, pose: this.sim.odometryPose },
+      truth: { pose: this.sim.truePose, collisions: this.sim.collisions },
+    };
+  }
+
+  next(): Promise<RobotSample | RobotGone> {
+    return Promise.resolve(this.nextSync());
+  }
+
+  drive(cmd: DriveCommand): void {
+    if (!this.closed) this.sim.setWheels(cmd);
+  }
+
+  stop(): void {
+    this.sim.setWheels({ left: 0, right: 0 });
+  }
+
+  close(): Promise<void> {
+    this.stop();
+    this.closed = true;
+    return Promise.resolve();
+  }
+}
