@@ -1,0 +1,82 @@
+/**
+ * What the Pilot reports after every step: plain data only (numbers, strings, plain
+ * objects, arrays, one Float32Array), so a Web Worker can post it to the page with
+ * structuredClone / postMessage and the CLI can serialise it.
+ *
+ * Frames: `pose`, `odometry`, `truth`, `goal` and `path` are all in the MAP frame, the
+ * frame of the start pose (thesis 4.2: the start pose is the origin). To draw them over a
+ * scene's walls (WORLD frame), compose with `worldFromMap` (= scene.start in a simulation).
+ */
+import type { Point2, Pose2 } from '../core/pose.js';
+import type { DriveCommand } from '../core/types.js';
+
+export type OutcomeKind = 'reached' | 'unreachable' | 'timeout' | 'collision' | 'disconnected' | 'stopped';
+
+export interface PilotOutcome {
+  kind: OutcomeKind;
+  /** Why, in words a user can act on. */
+  reason: string;
+}
+
+export interface PilotMetrics {
+  /** Seconds since the mission started (scan clock) [s]. */
+  time: number;
+  /** Steps (scans) so far. */
+  steps: number;
+  /** Wall contacts counted by the simulator (0 where there is no ground truth). */
+  collisions: number;
+  /** Distance travelled [m]: along the true trajectory when there is one, else the estimate's. */
+  pathLengthM: number;
+  /** Distance from the robot to the goal now [m], truth when known, else estimate. */
+  goalDistanceM: number;
+  /** Distance from the estimated pose to the goal [m]. */
+  estGoalDistanceM: number;
+  /** |estimate − truth| now [m], when there is ground truth. */
+  poseErrorM?: number;
+  /** |odometry − truth| now [m], when there is ground truth. */
+  odometryErrorM?: number;
+  /** Mean SLAM update time [ms]. */
+  slamMsMean: number;
+  /** Times the safety layer overrode the planner. */
+  safetyInterventions: number;
+  /** Times stuck detection asked for a replan. */
+  stuckReplans: number;
+}
+
+export interface ScanData {
+  stamp: number;
+  angleMin: number;
+  angleIncrement: number;
+  rangeMin: number;
+  rangeMax: number;
+  ranges: Float32Array;
+}
+
+export interface PilotFrame {
+  step: number;
+  time: number;
+  mode: 'auto' | 'teleop';
+  /** Estimated pose (SLAM), map frame. */
+  pose: Pose2;
+  /** Odometry pose, map frame (odometry relative to its first reading). */
+  odometry: Pose2;
+  /** True pose, map frame, when the robot knows it (simulator). */
+  truth?: Pose2;
+  /** World pose of the map origin, when known (a simulation's scene.start). */
+  worldFromMap?: Pose2;
+  goal: Point2 | null;
+  scan: ScanData;
+  /** Wheel command sent to the robot this step. */
+  command: DriveCommand;
+  /** What the planner (or teleop) asked for, before the safety layer. */
+  requested: DriveCommand;
+  /** What the safety layer did, if anything. */
+  safety?: string;
+  /** Planned path, map frame. */
+  path?: Point2[];
+  /** Planner's own words on what it is doing. */
+  note?: string;
+  outcome?: PilotOutcome;
+  metrics: PilotMetrics;
+  slam: { name: string; corrected: boolean; note?: string; warning?: string; elapsedMs: number; mapVersion: number };
+}

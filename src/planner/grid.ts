@@ -1,0 +1,229 @@
+/**
+ * GridPlanner: plans on the SLAM occupancy grid and follows the plan (the thesis's future
+ * work, ch. 7: use the map to find the doors). A* over the grid inflated by the robot
+ * radius plus a margin, unknown cells passable at a premium so it explores; a shortcut
+ * pass makes the path any-angle; pure pursuit follows it within the wheel limits.
+ * Replans when the map changes (map.version, at most once per replanPeriod), when the
+ * scan shows something on the path, or when the robot strays from it. When no path is
+ * left through free or unknown space, it says `unreachable` with the reason (confirmed
+ * over unreachableConfirm seconds of map updates, and with a tighter inflation, so
+ * a noisy cell in a doorway does not end the mission).
+ */
+import type { Planner, PlannerInput, PlannerOutput } from '../core/contracts.js';
+import { DEFAULT_ROBOT, type RobotParams } from '../core/params.js';
+import type { Point2, Pose2 } from '../core/pose.js';
+import type { DriveCommand, Scan } from '../core/types.js';
+import { planPath, type PlanQuery } from './plan-path.js';
+import { DEFAULT_PLANNING_GRID, type PlanningGridOptions } from './planning-grid.js';
+import { DEFAULT_PURE_PURSUIT, purePursuit, type PurePursuitOptions } from './pure-pursuit.js';
+import { limitAcceleration, twistToWheels } from './wheel-limits.js';
+
+export interface GridPlannerOptions {
+  robot: RobotParams;
+  /** Added to the body radius for the blocked zone [m]. */
+  margin: number;
+  /** Width of the proximity-cost band beyond the blocked zone [m]. */
+  costBand: number;
+  proximityWeight: number;
+  /** Extra cost factor of unknown cells. */
+  unknownPenalty: number;
+  grid: PlanningGridOptions;
+  follower: PurePursuitOptions;
+  /** Distance to the goal that counts as reached [m]. */
+  goalTolerance: number;
+  /** Minimum time between replans triggered by map changes [s]. */
+  replanPeriod: number;
+  /** Replan when the robot is farther than this from its path [m]. */
+  maxCrossTrack: number;
+  /** Scan points within the blocked radius of the next this-many metres of path trigger a replan. */
+  blockedLookahead: number;
+  /** How long "no path" must persist, through map updates, before reporting unreachable [s]. */
+  unreachableConfirm: number;
+  /** Turn rate while looking around with no path [rad/s]. */
+  searchTurnRate: number;
+}
+
+export const DEFAULT_GRID_PLANNER: Readonly<GridPlannerOptions> = Object.freeze({
+  robot: DEFAULT_ROBOT,
+  // 5 cm covers the SLAM pose error (≲ 3 cm) and the half-cell rasterisation slop.
+  margin: 0.05,
+  // Paths keep 0.25 m more off walls where there is room: clear of pure pursuit's corner cutting.
+  costBand: 0.25,
+  proximityWeight: 1.5,
+  // Unknown space costs 30 % more: explore when it saves distance, not otherwise.
+  unknownPenalty: 0.3,
+  grid: DEFAULT_PLANNING_GRID,
+  follower: DEFAULT_PURE_PURSUIT,
+  goalTolerance: 0.1,
+  // One replan per second: the map changes every scan, the route rarely does.
+  replanPeriod: 1,
+  maxCrossTrack: 0.35,
+  blockedLookahead: 1.2,
+  // Three seconds of map updates (15 scans at 5 Hz) while turning on the spot to look.
+  unreachableConfirm: 3,
+  searchTurnRate: 0.8,
+});
+
+export class GridPlanner implements Planner {
+  readonly name = 'grid';
+  readonly options: GridPlannerOptions;
+  private path: Point2[] | null = null;
+  private segment = 0;
+  private planVersion = -1;
+  private planTime = -Infinity;
+  private lastTime: number | null = null;
+  private lastCmd: DriveCommand = { left: 0, right: 0 };
+  private noPathSince: number | null = null;
+  private noPathReason = '';
+  private replans = 0;
+  private lastNote = '';
+
+  constructor(options: Partial<GridPlannerOptions> = {}) {
+    this.options = { ...DEFAULT_GRID_PLANNER, ...options };
+  }
+
+  reset(): void {
+    this.path = null;
+    this.segment = 0;
+    this.planVersion = -1;
+    this.planTime = -Infinity;
+    this.noPathSince = null;
+    this.lastCmd = { left: 0, right: 0 };
+    this.lastTime = null;
+  }
+
+  /** The current plan in the map frame (for views), or null. */
+  currentPath(): Point2[] | null {
+    return this.path;
+  }
+
+  query(tight = false): PlanQuery {
+    const o = this.options;
+    const blocked = o.robot.bodyRadius + (tight ? o.margin * 0.2 : o.margin);
+    return {
+      inflation: {
+        blockedRadius: blocked,
+        costRadius: blocked + o.costBand,
+        proximityWeight: o.proximityWeight,
+        unknownPenalty: o.unknownPenalty,
+      },
+      grid: o.grid,
+      preferredClearance: blocked + o.costBand * 0.6,
+      goalSlack: o.goalTolerance + o.grid.resolution,
+    };
+  }
+
+  step(input: PlannerInput): PlannerOutput {
+    const o = this.options;
+    const { pose, goal, time } = input;
+    const dt = this.lastTime === null ? 0.2 : Math.max(0, time - this.lastTime);
+    this.lastTime = time;
+    const dGoal = Math.hypot(goal.x - pose.x, goal.y - pose.y);
+    if (dGoal <= o.goalTolerance) {
+      this.lastCmd = { left: 0, right: 0 };
+      return { kind: 'done' };
+    }
+
+    let why = '';
+    if (!this.path) why = this.replans === 0 ? 'first plan' : time - this.planTime >= 0.6 ? 'retry' : '';
+    else if (this.planVersion !== input.map.version && time - this.planTime >= o.replanPeriod) why = 'map changed';
+    else if (time - this.planTime >= 0.4 && this.pathBlocked(pose, input.scan)) why = 'path blocked';
+    if (!why && this.path) {
+      const pp = purePursuit(pose, this.path, this.segment, o.robot, o.follower);
+      if (pp.crossTrack > o.maxCrossTrack && time - this.planTime >= 0.4) why = 'off the path';
+    }
+    if (why) this.plan(input, why);
+
+    if (!this.path) {
+      this.noPathSince ??= time;
+      if (time - this.noPathSince >= o.unreachableConfirm) {
+        return { kind: 'unreachable', why: `${this.noPathReason} for ${(time - this.noPathSince).toFixed(1)} s of map updates` };
+      }
+      // Look around: turning on the spot is always safe for a round robot and fills the map.
+      const cmd = this.limit(twistToWheels(0, o.searchTurnRate, o.robot), dt);
+      return { kind: 'drive', cmd, note: `no path yet (${this.noPathReason}); looking around` };
+    }
+    this.noPathSince = null;
+    const pp = purePursuit(pose, this.path, this.segment, o.robot, o.follower);
+    this.segment = pp.segment;
+    const cmd = this.limit(twistToWheels(pp.v, pp.w, o.robot), dt);
+    return { kind: 'drive', cmd, path: this.path, note: this.lastNote };
+  }
+
+  private limit(cmd: DriveCommand, dt: number): DriveCommand {
+    const out = limitAcceleration(cmd, this.lastCmd, dt, this.options.robot);
+    this.lastCmd = out;
+    return out;
+  }
+
+  private plan(input: PlannerInput, why: string): void {
+    const grid = input.map.grid();
+    this.planVersion = input.map.version;
+    this.planTime = input.time;
+    this.replans++;
+    let r = planPath(grid, input.pose, input.goal, this.query(false));
+    let tight = false;
+    if (!r.ok) {
+      // A doorway narrowed by map noise: try once more with almost no margin.
+      const r2 = planPath(grid, input.pose, input.goal, this.query(true));
+      if (r2.ok) {
+        r = r2;
+        tight = true;
+      }
+    }
+    if (r.ok) {
+      this.path = r.path;
+      this.segment = 0;
+      this.lastNote = `plan #${this.replans} (${why}): ${r.lengthM.toFixed(2)} m${tight ? ', tight margin' : ''}`;
+    } else {
+      this.path = null;
+      this.noPathReason = r.reason;
+      this.lastNote = `plan #${this.replans} (${why}) failed: ${r.reason}`;
+    }
+  }
+
+  /** True when a scan point lies within the blocked radius of the next stretch of path. */
+  private pathBlocked(pose: Pose2, scan: Scan): boolean {
+    const path = this.path;
+    if (!path || path.length < 2) return false;
+    const o = this.options;
+    const rad = o.robot.bodyRadius + o.margin * 0.5;
+    // The stretch of path ahead, as segments.
+    const segs: number[] = [];
+    let left = o.blockedLookahead;
+    let prev: Point2 = { x: pose.x, y: pose.y };
+    for (let k = Math.max(1, this.segment + 1); k < path.length && left > 0; k++) {
+      const p = path[k]!;
+      const l = Math.hypot(p.x - prev.x, p.y - prev.y);
+      const u = Math.min(1, left / Math.max(l, 1e-9));
+      segs.push(prev.x, prev.y, prev.x + (p.x - prev.x) * u, prev.y + (p.y - prev.y) * u);
+      left -= l;
+      prev = p;
+    }
+    const c = Math.cos(pose.theta);
+    const s = Math.sin(pose.theta);
+    const r = scan.ranges;
+    for (let i = 0; i < r.length; i++) {
+      const d = r[i]!;
+      if (!Number.isFinite(d) || d > o.blockedLookahead + rad) continue;
+      const a = scan.angleMin + i * scan.angleIncrement;
+      const lx = d * Math.cos(a);
+      const ly = d * Math.sin(a);
+      const x = pose.x + c * lx - s * ly;
+      const y = pose.y + s * lx + c * ly;
+      for (let k = 0; k < segs.length; k += 4) {
+        if (pointSegDist(x, y, segs[k]!, segs[k + 1]!, segs[k + 2]!, segs[k + 3]!) < rad) return true;
+      }
+    }
+    return false;
+  }
+}
+
+function pointSegDist(px: number, py: number, x1: number, y1: number, x2: number, y2: number): number {
+  const dx = x2 - x1;
+  const dy = y2 - y1;
+  const l2 = dx * dx + dy * dy;
+  let t = l2 > 0 ? ((px - x1) * dx + (py - y1) * dy) / l2 : 0;
+  t = t < 0 ? 0 : t > 1 ? 1 : t;
+  return Math.hypot(px - (x1 + t * dx), py - (y1 + t * dy));
+}

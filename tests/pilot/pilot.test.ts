@@ -1,0 +1,80 @@
+import { describe, expect, it } from 'vitest';
+import type { Planner, PlannerInput, PlannerOutput } from '../../src/core/contracts.js';
+import { GridPlanner } from '../../src/planner/grid.js';
+import { Pilot } from '../../src/pilot/pilot.js';
+import { FakeRobot, OdometryMapper, rect, type Wall } from './doubles.js';
+
+/** Drives straight ahead at top speed whatever it sees. */
+class Reckless implements Planner {
+  readonly name = 'reckless';
+  step(_i: PlannerInput): PlannerOutput {
+    return { kind: 'drive', cmd: { left: 0.3, right: 0.3 } };
+  }
+  reset(): void {}
+}
+
+describe('Pilot closed loop (ground-truth-map SLAM double)', () => {
+  it('GridPlanner finds the door between two rooms and reaches the goal without touching a wall', async () => {
+    // Room A [0,4]×[0,3], room B [4,8]×[0,3], wall at x = 4 with a door y ∈ [2.1, 2.9].
+    const walls: Wall[] = [...rect(0, 0, 8, 3), [4, 0, 4, 2.1], [4, 2.9, 4, 3]];
+    const robot = new FakeRobot(walls, { x: 1, y: 0.8, theta: 0 });
+    const pilot = new Pilot({ robot, slam: new OdometryMapper(), planner: new GridPlanner(), goal: { x: 6, y: 0 } });
+    const f = await pilot.run(undefined, { maxSeconds: 120 });
+    expect(f.outcome?.kind).toBe('reached');
+    expect(f.metrics.collisions).toBe(0);
+    expect(f.metrics.goalDistanceM).toBeLessThan(0.15);
+    // It went through the door: somewhere its true y was above 2 while x ≈ 4.
+    expect(pilot.truths.some((p) => Math.abs(p.x + 1 - 4) < 0.1 && p.y + 0.8 > 2.1 && p.y + 0.8 < 2.9)).toBe(true);
+    // The frame is plain data that survives structured cloning (worker boundary).
+    const c = structuredClone(f);
+    expect(c.scan.ranges).toBeInstanceOf(Float32Array);
+    expect(c.metrics.steps).toBe(f.metrics.steps);
+  });
+
+  it('the safety layer stops before a wall the map does not have, whatever the planner says', async () => {
+    const walls: Wall[] = [...rect(-1, -2, 4, 2)];
+    const robot = new FakeRobot(walls, { x: 0, y: 0, theta: 0 });
+    const pilot = new Pilot({ robot, slam: new OdometryMapper(), planner: new Reckless(), goal: { x: 10, y: 0 }, stuck: false });
+    const f = await pilot.run(undefined, { maxSeconds: 30 });
+    expect(f.outcome?.kind).toBe('timeout');
+    expect(robot.collisions).toBe(0);
+    expect(f.metrics.safetyInterventions).toBeGreaterThan(0);
+    // It got close to the wall at x = 4 (the corridor is clear before it) but not into it.
+    const maxX = Math.max(...pilot.truths.map((p) => p.x));
+    expect(maxX).toBeGreaterThan(3.3);
+    expect(maxX).toBeLessThan(4 - 0.15);
+  });
+
+  it('without the safety layer the same reckless planner hits the wall (the test can fail)', async () => {
+    const walls: Wall[] = [...rect(-1, -2, 4, 2)];
+    const robot = new FakeRobot(walls, { x: 0, y: 0, theta: 0 });
+    const pilot = new Pilot({ robot, slam: new OdometryMapper(), planner: new Reckless(), goal: { x: 10, y: 0 }, safety: false });
+    const f = await pilot.run(undefined, { maxSeconds: 30 });
+    expect(f.outcome?.kind).toBe('collision');
+  });
+
+  it('reports an enclosed goal unreachable, with a reason, well within 10 simulated minutes', async () => {
+    const walls: Wall[] = [...rect(0, 0, 6, 4), ...rect(3.5, 1.5, 4.5, 2.5)];
+    const robot = new FakeRobot(walls, { x: 1, y: 2, theta: 0 });
+    const pilot = new Pilot({ robot, slam: new OdometryMapper(), planner: new GridPlanner(), goal: { x: 3, y: 0 } });
+    const f = await pilot.run(undefined, { maxSeconds: 600 });
+    expect(f.outcome?.kind).toBe('unreachable');
+    expect(f.outcome?.reason).toMatch(/no path/);
+    expect(f.time).toBeLessThan(600);
+    expect(f.metrics.collisions).toBe(0);
+  });
+
+  it('teleop drives the robot by the user command, SLAM still running, safety still on', async () => {
+    const walls: Wall[] = [...rect(-1, -2, 2, 2)];
+    const robot = new FakeRobot(walls, { x: 0, y: 0, theta: 0 });
+    const slam = new OdometryMapper();
+    const pilot = new Pilot({ robot, slam, mode: 'teleop' });
+    pilot.teleop({ left: 0.2, right: 0.2 });
+    for (let k = 0; k < 60; k++) await pilot.step();
+    expect(robot.collisions).toBe(0);
+    expect(robot.pose.x).toBeGreaterThan(1.2);
+    expect(robot.pose.x).toBeLessThan(2 - 0.15);
+    expect(slam.map.version).toBe(60);
+    expect(pilot.outcome).toBeNull();
+  });
+});
