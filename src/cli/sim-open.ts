@@ -1,6 +1,226 @@
+/**
+ * `rumbo sim --scene <file|preset> --commands <file.json> [--seed N] [--max-seconds T]
+ *  [--out result.json] [--log run.clf] [--motion-distortion]`
+ *
+ * Open-loop run: wheel commands [{ "t": s, "left": m/s, "right": m/s }, …], each held from
+ * its t until the next one's; the run lasts until --max-seconds (default: the last
+ * command's t). Prints the result JSON (or writes it to --out). --log writes the run as a
+ * CARMEN log (ODOM = noisy odometry, ROBOTLASER1 = the LDS scans, TRUEPOS = true pose in the
+ * scene's world frame), one of each per LDS revolution, so a simulated run is a dataset.
+ */
+import { readFileSync, writeFileSync } from 'node:fs';
+import { parseArgs } from 'node:util';
 import { CliError } from './errors.js';
+import { loadSceneArg, SceneLoadError } from '../io/scene/load-node.js';
+import { parseJsonText } from '../io/scene/parse.js';
+import { Simulator } from '../sim/simulator.js';
+import type { DriveCommand, Scan } from '../core/types.js';
+import type { Pose2 } from '../core/pose.js';
+import type { CarmenRecord } from '../io/carmen/types.js';
+import { createCarmenFileWriter, type CarmenFileWriter } from '../io/carmen/node.js';
 
-// Placeholder until its issue lands; replaced by the real command.
-export async function runOpenLoop(_args: string[]): Promise<number> {
-  throw new CliError('not built yet');
+export interface TimedCommand extends DriveCommand {
+  /** From this time on [s]. */
+  t: number;
+}
+
+const USAGE = `usage: rumbo sim --scene <file|preset> --commands <file.json> [--seed N] [--max-seconds T]
+                 [--out result.json] [--log run.clf] [--motion-distortion]
+  commands: [{"t": s, "left": m/s, "right": m/s}, ...], each held until the next`;
+
+/** Validates a commands file's text; errors say file, entry and field. */
+export function parseCommands(text: string, file: string): TimedCommand[] {
+  const j = parseJsonText(text);
+  if (!j.ok) throw new CliError(`${file}: ${j.error.message}`);
+  const v = j.value;
+  if (!Array.isArray(v)) throw new CliError(`${file}: expected an array of {"t", "left", "right"}`);
+  if (v.length === 0) throw new CliError(`${file}: expected at least one command`);
+  const out: TimedCommand[] = [];
+  v.forEach((c: unknown, i: number) => {
+    if (typeof c !== 'object' || c === null || Array.isArray(c)) throw new CliError(`${file}: [${i}]: expected {"t": s, "left": m/s, "right": m/s}`);
+    const o = c as Record<string, unknown>;
+    for (const k of Object.keys(o)) if (k !== 't' && k !== 'left' && k !== 'right') throw new CliError(`${file}: [${i}].${k}: unknown field`);
+    const num = (k: string): number => {
+      const x = o[k];
+      if (x === undefined) throw new CliError(`${file}: [${i}].${k}: missing`);
+      if (typeof x !== 'number' || !Number.isFinite(x)) throw new CliError(`${file}: [${i}].${k}: expected a number`);
+      return x;
+    };
+    const t = num('t');
+    if (t < 0) throw new CliError(`${file}: [${i}].t: must not be negative`);
+    const prev = out[out.length - 1];
+    if (prev && t < prev.t) throw new CliError(`${file}: [${i}].t: times must not decrease (${t} after ${prev.t})`);
+    out.push({ t, left: num('left'), right: num('right') });
+  });
+  return out;
+}
+
+export interface OpenLoopResult {
+  scene: string;
+  sceneName: string;
+  seed: number;
+  outcome: 'stopped' | 'collision';
+  simSeconds: number;
+  wallSeconds: number;
+  realTimeFactor: number;
+  collisions: number;
+  pathLengthM: number;
+  scans: number;
+  finalTruePose: Pose2;
+  finalOdometryPose: Pose2;
+  wheelSteps: { left: number; right: number };
+}
+
+/** The CARMEN records of one LDS revolution: ODOM, ROBOTLASER1, TRUEPOS (same stamp). */
+export function revolutionRecords(sim: Simulator, scan: Scan): CarmenRecord[] {
+  const odom = sim.odometryPose;
+  const truth = sim.truePose;
+  const sp = sim.wheelSpeeds;
+  const tv = (sp.left + sp.right) / 2;
+  const rv = (sp.right - sp.left) / sim.robot.wheelBase;
+  const st = { stamp: scan.stamp, host: 'rumbo-sim', loggerStamp: scan.stamp };
+  // CARMEN has no NaN convention: a missing return is written as the maximum range.
+  const ranges = new Float32Array(scan.ranges.length);
+  for (let i = 0; i < ranges.length; i++) {
+    const r = scan.ranges[i]!;
+    ranges[i] = Number.isFinite(r) ? r : scan.rangeMax;
+  }
+  return [
+    { type: 'ODOM', pose: odom, tv, rv, accel: 0, ...st },
+    {
+      type: 'ROBOTLASER1',
+      laserType: 0,
+      startAngle: scan.angleMin,
+      fov: scan.angleIncrement * scan.ranges.length,
+      angularResolution: scan.angleIncrement,
+      maxRange: scan.rangeMax,
+      accuracy: 0.01,
+      remissionMode: 0,
+      ranges,
+      remissions: new Float32Array(0),
+      // The LDS sits at the robot centre; its yaw is in startAngle.
+      laserPose: odom,
+      robotPose: odom,
+      tv,
+      rv,
+      forwardSafetyDist: 0,
+      sideSafetyDist: 0,
+      turnAxis: 0,
+      ...st,
+    },
+    { type: 'TRUEPOS', truePose: truth, odomPose: odom, ...st },
+  ];
+}
+
+export async function runOpenLoop(args: string[]): Promise<number> {
+  const { values } = parseArgs({
+    args,
+    options: {
+      scene: { type: 'string' },
+      commands: { type: 'string' },
+      seed: { type: 'string' },
+      'max-seconds': { type: 'string' },
+      out: { type: 'string' },
+      log: { type: 'string' },
+      'motion-distortion': { type: 'boolean' },
+      help: { type: 'boolean', short: 'h' },
+    },
+    strict: true,
+  });
+  if (values.help) {
+    process.stdout.write(USAGE + '\n');
+    return 0;
+  }
+  if (!values.scene) throw new CliError('--scene <file|preset> is required');
+  if (!values.commands) throw new CliError('--commands <file.json> is required');
+
+  let loaded;
+  try {
+    loaded = loadSceneArg(values.scene);
+  } catch (e) {
+    if (e instanceof SceneLoadError) throw new CliError(e.message);
+    throw e;
+  }
+  let cmdText: string;
+  try {
+    cmdText = readFileSync(values.commands, 'utf8');
+  } catch (e) {
+    const code = (e as NodeJS.ErrnoException).code;
+    throw new CliError(`${values.commands}: ${code === 'ENOENT' ? 'no such file' : (e as Error).message}`);
+  }
+  const commands = parseCommands(cmdText, values.commands);
+
+  let seed = loaded.scene.seed;
+  if (values.seed !== undefined) {
+    const s = Number(values.seed);
+    if (!Number.isInteger(s) || s < 0 || s > 0xffffffff) throw new CliError(`--seed: expected an integer in 0..4294967295, got '${values.seed}'`);
+    seed = s;
+  }
+  let maxSeconds = commands[commands.length - 1]!.t;
+  if (values['max-seconds'] !== undefined) {
+    const m = Number(values['max-seconds']);
+    if (!Number.isFinite(m) || m < 0) throw new CliError(`--max-seconds: expected a non-negative number, got '${values['max-seconds']}'`);
+    maxSeconds = m;
+  }
+
+  let log: CarmenFileWriter | null = null;
+  if (values.log) {
+    log = createCarmenFileWriter(values.log);
+  }
+  const sim = new Simulator(loaded.scene, { seed, motionDistortion: values['motion-distortion'] ?? false });
+  const t0 = performance.now();
+  const totalTicks = Math.floor(maxSeconds / sim.dt + 1e-9);
+  const ticksPerRev = 1 / (sim.lidar.rateHz * sim.dt);
+  let nextCmd = 0;
+  let revs = 0;
+  const scanBuf = new Float32Array(sim.lidar.beams);
+  try {
+    if (log) {
+      await log.write({ type: 'COMMENT', text: `rumbo sim open loop: scene ${loaded.source} (${loaded.scene.name}), seed ${seed}` });
+      await log.write({ type: 'COMMENT', text: 'ODOM = noisy odometry (odom frame = start pose), TRUEPOS = true pose (scene world frame)' });
+      await log.write({ type: 'PARAM', name: 'robot_wheel_base', value: String(sim.robot.wheelBase) });
+      await log.write({ type: 'PARAM', name: 'robot_radius', value: String(sim.robot.bodyRadius) });
+    }
+    for (let tick = 0; tick < totalTicks; tick++) {
+      while (nextCmd < commands.length && commands[nextCmd]!.t <= sim.time + 1e-9) sim.setWheels(commands[nextCmd++]!);
+      sim.step();
+      // An LDS revolution ends on this tick.
+      if (Math.floor(sim.tickCount / ticksPerRev + 1e-9) > revs) {
+        revs++;
+        const scan = sim.scan(scanBuf);
+        if (log) for (const rec of revolutionRecords(sim, scan)) await log.write(rec);
+      }
+    }
+    if (log) await log.close();
+  } catch (e) {
+    const err = e as NodeJS.ErrnoException;
+    if (err.code && values.log) throw new CliError(`${values.log}: cannot write the log (${err.code})`);
+    throw e;
+  }
+  const wallSeconds = (performance.now() - t0) / 1000;
+  const result: OpenLoopResult = {
+    scene: loaded.source,
+    sceneName: loaded.scene.name,
+    seed,
+    outcome: sim.collisions > 0 ? 'collision' : 'stopped',
+    simSeconds: sim.time,
+    wallSeconds,
+    realTimeFactor: wallSeconds > 0 ? sim.time / wallSeconds : Infinity,
+    collisions: sim.collisions,
+    pathLengthM: sim.pathLength,
+    scans: revs,
+    finalTruePose: sim.truePose,
+    finalOdometryPose: sim.odometryPose,
+    wheelSteps: sim.wheelSteps,
+  };
+  const text = JSON.stringify(result, null, 2) + '\n';
+  if (values.out) {
+    try {
+      writeFileSync(values.out, text);
+    } catch (e) {
+      throw new CliError(`${values.out}: cannot write the result (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`);
+    }
+    process.stderr.write(`rumbo sim: ${result.outcome}, ${result.simSeconds.toFixed(1)} s simulated, result in ${values.out}\n`);
+  } else process.stdout.write(text);
+  return 0;
 }

@@ -32,8 +32,10 @@ export function loadSceneArg(arg: string): { scene: Scene; source: string } {
   }
   const r = parseScene(text);
   if (!r.ok) {
-    const more = r.errors.length > 1 ? ` (and ${r.errors.length - 1} more)` : '';
-    throw new SceneLoadError(`${arg}: ${formatSceneError(r.errors[0]!)}${more}`);
+    // One line: the first few problems, then how many more.
+    const shown = r.errors.slice(0, 3).map(formatSceneError).join('; ');
+    const more = r.errors.length > 3 ? ` (and ${r.errors.length - 3} more)` : '';
+    throw new SceneLoadError(`${arg}: ${shown}${more}`);
   }
   return { scene: r.scene, source: arg };
 }
