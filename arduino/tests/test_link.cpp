@@ -1,0 +1,169 @@
+// The link codec against the vectors shared with the TypeScript codec
+// (tests/vectors/link.json, written by tests/vectors/generate.ts), plus a randomised
+// decoder fuzz test.
+#include <cstring>
+#include <sstream>
+
+#include "../rumbo_due/src/rumbo/cobs.h"
+#include "../rumbo_due/src/rumbo/crc16.h"
+#include "../rumbo_due/src/rumbo/link.h"
+#include "check.h"
+
+using namespace rumbo;
+
+namespace {
+
+// Value of "key" in a one-line JSON object: a string (without quotes), a number or an
+// array body (without brackets). Enough for the flat objects of link.json.
+std::string field(const std::string& line, const std::string& key) {
+  std::string k = "\"" + key + "\":";
+  size_t p = line.find(k);
+  if (p == std::string::npos) return "";
+  p += k.size();
+  if (line[p] == '"') return line.substr(p + 1, line.find('"', p + 1) - p - 1);
+  if (line[p] == '[') return line.substr(p + 1, line.find(']', p) - p - 1);
+  size_t e = line.find_first_of(",}", p);
+  return line.substr(p, e - p);
+}
+
+std::vector<std::string> vectorLines(const std::string& kind) {
+  std::stringstream ss(readFile("../tests/vectors/link.json"));
+  std::vector<std::string> out;
+  std::string line;
+  while (std::getline(ss, line))
+    if (field(line, "kind") == kind) out.push_back(line);
+  return out;
+}
+
+struct Collected {
+  std::vector<Message> msgs;
+  std::vector<std::vector<uint8_t>> lds;
+};
+void collect(void* ctx, const Message& m) {
+  auto* c = static_cast<Collected*>(ctx);
+  c->msgs.push_back(m);
+  c->lds.emplace_back(m.lds, m.lds + m.ldsLen);
+}
+
+}  // namespace
+
+TEST(crc16_check_value) {
+  const char* s = "123456789";
+  CHECK_EQ(crc16(reinterpret_cast<const uint8_t*>(s), 9), 0x29B1);
+  CHECK_EQ(kCrc16Check, 0x29B1);
+  auto v = vectorLines("crc");
+  CHECK_EQ(v.size(), 1u);
+  CHECK_EQ(std::stol(field(v[0], "value")), 0x29B1);
+}
+
+TEST(cobs_vectors) {
+  auto v = vectorLines("cobs");
+  CHECK(v.size() >= 5);
+  for (auto& line : v) {
+    auto raw = fromHex(field(line, "raw"));
+    uint8_t enc[600], dec[600];
+    size_t n = cobsEncode(raw.data(), raw.size(), enc);
+    CHECK(toHex(enc, n) == field(line, "frame"));
+    auto fr = fromHex(field(line, "frame"));
+    int m = cobsDecode(fr.data(), fr.size(), dec);
+    CHECK(m >= 0 && toHex(dec, static_cast<size_t>(m)) == field(line, "raw"));
+  }
+}
+
+TEST(message_vectors_decode_and_reencode_byte_for_byte) {
+  auto v = vectorLines("msg");
+  CHECK(v.size() >= 9);
+  for (auto& line : v) {
+    Collected c;
+    LinkDecoder d(collect, &c);
+    auto fr = fromHex(field(line, "frame"));
+    d.push(fr.data(), fr.size());
+    CHECK_EQ(d.stats.errors(), 0u);
+    CHECK_EQ(c.msgs.size(), 1u);
+    if (c.msgs.size() != 1) continue;
+    Message m = c.msgs[0];
+    CHECK_EQ(m.type, std::stoi(field(line, "type")));
+    CHECK_EQ(m.seq, std::stoi(field(line, "seq")));
+    std::stringstream fs(field(line, "fields"));
+    std::string item;
+    int i = 0;
+    while (std::getline(fs, item, ',')) {
+      CHECK_EQ(m.f[i], std::stoll(item));
+      i++;
+    }
+    CHECK_EQ(i, fieldCount(m.type));
+    m.lds = c.lds[0].data();
+    uint8_t payload[kMaxPayload];
+    int n = encodePayload(m, payload);
+    CHECK(n >= 0 && toHex(payload, static_cast<size_t>(n)) == field(line, "payload"));
+    uint8_t out[kMaxEncodedFrame + 1];
+    size_t len = encodeFrame(m, out);
+    CHECK(toHex(out, len) == field(line, "frame"));
+  }
+}
+
+TEST(reject_vectors_are_counted_and_the_next_frame_decodes) {
+  auto v = vectorLines("reject");
+  CHECK(v.size() >= 5);
+  for (auto& line : v) {
+    Collected c;
+    LinkDecoder d(collect, &c);
+    auto fr = fromHex(field(line, "frame"));
+    d.push(fr.data(), fr.size());
+    CHECK_EQ(c.msgs.size(), 1u);
+    if (!c.msgs.empty()) CHECK_EQ(c.msgs[0].type, MSG_STOP);
+    CHECK_EQ(d.stats.errors(), 1u);
+    std::string r = field(line, "reason");
+    uint32_t counted = r == "crc" ? d.stats.crcErrors : r == "message" ? d.stats.badMessages : r == "cobs" ? d.stats.cobsErrors : d.stats.oversize;
+    CHECK_EQ(counted, 1u);
+  }
+}
+
+TEST(encode_refuses_fields_that_do_not_fit) {
+  Message m;
+  m.type = MSG_DRIVE;
+  m.f[DRIVE_SEQ] = 70000;
+  uint8_t out[kMaxEncodedFrame + 1];
+  CHECK_EQ(encodeFrame(m, out), 0u);
+}
+
+TEST(link_decoder_fuzz_garbage_truncation_flips_oversize) {
+  auto v = vectorLines("msg");
+  std::vector<std::vector<uint8_t>> frames;
+  for (auto& line : v) frames.push_back(fromHex(field(line, "frame")));
+  Message hb;
+  hb.type = MSG_HEARTBEAT;
+  hb.seq = 1;
+  hb.f[HEARTBEAT_TOKEN] = 0xC0FFEE;
+  uint8_t good[kMaxEncodedFrame + 1];
+  size_t goodLen = encodeFrame(hb, good);
+  TestRng rng(42);
+  for (int run = 0; run < 2000; run++) {
+    std::vector<uint8_t> s;
+    int parts = static_cast<int>(rng.below(12));
+    for (int p = 0; p < parts; p++) {
+      int g = static_cast<int>(rng.below(5) == 0 ? 300 + rng.below(200) : rng.below(40));  // some oversize runs
+      for (int i = 0; i < g; i++) s.push_back(static_cast<uint8_t>(rng.below(4) == 0 ? 1 + rng.below(255) : rng.below(256)));
+      auto f = frames[rng.below(static_cast<unsigned>(frames.size()))];
+      if (rng.below(2)) f[rng.below(static_cast<unsigned>(f.size()))] ^= static_cast<uint8_t>(1u << rng.below(8));
+      size_t cut = rng.below(3) == 0 ? rng.below(static_cast<unsigned>(f.size())) : f.size();
+      s.insert(s.end(), f.begin(), f.begin() + static_cast<long>(cut));
+    }
+    s.push_back(0);
+    s.insert(s.end(), good, good + goodLen);
+    Collected c;
+    LinkDecoder d(collect, &c);
+    size_t o = 0;
+    while (o < s.size()) {
+      size_t n = 1 + rng.below(64);
+      if (o + n > s.size()) n = s.size() - o;
+      d.push(s.data() + o, n);
+      o += n;
+    }
+    CHECK(!c.msgs.empty());
+    if (!c.msgs.empty()) {
+      CHECK_EQ(c.msgs.back().type, MSG_HEARTBEAT);
+      CHECK_EQ(c.msgs.back().f[HEARTBEAT_TOKEN], 0xC0FFEE);
+    }
+  }
+}

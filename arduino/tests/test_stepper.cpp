@@ -1,0 +1,146 @@
+// Step pulses against the DRV8825's timing limits, and the acceleration limit.
+#include <cmath>
+
+#include "../rumbo_due/src/rumbo/stepper.h"
+#include "check.h"
+
+using namespace rumbo;
+
+namespace {
+
+constexpr double kTickUs = 1e6 / StepGenerator::kTickHz;
+
+// Records every pin write with the tick it happened on.
+struct Recorder : PinOut {
+  struct Ev {
+    long tick;
+    uint8_t pin;
+    bool level;
+  };
+  std::vector<Ev> ev;
+  long tick = 0;
+  void write(uint8_t pin, bool level) override { ev.push_back({tick, pin, level}); }
+};
+
+constexpr uint8_t STEP = 2, DIR = 5;
+
+// Checks the DRV8825 limits on a recorded pin history (datasheet SLVSA73F, 7.6):
+// STEP high ≥ 1.9 µs, STEP low ≥ 1.9 µs, DIR setup ≥ 650 ns before and hold ≥ 650 ns after
+// a STEP rising edge. A write in tick k happens at k·25 µs; two writes in the same tick are
+// 0 µs apart (the worst case for the ISR).
+void checkTiming(const Recorder& r) {
+  double lastRise = -1e9, lastFall = -1e9, lastDir = -1e9;
+  bool high = false;
+  for (auto& e : r.ev) {
+    double t = e.tick * kTickUs;
+    if (e.pin == STEP && e.level && !high) {
+      CHECK(t - lastFall >= 1.9);
+      CHECK(t - lastDir >= 0.65);
+      lastRise = t;
+      high = true;
+    } else if (e.pin == STEP && !e.level && high) {
+      CHECK(t - lastRise >= 1.9);
+      lastFall = t;
+      high = false;
+    } else if (e.pin == DIR) {
+      CHECK(!high);
+      CHECK(t - lastRise >= 0.65);
+      lastDir = t;
+    }
+  }
+}
+
+}  // namespace
+
+TEST(step_pulses_respect_drv8825_timing_through_reversals_and_top_speed) {
+  Recorder r;
+  StepGenerator g;
+  g.configure(&r, STEP, DIR, false);
+  g.setLimits(StepGenerator::kMaxSpeedQ, 400000 * StepGenerator::kQ);  // brutal ramp: worst case
+  int32_t targets[] = {StepGenerator::kMaxSpeedQ, -StepGenerator::kMaxSpeedQ, 30 * StepGenerator::kQ, -5 * StepGenerator::kQ, 0};
+  for (int32_t t : targets) {
+    g.setTarget(t);
+    for (int i = 0; i < 20000; i++, r.tick++) g.tick();
+  }
+  checkTiming(r);
+  // It stepped, in both directions, at up to half the tick rate.
+  int rises = 0;
+  for (auto& e : r.ev) rises += (e.pin == STEP && e.level);
+  CHECK(rises > 10000);
+}
+
+TEST(position_counts_steps_with_direction) {
+  Recorder r;
+  StepGenerator g;
+  g.configure(&r, STEP, DIR, true);
+  g.setLimits(StepGenerator::kMaxSpeedQ, 100000 * StepGenerator::kQ);
+  g.setTarget(1000 * StepGenerator::kQ);
+  for (int i = 0; i < 80000; i++, r.tick++) g.tick();
+  int32_t fwd = g.position();
+  g.setTarget(-1000 * StepGenerator::kQ);
+  for (int i = 0; i < 80000; i++, r.tick++) g.tick();
+  // Replay the pins as the driver sees them: each rising STEP edge moves one step in the
+  // direction DIR says (invertDir: forward is DIR low).
+  int32_t replay = 0;
+  bool dirHigh = false;
+  for (auto& e : r.ev) {
+    if (e.pin == DIR) dirHigh = e.level;
+    if (e.pin == STEP && e.level) replay += dirHigh ? -1 : 1;
+  }
+  // 2 s at ~1000 steps/s forward then 2 s backward: about 2000 and back near 0.
+  CHECK(fwd > 1900 && fwd <= 2000);
+  CHECK(std::abs(g.position()) < 40);
+  CHECK_EQ(replay, g.position());
+  // invertDir: forward is DIR low.
+  bool sawLowDir = false;
+  for (auto& e : r.ev)
+    if (e.pin == DIR && !e.level) {
+      sawLowDir = true;
+      break;
+    }
+  CHECK(sawLowDir);
+}
+
+TEST(speed_ramp_never_exceeds_the_acceleration_limit) {
+  Recorder r;
+  StepGenerator g;
+  g.configure(&r, STEP, DIR, false);
+  // 0.5 m/s² at r = 35 mm and 3200 steps/rev: 7276 steps/s².
+  const int32_t accelQ = 7276 * StepGenerator::kQ;
+  const int32_t topQ = 4365 * StepGenerator::kQ;  // 0.3 m/s
+  g.setLimits(topQ, accelQ);
+  g.setTarget(topQ);
+  int32_t prev = 0;
+  long reachedAt = -1;
+  for (long i = 1; i <= StepGenerator::kTickHz; i++) {
+    g.tick();
+    // Per tick the speed moves by at most accel/kTickHz (+1 q4 unit of rounding).
+    CHECK(g.speedQ() - prev <= accelQ / static_cast<int32_t>(StepGenerator::kTickHz) + 1);
+    CHECK(g.speedQ() >= prev);
+    prev = g.speedQ();
+    if (reachedAt < 0 && g.speedQ() == topQ) reachedAt = i;
+  }
+  // 4365 / 7276 = 0.6 s to top speed.
+  double t = static_cast<double>(reachedAt) / StepGenerator::kTickHz;
+  CHECK(t > 0.59 && t < 0.61);
+  // Reversal from full speed ramps through zero at the same limit (1.2 s).
+  g.setTarget(-topQ);
+  long ticks = 0;
+  while (g.speedQ() != -topQ && ticks < 2 * static_cast<long>(StepGenerator::kTickHz)) {
+    g.tick();
+    ticks++;
+  }
+  double rev = static_cast<double>(ticks) / StepGenerator::kTickHz;
+  CHECK(rev > 1.19 && rev < 1.21);
+}
+
+TEST(commands_above_the_speed_limit_are_clamped) {
+  Recorder r;
+  StepGenerator g;
+  g.configure(&r, STEP, DIR, false);
+  g.setLimits(1000 * StepGenerator::kQ, 1000000 * StepGenerator::kQ);
+  g.setTarget(5000 * StepGenerator::kQ);
+  CHECK_EQ(g.targetQ(), 1000 * StepGenerator::kQ);
+  g.setTarget(-5000 * StepGenerator::kQ);
+  CHECK_EQ(g.targetQ(), -1000 * StepGenerator::kQ);
+}
