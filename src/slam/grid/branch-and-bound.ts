@@ -1,0 +1,191 @@
+/**
+ * Branch-and-bound correlative scan matching over a large window (Hess et al. 2016, §V.C,
+ * Cartographer's FastCorrelativeScanMatcher2D). Precomputed grids P_h hold, at each cell, the
+ * maximum of the base grid over the 2^h × 2^h block starting there, so a candidate standing
+ * for 2^h × 2^h translations is bounded by one lookup per point. The search is exact: it
+ * returns the same best pose an exhaustive search at full resolution would.
+ */
+import type { Pose2 } from '../../core/pose.js';
+import type { FrozenGrid } from './submap.js';
+import { BYTE_TO_MATCH_PROB } from './submap.js';
+
+export const BNB_DEPTH = 7;
+const PAD = (1 << (BNB_DEPTH - 1)) - 1;
+
+export class Precomputation {
+  readonly width: number;
+  readonly height: number;
+  readonly stride: number;
+  readonly originX: number;
+  readonly originY: number;
+  readonly resolution: number;
+  /** levels[h][(y + PAD)·stride + x + PAD] = max over [x, x+2^h) × [y, y+2^h) of the base, 0..255. */
+  readonly levels: Uint8Array[];
+
+  constructor(f: FrozenGrid) {
+    this.width = f.width;
+    this.height = f.height;
+    this.originX = f.originX;
+    this.originY = f.originY;
+    this.resolution = f.resolution;
+    const stride = f.width + PAD + 1;
+    const rows = f.height + PAD + 1;
+    this.stride = stride;
+    const base = new Uint8Array(stride * rows);
+    for (let y = 0; y < f.height; y++) {
+      for (let x = 0; x < f.width; x++) {
+        const v = f.data[y * f.width + x]!;
+        // Unknown cells score 0: a closure must land on seen structure.
+        base[(y + PAD) * stride + x + PAD] = v === 0 ? 0 : Math.round(BYTE_TO_MATCH_PROB[v]! * 255);
+      }
+    }
+    this.levels = [base];
+    for (let h = 1; h < BNB_DEPTH; h++) {
+      const prev = this.levels[h - 1]!;
+      const s = 1 << (h - 1);
+      const next = new Uint8Array(stride * rows);
+      for (let y = 0; y < rows; y++) {
+        const y2 = y + s < rows ? y + s : -1;
+        for (let x = 0; x < stride; x++) {
+          const x2 = x + s < stride ? x + s : -1;
+          let m = prev[y * stride + x]!;
+          if (x2 >= 0) {
+            const v = prev[y * stride + x2]!;
+            if (v > m) m = v;
+          }
+          if (y2 >= 0) {
+            const v = prev[y2 * stride + x]!;
+            if (v > m) m = v;
+            if (x2 >= 0) {
+              const v2 = prev[y2 * stride + x2]!;
+              if (v2 > m) m = v2;
+            }
+          }
+          next[y * stride + x] = m;
+        }
+      }
+      this.levels.push(next);
+    }
+  }
+
+  memoryBytes(): number {
+    return this.levels.reduce((a, l) => a + l.byteLength, 0);
+  }
+}
+
+export interface BnbResult {
+  pose: Pose2;
+  score: number;
+}
+
+interface Candidate {
+  a: number;
+  ox: number;
+  oy: number;
+  score: number;
+}
+
+/**
+ * Finds the pose in [center ± linearWindow] × [θ ± angularWindow] that maximises the mean
+ * probability under the points (robot frame, packed). Returns null unless some candidate
+ * beats minScore. `exclude(x, y, θ)` skips leaf poses (used to look for a second peak).
+ */
+export function branchAndBound(
+  pc: Precomputation,
+  pts: Float64Array,
+  center: Pose2,
+  linearWindow: number,
+  angularWindow: number,
+  minScore: number,
+  exclude?: (x: number, y: number, theta: number) => boolean,
+): BnbResult | null {
+  const n = pts.length >> 1;
+  if (n === 0 || pc.width === 0) return null;
+  let maxR = 0;
+  for (let k = 0; k < n; k++) maxR = Math.max(maxR, Math.hypot(pts[2 * k]!, pts[2 * k + 1]!));
+  const res = pc.resolution;
+  // Angular step so the farthest point moves at most one cell (Cartographer).
+  const dTheta = maxR > res ? Math.acos(Math.max(-1, 1 - (res * res) / (2 * maxR * maxR))) : angularWindow;
+  const nAng = Math.max(0, Math.ceil(angularWindow / dTheta));
+  const wCells = Math.max(0, Math.ceil(linearWindow / res));
+  const numA = 2 * nAng + 1;
+  // Discretised point cells for every angle at zero offset.
+  const cells = new Int32Array(numA * n * 2);
+  const inv = 1 / res;
+  for (let a = 0; a < numA; a++) {
+    const th = center.theta + (a - nAng) * dTheta;
+    const c = Math.cos(th);
+    const s = Math.sin(th);
+    for (let k = 0; k < n; k++) {
+      const px = pts[2 * k]!;
+      const py = pts[2 * k + 1]!;
+      cells[(a * n + k) * 2] = Math.floor((center.x + c * px - s * py - pc.originX) * inv);
+      cells[(a * n + k) * 2 + 1] = Math.floor((center.y + s * px + c * py - pc.originY) * inv);
+    }
+  }
+  const stride = pc.stride;
+  const w = pc.width;
+  const h = pc.height;
+  const scoreOf = (level: number, a: number, ox: number, oy: number): number => {
+    const L = pc.levels[level]!;
+    let sum = 0;
+    const base = a * n * 2;
+    for (let k = 0; k < n; k++) {
+      const x = cells[base + 2 * k]! + ox;
+      const y = cells[base + 2 * k + 1]! + oy;
+      if (x < -PAD || y < -PAD || x >= w || y >= h) continue;
+      sum += L[(y + PAD) * stride + x + PAD]!;
+    }
+    return sum / (255 * n);
+  };
+
+  const top = BNB_DEPTH - 1;
+  const topSize = 1 << top;
+  const initial: Candidate[] = [];
+  for (let a = 0; a < numA; a++) {
+    for (let oy = -wCells; oy <= wCells; oy += topSize) {
+      for (let ox = -wCells; ox <= wCells; ox += topSize) {
+        initial.push({ a, ox, oy, score: scoreOf(top, a, ox, oy) });
+      }
+    }
+  }
+  initial.sort((p, q) => q.score - p.score);
+
+  let best: Candidate | null = null;
+  let bestScore = minScore;
+  const leafPose = (cd: Candidate): Pose2 => ({
+    x: center.x + cd.ox * res,
+    y: center.y + cd.oy * res,
+    theta: center.theta + (cd.a - nAng) * dTheta,
+  });
+  const recurse = (list: Candidate[], level: number): void => {
+    for (const cd of list) {
+      if (cd.score <= bestScore) break;
+      if (level === 0) {
+        if (exclude) {
+          const p = leafPose(cd);
+          if (exclude(p.x, p.y, p.theta)) continue;
+        }
+        best = cd;
+        bestScore = cd.score;
+        break;
+      }
+      const half = 1 << (level - 1);
+      const kids: Candidate[] = [];
+      for (const dy of [0, half]) {
+        const oy = cd.oy + dy;
+        if (oy > wCells) continue;
+        for (const dx of [0, half]) {
+          const ox = cd.ox + dx;
+          if (ox > wCells) continue;
+          kids.push({ a: cd.a, ox, oy, score: scoreOf(level - 1, cd.a, ox, oy) });
+        }
+      }
+      kids.sort((p, q) => q.score - p.score);
+      recurse(kids, level - 1);
+    }
+  };
+  recurse(initial, top);
+  if (!best) return null;
+  return { pose: leafPose(best), score: bestScore };
+}

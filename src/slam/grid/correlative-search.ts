@@ -1,0 +1,85 @@
+/**
+ * Exhaustive correlative scan matching (Olson 2009, "Real-time correlative scan matching")
+ * on a coarse grid: every rotation and translation of a window around the prediction is
+ * scored by the sum of coarse map values under the points. It finds the right basin when the
+ * prediction is off by more than Gauss-Newton could recover; Gauss-Newton then refines.
+ */
+import type { Pose2 } from '../../core/pose.js';
+import type { MatchGrid } from './match-grid.js';
+
+export interface CorrelativeResult {
+  pose: Pose2;
+  /** Mean value under the points at the best candidate (0..1). */
+  score: number;
+  candidates: number;
+}
+
+/**
+ * center: predicted pose; linearWindow / angularWindow: half-widths [m], [rad];
+ * linearStep / angularStep: candidate spacing [m], [rad].
+ * A small penalty (tieBreak · normalised offset) prefers the prediction among equals.
+ */
+export function correlativeSearch(
+  g: MatchGrid,
+  pts: Float64Array,
+  center: Pose2,
+  linearWindow: number,
+  angularWindow: number,
+  linearStep: number,
+  angularStep: number,
+  tieBreak = 0.01,
+): CorrelativeResult {
+  const n = pts.length >> 1;
+  const inv = 1 / g.resolution;
+  const w = g.width;
+  const h = g.height;
+  const vals = g.values;
+  const nLin = Math.max(0, Math.round(linearWindow / linearStep));
+  const nAng = Math.max(0, Math.round(angularWindow / angularStep));
+  const side = 2 * nLin + 1;
+  const u = new Float64Array(n);
+  const v = new Float64Array(n);
+  let best = -Infinity;
+  let bestScore = 0;
+  let bx = center.x;
+  let by = center.y;
+  let bth = center.theta;
+  let count = 0;
+  const stepCells = linearStep * inv;
+  for (let a = -nAng; a <= nAng; a++) {
+    const th = center.theta + a * angularStep;
+    const c = Math.cos(th);
+    const s = Math.sin(th);
+    for (let k = 0; k < n; k++) {
+      const px = pts[2 * k]!;
+      const py = pts[2 * k + 1]!;
+      u[k] = (center.x + c * px - s * py - g.originX) * inv;
+      v[k] = (center.y + s * px + c * py - g.originY) * inv;
+    }
+    const angPen = nAng > 0 ? Math.abs(a) / nAng : 0;
+    for (let iy = 0; iy < side; iy++) {
+      const oy = (iy - nLin) * stepCells;
+      for (let ix = 0; ix < side; ix++) {
+        const ox = (ix - nLin) * stepCells;
+        let sum = 0;
+        for (let k = 0; k < n; k++) {
+          const cx = Math.floor(u[k]! + ox);
+          const cy = Math.floor(v[k]! + oy);
+          sum += cx >= 0 && cy >= 0 && cx < w && cy < h ? vals[cy * w + cx]! : g.outside;
+        }
+        const score = n > 0 ? sum / n : 0;
+        const linPen = nLin > 0 ? Math.hypot(ix - nLin, iy - nLin) / nLin : 0;
+        const adj = score - tieBreak * (linPen + angPen);
+        count++;
+        if (adj > best) {
+          best = adj;
+          bestScore = score;
+          bx = center.x + (ix - nLin) * linearStep;
+          by = center.y + (iy - nLin) * linearStep;
+          bth = th;
+        }
+      }
+    }
+  }
+  return { pose: { x: bx, y: by, theta: bth }, score: bestScore, candidates: count };
+}

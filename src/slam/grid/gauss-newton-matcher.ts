@@ -1,0 +1,166 @@
+/**
+ * Scan-to-map refinement by Gauss-Newton on the bilinearly interpolated occupancy field
+ * (Kohlbrecher et al. 2011, "Hector SLAM"), with Cartographer-style priors that hold the
+ * pose where the map says nothing (a corridor's long axis).
+ *
+ * cost(ξ) = (1/N) Σ (1 − M(T_ξ p_k))² + wT |t − t0|² + wR (θ − θ0)²
+ */
+import type { Pose2 } from '../../core/pose.js';
+import { sampleBilinear, type MatchGrid } from './match-grid.js';
+
+export interface GaussNewtonResult {
+  pose: Pose2;
+  /** Mean interpolated map value at the matched points (0..1). */
+  score: number;
+  /**
+   * (1/N) JᵀJ of the map term at the result, row-major 3×3: how well the map pins each
+   * direction. Its translation block's smallest eigenvalue is small in a corridor.
+   */
+  information: Float64Array;
+  iterations: number;
+}
+
+const tmp = new Float64Array(3);
+
+function cost(g: MatchGrid, pts: Float64Array, x: number, y: number, th: number, prior: Pose2, wT: number, wR: number): number {
+  const c = Math.cos(th);
+  const s = Math.sin(th);
+  const n = pts.length >> 1;
+  let sum = 0;
+  for (let k = 0; k < n; k++) {
+    const px = pts[2 * k]!;
+    const py = pts[2 * k + 1]!;
+    const r = 1 - sampleBilinear(g, x + c * px - s * py, y + s * px + c * py, tmp);
+    sum += r * r;
+  }
+  const dx = x - prior.x;
+  const dy = y - prior.y;
+  const dth = th - prior.theta;
+  return sum / Math.max(1, n) + wT * (dx * dx + dy * dy) + wR * dth * dth;
+}
+
+/**
+ * Refines `init` so the points (robot frame, packed [x, y, …]) land on occupied cells.
+ * `prior` is where the priors pull (usually the correlative result); wT [1/m²], wR [1/rad²].
+ */
+export function gaussNewtonMatch(
+  g: MatchGrid,
+  pts: Float64Array,
+  init: Pose2,
+  prior: Pose2,
+  wT: number,
+  wR: number,
+  maxIterations: number,
+): GaussNewtonResult {
+  const n = pts.length >> 1;
+  let x = init.x;
+  let y = init.y;
+  // Keep θ unwrapped next to the prior so the prior term is a plain difference.
+  let th = prior.theta + wrapPi(init.theta - prior.theta);
+  let current = cost(g, pts, x, y, th, prior, wT, wR);
+  const info = new Float64Array(9);
+  let it = 0;
+  for (; it < maxIterations; it++) {
+    const c = Math.cos(th);
+    const s = Math.sin(th);
+    let h00 = 0, h01 = 0, h02 = 0, h11 = 0, h12 = 0, h22 = 0;
+    let b0 = 0, b1 = 0, b2 = 0;
+    for (let k = 0; k < n; k++) {
+      const px = pts[2 * k]!;
+      const py = pts[2 * k + 1]!;
+      const m = sampleBilinear(g, x + c * px - s * py, y + s * px + c * py, tmp);
+      const gx = tmp[1]!;
+      const gy = tmp[2]!;
+      const r = 1 - m;
+      // ∂r/∂ξ = −∇M · ∂(T p)/∂ξ; the sign cancels in JᵀJ and flips the gradient below.
+      const jth = gx * (-s * px - c * py) + gy * (c * px - s * py);
+      h00 += gx * gx;
+      h01 += gx * gy;
+      h02 += gx * jth;
+      h11 += gy * gy;
+      h12 += gy * jth;
+      h22 += jth * jth;
+      b0 += gx * r;
+      b1 += gy * r;
+      b2 += jth * r;
+    }
+    const inv = 1 / Math.max(1, n);
+    info[0] = h00 * inv; info[1] = h01 * inv; info[2] = h02 * inv;
+    info[3] = h01 * inv; info[4] = h11 * inv; info[5] = h12 * inv;
+    info[6] = h02 * inv; info[7] = h12 * inv; info[8] = h22 * inv;
+    // Normal equations H Δ = −∇cost/2, with ∇(data)/2 = −(1/N) Σ ∇M r.
+    const a00 = h00 * inv + wT, a01 = h01 * inv, a02 = h02 * inv;
+    const a11 = h11 * inv + wT, a12 = h12 * inv, a22 = h22 * inv + wR;
+    const r0 = b0 * inv - wT * (x - prior.x);
+    const r1 = b1 * inv - wT * (y - prior.y);
+    const r2 = b2 * inv - wR * (th - prior.theta);
+    const d = solve3(a00, a01, a02, a11, a12, a22, r0, r1, r2);
+    if (!d) break;
+    let step = 1;
+    let accepted = false;
+    for (let tries = 0; tries < 4; tries++) {
+      const nx = x + step * d[0]!;
+      const ny = y + step * d[1]!;
+      const nth = th + step * d[2]!;
+      const nc = cost(g, pts, nx, ny, nth, prior, wT, wR);
+      if (nc <= current) {
+        x = nx;
+        y = ny;
+        th = nth;
+        current = nc;
+        accepted = true;
+        break;
+      }
+      step *= 0.5;
+    }
+    if (!accepted) break;
+    if (Math.abs(step * d[0]!) + Math.abs(step * d[1]!) < 1e-5 && Math.abs(step * d[2]!) < 1e-5) {
+      it++;
+      break;
+    }
+  }
+  let sum = 0;
+  const c = Math.cos(th);
+  const s = Math.sin(th);
+  for (let k = 0; k < n; k++) {
+    const px = pts[2 * k]!;
+    const py = pts[2 * k + 1]!;
+    sum += sampleBilinear(g, x + c * px - s * py, y + s * px + c * py, tmp);
+  }
+  return { pose: { x, y, theta: wrapPi(th) }, score: n > 0 ? sum / n : 0, information: info, iterations: it };
+}
+
+function wrapPi(a: number): number {
+  return a - 2 * Math.PI * Math.floor((a + Math.PI) / (2 * Math.PI));
+}
+
+/** Solves the symmetric 3×3 system; null when singular. */
+export function solve3(
+  a00: number, a01: number, a02: number, a11: number, a12: number, a22: number,
+  b0: number, b1: number, b2: number,
+): Float64Array | null {
+  const c00 = a11 * a22 - a12 * a12;
+  const c01 = a02 * a12 - a01 * a22;
+  const c02 = a01 * a12 - a02 * a11;
+  const det = a00 * c00 + a01 * c01 + a02 * c02;
+  if (!(Math.abs(det) > 1e-300)) return null;
+  const c11 = a00 * a22 - a02 * a02;
+  const c12 = a01 * a02 - a00 * a12;
+  const c22 = a00 * a11 - a01 * a01;
+  const id = 1 / det;
+  const out = new Float64Array(3);
+  out[0] = (c00 * b0 + c01 * b1 + c02 * b2) * id;
+  out[1] = (c01 * b0 + c11 * b1 + c12 * b2) * id;
+  out[2] = (c02 * b0 + c12 * b1 + c22 * b2) * id;
+  return out;
+}
+
+/** Smallest eigenvalue of the symmetric 2×2 translation block of a 3×3 information matrix. */
+export function minTranslationEigen(info: Float64Array): number {
+  const a = info[0]!;
+  const b = info[1]!;
+  const d = info[4]!;
+  const tr = a + d;
+  const disc = Math.sqrt(Math.max(0, ((a - d) * (a - d)) / 4 + b * b));
+  return tr / 2 - disc;
+}

@@ -1,0 +1,94 @@
+/**
+ * Inserting a scan into a probability grid: every beam is traced cell by cell with the
+ * Amanatides–Woo DDA (the grid-exact cousin of Bresenham); the cells it passes get a miss,
+ * the cell it ends in a hit. Beams without a return only clear. A cell changes at most once
+ * per scan (hits win), so many beams crossing near the sensor do not over-clear it.
+ */
+import type { Pose2 } from '../../core/pose.js';
+import type { ProbabilityGrid } from './probability-grid.js';
+
+export interface InsertParams {
+  hitLogOdds: number;
+  missLogOdds: number;
+  minLogOdds: number;
+  maxLogOdds: number;
+}
+
+/**
+ * hits / clears: packed [x, y, …] beam end points in the robot frame [m] (the laser sits at
+ * the robot origin); `id` must be unique per insertion into this grid (a positive integer).
+ */
+export function insertScan(
+  grid: ProbabilityGrid,
+  pose: Pose2,
+  hits: Float64Array,
+  clears: Float64Array,
+  id: number,
+  p: InsertParams,
+): void {
+  const c = Math.cos(pose.theta);
+  const s = Math.sin(pose.theta);
+  let x0 = pose.x;
+  let y0 = pose.y;
+  let x1 = pose.x;
+  let y1 = pose.y;
+  const bbox = (pts: Float64Array): void => {
+    for (let i = 0; i + 1 < pts.length; i += 2) {
+      const wx = pose.x + c * pts[i]! - s * pts[i + 1]!;
+      const wy = pose.y + s * pts[i]! + c * pts[i + 1]!;
+      if (wx < x0) x0 = wx;
+      if (wx > x1) x1 = wx;
+      if (wy < y0) y0 = wy;
+      if (wy > y1) y1 = wy;
+    }
+  };
+  bbox(hits);
+  bbox(clears);
+  // Two cells of margin: DDA rounding may step one cell past the box of its end points.
+  const m = 2 * grid.resolution;
+  grid.ensureContains(x0 - m, y0 - m, x1 + m, y1 + m);
+
+  const inv = 1 / grid.resolution;
+  const sx = (pose.x - grid.originX) * inv;
+  const sy = (pose.y - grid.originY) * inv;
+  const { minLogOdds: minL, maxLogOdds: maxL, hitLogOdds, missLogOdds } = p;
+
+  // Hits first, so a cell that is both hit and crossed in one scan counts as hit.
+  for (let i = 0; i + 1 < hits.length; i += 2) {
+    const ex = (pose.x + c * hits[i]! - s * hits[i + 1]! - grid.originX) * inv;
+    const ey = (pose.y + s * hits[i]! + c * hits[i + 1]! - grid.originY) * inv;
+    grid.update(Math.floor(ex), Math.floor(ey), hitLogOdds, id, minL, maxL);
+  }
+  const trace = (pts: Float64Array, includeEnd: boolean): void => {
+    for (let i = 0; i + 1 < pts.length; i += 2) {
+      const ex = (pose.x + c * pts[i]! - s * pts[i + 1]! - grid.originX) * inv;
+      const ey = (pose.y + s * pts[i]! + c * pts[i + 1]! - grid.originY) * inv;
+      let ix = Math.floor(sx);
+      let iy = Math.floor(sy);
+      const endX = Math.floor(ex);
+      const endY = Math.floor(ey);
+      const dx = ex - sx;
+      const dy = ey - sy;
+      const stepX = dx > 0 ? 1 : -1;
+      const stepY = dy > 0 ? 1 : -1;
+      const tDeltaX = dx !== 0 ? Math.abs(1 / dx) : Infinity;
+      const tDeltaY = dy !== 0 ? Math.abs(1 / dy) : Infinity;
+      let tMaxX = dx !== 0 ? (dx > 0 ? ix + 1 - sx : sx - ix) * tDeltaX : Infinity;
+      let tMaxY = dy !== 0 ? (dy > 0 ? iy + 1 - sy : sy - iy) * tDeltaY : Infinity;
+      let n = Math.abs(endX - ix) + Math.abs(endY - iy);
+      for (; n > 0; n--) {
+        grid.update(ix, iy, missLogOdds, id, minL, maxL);
+        if (tMaxX < tMaxY) {
+          ix += stepX;
+          tMaxX += tDeltaX;
+        } else {
+          iy += stepY;
+          tMaxY += tDeltaY;
+        }
+      }
+      if (includeEnd) grid.update(ix, iy, missLogOdds, id, minL, maxL);
+    }
+  };
+  trace(hits, false);
+  trace(clears, true);
+}

@@ -1,0 +1,177 @@
+/**
+ * Tunables of GridSlam, one constant with a reason for every number (STYLE.md).
+ * Distances in metres, angles in radians, times in seconds.
+ */
+
+export type OdometryMode = 'auto' | 'use' | 'ignore';
+
+export interface GridSlamParams {
+  /** Cell edge of every grid [m]. */
+  resolution: number;
+  /** Beams longer than this are not inserted as hits, only clear free space [m]. */
+  maxRange: number;
+  /** How far a beam without return (NaN / ≥ rangeMax / > maxRange) clears free space [m]; 0 = not at all. */
+  clearDistance: number;
+  /** Log-odds added to a cell a beam ends in. */
+  hitLogOdds: number;
+  /** Log-odds added to a cell a beam passes through. */
+  missLogOdds: number;
+  /** Log-odds clamp, so a cell can still change its mind after many agreeing scans. */
+  minLogOdds: number;
+  maxLogOdds: number;
+
+  /** 'use' odometry, 'ignore' it (LDS without wheels), or 'auto': ignore while it is absent / identity. */
+  odometry: OdometryMode;
+  /** Points kept for scan matching (voxel filter grows until at most this many remain). */
+  matchPoints: number;
+  /** Half-width of the per-scan correlative search window with odometry [m] and [rad]. */
+  searchLinear: number;
+  searchAngular: number;
+  /** The same without odometry (constant-velocity prediction only). */
+  searchLinearNoOdom: number;
+  searchAngularNoOdom: number;
+  /** Gauss-Newton iterations per level (coarse, fine). */
+  gaussNewtonIterations: number;
+  /** Prior weights pulling Gauss-Newton toward the correlative result (per point, squared-metre units). */
+  priorTranslationWeight: number;
+  priorRotationWeight: number;
+  /** Below this mean map probability at the matched points a scan is rejected (not inserted). */
+  minMatchScore: number;
+  /** After this many rejected scans in a row the engine considers itself lost and re-localises. */
+  lostAfter: number;
+
+  /** A node (pose-graph vertex, submap insertion) is made after this much motion [m], [rad] or time [s]. */
+  nodeDistance: number;
+  nodeAngle: number;
+  nodeTime: number;
+  /** Insertions per submap (two submaps overlap: a new one starts halfway). */
+  submapScans: number;
+  /** A submap is also finished after this much travel [m], so sparse logs keep submaps local. */
+  submapPathLength: number;
+
+  /** Odometry faster than this is a jump (robot picked up / wheels spun) [m/s], [rad/s]. */
+  jumpSpeed: number;
+  jumpAngularSpeed: number;
+  /** Odometry steps above this are always a jump, whatever the stamps say [m]. */
+  jumpDistance: number;
+
+  /** Loop closure search runs every this many new nodes. */
+  closureEveryNodes: number;
+  /** At most this many submaps are tried per search (nearest first). */
+  closureSubmapsPerSearch: number;
+  /** Submaps whose centre is farther than this from the node are not tried [m]. */
+  closureMaxDistance: number;
+  /** Loop search half-window: base plus a share of the path since the submap was built [m], capped. */
+  closureWindowBase: number;
+  closureWindowPerMetre: number;
+  closureWindowMax: number;
+  closureAngularWindow: number;
+  /** Minimum branch-and-bound score (mean probability) of a loop closure. */
+  closureMinScore: number;
+  /** A second peak this close to the best one (ratio) farther than closureExclusion makes the match ambiguous. */
+  closureAmbiguityRatio: number;
+  closureExclusion: number;
+  /** Smallest eigenvalue of the translation information per point; below it the match slides (corridor). */
+  closureMinConstraint: number;
+  /** Loop edges whose residual after optimisation exceeds these are dropped [m], [rad]. */
+  closureMaxResidual: number;
+  closureMaxResidualAngle: number;
+  /** Optimise when closures are pending and this many nodes were added since the last optimisation. */
+  optimizeEveryNodes: number;
+
+  /** Standard deviations of sequential (scan-matching) edges [m], [rad]. */
+  odomSigmaXY: number;
+  odomSigmaTheta: number;
+  /** Standard deviations of loop-closure edges [m], [rad]. */
+  loopSigmaXY: number;
+  loopSigmaTheta: number;
+  /** Huber threshold on the whitened loop-edge error (in σ). */
+  huberDelta: number;
+}
+
+export const DEFAULT_GRID_SLAM_PARAMS: Readonly<GridSlamParams> = Object.freeze({
+  // 5 cm: the LDS's range noise is ~1 %, so at 3 m a cell is about one σ; finer only costs memory.
+  resolution: 0.05,
+  // Beyond ~15 m a 1° beam spreads wider than a cell; long beams add more error than structure.
+  maxRange: 15,
+  // No-return beams clear this far: enough to carve rooms, short enough not to erase glass/black walls.
+  clearDistance: 4,
+  // Cartographer's hit 0.55 / miss 0.49 are tuned for 40 Hz lidars; scans here are sparse (5 Hz, or
+  // key-framed logs), so each one must count more: hit 0.65, miss 0.45.
+  hitLogOdds: Math.log(0.65 / 0.35),
+  missLogOdds: Math.log(0.45 / 0.55),
+  // Clamp at p = 0.12 .. 0.97 (Cartographer's bounds).
+  minLogOdds: Math.log(0.12 / 0.88),
+  maxLogOdds: Math.log(0.97 / 0.03),
+
+  odometry: 'auto',
+  // ~200 points constrain a 2D pose to millimetres; more only costs time.
+  matchPoints: 220,
+  // Wheel odometry of a small robot drifts by cm and a few degrees per scan at most.
+  searchLinear: 0.3,
+  searchAngular: (25 * Math.PI) / 180,
+  // Without wheels: the robot's top speed (0.3 m/s) and a fast spin (~3 rad/s) over one 5 Hz scan.
+  searchLinearNoOdom: 0.4,
+  searchAngularNoOdom: (40 * Math.PI) / 180,
+  gaussNewtonIterations: 8,
+  priorTranslationWeight: 0.05,
+  priorRotationWeight: 0.05,
+  // Cells a scan hits average p≈0.7 when it matches; 0.3 means most points land in free/unknown space.
+  minMatchScore: 0.3,
+  lostAfter: 3,
+
+  // Cartographer's motion filter (0.2 m, 1°, 5 s) with a finer distance for small rooms.
+  nodeDistance: 0.1,
+  nodeAngle: (2 * Math.PI) / 180,
+  nodeTime: 5,
+  submapScans: 60,
+  submapPathLength: 12,
+
+  // The robot tops out at 0.3 m/s; real datasets at ~1 m/s. 3 m/s is no wheel.
+  jumpSpeed: 3,
+  jumpAngularSpeed: 8,
+  jumpDistance: 2,
+
+  closureEveryNodes: 4,
+  closureSubmapsPerSearch: 2,
+  closureMaxDistance: 8,
+  closureWindowBase: 0.5,
+  closureWindowPerMetre: 0.05,
+  closureWindowMax: 4,
+  closureAngularWindow: (25 * Math.PI) / 180,
+  // A wrong closure is worse than none: demand most points on occupied cells.
+  closureMinScore: 0.6,
+  closureAmbiguityRatio: 0.95,
+  closureExclusion: 0.5,
+  closureMinConstraint: 0.02,
+  closureMaxResidual: 0.3,
+  closureMaxResidualAngle: (4 * Math.PI) / 180,
+  optimizeEveryNodes: 15,
+
+  odomSigmaXY: 0.02,
+  odomSigmaTheta: (0.5 * Math.PI) / 180,
+  loopSigmaXY: 0.03,
+  loopSigmaTheta: (0.7 * Math.PI) / 180,
+  huberDelta: 3,
+});
+
+/** Merges user options over the defaults, rejecting unknown keys and non-numbers with a clear message. */
+export function resolveGridSlamParams(options: Record<string, unknown> = {}): GridSlamParams {
+  const out: GridSlamParams = { ...DEFAULT_GRID_SLAM_PARAMS };
+  const rec = out as unknown as Record<string, unknown>;
+  for (const [key, value] of Object.entries(options)) {
+    if (value === undefined) continue;
+    if (!(key in out)) throw new Error(`GridSlam: unknown option '${key}'`);
+    const def = rec[key];
+    if (typeof def === 'number') {
+      const v = typeof value === 'string' ? Number(value) : value;
+      if (typeof v !== 'number' || !Number.isFinite(v)) throw new Error(`GridSlam: option '${key}' must be a number, got ${String(value)}`);
+      rec[key] = v;
+    } else if (key === 'odometry') {
+      if (value !== 'auto' && value !== 'use' && value !== 'ignore')
+        throw new Error(`GridSlam: option 'odometry' must be auto|use|ignore, got ${String(value)}`);
+      rec[key] = value;
+    }
+  }
+  return out;
+}

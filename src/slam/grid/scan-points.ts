@@ -1,0 +1,103 @@
+/**
+ * Turning a Scan into what the grid engine works with: hit points, clear-only rays, and a
+ * thinned point set for matching. Robot frame, packed [x0, y0, x1, y1, …] in metres.
+ */
+import type { Scan } from '../../core/types.js';
+
+export interface PreparedScan {
+  /** End points of beams with a return inside [rangeMin, maxRange]. */
+  hits: Float64Array;
+  /** End points (at clearDistance) of beams without a usable return: they only clear. */
+  clears: Float64Array;
+  /** Hits thinned along the scan for matching (at most `matchPoints`). */
+  match: Float64Array;
+}
+
+/**
+ * A beam counts as "no return" when NaN, non-finite, ≥ rangeMax (CARMEN's 80 m), or beyond
+ * maxRange; readings below rangeMin are the sensor's own housing and are dropped.
+ */
+export function prepareScan(scan: Scan, maxRange: number, clearDistance: number, matchPoints: number): PreparedScan {
+  const n = scan.ranges.length;
+  const hits = new Float64Array(2 * n);
+  const clears = new Float64Array(2 * n);
+  let h = 0;
+  let c = 0;
+  const hitMax = Math.min(maxRange, scan.rangeMax > 0 ? scan.rangeMax : Infinity);
+  const rMin = Math.max(0, scan.rangeMin);
+  for (let i = 0; i < n; i++) {
+    const r = scan.ranges[i]!;
+    const a = scan.angleMin + i * scan.angleIncrement;
+    if (Number.isFinite(r) && r >= rMin && r < hitMax) {
+      hits[h++] = r * Math.cos(a);
+      hits[h++] = r * Math.sin(a);
+    } else if (clearDistance > 0 && !(Number.isFinite(r) && r < rMin)) {
+      // No return (or a return too far to trust): free space up to clearDistance, or to the reading if nearer.
+      const d = Number.isFinite(r) && r > rMin ? Math.min(r, clearDistance) : clearDistance;
+      clears[c++] = d * Math.cos(a);
+      clears[c++] = d * Math.sin(a);
+    }
+  }
+  const hitArr = hits.slice(0, h);
+  return { hits: hitArr, clears: clears.slice(0, c), match: thinPoints(hitArr, matchPoints) };
+}
+
+/**
+ * Keeps a point only if it is at least `spacing` from the last kept one, growing the spacing
+ * until at most maxPoints remain (an along-scan version of Cartographer's adaptive voxel
+ * filter: dense near walls close by, so near and far structure weigh alike).
+ */
+export function thinPoints(pts: Float64Array, maxPoints: number): Float64Array {
+  const n = pts.length >> 1;
+  if (n <= maxPoints) return pts.slice();
+  let spacing = 0.02;
+  for (let iter = 0; iter < 20; iter++) {
+    const out = thinOnce(pts, spacing);
+    if (out.length >> 1 <= maxPoints) return out;
+    spacing *= 1.3;
+  }
+  // Fall back to a uniform stride.
+  const stride = Math.ceil(n / maxPoints);
+  const out = new Float64Array(2 * Math.ceil(n / stride));
+  let k = 0;
+  for (let i = 0; i < n; i += stride) {
+    out[k++] = pts[2 * i]!;
+    out[k++] = pts[2 * i + 1]!;
+  }
+  return out.slice(0, k);
+}
+
+function thinOnce(pts: Float64Array, spacing: number): Float64Array {
+  const n = pts.length >> 1;
+  const out = new Float64Array(pts.length);
+  let k = 0;
+  let lx = Infinity;
+  let ly = Infinity;
+  const s2 = spacing * spacing;
+  for (let i = 0; i < n; i++) {
+    const x = pts[2 * i]!;
+    const y = pts[2 * i + 1]!;
+    const dx = x - lx;
+    const dy = y - ly;
+    if (dx * dx + dy * dy >= s2) {
+      out[k++] = x;
+      out[k++] = y;
+      lx = x;
+      ly = y;
+    }
+  }
+  return out.slice(0, k);
+}
+
+/** Every k-th point so that at most maxPoints remain. */
+export function subsample(pts: Float64Array, maxPoints: number): Float64Array {
+  const n = pts.length >> 1;
+  if (n <= maxPoints) return pts;
+  const out = new Float64Array(2 * maxPoints);
+  for (let j = 0; j < maxPoints; j++) {
+    const i = Math.floor((j * n) / maxPoints);
+    out[2 * j] = pts[2 * i]!;
+    out[2 * j + 1] = pts[2 * i + 1]!;
+  }
+  return out;
+}
