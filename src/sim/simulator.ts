@@ -200,10 +200,13 @@ export class Simulator {
   step(): void {
     const dt = this.dt;
     const r = this.robot;
-    this.speed.left = rampWheel(this.speed.left, this.cmd.left, r.maxWheelSpeed, r.maxWheelAccel, dt);
-    this.speed.right = rampWheel(this.speed.right, this.cmd.right, r.maxWheelSpeed, r.maxWheelAccel, dt);
-    const dl = this.speed.left * dt;
-    const dr = this.speed.right * dt;
+    const vl0 = this.speed.left;
+    const vr0 = this.speed.right;
+    this.speed.left = rampWheel(vl0, this.cmd.left, r.maxWheelSpeed, r.maxWheelAccel, dt);
+    this.speed.right = rampWheel(vr0, this.cmd.right, r.maxWheelSpeed, r.maxWheelAccel, dt);
+    // Speeds change linearly within the tick, so each wheel covers the mean speed · dt.
+    const dl = ((vl0 + this.speed.left) / 2) * dt;
+    const dr = ((vr0 + this.speed.right) / 2) * dt;
     this.wheelDist.left += dl;
     this.wheelDist.right += dr;
     this.odo.add(dl, dr);

@@ -1,0 +1,25 @@
+import { parseSceneOrThrow } from '../../src/io/scene/parse.js';
+import type { Scene } from '../../src/io/scene/types.js';
+
+type Wall = [number, number, number, number];
+
+/** A square room of half-size h centred on the origin. */
+export function squareRoom(h: number): Wall[] {
+  return [
+    [-h, -h, h, -h],
+    [h, -h, h, h],
+    [h, h, -h, h],
+    [-h, h, -h, -h],
+  ];
+}
+
+/** A validated scene from walls plus any rumbo-scene fields (noise off unless given). */
+export function testScene(walls: Wall[], extra: Record<string, unknown> = {}): Scene {
+  return parseSceneOrThrow({
+    walls,
+    start: { x: 0, y: 0, theta: 0 },
+    goal: { x: 0.5, y: 0 },
+    noise: { lidar: { model: 'none' }, odometry: { model: 'none' } },
+    ...extra,
+  });
+}
