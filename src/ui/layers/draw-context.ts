@@ -1,0 +1,79 @@
+import type { Point2, Pose2 } from '../../core/pose.js';
+import type { Scene } from '../../io/scene/types.js';
+import type { ViewTransform } from '../editor/view-transform.js';
+import type { RunState } from '../run/run-state.js';
+import type { Layer } from './registry.js';
+
+/** Transient editor drawing (not a layer: always on while a tool uses it). */
+export interface EditorOverlay {
+  /** Vertices of the polyline being drawn, plus the snapped cursor. */
+  polyline: Point2[];
+  cursor: Point2 | null;
+  /** Where the cursor snapped ('end' shows a ring). */
+  snapKind: string;
+  /** Measuring tool: the first point, and the second (or the cursor). */
+  measure: Point2[];
+  /** Rubber band selection box corners. */
+  box: [Point2, Point2] | null;
+  /** The start pose being placed (drag sets heading). */
+  startPreview: Pose2 | null;
+}
+
+/** Everything a 2D layer needs to draw one frame. */
+export interface DrawContext {
+  ctx: CanvasRenderingContext2D;
+  view: ViewTransform;
+  scene: Scene;
+  run: RunState;
+  /** map frame → world (the scene's start pose; identity for logs, whose map frame is the world). */
+  mapToWorld: Pose2;
+  selection: ReadonlySet<number>;
+  overlay: EditorOverlay;
+}
+
+export type Layer2D = Layer<DrawContext>;
+
+/** Sets the canvas transform so that drawing in world metres lands right; `frame` is map→world. */
+export function setWorldTransform(dc: DrawContext, frame?: Pose2): void {
+  const { view, ctx } = dc;
+  const dpr = ctx.canvas.width / Math.max(1, view.width);
+  const s = view.scale * dpr;
+  // screen = T_view · T_frame · p, with y flipped.
+  const c = frame ? Math.cos(frame.theta) : 1;
+  const sn = frame ? Math.sin(frame.theta) : 0;
+  const fx = frame?.x ?? 0;
+  const fy = frame?.y ?? 0;
+  const tx = (view.width / 2 - view.ox * view.scale) * dpr;
+  const ty = (view.height / 2 + view.oy * view.scale) * dpr;
+  ctx.setTransform(s * c, -s * sn, -s * sn, -s * c, tx + s * fx, ty - s * fy);
+}
+
+/** Back to CSS-pixel drawing. */
+export function setScreenTransform(dc: DrawContext): void {
+  const dpr = dc.ctx.canvas.width / Math.max(1, dc.view.width);
+  dc.ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+}
+
+/** Line width of `px` screen pixels while in world transform. */
+export function px(dc: DrawContext, n: number): number {
+  return n / dc.view.scale;
+}
+
+export const COLORS = {
+  wall: '#1f2a37',
+  wallSelected: '#e8590c',
+  truth: '#2f9e44',
+  odom: '#f08c00',
+  est: '#1971c2',
+  path: '#c2255c',
+  ray: 'rgba(224, 49, 49, 0.18)',
+  point: '#e03131',
+  lineMap: '#5f3dc4',
+  goal: '#d6336c',
+  start: '#0b7285',
+  grid: 'rgba(0, 0, 0, 0.07)',
+  gridMajor: 'rgba(0, 0, 0, 0.16)',
+} as const;
+
+/** Distinct colours for clusters (thesis figures 26–27 colour each cluster). */
+export const CLUSTER_COLORS = ['#e03131', '#1971c2', '#2f9e44', '#f08c00', '#9c36b5', '#0c8599', '#e8590c', '#5c940d'];
