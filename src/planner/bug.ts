@@ -1,0 +1,274 @@
+/**
+ * BugPlanner: the thesis's trajectory algorithm (ch. 7, figure 36), as it is. It uses only
+ * the laser and the pose estimate, never the map:
+ *
+ * 1. Aim: turn towards the goal, then drive along the straight line to it ("trayectoria
+ *    principal"), re-aiming as it goes.
+ * 2. If the nearest obstacle in the direction of travel is closer than `minFrontDistance`,
+ *    turn until the heading is parallel to the obstacle, using the index of the shortest
+ *    LDS reading (the obstacle ends up at ±90°, whichever needs the smaller turn).
+ * 3. Follow it straight ahead until the side distance exceeds `sideThreshold` (the wall
+ *    ended: a corner or a door) or the front is blocked again (then turn again, step 2).
+ * 4. Leave: drive `safetyRun`, turn 90° opposite to the last turn (around the obstacle's
+ *    end), drive `safetyRun` again; then re-aim (step 1).
+ *
+ * The thesis's own verdict (ch. 7, figures 37–38): outside the goal's room it hugs the wall
+ * nearest the goal, and it enters other rooms that lie on the straight line. It has no
+ * notion of "unreachable"; a goal it cannot find is a timeout. Those failures are kept:
+ * they are the baseline GridPlanner is measured against.
+ *
+ * Frames: REP-103 (the thesis's forward axis is its robot y; here bearings are from +x,
+ * CCW, so "parallel with the obstacle on the right" is bearing −90°).
+ */
+import { angleDiff, wrapAngle } from '../core/angle.js';
+import type { Planner, PlannerInput, PlannerOutput } from '../core/contracts.js';
+import { DEFAULT_ROBOT, type RobotParams } from '../core/params.js';
+import type { Scan } from '../core/types.js';
+import { limitAcceleration, twistToWheels } from './wheel-limits.js';
+import type { DriveCommand } from '../core/types.js';
+
+export interface BugOptions {
+  robot: RobotParams;
+  /** Obstacle ahead closer than this starts avoidance [m] (the thesis's "distancia mínima"). */
+  minFrontDistance: number;
+  /** Half-width of the corridor ahead that counts as "in the direction of travel", beyond the body radius [m]. */
+  frontCorridorMargin: number;
+  /** Side distance above which the followed obstacle has ended [m] (the thesis's "umbral"). */
+  sideThreshold: number;
+  /** Half-width of the side sector around ±90° used for the side distance [rad]. */
+  sideSector: number;
+  /** Straight run before and after the 90° turn when leaving an obstacle [m] ("distancia de seguridad"). */
+  safetyRun: number;
+  /** Cruise speed [m/s]. */
+  speed: number;
+  /** Turn rate on the spot [rad/s]. */
+  turnRate: number;
+  /** Heading error that ends a turn [rad]. */
+  turnTolerance: number;
+  /** Distance to the goal that counts as reached [m]. */
+  goalTolerance: number;
+}
+
+export const DEFAULT_BUG: Readonly<BugOptions> = Object.freeze({
+  robot: DEFAULT_ROBOT,
+  // Body radius 0.15 + the stopping distance at cruise speed (0.06 m) + room to turn: 0.45 m.
+  minFrontDistance: 0.45,
+  frontCorridorMargin: 0.05,
+  // A bit more than the distance it follows at (≈ minFrontDistance), so a door or a corner
+  // opens the side, while small gaps between readings do not.
+  sideThreshold: 0.75,
+  sideSector: (20 * Math.PI) / 180,
+  // Enough for the robot's 0.3 m body to clear the corner before and after the 90° turn.
+  safetyRun: 0.4,
+  speed: 0.25,
+  turnRate: 1.0,
+  turnTolerance: (3 * Math.PI) / 180,
+  goalTolerance: 0.1,
+});
+
+type State =
+  | { kind: 'aim' }
+  | { kind: 'go' }
+  | { kind: 'turn'; heading: number; side: 1 | -1 }
+  | { kind: 'follow'; heading: number; side: 1 | -1 }
+  | { kind: 'leave-run'; heading: number; side: 1 | -1; fromX: number; fromY: number; leg: 1 | 2 }
+  | { kind: 'leave-turn'; heading: number; side: 1 | -1 };
+
+export class BugPlanner implements Planner {
+  readonly name = 'bug';
+  readonly options: BugOptions;
+  private state: State = { kind: 'aim' };
+  private lastCmd: DriveCommand = { left: 0, right: 0 };
+  private lastTime: number | null = null;
+  /** State transitions so far, for tests and the UI. */
+  readonly log: string[] = [];
+
+  constructor(options: Partial<BugOptions> = {}) {
+    this.options = { ...DEFAULT_BUG, ...options };
+  }
+
+  reset(): void {
+    this.setState({ kind: 'aim' });
+    this.lastCmd = { left: 0, right: 0 };
+    this.lastTime = null;
+  }
+
+  private setState(s: State): void {
+    this.state = s;
+    this.log.push(s.kind);
+  }
+
+  step(input: PlannerInput): PlannerOutput {
+    const o = this.options;
+    const { pose, goal, scan, time } = input;
+    const dt = this.lastTime === null ? 0.2 : Math.max(0, time - this.lastTime);
+    this.lastTime = time;
+    const dx = goal.x - pose.x;
+    const dy = goal.y - pose.y;
+    const dGoal = Math.hypot(dx, dy);
+    if (dGoal <= o.goalTolerance) return { kind: 'done' };
+    const goalHeading = Math.atan2(dy, dx);
+    const front = frontDistance(scan, o.robot.bodyRadius + o.frontCorridorMargin);
+    // The goal itself is closer than the obstacle ahead: no avoidance needed.
+    const blocked = front < o.minFrontDistance && front < dGoal;
+
+    let v = 0;
+    let w = 0;
+    let note = '';
+    const s = this.state;
+    switch (s.kind) {
+      case 'aim': {
+        const err = angleDiff(goalHeading, pose.theta);
+        if (Math.abs(err) > o.turnTolerance * 3) {
+          w = Math.sign(err) * Math.min(o.turnRate, 2 * Math.abs(err));
+          note = 'aiming at the goal';
+          break;
+        }
+        this.setState({ kind: 'go' });
+        return this.step({ ...input, time: time });
+      }
+      case 'go': {
+        if (blocked) {
+          this.startTurn(scan, pose.theta, goalHeading);
+          note = 'obstacle ahead: turning parallel';
+          break;
+        }
+        const err = angleDiff(goalHeading, pose.theta);
+        if (Math.abs(err) > Math.PI / 4) {
+          this.setState({ kind: 'aim' });
+          break;
+        }
+        v = Math.min(o.speed, 0.8 * Math.sqrt(2 * o.robot.maxWheelAccel * dGoal));
+        w = 1.5 * err;
+        note = `straight line to the goal (${dGoal.toFixed(2)} m)`;
+        break;
+      }
+      case 'turn': {
+        const err = angleDiff(s.heading, pose.theta);
+        if (Math.abs(err) > o.turnTolerance) {
+          w = Math.sign(err) * Math.min(o.turnRate, 2 * Math.abs(err) + 0.1);
+          note = 'turning parallel to the obstacle';
+          break;
+        }
+        this.setState({ kind: 'follow', heading: s.heading, side: s.side });
+        note = 'following the obstacle';
+        break;
+      }
+      case 'follow': {
+        if (blocked) {
+          this.startTurn(scan, pose.theta, goalHeading);
+          note = 'blocked while following: turning again';
+          break;
+        }
+        const side = sideDistance(scan, s.side, o.sideSector);
+        if (side > o.sideThreshold) {
+          this.setState({ kind: 'leave-run', heading: s.heading, side: s.side, fromX: pose.x, fromY: pose.y, leg: 1 });
+          note = 'side clear: safety run';
+        } else {
+          note = `following (side ${side.toFixed(2)} m)`;
+        }
+        v = o.speed;
+        w = 1.5 * angleDiff(s.heading, pose.theta);
+        break;
+      }
+      case 'leave-run': {
+        if (blocked) {
+          this.startTurn(scan, pose.theta, goalHeading);
+          note = 'blocked while leaving: turning parallel';
+          break;
+        }
+        const run = Math.hypot(pose.x - s.fromX, pose.y - s.fromY);
+        if (run >= o.safetyRun) {
+          if (s.leg === 1) {
+            // 90° opposite to the last turn: towards the side the obstacle was on.
+            this.setState({ kind: 'leave-turn', heading: wrapAngle(s.heading + s.side * (Math.PI / 2)), side: s.side });
+          } else {
+            this.setState({ kind: 'aim' });
+          }
+          break;
+        }
+        v = o.speed;
+        w = 1.5 * angleDiff(s.heading, pose.theta);
+        note = `safety run ${s.leg}/2`;
+        break;
+      }
+      case 'leave-turn': {
+        const err = angleDiff(s.heading, pose.theta);
+        if (Math.abs(err) > o.turnTolerance) {
+          w = Math.sign(err) * Math.min(o.turnRate, 2 * Math.abs(err) + 0.1);
+          note = 'turning 90° around the obstacle';
+          break;
+        }
+        this.setState({ kind: 'leave-run', heading: s.heading, side: s.side, fromX: pose.x, fromY: pose.y, leg: 2 });
+        break;
+      }
+    }
+    const cmd = limitAcceleration(twistToWheels(v, w, o.robot), this.lastCmd, dt, o.robot);
+    this.lastCmd = cmd;
+    return { kind: 'drive', cmd, note: `bug: ${this.state.kind}: ${note}` };
+  }
+
+  /**
+   * Turn parallel to the obstacle: the shortest reading's bearing φ goes to −90° (obstacle on
+   * the right, turn by φ + 90°) or to +90° (on the left, turn by φ − 90°), whichever turn is
+   * smaller; on a tie, the one that heads closer to the goal.
+   */
+  private startTurn(scan: Scan, heading: number, goalHeading: number): void {
+    const phi = shortestBearing(scan);
+    const toRight = wrapAngle(phi + Math.PI / 2);
+    const toLeft = wrapAngle(phi - Math.PI / 2);
+    let turn: number;
+    let side: 1 | -1;
+    const dR = Math.abs(toRight);
+    const dL = Math.abs(toLeft);
+    if (Math.abs(dR - dL) < 0.05) {
+      const eR = Math.abs(angleDiff(goalHeading, heading + toRight));
+      const eL = Math.abs(angleDiff(goalHeading, heading + toLeft));
+      [turn, side] = eR <= eL ? [toRight, -1] : [toLeft, 1];
+    } else {
+      [turn, side] = dR < dL ? [toRight, -1] : [toLeft, 1];
+    }
+    this.setState({ kind: 'turn', heading: wrapAngle(heading + turn), side });
+  }
+}
+
+/** Distance [m] to the nearest return inside the corridor of half-width `halfWidth` straight ahead (its x). */
+export function frontDistance(scan: Scan, halfWidth: number): number {
+  let best = Infinity;
+  for (let i = 0; i < scan.ranges.length; i++) {
+    const r = scan.ranges[i]!;
+    if (!Number.isFinite(r)) continue;
+    const a = scan.angleMin + i * scan.angleIncrement;
+    const x = r * Math.cos(a);
+    const y = r * Math.sin(a);
+    if (x > 0 && Math.abs(y) < halfWidth && x < best) best = x;
+  }
+  return best;
+}
+
+/** Nearest return [m] within ±sector of bearing side·90° (side 1 = left, −1 = right). */
+export function sideDistance(scan: Scan, side: 1 | -1, sector: number): number {
+  let best = Infinity;
+  const centre = (side * Math.PI) / 2;
+  for (let i = 0; i < scan.ranges.length; i++) {
+    const r = scan.ranges[i]!;
+    if (!Number.isFinite(r)) continue;
+    const a = scan.angleMin + i * scan.angleIncrement;
+    if (Math.abs(angleDiff(a, centre)) <= sector && r < best) best = r;
+  }
+  return best;
+}
+
+/** Bearing [rad, robot frame] of the shortest reading (the thesis's "índice" of the minimum). */
+export function shortestBearing(scan: Scan): number {
+  let best = Infinity;
+  let bi = 0;
+  for (let i = 0; i < scan.ranges.length; i++) {
+    const r = scan.ranges[i]!;
+    if (Number.isFinite(r) && r < best) {
+      best = r;
+      bi = i;
+    }
+  }
+  return wrapAngle(scan.angleMin + bi * scan.angleIncrement);
+}
