@@ -42,7 +42,12 @@ void Device::onHostBytes(const uint8_t* data, size_t n, uint32_t nowUs) {
 void Device::onMessage(void* self, const Message& m) { static_cast<Device*>(self)->handle(m); }
 
 void Device::hostAlive() {
-  if (wd_ != WD_OK) haveDriveSeq_ = false;  // a new session: its first DRIVE sets the reference
+  if (wd_ != WD_OK) {
+    // A new session: its first DRIVE sets the sequence reference, and the host hears HELLO
+    // (it may have opened the port after the boot-time one).
+    haveDriveSeq_ = false;
+    sendHello();
+  }
   wd_ = WD_OK;
   lastHostUs_ = now_;
 }

@@ -1,0 +1,283 @@
+/**
+ * SerialRobot: the Arduino Due behind the Robot interface (src/core/contracts.ts), over any
+ * ByteTransport (WebSerial, a MessagePort into the Pilot worker, memory in tests).
+ *
+ * - LDS messages carry the sensor's XV-11 frames byte for byte; the streaming decoder and
+ *   the revolution assembler (src/serial/xv11) turn them into one 360-beam Scan per turn.
+ * - ODOM carries cumulative microsteps per wheel; with the robot's parameters they become
+ *   wheel distances (2π·r / (stepsPerRev·microsteps) per step) and an odom-frame pose
+ *   (exact arc integration).
+ * - DRIVE is re-sent at 10 Hz with a fresh sequence number and a HEARTBEAT goes out between
+ *   them, so the device's 200 ms watchdog sees the host every 50 ms and stops the wheels
+ *   within 300 ms of the host going away.
+ * - Unplug, close or a silent device: next() resolves { kind: 'disconnected', reason }.
+ */
+import type { Robot, RobotGone, RobotSample } from '../core/contracts.js';
+import type { RobotParams } from '../core/params.js';
+import type { Pose2 } from '../core/pose.js';
+import type { DriveCommand, Odometry, Scan } from '../core/types.js';
+import { encodeFrame, LinkDecoder } from './link/frame.js';
+import { MsgType, type HelloMsg, type LinkMessage } from './link/messages.js';
+import { LinkMonitor, type LinkTelemetry } from './link-monitor.js';
+import type { ByteTransport } from './transport.js';
+import { Xv11Decoder } from './xv11/decoder.js';
+import { RevolutionAssembler, type RevolutionOptions } from './xv11/revolution.js';
+
+export interface Scheduler {
+  /** Milliseconds, monotonic. */
+  now(): number;
+  setInterval(fn: () => void, ms: number): unknown;
+  clearInterval(handle: unknown): void;
+}
+
+const REAL_SCHEDULER: Scheduler = {
+  now: () => performance.now(),
+  setInterval: (fn, ms) => setInterval(fn, ms),
+  clearInterval: (h) => clearInterval(h as ReturnType<typeof setInterval>),
+};
+
+export interface SerialRobotOptions {
+  /** How the LDS is mounted and which way it turns. */
+  lidar: Partial<RevolutionOptions>;
+  /** Half the DRIVE period: DRIVE and HEARTBEAT alternate at this period [ms]. */
+  linkPeriodMs: number;
+  /** No bytes from the device for this long means it is gone [ms]. */
+  silenceMs: number;
+  /** Scans kept when the Pilot reads slower than the LDS turns (oldest dropped). */
+  maxQueued: number;
+  scheduler: Scheduler;
+}
+
+export const DEFAULT_SERIAL_ROBOT: Readonly<Omit<SerialRobotOptions, 'scheduler'>> = Object.freeze({
+  lidar: {},
+  // 50 ms: DRIVE at 10 Hz (the issue's minimum) and a HEARTBEAT in between.
+  linkPeriodMs: 50,
+  // Ten STATUS periods: a healthy device sends something every 20 ms (ODOM).
+  silenceMs: 2000,
+  // Two scans (0.4 s): SLAM must see fresh data, not a backlog.
+  maxQueued: 2,
+});
+
+export interface SerialRobotTelemetry extends LinkTelemetry {
+  scans: number;
+  /** Scans dropped because the Pilot was busy. */
+  scansDropped: number;
+  /** XV-11 frames the host-side decoder found bad inside LDS messages (should stay 0). */
+  hostLdsErrors: number;
+  connected: boolean;
+  disconnectReason: string | null;
+}
+
+/** Unwraps a u32 microsecond clock into seconds. */
+class DeviceClock {
+  private last = -1;
+  private high = 0;
+  seconds(us: number): number {
+    if (this.last >= 0 && us < this.last && this.last - us > 0x80000000) this.high += 0x100000000;
+    this.last = us;
+    return (this.high + us) / 1e6;
+  }
+}
+
+export class SerialRobot implements Robot {
+  readonly params: RobotParams;
+  private readonly opts: SerialRobotOptions;
+  private readonly link: LinkDecoder;
+  private readonly monitor: LinkMonitor;
+  private readonly xv11: Xv11Decoder;
+  private readonly revs: RevolutionAssembler;
+  private readonly clock = new DeviceClock();
+  private readonly queue: RobotSample[] = [];
+  private waiters: ((s: RobotSample | RobotGone) => void)[] = [];
+  private gone: RobotGone | null = null;
+  private timer: unknown = null;
+  private cmd: DriveCommand = { left: 0, right: 0 };
+  private seq = 0;
+  private driveSeq = 0;
+  private token = 0;
+  private tickCount = 0;
+  private lastRx: number;
+  private ldsStamp = 0;
+  private lastSteps: { left: number; right: number } | null = null;
+  private pose: Pose2 = { x: 0, y: 0, theta: 0 };
+  private odomStamp = 0;
+  private scans = 0;
+  private scansDropped = 0;
+  /** The device's HELLO (its firmware, protocol and parameters), once received. */
+  hello: HelloMsg | null = null;
+
+  constructor(
+    private readonly transport: ByteTransport,
+    params: RobotParams,
+    opts: Partial<SerialRobotOptions> = {},
+  ) {
+    this.params = params;
+    this.opts = { ...DEFAULT_SERIAL_ROBOT, scheduler: REAL_SCHEDULER, ...opts };
+    const sch = this.opts.scheduler;
+    this.monitor = new LinkMonitor(() => sch.now());
+    this.lastRx = sch.now();
+    this.revs = new RevolutionAssembler((rev) => this.onScan(rev.scan), this.opts.lidar);
+    this.xv11 = new Xv11Decoder((f) => this.revs.push(f, this.ldsStamp));
+    this.link = new LinkDecoder(({ msg }) => this.onMessage(msg));
+    transport.onData((b) => {
+      this.lastRx = sch.now();
+      this.monitor.deviceBytes(b);
+      this.link.push(b);
+    });
+    transport.onClose((reason) => this.finish(reason === 'closed' ? 'the link was closed' : reason));
+    this.timer = sch.setInterval(() => this.tick(), this.opts.linkPeriodMs);
+    // Start from a clean frame boundary and say hello with a heartbeat.
+    this.transport.write(new Uint8Array([0]));
+    this.send({ type: MsgType.HEARTBEAT, token: this.token++ });
+  }
+
+  telemetry(): SerialRobotTelemetry {
+    return {
+      ...this.monitor.telemetry(),
+      scans: this.scans,
+      scansDropped: this.scansDropped,
+      hostLdsErrors: this.xv11.stats.checksumErrors,
+      connected: this.gone === null,
+      disconnectReason: this.gone?.reason ?? null,
+    };
+  }
+
+  /** Odometry from the latest ODOM (device clock) [s, odom frame]. */
+  odometry(): Odometry {
+    return { stamp: this.odomStamp, pose: { ...this.pose } };
+  }
+
+  next(): Promise<RobotSample | RobotGone> {
+    const s = this.queue.shift();
+    if (s) return Promise.resolve(s);
+    if (this.gone) return Promise.resolve(this.gone);
+    return new Promise((resolve) => this.waiters.push(resolve));
+  }
+
+  drive(cmd: DriveCommand): void {
+    if (this.gone) return;
+    const m = this.params.maxWheelSpeed;
+    const clamp = (v: number): number => (Number.isFinite(v) ? Math.max(-m, Math.min(m, v)) : 0);
+    this.cmd = { left: clamp(cmd.left), right: clamp(cmd.right) };
+    this.sendDrive();
+  }
+
+  stop(): void {
+    this.cmd = { left: 0, right: 0 };
+    if (this.gone) return;
+    this.send({ type: MsgType.STOP });
+    this.sendDrive();
+  }
+
+  async close(): Promise<void> {
+    if (!this.gone) this.stop();
+    this.finish('closed');
+    await this.transport.close();
+  }
+
+  /** Asks the device for another LDS speed or acceleration limit. */
+  set(ldsTargetRpm: number, maxWheelAccel = this.params.maxWheelAccel): void {
+    this.send({ type: MsgType.SET, ldsTargetRpm: Math.round(ldsTargetRpm), maxWheelAccelMmS2: Math.round(maxWheelAccel * 1000) });
+  }
+
+  private tick(): void {
+    if (this.gone) return;
+    if (this.opts.scheduler.now() - this.lastRx > this.opts.silenceMs) {
+      this.finish(`no data from the robot for ${(this.opts.silenceMs / 1000).toFixed(1)} s`);
+      return;
+    }
+    if (this.tickCount++ % 2 === 0) this.sendDrive();
+    else this.send({ type: MsgType.HEARTBEAT, token: this.token++ >>> 0 });
+  }
+
+  private sendDrive(): void {
+    this.driveSeq = (this.driveSeq + 1) & 0xffff;
+    this.send({
+      type: MsgType.DRIVE,
+      driveSeq: this.driveSeq,
+      leftUmS: Math.round(this.cmd.left * 1e6),
+      rightUmS: Math.round(this.cmd.right * 1e6),
+    });
+  }
+
+  private send(msg: LinkMessage): void {
+    if (this.gone) return;
+    const bytes = encodeFrame(msg, this.seq);
+    this.seq = (this.seq + 1) & 0xffff;
+    this.monitor.hostBytes(bytes);
+    this.transport.write(bytes);
+  }
+
+  private onMessage(msg: LinkMessage): void {
+    switch (msg.type) {
+      case MsgType.HELLO:
+        this.hello = msg;
+        break;
+      case MsgType.LDS:
+        this.ldsStamp = this.clock.seconds(msg.deviceTimeUs);
+        this.xv11.push(msg.frames);
+        break;
+      case MsgType.ODOM:
+        this.onOdom(this.clock.seconds(msg.deviceTimeUs), msg.leftSteps, msg.rightSteps);
+        break;
+      default:
+        break;
+    }
+  }
+
+  private onOdom(stamp: number, left: number, right: number): void {
+    this.odomStamp = stamp;
+    const prev = this.lastSteps;
+    this.lastSteps = { left, right };
+    if (!prev) return;
+    const p = this.params;
+    const perStep = (2 * Math.PI * p.wheelRadius) / (p.stepsPerRev * p.microsteps);
+    // int32 wrap-around: the difference of two int32 counters is exact modulo 2^32.
+    const dl = ((left - prev.left) | 0) * perStep;
+    const dr = ((right - prev.right) | 0) * perStep;
+    const ds = (dl + dr) / 2;
+    const dth = (dr - dl) / p.wheelBase;
+    const th = this.pose.theta;
+    // Exact arc (thesis ch. 4 kinematics, written in REP-103: x forward).
+    let dx: number;
+    let dy: number;
+    if (Math.abs(dth) < 1e-9) {
+      dx = ds * Math.cos(th);
+      dy = ds * Math.sin(th);
+    } else {
+      const rad = ds / dth;
+      dx = rad * (Math.sin(th + dth) - Math.sin(th));
+      dy = -rad * (Math.cos(th + dth) - Math.cos(th));
+    }
+    const t = th + dth;
+    this.pose = { x: this.pose.x + dx, y: this.pose.y + dy, theta: Math.atan2(Math.sin(t), Math.cos(t)) };
+  }
+
+  private onScan(scan: Scan): void {
+    this.scans++;
+    const odometry: Odometry = { stamp: this.odomStamp || scan.stamp, pose: { ...this.pose } };
+    const sample: RobotSample = { kind: 'scan', scan, odometry };
+    const w = this.waiters.shift();
+    if (w) {
+      w(sample);
+      return;
+    }
+    this.queue.push(sample);
+    if (this.queue.length > this.opts.maxQueued) {
+      this.queue.shift();
+      this.scansDropped++;
+    }
+  }
+
+  private finish(reason: string): void {
+    if (this.gone) return;
+    this.gone = { kind: 'disconnected', reason };
+    // Old scans are no use once the robot is gone: the Pilot should pause now.
+    this.queue.length = 0;
+    if (this.timer !== null) this.opts.scheduler.clearInterval(this.timer);
+    this.timer = null;
+    const ws = this.waiters;
+    this.waiters = [];
+    for (const w of ws) w(this.gone);
+  }
+}

@@ -1,0 +1,214 @@
+import { describe, expect, it } from 'vitest';
+import { getPreset } from '../../src/io/scene/presets.js';
+import type { Scene } from '../../src/io/scene/types.js';
+import type { RobotGone, RobotSample } from '../../src/core/contracts.js';
+import { SerialRobot, type Scheduler } from '../../src/serial/serial-robot.js';
+import { VirtualDue } from '../../src/serial/virtual-due.js';
+import { memoryTransportPair } from '../../src/serial/transport.js';
+import { encodeFrame, LinkDecoder } from '../../src/serial/link/frame.js';
+import { MsgType, Watchdog, type LinkMessage } from '../../src/serial/link/messages.js';
+
+/** Timers on a hand-driven clock. */
+class ManualScheduler implements Scheduler {
+  t = 0;
+  private timers: { fn: () => void; ms: number; next: number }[] = [];
+  now(): number {
+    return this.t;
+  }
+  setInterval(fn: () => void, ms: number): unknown {
+    const h = { fn, ms, next: this.t + ms };
+    this.timers.push(h);
+    return h;
+  }
+  clearInterval(h: unknown): void {
+    this.timers = this.timers.filter((x) => x !== h);
+  }
+  advanceTo(t: number): void {
+    for (;;) {
+      const due = this.timers.filter((x) => x.next <= t).sort((a, b) => a.next - b.next)[0];
+      if (!due) break;
+      this.t = due.next;
+      due.next += due.ms;
+      due.fn();
+    }
+    this.t = t;
+  }
+}
+
+function quietScene(): Scene {
+  const s = getPreset('seed-floor')!;
+  return {
+    ...s,
+    noise: {
+      lidar: { ...s.noise.lidar, model: 'none', dropout: 0, maxRangeProb: 0 },
+      odometry: { ...s.noise.odometry, model: 'none', radiusBias: 0, baseBias: 0, slipRate: 0 },
+    },
+  };
+}
+
+function rig(scene = quietScene()) {
+  const sch = new ManualScheduler();
+  const [host, dev] = memoryTransportPair();
+  const hostSent: LinkMessage[] = [];
+  const spy = new LinkDecoder(({ msg }) => hostSent.push(msg));
+  const due = new VirtualDue(scene, (b) => dev.write(b), { seed: 1 });
+  dev.onData((b) => {
+    spy.push(b);
+    due.receive(b);
+  });
+  const robot = new SerialRobot(host, scene.robot, { scheduler: sch });
+  let t = 0;
+  const run = (seconds: number): void => {
+    const end = t + seconds;
+    while (t < end - 1e-9) {
+      t += 0.01;
+      sch.advanceTo(t * 1000);
+      due.advanceTo(t);
+    }
+  };
+  return { sch, host, dev, due, robot, run, hostSent };
+}
+
+async function nextScan(robot: SerialRobot, run: (s: number) => void): Promise<RobotSample | RobotGone> {
+  const p = robot.next();
+  let done = false;
+  void p.then(() => (done = true));
+  for (let i = 0; i < 100 && !done; i++) {
+    run(0.01);
+    await Promise.resolve();
+  }
+  return p;
+}
+
+describe('SerialRobot over the VirtualDue', () => {
+  it('delivers 360-beam scans matching what the device measured, and its HELLO', async () => {
+    const { robot, run, due } = rig();
+    run(0.5);
+    const s = await nextScan(robot, run);
+    expect(s.kind).toBe('scan');
+    if (s.kind !== 'scan') return;
+    expect(s.scan.ranges.length).toBe(360);
+    expect(robot.hello?.wheelRadiusUm).toBe(35000);
+    // The scan is the device's LDS turn (quantised to 1 mm), beam for beam.
+    const truth = due.lastScan!;
+    let compared = 0;
+    for (let i = 0; i < 360; i++) {
+      const want = truth.ranges[(i - Math.round((truth.angleMin - s.scan.angleMin) / s.scan.angleIncrement) + 360) % 360]!;
+      const got = s.scan.ranges[i]!;
+      if (Number.isFinite(want) && want >= 0.15 && want <= 6) {
+        expect(got).toBeCloseTo(want, 2);
+        compared++;
+      } else expect(got).toBeNaN();
+    }
+    expect(compared).toBeGreaterThan(200);
+  });
+
+  it('turns step counts into odometry that follows the simulated robot', async () => {
+    const { robot, run, due } = rig();
+    run(0.3);
+    robot.drive({ left: 0.2, right: 0.25 });
+    run(3);
+    const odo = robot.odometry();
+    const truth = due.sim.odometryPose;
+    // ODOM comes every 20 ms: at most 20 ms × 0.25 m/s behind.
+    expect(Math.hypot(odo.pose.x - truth.x, odo.pose.y - truth.y)).toBeLessThan(0.006);
+    expect(Math.abs(odo.pose.theta - truth.theta)).toBeLessThan(0.01);
+    expect(odo.pose.x).toBeGreaterThan(0.4);
+    expect(odo.pose.theta).toBeGreaterThan(0.3); // right wheel faster: turning left (CCW)
+    expect(odo.stamp).toBeCloseTo(3.3, 1);
+    const s = await nextScan(robot, run);
+    expect(s.kind).toBe('scan');
+    if (s.kind !== 'scan') return;
+    // A sample's odometry is no older than its scan's last frame by more than an ODOM period.
+    expect(Math.abs(s.odometry.stamp - s.scan.stamp)).toBeLessThan(0.021);
+  });
+
+  it('sends DRIVE at 10 Hz or more plus HEARTBEATs, and the device follows without tripping', () => {
+    const { robot, run, hostSent, due } = rig();
+    robot.drive({ left: 0.1, right: 0.1 });
+    run(2);
+    const drives = hostSent.filter((m) => m.type === MsgType.DRIVE).length;
+    const beats = hostSent.filter((m) => m.type === MsgType.HEARTBEAT).length;
+    expect(drives).toBeGreaterThanOrEqual(20);
+    expect(beats).toBeGreaterThanOrEqual(19);
+    expect(due.watchdog).toBe(Watchdog.OK);
+    expect(due.counters.watchdogTrips).toBe(0);
+    expect(due.wheelSpeeds.left).toBeCloseTo(0.1, 6);
+    const tm = robot.telemetry();
+    expect(tm.rpm).toBeGreaterThan(295);
+    expect(tm.latencyMs).toBeLessThan(50);
+    expect(tm.linkErrors).toBe(0);
+    expect(tm.watchdog).toBe('ok');
+  });
+
+  it('unplugged: next() reports the disconnect and the device watchdog stops the wheels within 300 ms', async () => {
+    const { robot, run, due, host } = rig();
+    robot.drive({ left: 0.3, right: 0.3 });
+    run(1.5);
+    expect(due.wheelSpeeds.left).toBeCloseTo(0.3, 6);
+    host.end('unplugged');
+    due.unplug();
+    const gone = await robot.next();
+    expect(gone).toEqual({ kind: 'disconnected', reason: 'unplugged' });
+    expect(await robot.next()).toEqual({ kind: 'disconnected', reason: 'unplugged' });
+    run(0.3);
+    expect(due.watchdog).toBe(Watchdog.TRIPPED);
+    expect(due.wheelSpeeds).toEqual({ left: 0, right: 0 });
+    expect(due.counters.watchdogTrips).toBe(1);
+  });
+
+  it('a silent device counts as gone', async () => {
+    const sch = new ManualScheduler();
+    const [host] = memoryTransportPair();
+    const robot = new SerialRobot(host, quietScene().robot, { scheduler: sch });
+    const p = robot.next();
+    sch.advanceTo(2500);
+    expect(await p).toEqual({ kind: 'disconnected', reason: 'no data from the robot for 2.0 s' });
+  });
+
+  it('close() stops the wheels and releases the transport', async () => {
+    const { robot, run, due, hostSent } = rig();
+    robot.drive({ left: 0.2, right: 0.2 });
+    run(1);
+    await robot.close();
+    expect(hostSent.some((m) => m.type === MsgType.STOP)).toBe(true);
+    run(1);
+    expect(due.wheelSpeeds).toEqual({ left: 0, right: 0 });
+    expect((await robot.next()).kind).toBe('disconnected');
+  });
+});
+
+describe('VirtualDue', () => {
+  it('drops stale DRIVEs and clamps speeds', () => {
+    const frames: LinkMessage[] = [];
+    const spy = new LinkDecoder(({ msg }) => frames.push(msg));
+    const due = new VirtualDue(quietScene(), (b) => spy.push(b));
+    const drive = (seq: number, v: number): void =>
+      due.receive(encodeFrame({ type: MsgType.DRIVE, driveSeq: seq, leftUmS: v, rightUmS: v }, seq));
+    const beat = (t: number): void => {
+      due.receive(encodeFrame({ type: MsgType.HEARTBEAT, token: 1 }, 0));
+      due.advanceTo(t);
+    };
+    drive(10, 100000);
+    drive(9, -100000);
+    drive(10, -100000);
+    for (let t = 0.1; t <= 1; t += 0.1) beat(t);
+    expect(due.counters.staleDrives).toBe(2);
+    expect(due.wheelSpeeds.left).toBeCloseTo(0.1, 6);
+    drive(11, 5_000_000);
+    for (let t = 1.1; t <= 2; t += 0.1) beat(t);
+    expect(due.wheelSpeeds.left).toBeLessThanOrEqual(due.sim.robot.maxWheelSpeed);
+    const status = frames.filter((m) => m.type === MsgType.STATUS).at(-1);
+    expect(status && status.type === MsgType.STATUS && status.staleDrives).toBe(2);
+  });
+
+  it('never starts the wheels without a host and reports its watchdog', () => {
+    const frames: LinkMessage[] = [];
+    const spy = new LinkDecoder(({ msg }) => frames.push(msg));
+    const due = new VirtualDue(quietScene(), (b) => spy.push(b));
+    due.advanceTo(2);
+    expect(due.watchdog).toBe(Watchdog.IDLE);
+    expect(frames.filter((m) => m.type === MsgType.HELLO).length).toBeGreaterThanOrEqual(2);
+    expect(frames.filter((m) => m.type === MsgType.LDS).length).toBeGreaterThan(50);
+  });
+});
