@@ -94,12 +94,11 @@ export function applyLidarNoise(ideal: Float32Array, params: LidarParams, noise:
         r = r * (1 + rng.uniform(-1, 1) * noise.f);
         break;
       case 'realistic': {
-        const drop = rng.next();
-        const spurious = rng.next();
-        const g = rng.gaussian();
-        if (drop < noise.dropout) r = NaN;
-        else if (spurious < noise.maxRangeProb) r = rangeMax + SPURIOUS_EXCESS;
-        else if (Number.isFinite(r)) r = r + g * (noise.sigmaRel * r + noise.sigmaMin);
+        // One uniform picks the beam's fate: dropout, spurious max-range return, or a range.
+        const u = rng.next();
+        if (u < noise.dropout) r = NaN;
+        else if (u < noise.dropout + noise.maxRangeProb) r = rangeMax + SPURIOUS_EXCESS;
+        else if (r < Infinity) r = r + rng.gaussian() * (noise.sigmaRel * r + noise.sigmaMin);
         break;
       }
     }

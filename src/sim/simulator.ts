@@ -219,12 +219,9 @@ export class Simulator {
       const mx = nx.x - b.x;
       const my = nx.y - b.y;
       const len = Math.hypot(mx, my);
-      let s = len > 0 ? this.world.sweepCircle(b.x, b.y, nx.x, nx.y, r.bodyRadius) : Infinity;
-      // The sweep follows the chord of the tick's arc; the arc bulges by ~len²/(8·radius),
-      // micrometres at most, so check the end disc too (unless the tick backs out of contact).
-      if (s === Infinity && len > 0 && this.world.circleHitsWall(nx.x, nx.y, r.bodyRadius) >= 0) {
-        if (this.world.nearestWallDistance(nx.x, nx.y) < this.world.nearestWallDistance(b.x, b.y)) s = 0;
-      }
+      // The sweep follows the chord of the tick's arc, which ends where the arc does; the arc
+      // bulges from it by len²/(8·radius), micrometres at most: no wall can slip through.
+      const s = len > 0 ? this.world.sweepCircle(b.x, b.y, nx.x, nx.y, r.bodyRadius) : Infinity;
       if (s === Infinity) {
         b.x = nx.x;
         b.y = nx.y;

@@ -318,13 +318,34 @@ export class World {
    */
   castScan(pose: Pose2, lidar: LidarParams, out: Float32Array): Float32Array {
     const n = lidar.beams;
-    const inc = (2 * Math.PI) / n;
+    const dirs = this.beamTable(n);
+    // Rotate the unit beam table by the sensor heading: two trig calls per scan, not per beam.
     const a0 = pose.theta + lidar.mountYaw;
+    const c = Math.cos(a0);
+    const s = Math.sin(a0);
     for (let i = 0; i < n; i++) {
-      const a = a0 + i * inc;
-      out[i] = this.castRayDir(pose.x, pose.y, Math.cos(a), Math.sin(a), lidar.rangeMax);
+      const bx = dirs[2 * i]!;
+      const by = dirs[2 * i + 1]!;
+      out[i] = this.castRayDir(pose.x, pose.y, c * bx - s * by, s * bx + c * by, lidar.rangeMax);
     }
     return out;
+  }
+
+  private tableBeams = 0;
+  private table = new Float64Array(0);
+
+  /** Unit directions [cos, sin] of i·2π/n, cached for the last n used. */
+  private beamTable(n: number): Float64Array {
+    if (this.tableBeams !== n) {
+      this.table = new Float64Array(2 * n);
+      for (let i = 0; i < n; i++) {
+        const a = (i * 2 * Math.PI) / n;
+        this.table[2 * i] = Math.cos(a);
+        this.table[2 * i + 1] = Math.sin(a);
+      }
+      this.tableBeams = n;
+    }
+    return this.table;
   }
 
   /**
@@ -405,20 +426,41 @@ export class World {
     const w = this.walls;
     const r2 = r * r;
     let best = Infinity;
-    this.forEachWallNear(Math.min(x0, x1) - r, Math.min(y0, y1) - r, Math.max(x0, x1) + r, Math.max(y0, y1) + r, (i) => {
-      const ax = w[4 * i]!;
-      const ay = w[4 * i + 1]!;
-      const bx = w[4 * i + 2]!;
-      const by = w[4 * i + 3]!;
-      const d0 = pointSegDist2(x0, y0, ax, ay, bx, by);
-      if (d0 < r2) {
-        // Already overlapping (numerical contact): only moves that do not go deeper pass.
-        if (pointSegDist2(x1, y1, ax, ay, bx, by) < d0) best = 0;
-        return;
+    // Inline cell walk (no closure): this runs once per physics tick.
+    const cs = this.cellSize;
+    const xa = Math.min(x0, x1) - r;
+    const ya = Math.min(y0, y1) - r;
+    const xb = Math.max(x0, x1) + r;
+    const yb = Math.max(y0, y1) + r;
+    if (xb < this.minX || yb < this.minY || xa > this.minX + this.cols * cs || ya > this.minY + this.rows * cs) return best;
+    const c0 = this.clampCol(Math.floor((xa - this.minX) / cs));
+    const c1 = this.clampCol(Math.floor((xb - this.minX) / cs));
+    const q0 = this.clampRow(Math.floor((ya - this.minY) / cs));
+    const q1 = this.clampRow(Math.floor((yb - this.minY) / cs));
+    const stamp = this.nextStamp();
+    const mark = this.mark;
+    for (let q = q0; q <= q1; q++) {
+      for (let c = c0; c <= c1; c++) {
+        const cell = q * this.cols + c;
+        for (let k = this.cellStart[cell]!, end = this.cellStart[cell + 1]!; k < end; k++) {
+          const i = this.cellWalls[k]!;
+          if (mark[i] === stamp) continue;
+          mark[i] = stamp;
+          const ax = w[4 * i]!;
+          const ay = w[4 * i + 1]!;
+          const bx = w[4 * i + 2]!;
+          const by = w[4 * i + 3]!;
+          const d0 = pointSegDist2(x0, y0, ax, ay, bx, by);
+          if (d0 < r2) {
+            // Already overlapping (numerical contact): only moves that do not go deeper pass.
+            if (pointSegDist2(x1, y1, ax, ay, bx, by) < d0) best = 0;
+            continue;
+          }
+          const sHit = capsuleEntry(x0, y0, dx, dy, r, ax, ay, bx, by);
+          if (sHit <= 1 && sHit < best) best = sHit;
+        }
       }
-      const s = capsuleEntry(x0, y0, dx, dy, r, ax, ay, bx, by);
-      if (s <= 1 && s < best) best = s;
-    });
+    }
     return best;
   }
 

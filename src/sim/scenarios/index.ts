@@ -4,7 +4,7 @@
  * - `rooms-doors`: a 3 × 2 grid of 3 m rooms whose doors are staggered, so the route zigzags.
  * - `u-trap`: a U-shaped obstacle opening towards the start with the goal behind it (the
  *   bug planner's trap: the straight line leads into the cup).
- * - `maze`: a 6 × 6 perfect maze of 1.2 m cells (seeded, fixed).
+ * - `maze-6x6`: a 6 × 6 perfect maze of 1.2 m cells (seeded, fixed).
  * - `long-corridor`: 18 m of 1.2 m corridor with side rooms: the goal at the far end, more
  *   than the laser's 6 m away, so it is planned through unknown space.
  * - `enclosed-goal`: the goal in a room without a door: it must be reported unreachable.
@@ -72,9 +72,9 @@ const BUILDERS = {
     const walls: Wall[] = [...box(0, 0, 9, 6), ...hWall(1.8, 3, 5.5), ...vWall(5.5, 1.8, 4.2), ...hWall(4.2, 3, 5.5)];
     return { name: 'u-trap', scene: scene('U-shaped trap', walls, { x: 1.2, y: 3, theta: 0 }, { x: 7.5, y: 3 }), reachable: true };
   },
-  maze: (): Scenario => {
+  'maze-6x6': (): Scenario => {
     const walls = mazeWalls({ cols: 6, rows: 6, cell: 1.2, seed: 7 });
-    return { name: 'maze', scene: scene('Maze 6×6', walls, { x: 0.6, y: 0.6, theta: 0 }, { x: 6.6, y: 6.6 }), reachable: true };
+    return { name: 'maze-6x6', scene: scene('Maze 6×6', walls, { x: 0.6, y: 0.6, theta: 0 }, { x: 6.6, y: 6.6 }), reachable: true };
   },
   'long-corridor': (): Scenario => {
     const walls: Wall[] = [
