@@ -1,0 +1,154 @@
+/**
+ * A fake navigator.serial whose one port is a VirtualDue: the whole serial path
+ * (WebSerialTransport → pump → worker → SerialRobot) runs against the firmware's behaviour
+ * in the browser, without hardware. Offered in the UI as "virtual robot", enabled for the
+ * "Connect Due (USB)" button too with the URL flag `?fakeserial=1` (or installFakeSerial()
+ * from a Playwright init script).
+ *
+ * The device runs in real time (a 10 ms timer) from the moment the port is created, like a
+ * powered robot; `unplug()` cuts the USB cable: the page sees a read error and a
+ * 'disconnect' event, the device keeps running and its watchdog stops the wheels.
+ */
+import type { Scene } from '../io/scene/types.js';
+import { VirtualDue, type VirtualDueOptions } from './virtual-due.js';
+import { DUE_NATIVE_USB, ERASE_BAUD } from './webserial.js';
+import type { SerialLike, SerialOpenOptions, SerialPortInfoLike, SerialPortLike } from './webserial-types.js';
+
+export class FakeSerialPort extends EventTarget implements SerialPortLike {
+  readonly device: VirtualDue;
+  private ctrl: ReadableStreamDefaultController<Uint8Array> | null = null;
+  private _readable: ReadableStream<Uint8Array> | null = null;
+  private _writable: WritableStream<Uint8Array> | null = null;
+  private timer: ReturnType<typeof setInterval>;
+  private readonly t0 = performance.now();
+  /** Baud rates the page opened the port with (the e2e checks 1200 never appears). */
+  readonly openedAt: number[] = [];
+  plugged = true;
+
+  constructor(
+    scene: Scene,
+    opts: Partial<VirtualDueOptions> = {},
+    private readonly owner: FakeSerial | null = null,
+  ) {
+    super();
+    this.device = new VirtualDue(scene, (b) => this.fromDevice(b), opts);
+    this.timer = setInterval(() => this.device.advanceTo((performance.now() - this.t0) / 1000), 10);
+  }
+
+  get readable(): ReadableStream<Uint8Array> | null {
+    return this._readable;
+  }
+  get writable(): WritableStream<Uint8Array> | null {
+    return this._writable;
+  }
+
+  getInfo(): SerialPortInfoLike {
+    return { ...DUE_NATIVE_USB };
+  }
+
+  open(options: SerialOpenOptions): Promise<void> {
+    if (!this.plugged) return Promise.reject(new DOMException('The device has been lost.', 'NetworkError'));
+    if (this._readable) return Promise.reject(new DOMException('The port is already open.', 'InvalidStateError'));
+    this.openedAt.push(options.baudRate);
+    if (options.baudRate === ERASE_BAUD) {
+      // What the real board does: the bootloader erases the flash. Make it loud.
+      this.device.unplug();
+      return Promise.reject(new Error('virtual Due: opened at 1200 baud, the board would be erased'));
+    }
+    this._readable = new ReadableStream<Uint8Array>({
+      start: (c) => {
+        this.ctrl = c;
+      },
+    });
+    this._writable = new WritableStream<Uint8Array>({
+      write: (chunk) => {
+        if (!this.plugged) throw new DOMException('The device has been lost.', 'NetworkError');
+        this.device.receive(chunk);
+      },
+    });
+    this.device.replug();
+    return Promise.resolve();
+  }
+
+  close(): Promise<void> {
+    try {
+      this.ctrl?.close();
+    } catch {
+      // errored already (unplugged)
+    }
+    this.ctrl = null;
+    this._readable = null;
+    this._writable = null;
+    // Nobody reads the USB port now: the device drops what it writes.
+    this.device.unplug();
+    return Promise.resolve();
+  }
+
+  private fromDevice(b: Uint8Array): void {
+    if (this.plugged) this.ctrl?.enqueue(b);
+  }
+
+  /** Pulls the cable. */
+  unplug(): void {
+    if (!this.plugged) return;
+    this.plugged = false;
+    this.device.unplug();
+    try {
+      this.ctrl?.error(new DOMException('The device has been lost.', 'NetworkError'));
+    } catch {
+      // closed already
+    }
+    this.ctrl = null;
+    this.dispatchEvent(new Event('disconnect'));
+    this.owner?.dispatchEvent(Object.assign(new Event('disconnect'), {}));
+  }
+
+  /** Stops the device's clock (page teardown). */
+  dispose(): void {
+    clearInterval(this.timer);
+  }
+}
+
+/** A navigator.serial with one virtual Due, created when the user picks it. */
+export class FakeSerial extends EventTarget implements SerialLike {
+  readonly ports: FakeSerialPort[] = [];
+  private granted = false;
+
+  constructor(
+    private readonly scene: () => Scene,
+    private readonly opts: Partial<VirtualDueOptions> = {},
+  ) {
+    super();
+  }
+
+  /** The port the user "picked": the filters must admit the Due's native port. */
+  requestPort(options?: { filters?: SerialPortInfoLike[] }): Promise<SerialPortLike> {
+    const f = options?.filters;
+    const ok = !f || f.length === 0 || f.some((x) => (x.usbVendorId ?? DUE_NATIVE_USB.usbVendorId) === DUE_NATIVE_USB.usbVendorId && (x.usbProductId ?? DUE_NATIVE_USB.usbProductId) === DUE_NATIVE_USB.usbProductId);
+    if (!ok) return Promise.reject(new DOMException('No port selected by the user.', 'NotFoundError'));
+    this.granted = true;
+    return Promise.resolve(this.current());
+  }
+
+  getPorts(): Promise<SerialPortLike[]> {
+    return Promise.resolve(this.granted ? [this.current()] : []);
+  }
+
+  /** The plugged-in virtual Due (a new one after an unplug: a fresh boot). */
+  current(): FakeSerialPort {
+    let p = this.ports.at(-1);
+    if (!p || !p.plugged) {
+      p = new FakeSerialPort(this.scene(), this.opts, this);
+      this.ports.push(p);
+    }
+    return p;
+  }
+}
+
+/** Replaces navigator.serial with a FakeSerial (for ?fakeserial=1 and Playwright). */
+export function installFakeSerial(scene: () => Scene, opts: Partial<VirtualDueOptions> = {}): FakeSerial {
+  const fake = new FakeSerial(scene, opts);
+  Object.defineProperty(navigator, 'serial', { value: fake, configurable: true });
+  (globalThis as { __rumboFakeSerial?: FakeSerial }).__rumboFakeSerial = fake;
+  return fake;
+}

@@ -1,0 +1,77 @@
+import { describe, expect, it } from 'vitest';
+import { getPreset } from '../../src/io/scene/presets.js';
+import { MessagePortTransport, SerialPump, type MessagePortLike } from '../../src/serial/message-port.js';
+import { SerialRobot } from '../../src/serial/serial-robot.js';
+import { memoryTransportPair } from '../../src/serial/transport.js';
+import { VirtualDue } from '../../src/serial/virtual-due.js';
+
+const sleep = (ms: number): Promise<void> => new Promise((r) => setTimeout(r, ms));
+
+/** Device ⇄ pump ⇄ MessageChannel ⇄ worker-side transport ⇄ SerialRobot, in real time. */
+function chain() {
+  const scene = getPreset('seed-floor')!;
+  const [hostEnd, devEnd] = memoryTransportPair();
+  const due = new VirtualDue(scene, (b) => devEnd.write(b), { seed: 2 });
+  devEnd.onData((b) => due.receive(b));
+  const t0 = performance.now();
+  const clock = setInterval(() => due.advanceTo((performance.now() - t0) / 1000), 10);
+  const { port1, port2 } = new MessageChannel();
+  const pump = new SerialPump(hostEnd, port1 as unknown as MessagePortLike);
+  const robot = new SerialRobot(new MessagePortTransport(port2 as unknown as MessagePortLike), scene.robot);
+  return { due, pump, robot, hostEnd, stop: () => clearInterval(clock) };
+}
+
+describe('MessagePort pump and transport (the worker path)', () => {
+  it('carries scans to the worker side and commands back; the pump sees the telemetry', async () => {
+    const { due, pump, robot, stop } = chain();
+    try {
+      const s = await robot.next();
+      expect(s.kind).toBe('scan');
+      robot.drive({ left: 0.1, right: 0.1 });
+      await sleep(600);
+      expect(due.wheelSpeeds.left).toBeCloseTo(0.1, 6);
+      const t = pump.telemetry();
+      expect(t.rpm).toBeGreaterThan(295);
+      expect(t.rpm).toBeLessThan(305);
+      expect(t.latencyMs).toBeLessThan(100);
+      expect(t.linkErrorRate).toBe(0);
+      expect(t.watchdog).toBe('ok');
+      expect(t.hello?.protocol).toBe(1);
+    } finally {
+      await robot.close();
+      stop();
+    }
+  });
+
+  it('an unplug on the main thread reaches the worker as a disconnect', async () => {
+    const { due, robot, hostEnd, stop } = chain();
+    try {
+      await robot.next();
+      robot.drive({ left: 0.2, right: 0.2 });
+      await sleep(300);
+      hostEnd.end('unplugged');
+      due.unplug();
+      // Bytes already in the channel may still deliver a scan; the disconnect follows them.
+      let r = await robot.next();
+      for (let i = 0; i < 2 && r.kind === 'scan'; i++) r = await robot.next();
+      expect(r).toEqual({ kind: 'disconnected', reason: 'unplugged' });
+      await sleep(400);
+      expect(due.wheelSpeeds).toEqual({ left: 0, right: 0 });
+      expect(due.counters.watchdogTrips).toBe(1);
+    } finally {
+      stop();
+    }
+  });
+
+  it('closing the robot in the worker releases the device on the main thread', async () => {
+    const { pump, robot, stop } = chain();
+    try {
+      await robot.next();
+      const closed = new Promise<string>((r) => pump.onClose(r));
+      await robot.close();
+      expect(await closed).toBe('closed');
+    } finally {
+      stop();
+    }
+  });
+});
