@@ -24,7 +24,8 @@ export class CarmenRecorder {
       robot_body_radius: this.robot.bodyRadius,
       ...params,
     };
-    for (const [name, value] of Object.entries(all)) this.emit({ type: 'PARAM', name, value: String(value) });
+    for (const [name, value] of Object.entries(all)) // CARMEN fields are space-separated: no spaces inside a value.
+      this.emit({ type: 'PARAM', name, value: String(value).replace(/\s+/g, '_') });
   }
 
   /** Records one Pilot step; pass it as the Pilot's onFrame. */

@@ -35,6 +35,8 @@ export interface BugOptions {
   frontCorridorMargin: number;
   /** Side distance above which the followed obstacle has ended [m] (the thesis's "umbral"). */
   sideThreshold: number;
+  /** Half-width of the sector ahead in which the shortest reading is looked for when turning parallel [rad]. */
+  frontSector: number;
   /** Half-width of the side sector around ±90° used for the side distance [rad]. */
   sideSector: number;
   /** Straight run before and after the 90° turn when leaving an obstacle [m] ("distancia de seguridad"). */
@@ -57,6 +59,8 @@ export const DEFAULT_BUG: Readonly<BugOptions> = Object.freeze({
   // A bit more than the distance it follows at (≈ minFrontDistance), so a door or a corner
   // opens the side, while small gaps between readings do not.
   sideThreshold: 0.75,
+  // The obstacle that blocks, not a wall alongside (that one is at ±90°).
+  frontSector: (50 * Math.PI) / 180,
   sideSector: (20 * Math.PI) / 180,
   // Enough for the robot's 0.3 m body to clear the corner before and after the 90° turn.
   safetyRun: 0.4,
@@ -211,36 +215,50 @@ export class BugPlanner implements Planner {
   /**
    * Turn parallel to the obstacle: the shortest reading's bearing φ goes to −90° (obstacle on
    * the right, turn by φ + 90°) or to +90° (on the left, turn by φ − 90°), whichever turn is
-   * smaller; on a tie, the one that heads closer to the goal.
+   * smaller; on a tie, the one that heads closer to the goal. The shortest reading is taken
+   * in the front sector (±frontSector), i.e. of the obstacle that blocks ("el nuevo
+   * obstáculo"), not of a wall alongside: in a corner the side wall is nearer than the one
+   * ahead. A turn that would head straight into something closer than minFrontDistance
+   * gives way to the other.
    */
   private startTurn(scan: Scan, heading: number, goalHeading: number): void {
-    const phi = shortestBearing(scan);
+    const o = this.options;
+    const phi = shortestBearing(scan, o.frontSector);
     const toRight = wrapAngle(phi + Math.PI / 2);
     const toLeft = wrapAngle(phi - Math.PI / 2);
-    let turn: number;
-    let side: 1 | -1;
+    const half = o.robot.bodyRadius + o.frontCorridorMargin;
+    const openR = freeAlong(scan, toRight, half) > o.minFrontDistance;
+    const openL = freeAlong(scan, toLeft, half) > o.minFrontDistance;
     const dR = Math.abs(toRight);
     const dL = Math.abs(toLeft);
-    if (Math.abs(dR - dL) < 0.05) {
-      const eR = Math.abs(angleDiff(goalHeading, heading + toRight));
-      const eL = Math.abs(angleDiff(goalHeading, heading + toLeft));
-      [turn, side] = eR <= eL ? [toRight, -1] : [toLeft, 1];
-    } else {
-      [turn, side] = dR < dL ? [toRight, -1] : [toLeft, 1];
-    }
+    let right: boolean;
+    if (openR !== openL) right = openR;
+    else if (Math.abs(dR - dL) < 0.05) {
+      right = Math.abs(angleDiff(goalHeading, heading + toRight)) <= Math.abs(angleDiff(goalHeading, heading + toLeft));
+    } else right = dR < dL;
+    const [turn, side]: [number, 1 | -1] = right ? [toRight, -1] : [toLeft, 1];
     this.setState({ kind: 'turn', heading: wrapAngle(heading + turn), side });
   }
 }
 
 /** Distance [m] to the nearest return inside the corridor of half-width `halfWidth` straight ahead (its x). */
 export function frontDistance(scan: Scan, halfWidth: number): number {
+  return freeAlong(scan, 0, halfWidth);
+}
+
+/** Distance [m] to the nearest return inside the corridor of half-width `halfWidth` along `bearing` [rad]. */
+export function freeAlong(scan: Scan, bearing: number, halfWidth: number): number {
   let best = Infinity;
+  const c = Math.cos(bearing);
+  const sn = Math.sin(bearing);
   for (let i = 0; i < scan.ranges.length; i++) {
     const r = scan.ranges[i]!;
     if (!Number.isFinite(r)) continue;
     const a = scan.angleMin + i * scan.angleIncrement;
-    const x = r * Math.cos(a);
-    const y = r * Math.sin(a);
+    const px = r * Math.cos(a);
+    const py = r * Math.sin(a);
+    const x = c * px + sn * py;
+    const y = -sn * px + c * py;
     if (x > 0 && Math.abs(y) < halfWidth && x < best) best = x;
   }
   return best;
@@ -259,13 +277,15 @@ export function sideDistance(scan: Scan, side: 1 | -1, sector: number): number {
   return best;
 }
 
-/** Bearing [rad, robot frame] of the shortest reading (the thesis's "índice" of the minimum). */
-export function shortestBearing(scan: Scan): number {
+/** Bearing [rad, robot frame] of the shortest reading within ±sector of forward (the thesis's "índice" of the minimum). */
+export function shortestBearing(scan: Scan, sector = Math.PI): number {
   let best = Infinity;
   let bi = 0;
   for (let i = 0; i < scan.ranges.length; i++) {
     const r = scan.ranges[i]!;
-    if (Number.isFinite(r) && r < best) {
+    if (!Number.isFinite(r)) continue;
+    if (Math.abs(wrapAngle(scan.angleMin + i * scan.angleIncrement)) > sector) continue;
+    if (r < best) {
       best = r;
       bi = i;
     }
