@@ -1,0 +1,73 @@
+/**
+ * The robot's telemetry panel: LDS rpm, frame error rates, round-trip latency, the
+ * device's watchdog, drops. Reads a LinkTelemetry snapshot (from the main-thread pump) and,
+ * for the virtual robot, what the virtual device itself reports.
+ */
+import type { LinkTelemetry } from '../../serial/link-monitor.js';
+
+export interface DeviceView {
+  /** The virtual device's own view (only for the virtual robot). */
+  watchdog: 'idle' | 'ok' | 'tripped';
+  watchdogTrips: number;
+  wheels: { left: number; right: number };
+}
+
+const pct = (x: number): string => `${(100 * x).toFixed(x < 0.01 ? 2 : 1)} %`;
+
+export class TelemetryPanel {
+  readonly el: HTMLElement;
+  private readonly title: HTMLElement;
+  private readonly list: HTMLElement;
+  private readonly cells = new Map<string, HTMLElement>();
+
+  constructor(parent: HTMLElement) {
+    this.el = document.createElement('section');
+    this.el.className = 'robot-telemetry';
+    this.el.setAttribute('aria-label', 'Robot telemetry');
+    this.el.hidden = true;
+    this.title = document.createElement('h3');
+    this.list = document.createElement('dl');
+    this.el.append(this.title, this.list);
+    parent.appendChild(this.el);
+  }
+
+  private set(label: string, value: string, bad = false): void {
+    let dd = this.cells.get(label);
+    if (!dd) {
+      const dt = document.createElement('dt');
+      dt.textContent = label;
+      dd = document.createElement('dd');
+      dd.setAttribute('aria-label', label);
+      this.list.append(dt, dd);
+      this.cells.set(label, dd);
+    }
+    dd.textContent = value;
+    dd.dataset.bad = String(bad);
+  }
+
+  show(label: string): void {
+    this.title.textContent = label;
+    this.el.hidden = false;
+  }
+
+  hide(): void {
+    this.el.hidden = true;
+  }
+
+  update(t: LinkTelemetry, link: string, device: DeviceView | null): void {
+    this.set('Link', link, link !== 'connected');
+    this.set('LDS speed', Number.isFinite(t.rpm) ? `${t.rpm.toFixed(1)} rpm` : '—', Number.isFinite(t.rpm) && Math.abs(t.rpm - 300) > 30);
+    this.set('Link frame errors', `${pct(t.linkErrorRate)} (${t.linkErrors})`, t.linkErrorRate > 0.01);
+    this.set('LDS frame errors', `${pct(t.ldsErrorRate)} (${t.ldsChecksumErrors})`, t.ldsErrorRate > 0.02);
+    this.set('Latency', Number.isFinite(t.latencyMs) ? `${t.latencyMs.toFixed(1)} ms` : '—', t.latencyMs > 100);
+    this.set('Watchdog', t.watchdog, t.watchdog === 'tripped');
+    this.set('Dropped by device', String(t.txDropped), t.txDropped > 0);
+    this.set('Stale drives', String(t.staleDrives));
+    if (t.hello) this.set('Firmware', `${t.hello.fwMajor}.${t.hello.fwMinor}.${t.hello.fwPatch} (protocol ${t.hello.protocol})`);
+    if (device) {
+      this.set('Device watchdog', device.watchdog === 'tripped' ? 'tripped: wheels stopped' : device.watchdog, device.watchdog === 'tripped');
+      this.set('Device wheels', `${device.wheels.left.toFixed(2)} / ${device.wheels.right.toFixed(2)} m/s`);
+      this.set('Watchdog trips', String(device.watchdogTrips), device.watchdogTrips > 0);
+    }
+  }
+}
