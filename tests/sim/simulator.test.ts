@@ -203,3 +203,29 @@ describe('SimRobot', () => {
     expect(after.kind).toBe('disconnected');
   });
 });
+
+describe('thesis 5.1 pose noise (odometry model seed)', () => {
+  it('odometry is the ideal wheel pose; the truth is it scaled by 1 + u·f per component, redrawn per scan', () => {
+    const scene = testScene(squareRoom(5), { noise: { lidar: { model: 'none' }, odometry: { model: 'seed', f: 0.05 } } });
+    const sim = new Simulator(scene);
+    sim.setWheels({ left: 0.2, right: 0.25 });
+    const truths = new Set<string>();
+    for (let k = 1; k <= 20; k++) {
+      sim.advanceTo(k * 0.2);
+      sim.scan();
+      const ideal = between(scene.start, sim.bodyPose);
+      const odo = sim.odometryPose;
+      expect(odo.x).toBeCloseTo(ideal.x, 12);
+      expect(odo.theta).toBeCloseTo(ideal.theta, 12);
+      const t = sim.truePose; // start is the origin here, so world = thesis global frame
+      for (const [a, b] of [
+        [t.x, ideal.x],
+        [t.y, ideal.y],
+      ] as const) {
+        expect(Math.abs(a - b)).toBeLessThanOrEqual(0.05 * Math.abs(b) + 1e-12);
+      }
+      truths.add(`${t.x}`);
+    }
+    expect(truths.size).toBe(20);
+  });
+});

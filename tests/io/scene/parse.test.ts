@@ -114,6 +114,15 @@ describe('parseScene', () => {
     ['rooms not an array', { rooms: {} }, 'rooms: expected an array of { "name", "x", "y" }'],
     ['room without a name', { rooms: [{ x: 1, y: 1 }] }, 'rooms[0].name: missing'],
     ['room with a bad coordinate', { rooms: [{ name: 'a', x: 1, y: 'b' }] }, 'rooms[0].y: expected a number'],
+    ['room not an object', { rooms: [3] }, 'rooms[0]: expected { "name": string, "x": m, "y": m }'],
+    ['room with an unknown field', { rooms: [{ name: 'a', x: 1, y: 1, area: 3 }] }, 'rooms[0].area: unknown field'],
+    ['room name not a string', { rooms: [{ name: 1, x: 1, y: 1 }] }, 'rooms[0].name: expected a string'],
+    ['goal not an object', { goal: 'there' }, 'goal: expected { "x": m, "y": m }'],
+    ['unknown start field', { start: { x: 1, y: 1, heading: 0 } }, 'start.heading: unknown field'],
+    ['negative rangeMax', { lidar: { rangeMax: -6 } }, 'lidar.rangeMax: must be positive'],
+    ['unknown lidar field', { lidar: { fov: 6.28 } }, 'lidar.fov: unknown field (expected one of beams, rateHz, rangeMin, rangeMax, mountYaw)'],
+    ['lidar noise not an object', { noise: { lidar: 'seed' } }, 'noise.lidar: expected an object'],
+    ['unknown odometry noise field', { noise: { odometry: { sigma: 1 } } }, 'noise.odometry.sigma: unknown field (expected one of model, f, alpha1, alpha2, alpha3, alpha4, radiusBias, baseBias, slipRate)'],
   ])('rejects %s', (_what, patch, message) => {
     const v = Array.isArray(patch) ? patch : withField(patch as Record<string, unknown>);
     expect(errorsOf(v)).toContain(message);
