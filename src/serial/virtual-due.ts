@@ -74,9 +74,7 @@ export class VirtualDue {
   private nextOdom = 0;
   private nextStatus = 0;
   private nextHello = 0;
-  private revBytes: Uint8Array | null = null;
-  private frameIdx = 0;
-  private nextFrameT = 0;
+  private nextTurnT = 0;
   private rpm: number;
   private batch: Uint8Array[] = [];
   private connected = true;
@@ -153,12 +151,12 @@ export class VirtualDue {
     this.speed = { left: ramp(this.speed.left, this.target.left), right: ramp(this.speed.right, this.target.right) };
     this.sim.setWheels(this.speed);
     this.sim.advanceTo(t);
-    this.lds(t);
-    if (t >= this.nextOdom) {
+    if (t >= this.nextOdom - 1e-9) {
       this.nextOdom = t + this.opts.odomPeriodS;
       const s = this.sim.wheelSteps;
       this.send({ type: MsgType.ODOM, deviceTimeUs: this.us(t), leftSteps: s.left | 0, rightSteps: s.right | 0 });
     }
+    this.lds(t);
     if (t >= this.nextStatus) {
       this.nextStatus = t + this.opts.statusPeriodS;
       this.send(this.status());
@@ -169,21 +167,25 @@ export class VirtualDue {
     }
   }
 
-  /** The LDS: 90 frames per turn at the motor's speed, each relayed as the UART delivers it. */
+  /**
+   * The LDS: one turn every 60/rpm s. The virtual sensor measures the whole turn at its end
+   * (the simulator's pose now, no motion distortion) and relays its 90 frames at once in
+   * messages of `ldsBatch` frames, so a scan and the ODOM just before it agree, as with
+   * SimRobot. (The real LDS sweeps over the turn; see docs/link-protocol.md.)
+   */
   private lds(t: number): void {
-    while (this.nextFrameT <= t) {
-      if (this.frameIdx === 0 || !this.revBytes) {
-        // A new turn: the speed wobbles ±1 rpm around the set point, like the PI loop holds it.
-        this.rpm = this.ldsTargetRpm + Math.sin(t * 1.3);
-        this.lastScan = this.sim.scan();
-        this.revBytes = encodeRevolution(this.lastScan, this.rpm, { direction: this.opts.direction });
-      }
-      const f = this.revBytes.subarray(this.frameIdx * 22, this.frameIdx * 22 + 22);
-      this.batch.push(f);
-      this.frameIdx = (this.frameIdx + 1) % 90;
-      this.nextFrameT += 60 / this.rpm / 90;
+    if (t + 1e-9 < this.nextTurnT) return;
+    this.nextTurnT += 60 / this.rpm;
+    if (this.nextTurnT < t) this.nextTurnT = t + 60 / this.rpm;
+    this.lastScan = this.sim.scan();
+    const bytes = encodeRevolution(this.lastScan, this.rpm, { direction: this.opts.direction });
+    for (let f = 0; f < 90; f++) {
+      this.batch.push(bytes.subarray(f * 22, f * 22 + 22));
       if (this.batch.length >= Math.min(this.opts.ldsBatch, MAX_LDS_FRAMES_PER_MESSAGE)) this.flushLds(t);
     }
+    if (this.batch.length > 0) this.flushLds(t);
+    // The next turn's speed wobbles ±1 rpm around the set point, as the PI loop holds it.
+    this.rpm = this.ldsTargetRpm + Math.sin(t * 1.3);
   }
 
   private flushLds(t: number): void {
