@@ -8,6 +8,7 @@
  * Prints figures; never passes or fails.
  */
 import { parseArgs } from 'node:util';
+import { CliError } from '../src/cli/errors.js';
 import { getPreset } from '../src/io/scene/presets.js';
 import type { Scene } from '../src/io/scene/types.js';
 import { World } from '../src/sim/world.js';
@@ -126,9 +127,14 @@ function benchRealTime(scene: Scene, seconds: number): RealTime {
 }
 
 export async function run(args: string[]): Promise<void> {
-  const { values } = parseArgs({ args, options: { seconds: { type: 'string' }, scans: { type: 'string' } }, strict: true });
+  const { values } = parseArgs({ args, options: { seconds: { type: 'string' }, scans: { type: 'string' }, help: { type: 'boolean' } }, strict: true });
+  if (values.help) {
+    process.stdout.write('usage: rumbo bench sim [--scans N (per repetition, default 4000)] [--seconds T (simulated, default 600)]\n');
+    return;
+  }
   const seconds = Number(values.seconds ?? 600);
   const scans = Number(values.scans ?? 4000);
+  if (!(seconds > 0) || !(scans > 0)) throw new CliError('--seconds and --scans must be positive numbers');
   const big = generateRoomGrid({ seed: 1, walls: 2000 });
   const small = generateRoomGrid({ seed: 1, walls: 40 });
   const rows = [
