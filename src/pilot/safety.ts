@@ -48,9 +48,9 @@ export function freeTravel(scan: Scan, radius: number, dir: 1 | -1): number {
     const a = scan.angleMin + i * scan.angleIncrement;
     const px = dir * d * Math.cos(a);
     const py = d * Math.sin(a);
-    if (px * px + py * py < r2) return 0; // already inside the disc
+    // Only what lies ahead in the direction of travel matters: moving away is always allowed.
     if (px <= 0 || py * py >= r2) continue;
-    const t = px - Math.sqrt(r2 - py * py);
+    const t = Math.max(0, px - Math.sqrt(r2 - py * py));
     if (t < best) best = t;
   }
   return best;

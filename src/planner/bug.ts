@@ -119,17 +119,14 @@ export class BugPlanner implements Planner {
     let v = 0;
     let w = 0;
     let note = '';
+    if (this.state.kind === 'aim' && Math.abs(angleDiff(goalHeading, pose.theta)) <= o.turnTolerance * 3) this.setState({ kind: 'go' });
     const s = this.state;
     switch (s.kind) {
       case 'aim': {
         const err = angleDiff(goalHeading, pose.theta);
-        if (Math.abs(err) > o.turnTolerance * 3) {
-          w = Math.sign(err) * Math.min(o.turnRate, 2 * Math.abs(err));
-          note = 'aiming at the goal';
-          break;
-        }
-        this.setState({ kind: 'go' });
-        return this.step({ ...input, time: time });
+        w = Math.sign(err) * Math.min(o.turnRate, 2 * Math.abs(err));
+        note = 'aiming at the goal';
+        break;
       }
       case 'go': {
         if (blocked) {
