@@ -11,9 +11,9 @@ const HELP = `usage: rumbo log corrupt --in <log[.gz]> --out <log[.gz]> [--seed 
 Turns a corrected CARMEN log (laser poses = reference trajectory) into one whose laser poses
 drift like a real robot's odometry. The reference poses are kept as TRUEPOS lines (one after
 each scan, same stamp); ODOM/RLASER poses get the same drift, interpolated in time.
-Each motion between scans is rotate-translate-rotate; each part gets Gaussian noise, then a bias:
-  --trans T        translation noise σ = T·(metres driven + radians turned) [m]   (default ${DEFAULT_CORRUPT.trans})
-  --rot R          rotation noise σ = R·(radians turned + metres driven) [rad]    (default ${DEFAULT_CORRUPT.rot})
+Each motion between scans (distance d [m], turn Δθ [rad]) gets Gaussian noise, then a bias:
+  --trans T        distance noise σ = T·(d + 0.1·|Δθ|) [m]: T metres per metre   (default ${DEFAULT_CORRUPT.trans})
+  --rot R          turn noise σ = R·(|Δθ| + d) [rad]: R rad per rad and per metre (default ${DEFAULT_CORRUPT.rot})
   --bias-radius B  every translation scaled by 1+B (wheel radius error)           (default ${DEFAULT_CORRUPT.biasRadius})
   --bias-base B    every rotation scaled by 1+B (wheel base error)                (default ${DEFAULT_CORRUPT.biasBase})
   --seed N         random seed; the same log and seed give the same output       (default 1)

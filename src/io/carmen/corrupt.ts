@@ -1,5 +1,5 @@
 import { wrapAngle } from '../../core/angle.js';
-import { compose, inverse, type Pose2 } from '../../core/pose.js';
+import { between, compose, inverse, type Pose2 } from '../../core/pose.js';
 import type { Rng } from '../../core/rng.js';
 import type { CarmenRecord } from './types.js';
 
@@ -7,14 +7,16 @@ import type { CarmenRecord } from './types.js';
  * Turns a corrected log (laser poses = reference trajectory) into one with drifting odometry
  * like a real robot's, keeping the reference as TRUEPOS lines.
  *
- * Motion model: each increment between consecutive front-laser poses is split into
- * rotate δrot1, translate δtrans, rotate δrot2 (Thrun, Burgard, Fox, Probabilistic Robotics
- * §5.4, sample_motion_model_odometry), and each part gets zero-mean Gaussian noise:
- *   σ_rot  = rot   · (|δrot| [rad] + δtrans [m])     → rad      (rot:   rad per rad turned and per m driven)
- *   σ_trans = trans · (δtrans [m] + |δrot1|+|δrot2| [rad]) → m  (trans: m per m driven and per rad turned)
- * then a systematic bias like a mis-calibrated robot: translations are scaled by (1 + biasRadius)
- * (wrong wheel radius) and rotations by (1 + biasBase) (wrong wheel base). The drift accumulates:
- * the corrupted pose is the previous corrupted pose composed with the noisy increment.
+ * Motion model: each increment between consecutive front-laser poses (in the earlier pose's
+ * frame: distance d [m] along the direction of travel, turn Δθ [rad]) gets zero-mean Gaussian
+ * noise and a systematic bias, like a mis-calibrated differential drive:
+ *   distance  d' = (d + N(0, trans·(d + 0.1 m/rad·|Δθ|))) · (1 + biasRadius)   (trans: m per m)
+ *   turn     Δθ' = Δθ · (1 + biasBase) + N(0, rot·(|Δθ| + d))                  (rot: rad per rad and per m)
+ * and the direction of travel turns by half the heading error (the robot turned while driving).
+ * biasRadius is the relative wheel-radius error, biasBase the relative wheel-base error. The
+ * drift accumulates: the corrupted pose is the previous corrupted pose composed with the noisy
+ * increment. (A rotate–translate–rotate split, as in Probabilistic Robotics' odometry model,
+ * turns the jitter of a robot standing still into half turns; this form doesn't.)
  *
  * Other pose-bearing lines (ODOM, RLASER, the robot pose of ROBOTLASER1) get the same drift as
  * the front laser, interpolated in time between the two surrounding scans, so a log stays
@@ -54,24 +56,24 @@ function lerpDrift(a: Drift, b: Drift, t: number): Drift {
   return { x: a.x + (b.x - a.x) * t, y: a.y + (b.y - a.y) * t, theta: wrapAngle(a.theta + wrapAngle(b.theta - a.theta) * t) };
 }
 
-/** Noisy, biased version of the motion from a to b (both true poses). */
+/** Noisy, biased version of the motion from a to b (both true poses), in a's frame. */
 export function corruptIncrement(a: Pose2, b: Pose2, o: CorruptOptions, rng: Rng): Pose2 {
-  const dx = b.x - a.x;
-  const dy = b.y - a.y;
-  let trans = Math.hypot(dx, dy);
-  let rot1 = trans < 1e-9 ? 0 : wrapAngle(Math.atan2(dy, dx) - a.theta);
-  // Driving backwards: a small backward step would otherwise read as a half turn.
-  if (Math.abs(rot1) > Math.PI / 2) {
-    rot1 = wrapAngle(rot1 - Math.PI);
-    trans = -trans;
-  }
-  const rot2 = wrapAngle(b.theta - a.theta - rot1);
-  const at = Math.abs(trans);
-  const n1 = (rot1 + rng.gaussian(0, o.rot * (Math.abs(rot1) + at))) * (1 + o.biasBase);
-  const nt = (trans + rng.gaussian(0, o.trans * (at + Math.abs(rot1) + Math.abs(rot2)))) * (1 + o.biasRadius);
-  const n2 = (rot2 + rng.gaussian(0, o.rot * (Math.abs(rot2) + at))) * (1 + o.biasBase);
-  return { x: nt * Math.cos(n1), y: nt * Math.sin(n1), theta: wrapAngle(n1 + n2) };
+  const d = between(a, b);
+  const dist = Math.hypot(d.x, d.y);
+  const turn = d.theta;
+  const eTheta = rng.gaussian(0, o.rot * (Math.abs(turn) + dist));
+  const eDist = rng.gaussian(0, o.trans * (dist + Math.abs(turn) * MIN_TURN_LEVER_M));
+  const scale = dist > 0 ? ((dist + eDist) * (1 + o.biasRadius)) / dist : 0;
+  const turnOut = turn * (1 + o.biasBase) + eTheta;
+  // The robot drove while turning: the direction of travel carries half the heading error.
+  const tilt = (turnOut - turn) / 2;
+  const c = Math.cos(tilt), s = Math.sin(tilt);
+  const x = scale * d.x, y = scale * d.y;
+  return { x: c * x - s * y, y: s * x + c * y, theta: wrapAngle(turnOut) };
 }
+
+/** Turning on the spot still slips the wheels a little: as if driving this far per radian [m]. */
+const MIN_TURN_LEVER_M = 0.1;
 
 export class OdometryCorrupter {
   private readonly o: CorruptOptions;

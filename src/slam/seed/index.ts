@@ -1,21 +1,187 @@
-import type { Pose2 } from '../../core/pose.js';
-import type { SlamEngine, SlamMap, SlamUpdate } from '../../core/contracts.js';
-import type { Odometry, Scan } from '../../core/types.js';
+import { wrapAngle } from '../../core/angle.js';
+import { between, compose, type Pose2 } from '../../core/pose.js';
+import type { Segment } from '../../core/segment.js';
+import type { SlamEngine, SlamInfo, SlamMap, SlamUpdate } from '../../core/contracts.js';
+import type { OccupancyGrid, Odometry, Scan } from '../../core/types.js';
+import { extractFeatures, type FeatureTimings, type ScanFeatures } from '../features/extract.js';
+import type { Moments } from '../features/tls.js';
+import { PoseCorrector } from './correction.js';
+import { LineMap, type AssociationKind } from './line-map.js';
+import { resolveSeedParams, type SeedSlamParams } from './params.js';
+import { rasterizeLineMap, type Keyframe } from './rasterize.js';
+import { SegmentIndex } from './segment-index.js';
 
-// Placeholder until its issue lands; replaced by the real engine.
+export { DEFAULT_SEED_SLAM, resolveSeedParams, type SeedSlamParams } from './params.js';
+export { LineMap, DEFAULT_LINE_MAP, type MapSegment, type LineMapParams, type AssociationKind } from './line-map.js';
+
+/** Diagnostics of one seed-SLAM update (SlamUpdate.info). */
+export interface SeedSlamInfo extends SlamInfo {
+  /** The scan's features: clusters, IEPF splits, segments (robot frame), for thesis figs. 26–30. */
+  features: ScanFeatures;
+  /** Odometry prediction the correction started from (map frame). */
+  predicted: Pose2;
+  /** Correction applied to the prediction (map frame) [m, m, rad]. */
+  correction: { dx: number; dy: number; dtheta: number };
+  matched: number;
+  iterations: number;
+  association: Record<AssociationKind, number>;
+  timings: { clusteringMs: number; fitMs: number; correctionMs: number; associationMs: number };
+  mapSegments: number;
+}
+
+/** A rigid transform applied to point moments: the moments of the transformed points. */
+function transformMoments(m: Moments, p: Pose2): Moments {
+  const c = Math.cos(p.theta), s = Math.sin(p.theta), tx = p.x, ty = p.y;
+  const sx = c * m.sx - s * m.sy + m.n * tx;
+  const sy = s * m.sx + c * m.sy + m.n * ty;
+  // Rotated second moments, then the translation terms.
+  const rxx = c * c * m.sxx - 2 * c * s * m.sxy + s * s * m.syy;
+  const ryy = s * s * m.sxx + 2 * c * s * m.sxy + c * c * m.syy;
+  const rxy = c * s * (m.sxx - m.syy) + (c * c - s * s) * m.sxy;
+  const rsx = c * m.sx - s * m.sy, rsy = s * m.sx + c * m.sy;
+  return {
+    n: m.n,
+    sx,
+    sy,
+    sxx: rxx + 2 * tx * rsx + m.n * tx * tx,
+    syy: ryy + 2 * ty * rsy + m.n * ty * ty,
+    sxy: rxy + tx * rsy + ty * rsx + m.n * tx * ty,
+  };
+}
+
+/**
+ * The thesis's SLAM (ch. 6): line features per scan, a segment map grown by association, and
+ * the pose corrected against the map by Newton–Raphson least squares from the odometry
+ * prediction. The map frame is the odometry frame of the first scan (thesis 4.2: the start pose
+ * is the origin). No loop closure: trajectory() is what update() returned.
+ */
 export class SeedSlam implements SlamEngine {
   readonly name = 'seed';
-  constructor(_options: Record<string, unknown> = {}) {}
-  get map(): SlamMap {
-    throw new Error('SeedSlam is not built yet');
+  readonly params: SeedSlamParams;
+  readonly lineMap: LineMap;
+  private readonly index: SegmentIndex;
+  private readonly corrector: PoseCorrector;
+  private indexVersion = -1;
+  private current: Pose2 = { x: 0, y: 0, theta: 0 };
+  private lastOdom: Pose2 | null = null;
+  private readonly poses: Pose2[] = [];
+  private readonly keyframes: Keyframe[] = [];
+  private gridCache: { version: number; grid: OccupancyGrid } | null = null;
+  private mapVersion = 0;
+  readonly map: SlamMap;
+
+  constructor(options: Record<string, unknown> = {}) {
+    this.params = resolveSeedParams(options);
+    this.lineMap = new LineMap(this.params.map);
+    this.index = new SegmentIndex(this.params.indexCellM, this.params.gateStartM);
+    this.corrector = new PoseCorrector(this.params);
+    const version = (): number => this.mapVersion;
+    this.map = {
+      lines: (): Segment[] => this.lineMap.lines(),
+      grid: (): OccupancyGrid => this.grid(),
+      get version(): number {
+        return version();
+      },
+    };
   }
-  update(_scan: Scan, _odometry: Odometry): SlamUpdate {
-    throw new Error('SeedSlam is not built yet');
-  }
+
   pose(): Pose2 {
-    throw new Error('SeedSlam is not built yet');
+    return { ...this.current };
   }
+
   trajectory(): Pose2[] {
-    return [];
+    return this.poses.map((p) => ({ ...p }));
+  }
+
+  update(scan: Scan, odometry: Odometry): SlamUpdate {
+    const t0 = performance.now();
+    const p = this.params;
+    const ft: FeatureTimings = { clusteringMs: 0, fitMs: 0 };
+    const features = extractFeatures(scan, p.features, ft);
+    let predicted: Pose2;
+    let motion = 0, turn = 0, heading = 0;
+    if (this.lastOdom === null) {
+      predicted = { ...odometry.pose };
+    } else {
+      const d = between(this.lastOdom, odometry.pose);
+      motion = Math.hypot(d.x, d.y);
+      turn = d.theta;
+      predicted = compose(this.current, d);
+      heading = this.current.theta + (motion > 1e-6 ? Math.atan2(d.y, d.x) : 0);
+    }
+    this.lastOdom = { ...odometry.pose };
+
+    const t1 = performance.now();
+    let pose = predicted;
+    let corrected = false;
+    let note: string | undefined;
+    let matched = 0, iterations = 0;
+    if (this.lineMap.segments.length === 0) {
+      note = this.poses.length === 0 ? 'first scan: map started at the odometry pose' : 'empty map: kept odometry';
+    } else if (features.segments.length === 0) {
+      note = 'no wall segments in this scan: kept odometry';
+    } else {
+      if (this.indexVersion !== this.lineMap.version) {
+        this.index.rebuild(this.lineMap.segments);
+        this.indexVersion = this.lineMap.version;
+      }
+      const r = this.corrector.correct(scan, features, this.index, predicted, motion, turn, heading);
+      pose = r.pose;
+      corrected = r.ok;
+      note = r.note;
+      matched = r.matched;
+      iterations = r.iterations;
+    }
+    const t2 = performance.now();
+
+    // Map extension with the scan's segments placed by the (corrected) pose (thesis 6.3).
+    const association: Record<AssociationKind, number> = { extended: 0, 'added-disjoint': 0, 'added-new': 0 };
+    const c = Math.cos(pose.theta), s = Math.sin(pose.theta);
+    for (const seg of features.segments) {
+      const x1 = pose.x + c * seg.x1 - s * seg.y1, y1 = pose.y + s * seg.x1 + c * seg.y1;
+      const x2 = pose.x + c * seg.x2 - s * seg.y2, y2 = pose.y + s * seg.x2 + c * seg.y2;
+      const rho = Math.cos(seg.theta + pose.theta) * x1 + Math.sin(seg.theta + pose.theta) * y1;
+      const nf = rho < 0 ? { theta: wrapAngle(seg.theta + pose.theta + Math.PI), rho: -rho } : { theta: wrapAngle(seg.theta + pose.theta), rho };
+      const res = this.lineMap.associate({ ...nf, x1, y1, x2, y2, moments: transformMoments(seg.moments, pose) });
+      association[res.kind]++;
+    }
+    if (features.segments.length) this.mapVersion++;
+    const t3 = performance.now();
+
+    this.current = pose;
+    this.poses.push({ ...pose });
+    this.maybeKeyframe(scan, pose);
+    const info: SeedSlamInfo = {
+      corrected,
+      elapsedMs: performance.now() - t0,
+      features,
+      predicted,
+      correction: { dx: pose.x - predicted.x, dy: pose.y - predicted.y, dtheta: wrapAngle(pose.theta - predicted.theta) },
+      matched,
+      iterations,
+      association,
+      timings: { clusteringMs: ft.clusteringMs, fitMs: ft.fitMs, correctionMs: t2 - t1, associationMs: t3 - t2 },
+      mapSegments: this.lineMap.segments.length,
+    };
+    if (note !== undefined) info.note = note;
+    return { pose: { ...pose }, map: this.map, info };
+  }
+
+  private maybeKeyframe(scan: Scan, pose: Pose2): void {
+    if (!this.params.gridFreeSpace) return;
+    const last = this.keyframes[this.keyframes.length - 1];
+    if (last) {
+      const d = Math.hypot(pose.x - last.pose.x, pose.y - last.pose.y);
+      if (d < this.params.keyframeDistanceM && Math.abs(wrapAngle(pose.theta - last.pose.theta)) < this.params.keyframeAngleRad) return;
+    }
+    this.keyframes.push({ pose: { ...pose }, angleMin: scan.angleMin, angleIncrement: scan.angleIncrement, ranges: scan.ranges.slice() });
+  }
+
+  /** The line map rasterised (cached per map version). */
+  grid(): OccupancyGrid {
+    if (this.gridCache && this.gridCache.version === this.mapVersion) return this.gridCache.grid;
+    const grid = rasterizeLineMap(this.lineMap.segments, this.keyframes, this.params.gridResolutionM, this.params.features.maxRangeM);
+    this.gridCache = { version: this.mapVersion, grid };
+    return grid;
   }
 }
