@@ -10,6 +10,8 @@ import type { FrozenGrid } from './submap.js';
 import { BYTE_TO_MATCH_PROB } from './submap.js';
 
 export const BNB_DEPTH = 7;
+/** Range [m] used to size the angular step (farther points may move more than a cell). */
+const MAX_STEP_RANGE = 8;
 const PAD = (1 << (BNB_DEPTH - 1)) - 1;
 
 export class Precomputation {
@@ -103,6 +105,8 @@ export function branchAndBound(
   if (n === 0 || pc.width === 0) return null;
   let maxR = 0;
   for (let k = 0; k < n; k++) maxR = Math.max(maxR, Math.hypot(pts[2 * k]!, pts[2 * k + 1]!));
+  // Few far points should not force a tiny angular step: Gauss-Newton refines the angle anyway.
+  maxR = Math.min(maxR, MAX_STEP_RANGE);
   const res = pc.resolution;
   // Angular step so the farthest point moves at most one cell (Cartographer).
   const dTheta = maxR > res ? Math.acos(Math.max(-1, 1 - (res * res) / (2 * maxR * maxR))) : angularWindow;

@@ -13,6 +13,13 @@ export interface GaussNewtonResult {
   /** Mean interpolated map value at the matched points (0..1). */
   score: number;
   /**
+   * The same mean over only the points that land on observed cells: a scan looking into
+   * new space is not a bad match, a scan whose points sit in known free space is.
+   */
+  knownScore: number;
+  /** Fraction of the points that land on observed cells. */
+  overlap: number;
+  /**
    * (1/N) JᵀJ of the map term at the result, row-major 3×3: how well the map pins each
    * direction. Its translation block's smallest eigenvalue is small in a corridor.
    */
@@ -119,15 +126,37 @@ export function gaussNewtonMatch(
       break;
     }
   }
-  let sum = 0;
+  const q = qualityAt(g, pts, x, y, th);
+  return { pose: { x, y, theta: wrapPi(th) }, score: q.score, knownScore: q.knownScore, overlap: q.overlap, information: info, iterations: it };
+}
+
+const UNKNOWN_F32 = (v: number): number => Math.fround(v);
+
+/** Match quality of the points at a pose: mean value, mean over observed cells, and overlap. */
+export function qualityAt(g: MatchGrid, pts: Float64Array, x: number, y: number, th: number): { score: number; knownScore: number; overlap: number } {
+  const n = pts.length >> 1;
   const c = Math.cos(th);
   const s = Math.sin(th);
+  const unknown = UNKNOWN_F32(g.outside);
+  const inv = 1 / g.resolution;
+  let sum = 0;
+  let known = 0;
+  let knownSum = 0;
   for (let k = 0; k < n; k++) {
     const px = pts[2 * k]!;
     const py = pts[2 * k + 1]!;
-    sum += sampleBilinear(g, x + c * px - s * py, y + s * px + c * py, tmp);
+    const wx = x + c * px - s * py;
+    const wy = y + s * px + c * py;
+    const m = sampleBilinear(g, wx, wy, tmp);
+    sum += m;
+    const ix = Math.floor((wx - g.originX) * inv);
+    const iy = Math.floor((wy - g.originY) * inv);
+    if (ix >= 0 && iy >= 0 && ix < g.width && iy < g.height && g.values[iy * g.width + ix] !== unknown) {
+      known++;
+      knownSum += m;
+    }
   }
-  return { pose: { x, y, theta: wrapPi(th) }, score: n > 0 ? sum / n : 0, information: info, iterations: it };
+  return { score: n > 0 ? sum / n : 0, knownScore: known > 0 ? knownSum / known : 0, overlap: n > 0 ? known / n : 0 };
 }
 
 function wrapPi(a: number): number {

@@ -32,11 +32,25 @@ import { frozenField, Submap } from './submap.js';
 /** Points used by the coarse correlative search (it only has to find the basin). */
 const CORRELATIVE_POINTS = 90;
 /** Points used by branch-and-bound loop search. */
-const CLOSURE_POINTS = 160;
+const CLOSURE_POINTS = 80;
+/**
+ * Branch and bound starts from this share of the refined prediction's score: it then only
+ * explores poses that could beat it (the two scores differ slightly: nearest vs bilinear).
+ */
+const BNB_BOUND_SHARE = 0.95;
 /** Submaps whose matcher caches stay in memory (LRU). */
 const CACHE_SUBMAPS = 24;
+/** Shortest time span [s] over which odometry speed is judged for jumps. */
+const JUMP_MIN_DT = 0.2;
 /** Relocalisation after a jump or when lost: half-window [m]. */
 const RELOCALIZE_LINEAR = 2;
+
+interface MatchResult {
+  pose: Pose2;
+  /** Mean probability over the points on observed cells. */
+  score: number;
+  overlap: number;
+}
 
 interface NodeData {
   local: Pose2;
@@ -52,6 +66,8 @@ interface NodeData {
 
 export interface GridSlamInfo extends SlamInfo {
   score: number;
+  /** Fraction of matched points that fell on observed cells. */
+  overlap: number;
   mode: 'odometry' | 'scan-only';
   nodeAdded: boolean;
   nodes: number;
@@ -116,6 +132,8 @@ export class GridSlam implements SlamEngine {
   private rejectedClosures = 0;
   private readonly cacheOrder: Submap[] = [];
   private closureCursor = 0;
+  /** Graph adjacency for uncertainty (graph distance) estimates: [neighbour, edge length m]. */
+  private readonly adjacency: [number, number][][] = [];
 
   constructor(options: Partial<GridSlamParams> | Record<string, unknown> = {}) {
     this.params = resolveGridSlamParams(options as Record<string, unknown>);
@@ -132,6 +150,7 @@ export class GridSlam implements SlamEngine {
       corrected: false,
       elapsedMs: 0,
       score: 0,
+      overlap: 0,
       mode: 'odometry',
       nodeAdded: false,
       nodes: 0,
@@ -158,7 +177,9 @@ export class GridSlam implements SlamEngine {
     if (useOdom && this.lastOdom && odomPose) {
       delta = between(this.lastOdom, odomPose);
       const d = Math.hypot(delta.x, delta.y);
-      const fast = dt > 0 && (d / dt > P.jumpSpeed || Math.abs(delta.theta) / dt > P.jumpAngularSpeed);
+      // Stamps of key-framed logs can be 10 ms apart for a whole step: judge speed over ≥ 0.2 s.
+      const span = Math.max(dt, JUMP_MIN_DT);
+      const fast = dt >= 0 && (d / span > P.jumpSpeed || Math.abs(delta.theta) / span > P.jumpAngularSpeed);
       if (d > P.jumpDistance || fast) {
         jumped = true;
         warnings.push(`odometry jump detected (${d.toFixed(2)} m, ${((delta.theta * 180) / Math.PI).toFixed(0)}° in ${dt.toFixed(2)} s): robot picked up or wheels slipped; re-localising`);
@@ -202,7 +223,7 @@ export class GridSlam implements SlamEngine {
     // ── match against the older active submap ──
     const tm = performance.now();
     const target = this.active[0]!;
-    let result: { pose: Pose2; score: number } | null = null;
+    let result: MatchResult | null = null;
     if (jumped || this.lost) {
       const centres = jumped && delta ? [compose(this.local, delta), this.local] : [predicted];
       for (const c of centres) {
@@ -213,12 +234,17 @@ export class GridSlam implements SlamEngine {
     } else {
       const lin = useOdom ? P.searchLinear : P.searchLinearNoOdom;
       const ang = useOdom ? P.searchAngular : P.searchAngularNoOdom;
-      result = this.matchLocal(target, prep, predicted, lin, ang);
+      const wT = useOdom ? P.priorTranslationWeight : P.priorTranslationWeightNoOdom;
+      const wR = useOdom ? P.priorRotationWeight : P.priorRotationWeightNoOdom;
+      result = this.matchLocal(target, prep, predicted, lin, ang, wT, wR);
     }
     info.matchMs = performance.now() - tm;
     info.score = result ? result.score : 0;
+    info.overlap = result ? result.overlap : 0;
+    const littleOverlap = result !== null && result.overlap < P.minOverlap;
+    if (littleOverlap) notes.push(`little overlap with the map (${(result!.overlap * 100).toFixed(0)} % of points): trusting the prediction more`);
 
-    if (!result || result.score < P.minMatchScore) {
+    if (!result || (!littleOverlap && result.score < P.minMatchScore)) {
       // A bad match is not written into the map; keep the prediction.
       this.failures++;
       info.corrected = false;
@@ -364,7 +390,7 @@ export class GridSlam implements SlamEngine {
     this.graph.addNode(global);
     if (prev !== null) {
       const sameSegment = this.nodes[prev]!.segment === this.segment;
-      this.graph.addEdge({
+      const edge = this.graph.addEdge({
         from: prev,
         to: id,
         z: between(this.nodes[prev]!.local, local),
@@ -373,6 +399,7 @@ export class GridSlam implements SlamEngine {
         huber: 0,
         kind: sameSegment ? 'odom' : 'weak',
       });
+      this.link(edge);
     }
     const node: NodeData = {
       local: { ...local },
@@ -430,7 +457,7 @@ export class GridSlam implements SlamEngine {
   }
 
   /** Coarse correlative search, then Gauss-Newton on the coarse and the fine grid. */
-  private matchLocal(target: Submap | undefined, prep: PreparedScan, predicted: Pose2, lin: number, ang: number): { pose: Pose2; score: number } | null {
+  private matchLocal(target: Submap | undefined, prep: PreparedScan, predicted: Pose2, lin: number, ang: number, wT: number, wR: number): MatchResult | null {
     if (!target || !target.grid || prep.match.length < 6) return null;
     const P = this.params;
     const g = target.grid;
@@ -449,14 +476,15 @@ export class GridSlam implements SlamEngine {
     let rMax = 0;
     for (let k = 0; k < few.length; k += 2) rMax = Math.max(rMax, Math.hypot(few[k]!, few[k + 1]!));
     const angStep = Math.min((2 * Math.PI) / 180, Math.max((0.5 * Math.PI) / 180, coarse.resolution / Math.max(1, Math.min(rMax, 8))));
-    const cs = correlativeSearch(coarse, few, predicted, lin, ang, 2 * g.resolution, angStep);
-    const gc = gaussNewtonMatch(coarse, pts, cs.pose, cs.pose, P.priorTranslationWeight, P.priorRotationWeight, P.gaussNewtonIterations);
-    const gf = gaussNewtonMatch(fine, pts, gc.pose, cs.pose, P.priorTranslationWeight, P.priorRotationWeight, P.gaussNewtonIterations);
-    return { pose: gf.pose, score: gf.score };
+    const cs = correlativeSearch(coarse, few, predicted, lin, ang, 2 * g.resolution, angStep, P.correlativeTieBreak);
+    // Priors pull toward the prediction: where the map is ambiguous (a corridor's axis) odometry decides.
+    const gc = gaussNewtonMatch(coarse, pts, cs.pose, predicted, wT, wR, P.gaussNewtonIterations);
+    const gf = gaussNewtonMatch(fine, pts, gc.pose, predicted, wT, wR, P.gaussNewtonIterations);
+    return { pose: gf.pose, score: gf.knownScore, overlap: gf.overlap };
   }
 
   /** Wide search (branch and bound) around `centre` in the target submap, for jumps and when lost. */
-  private relocalize(target: Submap | undefined, prep: PreparedScan, centre: Pose2): { pose: Pose2; score: number } | null {
+  private relocalize(target: Submap | undefined, prep: PreparedScan, centre: Pose2): MatchResult | null {
     if (!target || !target.grid || prep.match.length < 6) return null;
     const P = this.params;
     const bytes = target.bytes();
@@ -468,7 +496,7 @@ export class GridSlam implements SlamEngine {
     const fine: MatchGrid = { resolution: g.resolution, originX: g.originX, originY: g.originY, width: g.width, height: g.height, values: g.prob, outside: UNKNOWN_MATCH_PROB };
     const gf = gaussNewtonMatch(fine, prep.match, hit.pose, hit.pose, P.priorTranslationWeight, P.priorRotationWeight, P.gaussNewtonIterations);
     if (gf.score < P.closureMinScore) return null;
-    return { pose: gf.pose, score: gf.score };
+    return { pose: gf.pose, score: gf.knownScore, overlap: gf.overlap };
   }
 
   private cacheFor(s: Submap): NonNullable<Submap['cache']> {
@@ -516,20 +544,87 @@ export class GridSlam implements SlamEngine {
       const s = candidates[1 + this.closureCursor]!.s;
       if (!tries.includes(s)) tries.push(s);
     }
-    for (const s of tries) this.tryClosure(nodeId, s);
+    // Uncertainty of the node relative to each submap grows with the graph distance between them
+    // (loop edges are shortcuts): a small window right after a closure, a wide one after a long loop.
+    const maxDist = Math.max(
+      (P.closureWindowMax - P.closureWindowBase) / Math.max(1e-9, P.closureWindowPerMetre),
+      (P.closureAngularWindow - P.closureAngularBase) / Math.max(1e-9, P.closureAngularPerMetre),
+    );
+    const dist = this.graphDistances(nodeId, maxDist);
+    for (const s of tries) {
+      let d = Infinity;
+      for (const m of s.nodes) d = Math.min(d, dist.get(m) ?? Infinity);
+      this.tryClosure(nodeId, s, d);
+    }
   }
 
-  private tryClosure(nodeId: number, s: Submap): boolean {
+  /** Dijkstra over enabled edges, edge length = measured translation [m]; nodes farther than maxDist are left out. */
+  private graphDistances(source: number, maxDist: number): Map<number, number> {
+    const dist = new Map<number, number>([[source, 0]]);
+    const heap: [number, number][] = [[0, source]];
+    const pop = (): [number, number] => {
+      const top = heap[0]!;
+      const last = heap.pop()!;
+      if (heap.length > 0) {
+        heap[0] = last;
+        let i = 0;
+        for (;;) {
+          const l = 2 * i + 1;
+          if (l >= heap.length) break;
+          const m = l + 1 < heap.length && heap[l + 1]![0] < heap[l]![0] ? l + 1 : l;
+          if (heap[m]![0] >= heap[i]![0]) break;
+          [heap[i], heap[m]] = [heap[m]!, heap[i]!];
+          i = m;
+        }
+      }
+      return top;
+    };
+    const push = (e: [number, number]): void => {
+      heap.push(e);
+      let i = heap.length - 1;
+      while (i > 0) {
+        const p = (i - 1) >> 1;
+        if (heap[p]![0] <= heap[i]![0]) break;
+        [heap[i], heap[p]] = [heap[p]!, heap[i]!];
+        i = p;
+      }
+    };
+    while (heap.length > 0) {
+      const [d, v] = pop();
+      if (d > (dist.get(v) ?? Infinity)) continue;
+      for (const [w, len] of this.adjacency[v] ?? []) {
+        const nd = d + len;
+        if (nd <= maxDist && nd < (dist.get(w) ?? Infinity)) {
+          dist.set(w, nd);
+          push([nd, w]);
+        }
+      }
+    }
+    return dist;
+  }
+
+  private link(e: PoseEdge): void {
+    if (e.kind === 'weak') return;
+    const len = Math.hypot(e.z.x, e.z.y);
+    (this.adjacency[e.from] ??= []).push([e.to, len]);
+    (this.adjacency[e.to] ??= []).push([e.from, len]);
+  }
+
+  private tryClosure(nodeId: number, s: Submap, graphDistance: number): boolean {
     const P = this.params;
     const node = this.nodes[nodeId]!;
     const anchor = this.nodes[s.anchorNode]!;
     // Where the graph believes the node is, in the submap's frame.
     const predicted = compose(anchor.local, between(this.graph.poses[s.anchorNode]!, this.graph.poses[nodeId]!));
     const sameSegment = anchor.segment === node.segment;
-    const travelled = Math.abs(node.path - anchor.path);
-    const window = sameSegment ? Math.min(P.closureWindowMax, P.closureWindowBase + P.closureWindowPerMetre * travelled) : P.closureWindowMax;
+    const travelled = graphDistance;
+    const window = sameSegment && Number.isFinite(travelled) ? Math.min(P.closureWindowMax, P.closureWindowBase + P.closureWindowPerMetre * travelled) : P.closureWindowMax;
+    const angWindow = sameSegment && Number.isFinite(travelled) ? Math.min(P.closureAngularWindow, P.closureAngularBase + P.closureAngularPerMetre * travelled) : P.closureAngularWindow;
     const { precomp, field } = this.cacheFor(s);
-    const hit = branchAndBound(precomp, node.points, predicted, window, P.closureAngularWindow, P.closureMinScore);
+    // Refining the prediction first gives branch and bound a good bound to prune with.
+    const g0 = gaussNewtonMatch(field, node.points, predicted, predicted, P.priorTranslationWeight, P.priorRotationWeight, P.gaussNewtonIterations);
+    const bound = Math.max(P.closureMinScore, g0.score * BNB_BOUND_SHARE);
+    const hit = branchAndBound(precomp, node.points, predicted, window, angWindow, bound) ?? (g0.score >= P.closureMinScore ? { pose: g0.pose, score: g0.score } : null);
     if (!hit) return false;
     const gn = gaussNewtonMatch(field, node.points, hit.pose, hit.pose, P.priorTranslationWeight, P.priorRotationWeight, P.gaussNewtonIterations);
     if (gn.score < P.closureMinScore) {
@@ -543,14 +638,14 @@ export class GridSlam implements SlamEngine {
     }
     // Unique? A second peak elsewhere (identical rooms, periodic doors) makes it a guess.
     const ex = P.closureExclusion;
-    const second = branchAndBound(precomp, node.points, predicted, window, P.closureAngularWindow, hit.score * P.closureAmbiguityRatio, (x, y) =>
+    const second = branchAndBound(precomp, node.points, predicted, window, angWindow, gn.score * P.closureAmbiguityRatio, (x, y) =>
       Math.hypot(x - hit.pose.x, y - hit.pose.y) < ex,
     );
     if (second) {
       this.rejectedClosures++;
       return false;
     }
-    this.graph.addEdge({
+    const loop = this.graph.addEdge({
       from: s.anchorNode,
       to: nodeId,
       z: between(anchor.local, gn.pose),
@@ -559,6 +654,7 @@ export class GridSlam implements SlamEngine {
       huber: P.huberDelta,
       kind: 'loop',
     });
+    this.link(loop);
     this.pendingClosures++;
     this.loopClosures++;
     return true;

@@ -32,11 +32,21 @@ export interface GridSlamParams {
   searchAngularNoOdom: number;
   /** Gauss-Newton iterations per level (coarse, fine). */
   gaussNewtonIterations: number;
-  /** Prior weights pulling Gauss-Newton toward the correlative result (per point, squared-metre units). */
+  /**
+   * Prior weights pulling Gauss-Newton toward the predicted pose, in units of the mean squared
+   * map residual per m² / rad² (the map term's own curvature is ~10–100 where walls pin it).
+   */
   priorTranslationWeight: number;
   priorRotationWeight: number;
+  /** The same without odometry (constant velocity is a weaker guess). */
+  priorTranslationWeightNoOdom: number;
+  priorRotationWeightNoOdom: number;
+  /** Correlative score handicap per window-width of offset from the prediction (breaks ties toward it). */
+  correlativeTieBreak: number;
   /** Below this mean map probability at the matched points a scan is rejected (not inserted). */
   minMatchScore: number;
+  /** Below this fraction of points on observed cells the match is not judged (new space): the scan is kept. */
+  minOverlap: number;
   /** After this many rejected scans in a row the engine considers itself lost and re-localises. */
   lostAfter: number;
 
@@ -66,6 +76,9 @@ export interface GridSlamParams {
   closureWindowPerMetre: number;
   closureWindowMax: number;
   closureAngularWindow: number;
+  /** Loop search angular half-window: base plus per metre of path, capped by closureAngularWindow [rad], [rad/m]. */
+  closureAngularBase: number;
+  closureAngularPerMetre: number;
   /** Minimum branch-and-bound score (mean probability) of a loop closure. */
   closureMinScore: number;
   /** A second peak this close to the best one (ratio) farther than closureExclusion makes the match ambiguous. */
@@ -114,10 +127,16 @@ export const DEFAULT_GRID_SLAM_PARAMS: Readonly<GridSlamParams> = Object.freeze(
   searchLinearNoOdom: 0.4,
   searchAngularNoOdom: (40 * Math.PI) / 180,
   gaussNewtonIterations: 8,
-  priorTranslationWeight: 0.05,
-  priorRotationWeight: 0.05,
-  // Cells a scan hits average p≈0.7 when it matches; 0.3 means most points land in free/unknown space.
-  minMatchScore: 0.3,
+  // Odometry drifts ~5 % of a step: a weak pull that decides only where the map cannot.
+  priorTranslationWeight: 0.5,
+  priorRotationWeight: 2,
+  priorTranslationWeightNoOdom: 0.2,
+  priorRotationWeightNoOdom: 0.05,
+  correlativeTieBreak: 0.03,
+  // Over observed cells a matching scan averages p≈0.6–0.8; below 0.35 most points sit in known free space.
+  minMatchScore: 0.35,
+  // A scan with less than a quarter of its points on seen cells is exploring, not failing.
+  minOverlap: 0.25,
   lostAfter: 3,
 
   // Cartographer's motion filter (0.2 m, 1°, 5 s) with a finer distance for small rooms.
@@ -139,6 +158,9 @@ export const DEFAULT_GRID_SLAM_PARAMS: Readonly<GridSlamParams> = Object.freeze(
   closureWindowPerMetre: 0.05,
   closureWindowMax: 4,
   closureAngularWindow: (25 * Math.PI) / 180,
+  // Heading drift of scan matching: a few degrees, growing slowly with distance.
+  closureAngularBase: (5 * Math.PI) / 180,
+  closureAngularPerMetre: (0.3 * Math.PI) / 180,
   // A wrong closure is worse than none: demand most points on occupied cells.
   closureMinScore: 0.6,
   closureAmbiguityRatio: 0.95,

@@ -189,9 +189,11 @@ export class PoseGraph {
       }
       const next = this.cost();
       if (next <= current) {
+        const gain = (current - next) / Math.max(1e-12, current);
         current = next;
         lambda = Math.max(1e-9, lambda / 10);
-        if (maxStep < 1e-6) {
+        // Converged: steps below 0.1 mm / 0.01° or the cost no longer moves.
+        if (maxStep < 1e-4 || gain < 1e-4) {
           it++;
           break;
         }

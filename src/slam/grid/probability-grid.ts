@@ -12,7 +12,7 @@
  */
 
 /** Probability the matcher reads for never-seen cells: like free space, so scans are not pulled into the unknown. */
-export const UNKNOWN_MATCH_PROB = 0.1;
+export const UNKNOWN_MATCH_PROB = 0.4;
 /** Coarse level block edge in cells (5 cm → 20 cm). */
 export const COARSE = 4;
 /** Growth granularity in cells; a multiple of COARSE so coarse blocks stay aligned. */
