@@ -2,6 +2,9 @@ import { describe, expect, it } from 'vitest';
 import fc from 'fast-check';
 import { scanToPoints, transformPoint, transformPointsInPlace, type Scan } from '../../src/core/index.js';
 
+/** Evenly spread reals (fc.double favours tiny magnitudes). */
+const real = (min: number, max: number) => fc.integer({ min: 0, max: 1_000_000 }).map((k) => min + ((max - min) * k) / 1_000_000);
+
 describe('scanToPoints', () => {
   it('turns valid beams into robot-frame points and skips missing returns', () => {
     const scan: Scan = {
@@ -25,8 +28,8 @@ describe('transformPointsInPlace', () => {
   it('matches transformPoint on every packed point, in place or into another array', () => {
     fc.assert(
       fc.property(
-        fc.record({ x: fc.double({ min: -50, max: 50, noNaN: true }), y: fc.double({ min: -50, max: 50, noNaN: true }), theta: fc.double({ min: -7, max: 7, noNaN: true }) }),
-        fc.array(fc.double({ min: -20, max: 20, noNaN: true }), { minLength: 2, maxLength: 40 }).map((a) => Float64Array.from(a.length % 2 ? a.slice(1) : a)),
+        fc.record({ x: real(-50, 50), y: real(-50, 50), theta: real(-7, 7) }),
+        fc.array(real(-20, 20), { minLength: 2, maxLength: 40 }).map((a) => Float64Array.from(a.length % 2 ? a.slice(1) : a)),
         (pose, xy) => {
           const copy = Float64Array.from(xy);
           const out = new Float64Array(xy.length);

@@ -1,3 +1,4 @@
+import fc from 'fast-check';
 import { parseSceneOrThrow } from '../../src/io/scene/parse.js';
 import type { Scene } from '../../src/io/scene/types.js';
 
@@ -22,4 +23,12 @@ export function testScene(walls: Wall[], extra: Record<string, unknown> = {}): S
     noise: { lidar: { model: 'none' }, odometry: { model: 'none' } },
     ...extra,
   });
+}
+
+/**
+ * A real number spread evenly over [min, max] (10⁶ steps). fc.double draws uniformly over
+ * float bit patterns, so ~90 % of its values are tiny (|x| < 1e-3): useless for geometry.
+ */
+export function real(min: number, max: number): fc.Arbitrary<number> {
+  return fc.integer({ min: 0, max: 1_000_000 }).map((k) => min + ((max - min) * k) / 1_000_000);
 }

@@ -12,6 +12,7 @@ import {
 } from '../../src/sim/kinematics.js';
 import { angleDiff } from '../../src/core/angle.js';
 import type { Pose2 } from '../../src/core/pose.js';
+import { real } from './helpers.js';
 
 const L = 0.2;
 
@@ -55,12 +56,12 @@ describe('differential drive kinematics', () => {
   it("the thesis's own form (forward = its y axis) equals our REP-103 Euler step after the frame change", () => {
     fc.assert(
       fc.property(
-        fc.double({ min: -5, max: 5, noNaN: true }),
-        fc.double({ min: -5, max: 5, noNaN: true }),
-        fc.double({ min: -Math.PI, max: Math.PI, noNaN: true }),
-        fc.double({ min: -0.3, max: 0.3, noNaN: true }),
-        fc.double({ min: -0.3, max: 0.3, noNaN: true }),
-        fc.double({ min: 0.001, max: 0.5, noNaN: true }),
+        real(-5, 5),
+        real(-5, 5),
+        real(-Math.PI, Math.PI),
+        real(-0.3, 0.3),
+        real(-0.3, 0.3),
+        real(0.001, 0.5),
         (x, y, th, vl, vr, dt) => {
           const ours: Pose2 = { x, y, theta: th };
           const t = thesisStep(toThesisFrame(ours), vl, vr, L, dt);

@@ -14,7 +14,8 @@ describe('the body never overlaps a wall', () => {
     fc.assert(
       fc.property(
         fc.integer({ min: 0, max: 2 }),
-        fc.array(fc.tuple(fc.double({ min: -1.5, max: 1.5, noNaN: true }), fc.double({ min: -1.5, max: 1.5, noNaN: true }), fc.integer({ min: 5, max: 150 })), {
+        // Speeds in mm/s: fc.double favours tiny magnitudes, which would rarely reach a wall.
+        fc.array(fc.tuple(fc.integer({ min: -1500, max: 1500 }), fc.integer({ min: -1500, max: 1500 }), fc.integer({ min: 5, max: 150 })), {
           minLength: 1,
           maxLength: 12,
         }),
@@ -22,7 +23,7 @@ describe('the body never overlaps a wall', () => {
           const sim = new Simulator(scenes[k]!, { physicsHz: 50 });
           const r = sim.robot.bodyRadius;
           for (const [left, right, ticks] of cmds) {
-            sim.setWheels({ left, right });
+            sim.setWheels({ left: left / 1000, right: right / 1000 });
             for (let i = 0; i < ticks; i++) {
               sim.step();
               const p = sim.truePose;

@@ -2,10 +2,11 @@ import { describe, expect, it } from 'vitest';
 import fc from 'fast-check';
 import { World } from '../../src/sim/world.js';
 import { pointSegmentDistance, raySegmentDistance } from '../../src/core/segment.js';
+import { real } from './helpers.js';
 
 type Wall = [number, number, number, number];
 
-const coord = fc.double({ min: -6, max: 6, noNaN: true });
+const coord = real(-6, 6);
 const wallArb = fc
   .tuple(coord, coord, coord, coord)
   .filter(([a, b, c, d]) => Math.hypot(c - a, d - b) > 1e-3) as fc.Arbitrary<Wall>;
@@ -13,12 +14,12 @@ const wallArb = fc
 const worldArb = fc.array(
   fc.oneof(
     wallArb,
-    fc.tuple(coord, coord, fc.double({ min: 0.1, max: 5, noNaN: true })).map(([x, y, l]) => [x, y, x + l, y] as Wall),
-    fc.tuple(coord, coord, fc.double({ min: 0.1, max: 5, noNaN: true })).map(([x, y, l]) => [x, y, x, y + l] as Wall),
+    fc.tuple(coord, coord, real(0.1, 5)).map(([x, y, l]) => [x, y, x + l, y] as Wall),
+    fc.tuple(coord, coord, real(0.1, 5)).map(([x, y, l]) => [x, y, x, y + l] as Wall),
   ),
   { minLength: 1, maxLength: 80 },
 );
-const cellArb = fc.oneof(fc.constant(undefined), fc.double({ min: 0.1, max: 3, noNaN: true }));
+const cellArb = fc.oneof(fc.constant(undefined), real(0.1, 3));
 
 function bruteRay(walls: Wall[], ox: number, oy: number, a: number, maxRange: number): number {
   const dx = Math.cos(a);
@@ -36,20 +37,24 @@ function bruteNearest(walls: Wall[], x: number, y: number): number {
 
 describe('World ray casting', () => {
   it('agrees with brute force over every wall on random worlds', () => {
+    let hits = 0;
+    let cast = 0;
     fc.assert(
       fc.property(
         worldArb,
         cellArb,
-        fc.array(fc.tuple(fc.double({ min: -8, max: 8, noNaN: true }), fc.double({ min: -8, max: 8, noNaN: true }), fc.double({ min: -4, max: 4, noNaN: true })), {
+        fc.array(fc.tuple(real(-8, 8), real(-8, 8), real(-4, 4)), {
           minLength: 1,
           maxLength: 20,
         }),
-        fc.double({ min: 0.5, max: 30, noNaN: true }),
+        real(0.5, 30),
         (walls, cellSize, rays, maxRange) => {
           const world = new World(walls, { cellSize });
           for (const [ox, oy, a] of rays) {
             const got = world.castRay(ox, oy, a, maxRange);
             const want = bruteRay(walls, ox, oy, a, maxRange);
+            cast++;
+            if (want < Infinity) hits++;
             if (want === Infinity) expect(got).toBe(Infinity);
             else expect(Math.abs(got - want)).toBeLessThan(1e-9 * Math.max(1, want));
           }
@@ -57,6 +62,9 @@ describe('World ray casting', () => {
       ),
       { numRuns: 300 },
     );
+    // Both outcomes were exercised in earnest.
+    expect(hits / cast).toBeGreaterThan(0.15);
+    expect(hits / cast).toBeLessThan(0.95);
   });
 
   it('finds walls hit exactly at cell borders and grid corners', () => {
@@ -105,7 +113,7 @@ describe('World proximity queries', () => {
       fc.property(
         worldArb,
         cellArb,
-        fc.array(fc.tuple(fc.double({ min: -9, max: 9, noNaN: true }), fc.double({ min: -9, max: 9, noNaN: true }), fc.double({ min: 0.01, max: 2, noNaN: true })), {
+        fc.array(fc.tuple(real(-9, 9), real(-9, 9), real(0.01, 2)), {
           minLength: 1,
           maxLength: 20,
         }),
@@ -128,16 +136,20 @@ describe('World proximity queries', () => {
   });
 
   it('sweeps a disc to the first contact, never past a wall', () => {
+    let contacts = 0;
+    let moves = 0;
     fc.assert(
       fc.property(
         worldArb,
-        fc.tuple(fc.double({ min: -7, max: 7, noNaN: true }), fc.double({ min: -7, max: 7, noNaN: true })),
-        fc.tuple(fc.double({ min: -3, max: 3, noNaN: true }), fc.double({ min: -3, max: 3, noNaN: true })),
-        fc.double({ min: 0.05, max: 0.5, noNaN: true }),
+        fc.tuple(real(-7, 7), real(-7, 7)),
+        fc.tuple(real(-3, 3), real(-3, 3)),
+        real(0.05, 0.5),
         (walls, [x0, y0], [mx, my], r) => {
           const world = new World(walls);
           fc.pre(bruteNearest(walls, x0, y0) > r + 1e-6);
           const s = world.sweepCircle(x0, y0, x0 + mx, y0 + my, r);
+          moves++;
+          if (s !== Infinity) contacts++;
           // Sample the move densely: before s the disc is clear; at s it touches.
           const end = s === Infinity ? 1 : s;
           for (let k = 0; k <= 200; k++) {
@@ -153,6 +165,8 @@ describe('World proximity queries', () => {
       ),
       { numRuns: 200 },
     );
+    expect(contacts / moves).toBeGreaterThan(0.1);
+    expect(contacts / moves).toBeLessThan(0.95);
   });
 
   it('lets a disc already touching a wall back away but not go deeper', () => {
