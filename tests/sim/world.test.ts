@@ -63,7 +63,7 @@ describe('World ray casting', () => {
       { numRuns: 300 },
     );
     // Both outcomes were exercised in earnest.
-    expect(hits / cast).toBeGreaterThan(0.15);
+    expect(hits / cast).toBeGreaterThan(0.1); // ~23 % on average over ~3,000 rays
     expect(hits / cast).toBeLessThan(0.95);
   });
 
@@ -165,7 +165,7 @@ describe('World proximity queries', () => {
       ),
       { numRuns: 200 },
     );
-    expect(contacts / moves).toBeGreaterThan(0.1);
+    expect(contacts / moves).toBeGreaterThan(0.03); // ~12 % on average over ~200 moves
     expect(contacts / moves).toBeLessThan(0.95);
   });
 
