@@ -1,7 +1,11 @@
 import { defineConfig } from 'vite';
 
+// RUMBO_NO_HMR=1: no hot reload (a dev server for e2e runs while others edit the same tree;
+// a reload in the middle of a test would restart the page).
+const noHmr = Boolean(process.env.RUMBO_NO_HMR);
+
 export default defineConfig({
-  server: { host: '127.0.0.1', port: 5173 },
+  server: { host: '127.0.0.1', port: 5173, ...(noHmr ? { hmr: false, watch: null } : {}) },
   worker: { format: 'es' },
   build: { target: 'es2022', sourcemap: true },
 });

@@ -332,7 +332,9 @@ export class App {
       this.lastPanelUpdate = now;
       this.metrics.update(this.run.metrics, this.canvasView.fps);
       this.chart.draw(this.run.times, this.run.errors);
-      const o = outcomeText(this.run.outcome, this.runningUi, this.started || (this.run.metrics?.scans ?? 0) > 0);
+      const o = this.replay
+        ? { kind: this.replayTimer ? 'running' : 'idle', text: `Log replay: ${this.replay.name}` }
+        : outcomeText(this.run.outcome, this.runningUi, this.started || (this.run.metrics?.scans ?? 0) > 0);
       const el = $('outcome');
       if (el.textContent !== o.text) el.textContent = o.text;
       el.dataset.kind = o.kind;
@@ -355,6 +357,7 @@ export class App {
       mapToWorld: this.mapToWorld(),
       selection: this.doc.selection,
       overlay: this.tools.overlay,
+      replay: this.replay !== null,
     };
   }
 

@@ -29,6 +29,8 @@ export interface DrawContext {
   mapToWorld: Pose2;
   selection: ReadonlySet<number>;
   overlay: EditorOverlay;
+  /** A log is replaying: there is no scene to edit (no start or goal to show). */
+  replay: boolean;
 }
 
 export type Layer2D = Layer<DrawContext>;

@@ -7,6 +7,7 @@ export const markersLayer: Layer2D = {
   defaultOn: true,
   draw(dc: DrawContext) {
     const { ctx, scene } = dc;
+    if (dc.replay) return;
     const start = dc.overlay.startPreview ?? scene.start;
     setWorldTransform(dc, start);
     const a = px(dc, 18);

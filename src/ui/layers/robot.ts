@@ -38,6 +38,6 @@ export const robotLayer: Layer2D = {
     const est = run.estPose ? compose(dc.mapToWorld, run.estPose) : null;
     if (run.truePose) drawRobotBody(dc, run.truePose, r, 'rgba(47, 158, 68, 0.25)', false);
     if (est) drawRobotBody(dc, est, r, run.truePose ? 'rgba(25, 113, 194, 0.12)' : 'rgba(25, 113, 194, 0.3)', !!run.truePose);
-    if (!run.truePose && !est) drawRobotBody(dc, dc.scene.start, r, 'rgba(11, 114, 133, 0.15)', true);
+    if (!run.truePose && !est && !dc.replay) drawRobotBody(dc, dc.scene.start, r, 'rgba(11, 114, 133, 0.15)', true);
   },
 };
