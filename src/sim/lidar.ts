@@ -9,6 +9,7 @@
  * - `realistic`: ρ = ρ_ideal + N(0, σ) with σ = sigmaRel·ρ_ideal + sigmaMin; each beam drops
  *   out (NaN) with probability `dropout` and returns max-range garbage with probability
  *   `maxRangeProb` (beyond rangeMax, so NaN after the range check, as the real LDS flags it).
+ * The noisy models report whole millimetres, like the real sensor.
  *
  * The real sensor spins while the robot moves: with `motionDistortion` the simulator casts
  * each beam from the pose at that beam's own time (see Simulator), and the scan, stamped at
@@ -22,6 +23,11 @@ import type { World } from './world.js';
 
 /** How far beyond rangeMax a spurious max-range return lands [m] (any value > rangeMax works). */
 const SPURIOUS_EXCESS = 0.5;
+/**
+ * Range resolution of the noisy models [m]: the XV-11/Roborock LDS reports whole
+ * millimetres (thesis 3.1). The `none` model stays exact (ideal geometry).
+ */
+export const DEFAULT_RANGE_RESOLUTION = 0.001;
 
 export class Lds {
   /** Ideal ranges of the last revolution (Infinity = nothing within rangeMax) [m]. */
@@ -102,6 +108,7 @@ export function applyLidarNoise(ideal: Float32Array, params: LidarParams, noise:
         break;
       }
     }
+    if (noise.model !== 'none') r = Math.round(r / DEFAULT_RANGE_RESOLUTION) * DEFAULT_RANGE_RESOLUTION;
     out[i] = r >= rangeMin && r <= rangeMax ? r : NaN;
   }
   return out;

@@ -74,6 +74,8 @@ describe('LDS model', () => {
       const lost = 1 - valid.length / out.length;
       expect(lost).toBeGreaterThan(0.04 - 0.006);
       expect(lost).toBeLessThan(0.04 + 0.006);
+      // Whole millimetres, like the real LDS.
+      expect(valid.every((r) => Math.abs(r * 1000 - Math.round(r * 1000)) < 1e-3)).toBe(true);
       const { mean, sd } = stats(valid.map((r) => r - rho));
       const sigma = 0.01 * rho + 0.002;
       expect(Math.abs(mean)).toBeLessThan(sigma / 20);
