@@ -39,6 +39,13 @@ export interface GridPlannerOptions {
   blockedLookahead: number;
   /** How long "no path" must persist, through map updates, before reporting unreachable [s]. */
   unreachableConfirm: number;
+  /**
+   * How long the goal may look blocked on the map (an obstacle on or next to it) before
+   * reporting unreachable [s]. Meanwhile the robot approaches the nearest open cell within
+   * goalApproachRadius: a map error near the goal often goes away when SLAM closes a loop.
+   */
+  goalBlockedConfirm: number;
+  goalApproachRadius: number;
   /** Turn rate while looking around with no path [rad/s]. */
   searchTurnRate: number;
 }
@@ -61,6 +68,8 @@ export const DEFAULT_GRID_PLANNER: Readonly<GridPlannerOptions> = Object.freeze(
   blockedLookahead: 1.2,
   // Three seconds of map updates (15 scans at 5 Hz) while turning on the spot to look.
   unreachableConfirm: 3,
+  goalBlockedConfirm: 15,
+  goalApproachRadius: 0.6,
   searchTurnRate: 0.8,
 });
 
@@ -75,8 +84,15 @@ export class GridPlanner implements Planner {
   private lastCmd: DriveCommand = { left: 0, right: 0 };
   private noPathSince: number | null = null;
   private noPathReason = '';
+  private noPathConfirm = 3;
+  /** The current path ends near, not at, a goal the map shows blocked. */
+  private approaching = false;
+  private lastGoalReason = '';
+  private goalBlockedSince: number | null = null;
   private replans = 0;
   private lastNote = '';
+  /** Work counters for benchmarks: time in map.grid() and in planning [ms], and plans made. */
+  readonly stats = { plans: 0, gridMs: 0, planMs: 0, cells: 0 };
 
   constructor(options: Partial<GridPlannerOptions> = {}) {
     this.options = { ...DEFAULT_GRID_PLANNER, ...options };
@@ -88,6 +104,8 @@ export class GridPlanner implements Planner {
     this.planVersion = -1;
     this.planTime = -Infinity;
     this.noPathSince = null;
+    this.approaching = false;
+    this.goalBlockedSince = null;
     this.lastCmd = { left: 0, right: 0 };
     this.lastTime = null;
   }
@@ -134,9 +152,18 @@ export class GridPlanner implements Planner {
     }
     if (why) this.plan(input, why);
 
+    if (this.path && this.approaching) {
+      const end = this.path[this.path.length - 1]!;
+      if (Math.hypot(end.x - pose.x, end.y - pose.y) <= o.goalTolerance) {
+        // As near as the map lets it: wait here, looking, for the map to clear or confirm.
+        this.path = null;
+        this.noPathReason = this.lastGoalReason;
+        this.noPathConfirm = o.goalBlockedConfirm;
+      }
+    }
     if (!this.path) {
       this.noPathSince ??= time;
-      if (time - this.noPathSince >= o.unreachableConfirm) {
+      if (time - this.noPathSince >= this.noPathConfirm) {
         return { kind: 'unreachable', why: `${this.noPathReason} for ${(time - this.noPathSince).toFixed(1)} s of map updates` };
       }
       // Look around: turning on the spot is always safe for a round robot and fills the map.
@@ -157,7 +184,12 @@ export class GridPlanner implements Planner {
   }
 
   private plan(input: PlannerInput, why: string): void {
+    const t0 = now();
     const grid = input.map.grid();
+    const t1 = now();
+    this.stats.gridMs += t1 - t0;
+    this.stats.plans++;
+    this.stats.cells += grid.width * grid.height;
     this.planVersion = input.map.version;
     this.planTime = input.time;
     this.replans++;
@@ -171,13 +203,27 @@ export class GridPlanner implements Planner {
         tight = true;
       }
     }
+    this.stats.planMs += now() - t1;
+    this.approaching = false;
+    if (!r.ok && r.code === 'goal-blocked') {
+      this.lastGoalReason = r.reason;
+      const near = planPath(grid, input.pose, input.goal, { ...this.query(false), goalSlack: this.options.goalApproachRadius });
+      if (near.ok) {
+        this.approaching = true;
+        // Keep the clock running from the first time the goal looked blocked.
+        this.goalBlockedSince ??= input.time;
+        if (input.time - this.goalBlockedSince < this.options.goalBlockedConfirm) r = near;
+      }
+    } else this.goalBlockedSince = null;
     if (r.ok) {
       this.path = r.path;
       this.segment = 0;
-      this.lastNote = `plan #${this.replans} (${why}): ${r.lengthM.toFixed(2)} m${tight ? ', tight margin' : ''}`;
+      this.lastNote = `plan #${this.replans} (${why}): ${r.lengthM.toFixed(2)} m${tight ? ', tight margin' : ''}${this.approaching ? `, approaching: ${this.lastGoalReason}` : ''}`;
     } else {
       this.path = null;
+      this.approaching = false;
       this.noPathReason = r.reason;
+      this.noPathConfirm = r.code === 'goal-blocked' ? Math.max(0, this.options.goalBlockedConfirm - (input.time - (this.goalBlockedSince ?? input.time))) : this.options.unreachableConfirm;
       this.lastNote = `plan #${this.replans} (${why}) failed: ${r.reason}`;
     }
   }
@@ -226,4 +272,8 @@ function pointSegDist(px: number, py: number, x1: number, y1: number, x2: number
   let t = l2 > 0 ? ((px - x1) * dx + (py - y1) * dy) / l2 : 0;
   t = t < 0 ? 0 : t > 1 ? 1 : t;
   return Math.hypot(px - (x1 + t * dx), py - (y1 + t * dy));
+}
+
+function now(): number {
+  return typeof performance !== 'undefined' ? performance.now() : Date.now();
 }

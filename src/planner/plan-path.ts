@@ -22,7 +22,7 @@ export interface PlanQuery {
 
 export type PlanResult =
   | { ok: true; path: Point2[]; lengthM: number; expanded: number; costMap: CostMap; goalMovedM: number }
-  | { ok: false; reason: string; expanded: number; costMap: CostMap };
+  | { ok: false; code: 'start-blocked' | 'goal-blocked' | 'no-path'; reason: string; expanded: number; costMap: CostMap };
 
 export function planPath(map: OccupancyGrid, start: Point2, goal: Point2, q: PlanQuery): PlanResult {
   const pg = toPlanningGrid(map, [start, goal], q.grid);
@@ -40,7 +40,7 @@ export function planPath(map: OccupancyGrid, start: Point2, goal: Point2, q: Pla
   let prefix: number[] = [si];
   if (!Number.isFinite(cost[si]!)) {
     const esc = nearestCell(W, H, si, (i) => Number.isFinite(cost[i]!), (i) => pg.state[i] !== OCCUPIED, Math.ceil(0.6 / res));
-    if (!esc) return { ok: false, reason: `the robot at ${fmt(start)} is boxed in by obstacles closer than its radius`, expanded: 0, costMap: cm };
+    if (!esc) return { ok: false, code: 'start-blocked', reason: `the robot at ${fmt(start)} is boxed in by obstacles closer than its radius`, expanded: 0, costMap: cm };
     prefix = esc;
   }
   let target = gi;
@@ -50,7 +50,7 @@ export function planPath(map: OccupancyGrid, start: Point2, goal: Point2, q: Pla
     const moved = nearestCell(W, H, gi, (i) => Number.isFinite(cost[i]!), () => true, slackSteps);
     if (!moved) {
       const why = pg.state[gi] === OCCUPIED ? 'lies on an obstacle' : `is closer than ${q.inflation.blockedRadius.toFixed(2)} m to an obstacle`;
-      return { ok: false, reason: `the goal ${fmt(goal)} ${why}`, expanded: 0, costMap: cm };
+      return { ok: false, code: 'goal-blocked', reason: `the goal ${fmt(goal)} ${why}`, expanded: 0, costMap: cm };
     }
     target = moved[moved.length - 1]!;
     goalMovedM = Math.hypot(((target % W) - (gi % W)) * res, (Math.floor(target / W) - Math.floor(gi / W)) * res);
@@ -60,6 +60,7 @@ export function planPath(map: OccupancyGrid, start: Point2, goal: Point2, q: Pla
   if (!r.path) {
     return {
       ok: false,
+      code: 'no-path',
       reason: `no path through free or unknown space from ${fmt(start)} to the goal ${fmt(goal)} (searched ${r.expanded} cells of ${res} m)`,
       expanded: r.expanded,
       costMap: cm,
