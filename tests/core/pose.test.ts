@@ -2,16 +2,14 @@ import { describe, expect, it } from 'vitest';
 import fc from 'fast-check';
 import { between, compose, inverse, transformPoint, inverseTransformPoint, wrapAngle, angleDiff } from '../../src/core/index.js';
 
-const poseArb = fc.record({
-  x: fc.double({ min: -100, max: 100, noNaN: true }),
-  y: fc.double({ min: -100, max: 100, noNaN: true }),
-  theta: fc.double({ min: -10, max: 10, noNaN: true }),
-});
+// fc.double concentrates its draws near zero; integers scaled into the range spread evenly.
+const real = (min: number, max: number) => fc.integer({ min: 0, max: 1_000_000 }).map((i) => min + ((max - min) * i) / 1_000_000);
+const poseArb = fc.record({ x: real(-100, 100), y: real(-100, 100), theta: real(-10, 10) });
 
 describe('wrapAngle', () => {
   it('maps any angle into [-π, π) keeping its direction', () => {
     fc.assert(
-      fc.property(fc.double({ min: -1e4, max: 1e4, noNaN: true }), (a) => {
+      fc.property(real(-1e4, 1e4), (a) => {
         const w = wrapAngle(a);
         expect(w).toBeGreaterThanOrEqual(-Math.PI);
         expect(w).toBeLessThan(Math.PI);
