@@ -11,7 +11,7 @@ function num(v: number): string {
   if (Number.isNaN(v)) return 'nan';
   if (v === Infinity) return 'inf';
   if (v === -Infinity) return '-inf';
-  return String(v);
+  return Object.is(v, -0) ? '-0' : String(v);
 }
 
 function f32(v: number): string {

@@ -45,14 +45,21 @@ async function* chunksOf(source: ByteSource): AsyncGenerator<Uint8Array> {
 export async function* maybeGunzip(source: ByteSource): AsyncGenerator<Uint8Array> {
   let gz: Gunzip | null = null;
   let out: Uint8Array[] = [];
-  let first = true;
-  for await (const chunk of chunksOf(source)) {
+  let head: Uint8Array | null = new Uint8Array(0); // bytes held until the magic can be checked
+  for await (const c of chunksOf(source)) {
+    let chunk = c;
     if (chunk.length === 0) continue;
-    if (first) {
-      first = false;
-      if (chunk.length >= 2 && chunk[0] === 0x1f && chunk[1] === 0x8b) {
-        gz = new Gunzip((data) => out.push(data));
+    if (head) {
+      const joined: Uint8Array = new Uint8Array(head.length + chunk.length);
+      joined.set(head, 0);
+      joined.set(chunk, head.length);
+      if (joined.length < 2) {
+        head = joined;
+        continue;
       }
+      head = null;
+      chunk = joined;
+      if (chunk[0] === 0x1f && chunk[1] === 0x8b) gz = new Gunzip((data) => out.push(data));
     }
     if (!gz) {
       yield chunk;
@@ -65,6 +72,7 @@ export async function* maybeGunzip(source: ByteSource): AsyncGenerator<Uint8Arra
       yield* ready;
     }
   }
+  if (head && head.length) yield head;
   if (gz) {
     gz.push(new Uint8Array(0), true);
     yield* out;
