@@ -76,7 +76,7 @@ describe('log corrupt', () => {
 
   it('moves ODOM lines with the drift interpolated between the surrounding scans', () => {
     const out = run({ trans: 0, rot: 0, biasRadius: 0.1, biasBase: 0 }, 1, true);
-    const lasers = out.filter((r) => r.type === 'FLASER') as Extract<CarmenRecord, { type: 'FLASER' }>[];
+    const lasers = out.filter((r) => r.type === 'FLASER') as Extract<CarmenRecord, { type: 'FLASER' | 'RLASER' }>[];
     const odoms = out.filter((r) => r.type === 'ODOM') as Extract<CarmenRecord, { type: 'ODOM' }>[];
     // On the first straight side, an ODOM halfway between scans i and i + 1 (in space and time)
     // stays halfway between the corrupted scans.

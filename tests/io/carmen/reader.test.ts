@@ -31,7 +31,7 @@ describe('CARMEN reader', () => {
   it('reads every kind of line', async () => {
     const recs = await parseCarmenText(LOG);
     expect(recs.map((r) => r.type)).toEqual(['COMMENT', 'PARAM', 'PARAM', 'ODOM', 'FLASER', 'RLASER', 'TRUEPOS', 'ROBOTLASER1', 'OTHER', 'OTHER']);
-    const f = recs[4] as Extract<CarmenRecord, { type: 'FLASER' }>;
+    const f = recs[4] as Extract<CarmenRecord, { type: 'FLASER' | 'RLASER' }>;
     expect(Array.from(f.ranges)).toEqual([1.5, 2.25, Math.fround(81.91), 3]);
     expect(f.laserPose).toEqual({ x: 0.1, y: 0.2, theta: 0.3 });
     expect([f.stamp, f.host, f.loggerStamp]).toEqual([12.5, 'host', 12.6]);
@@ -139,7 +139,7 @@ describe('CARMEN writer', () => {
 });
 
 describe('laser records as scans', () => {
-  const rec = (n: number) => parseCarmenLine(`FLASER ${n} ${Array(n).fill('2').join(' ')} 1 2 0.5 1 2 0.5 7 h 7`, 1) as Extract<CarmenRecord, { type: 'FLASER' }>;
+  const rec = (n: number) => parseCarmenLine(`FLASER ${n} ${Array(n).fill('2').join(' ')} 1 2 0.5 1 2 0.5 7 h 7`, 1) as Extract<CarmenRecord, { type: 'FLASER' | 'RLASER' }>;
   it('180 beams: 1° apart from −90°; 181 and 361: both ends included; 360: 0.5°', () => {
     expect(laserGeometry(rec(180))).toEqual({ angleMin: -Math.PI / 2, angleIncrement: Math.PI / 180 });
     expect(laserGeometry(rec(181))).toEqual({ angleMin: -Math.PI / 2, angleIncrement: Math.PI / 180 });
@@ -148,7 +148,7 @@ describe('laser records as scans', () => {
   });
 
   it('turns no-return ranges into NaN and uses the laser pose as odometry', () => {
-    const r = parseCarmenLine('FLASER 3 1.5 81.91 80 1 2 0.5 9 9 9 7 h 7', 1) as Extract<CarmenRecord, { type: 'FLASER' }>;
+    const r = parseCarmenLine('FLASER 3 1.5 81.91 80 1 2 0.5 9 9 9 7 h 7', 1) as Extract<CarmenRecord, { type: 'FLASER' | 'RLASER' }>;
     const { scan, odometry } = laserRecordToScan(r);
     expect(scan.ranges[0]).toBe(1.5);
     expect(Number.isNaN(scan.ranges[1]!)).toBe(true);
