@@ -2,7 +2,30 @@ import { describe, expect, it } from 'vitest';
 import type { Planner, PlannerInput, PlannerOutput } from '../../src/core/contracts.js';
 import { GridPlanner } from '../../src/planner/grid.js';
 import { Pilot } from '../../src/pilot/pilot.js';
+import type { SlamEngine, SlamMap } from '../../src/core/contracts.js';
+import type { Odometry, Scan } from '../../src/core/types.js';
 import { FakeRobot, OdometryMapper, rect, type Wall } from './doubles.js';
+
+/** A SLAM whose map never shows anything (all free): the wall exists only in the scans. */
+class BlindSlam implements SlamEngine {
+  readonly name = 'blind';
+  private p = { x: 0, y: 0, theta: 0 };
+  readonly map: SlamMap = {
+    lines: () => [],
+    grid: () => ({ resolution: 0.05, originX: -10, originY: -10, width: 400, height: 400, data: new Int8Array(400 * 400) }),
+    version: 1,
+  };
+  update(_scan: Scan, odometry: Odometry) {
+    this.p = { ...odometry.pose };
+    return { pose: { ...this.p }, map: this.map, info: { corrected: false, elapsedMs: 0 } };
+  }
+  pose() {
+    return { ...this.p };
+  }
+  trajectory() {
+    return [];
+  }
+}
 
 /** Drives straight ahead at top speed whatever it sees. */
 class Reckless implements Planner {
@@ -43,6 +66,20 @@ describe('Pilot closed loop (ground-truth-map SLAM double)', () => {
     const maxX = Math.max(...pilot.truths.map((p) => p.x));
     expect(maxX).toBeGreaterThan(3.3);
     expect(maxX).toBeLessThan(4 - 0.15);
+  });
+
+  it('the safety layer stops GridPlanner before a wall its map does not have', async () => {
+    const walls: Wall[] = [...rect(-1, -2, 6, 2), [3, -2, 3, 2]];
+    const robot = new FakeRobot(walls, { x: 0, y: 0, theta: 0 });
+    const pilot = new Pilot({ robot, slam: new BlindSlam(), planner: new GridPlanner(), goal: { x: 5, y: 0 } });
+    const f = await pilot.run(undefined, { maxSeconds: 60 });
+    expect(robot.collisions).toBe(0);
+    expect(f.metrics.safetyInterventions).toBeGreaterThan(0);
+    expect(Math.max(...pilot.truths.map((p) => p.x))).toBeGreaterThan(2.5);
+    expect(Math.max(...pilot.truths.map((p) => p.x))).toBeLessThan(3 - 0.15);
+    // The planner never learns (its map stays empty): stuck detection ends it with a reason.
+    expect(f.outcome?.kind).toBe('unreachable');
+    expect(f.outcome?.reason).toMatch(/stuck/);
   });
 
   it('without the safety layer the same reckless planner hits the wall (the test can fail)', async () => {
