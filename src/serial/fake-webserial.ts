@@ -24,6 +24,8 @@ export class FakeSerialPort extends EventTarget implements SerialPortLike {
   /** Baud rates the page opened the port with (the e2e checks 1200 never appears). */
   readonly openedAt: number[] = [];
   plugged = true;
+  /** Longest pause of the main thread between two device ticks [ms] (a stall > 200 ms starves the watchdog). */
+  maxTickGapMs = 0;
 
   constructor(
     scene: Scene,
@@ -32,7 +34,13 @@ export class FakeSerialPort extends EventTarget implements SerialPortLike {
   ) {
     super();
     this.device = new VirtualDue(scene, (b) => this.fromDevice(b), opts);
-    this.timer = setInterval(() => this.device.advanceTo((performance.now() - this.t0) / 1000), 10);
+    let last = performance.now();
+    this.timer = setInterval(() => {
+      const now = performance.now();
+      this.maxTickGapMs = Math.max(this.maxTickGapMs, now - last);
+      last = now;
+      this.device.advanceTo((now - this.t0) / 1000);
+    }, 10);
   }
 
   get readable(): ReadableStream<Uint8Array> | null {
