@@ -53,12 +53,12 @@ describe('XV-11 frame', () => {
     expect(f.length).toBe(22);
     expect(f[0]).toBe(0xfa);
     expect(f[1]).toBe(0xa5);
-    expect(f[2] | (f[3]! << 8)).toBe(300 * 64);
+    expect(f[2]! | (f[3]! << 8)).toBe(300 * 64);
     expect([f[4], f[5], f[6], f[7]]).toEqual([1234 & 0xff, 1234 >> 8, 0x02, 0x01]);
     expect(f[9]! & 0x80).toBe(0x80);
     expect(f[13]! & 0x40).toBe(0x40);
-    expect(f[16] | ((f[17]! & 0x3f) << 8)).toBe(0x3fff);
-    expect(f[20] | (f[21]! << 8)).toBe(checksumByHand([...f]));
+    expect(f[16]! | ((f[17]! & 0x3f) << 8)).toBe(0x3fff);
+    expect(f[20]! | (f[21]! << 8)).toBe(checksumByHand([...f]));
     expect(isValidFrame(f)).toBe(true);
     const p = parseFrame(f);
     expect(p.index).toBe(5);

@@ -52,7 +52,7 @@ for (const [name, seq, msg] of messages) {
 // Frames both decoders must reject (and count), each followed by a good STOP that must still decode.
 const good = encodeFrame({ type: MsgType.STOP }, 99);
 const badCrc = rawFrame(MsgType.STOP, 5, new Uint8Array(0));
-badCrc[5] ^= 0x01;
+badCrc[5]! ^= 0x01;
 const badVersion = rawFrame(MsgType.STOP, 5, new Uint8Array(0), 2);
 const badType = rawFrame(0x7f, 5, new Uint8Array(0));
 const badLength = rawFrame(MsgType.HEARTBEAT, 5, new Uint8Array(3));
