@@ -13,8 +13,8 @@ export interface GaussNewtonResult {
   /** Mean interpolated map value at the matched points (0..1). */
   score: number;
   /**
-   * The same mean over only the points that land on observed cells: a scan looking into
-   * new space is not a bad match, a scan whose points sit in known free space is.
+   * Among the points on observed cells, the share touching an occupied cell: a scan looking
+   * into new space is not a bad match, a scan whose points sit in known free space is.
    */
   knownScore: number;
   /** Fraction of the points that land on observed cells. */
@@ -130,33 +130,55 @@ export function gaussNewtonMatch(
   return { pose: { x, y, theta: wrapPi(th) }, score: q.score, knownScore: q.knownScore, overlap: q.overlap, information: info, iterations: it };
 }
 
-const UNKNOWN_F32 = (v: number): number => Math.fround(v);
-
-/** Match quality of the points at a pose: mean value, mean over observed cells, and overlap. */
+/**
+ * Match quality of the points at a pose: mean value, the share of points on observed cells
+ * (overlap), and among those the share that touch an occupied cell (p > 0.5 in the 2×2
+ * interpolation neighbourhood): the knownScore. A scan that matches puts nearly all its
+ * points on walls; a wrong pose puts them in space the map knows is free.
+ */
 export function qualityAt(g: MatchGrid, pts: Float64Array, x: number, y: number, th: number): { score: number; knownScore: number; overlap: number } {
   const n = pts.length >> 1;
   const c = Math.cos(th);
   const s = Math.sin(th);
-  const unknown = UNKNOWN_F32(g.outside);
+  const unknown = Math.fround(g.outside);
   const inv = 1 / g.resolution;
+  const w = g.width;
+  const h = g.height;
+  const vals = g.values;
   let sum = 0;
   let known = 0;
-  let knownSum = 0;
+  let onWall = 0;
   for (let k = 0; k < n; k++) {
     const px = pts[2 * k]!;
     const py = pts[2 * k + 1]!;
     const wx = x + c * px - s * py;
     const wy = y + s * px + c * py;
-    const m = sampleBilinear(g, wx, wy, tmp);
-    sum += m;
-    const ix = Math.floor((wx - g.originX) * inv);
-    const iy = Math.floor((wy - g.originY) * inv);
-    if (ix >= 0 && iy >= 0 && ix < g.width && iy < g.height && g.values[iy * g.width + ix] !== unknown) {
+    sum += sampleBilinear(g, wx, wy, tmp);
+    const u = (wx - g.originX) * inv - 0.5;
+    const v = (wy - g.originY) * inv - 0.5;
+    const i0 = Math.floor(u);
+    const j0 = Math.floor(v);
+    let seen = false;
+    let occ = false;
+    for (let dj = 0; dj < 2; dj++) {
+      const j = j0 + dj;
+      if (j < 0 || j >= h) continue;
+      for (let di = 0; di < 2; di++) {
+        const i = i0 + di;
+        if (i < 0 || i >= w) continue;
+        const val = vals[j * w + i]!;
+        if (val !== unknown) {
+          seen = true;
+          if (val > 0.5) occ = true;
+        }
+      }
+    }
+    if (seen) {
       known++;
-      knownSum += m;
+      if (occ) onWall++;
     }
   }
-  return { score: n > 0 ? sum / n : 0, knownScore: known > 0 ? knownSum / known : 0, overlap: n > 0 ? known / n : 0 };
+  return { score: n > 0 ? sum / n : 0, knownScore: known > 0 ? onWall / known : 0, overlap: n > 0 ? known / n : 0 };
 }
 
 function wrapPi(a: number): number {

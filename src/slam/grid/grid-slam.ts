@@ -19,7 +19,8 @@ import type { Segment } from '../../core/segment.js';
 import type { OccupancyGrid, Odometry, Scan } from '../../core/types.js';
 import { branchAndBound, Precomputation } from './branch-and-bound.js';
 import { correlativeSearch } from './correlative-search.js';
-import { gaussNewtonMatch, minTranslationEigen } from './gauss-newton-matcher.js';
+import { gaussNewtonMatch } from './gauss-newton-matcher.js';
+import { verifyClosure } from './loop-closure.js';
 import { insertScan } from './insert-scan.js';
 import { renderSubmaps, type PlacedSubmap } from './map-render.js';
 import type { MatchGrid } from './match-grid.js';
@@ -33,11 +34,6 @@ import { frozenField, Submap } from './submap.js';
 const CORRELATIVE_POINTS = 90;
 /** Points used by branch-and-bound loop search. */
 const CLOSURE_POINTS = 80;
-/**
- * Branch and bound starts from this share of the refined prediction's score: it then only
- * explores poses that could beat it (the two scores differ slightly: nearest vs bilinear).
- */
-const BNB_BOUND_SHARE = 0.95;
 /** Submaps whose matcher caches stay in memory (LRU). */
 const CACHE_SUBMAPS = 24;
 /** Shortest time span [s] over which odometry speed is judged for jumps. */
@@ -50,6 +46,8 @@ interface MatchResult {
   /** Mean probability over the points on observed cells. */
   score: number;
   overlap: number;
+  /** True when Gauss-Newton from the prediction sufficed (no correlative search). */
+  quick?: boolean;
 }
 
 interface NodeData {
@@ -69,6 +67,8 @@ export interface GridSlamInfo extends SlamInfo {
   /** Fraction of matched points that fell on observed cells. */
   overlap: number;
   mode: 'odometry' | 'scan-only';
+  /** The match needed no correlative search (prediction was good). */
+  quick: boolean;
   nodeAdded: boolean;
   nodes: number;
   submaps: number;
@@ -130,6 +130,8 @@ export class GridSlam implements SlamEngine {
   private pendingClosures = 0;
   private loopClosures = 0;
   private rejectedClosures = 0;
+  /** Why closure candidates failed (searches without a match count as no-match). */
+  readonly closureStats = { 'no-match': 0, 'low-score': 0, degenerate: 0, ambiguous: 0, residual: 0, tried: 0 };
   private readonly cacheOrder: Submap[] = [];
   private closureCursor = 0;
   /** Graph adjacency for uncertainty (graph distance) estimates: [neighbour, edge length m]. */
@@ -152,6 +154,7 @@ export class GridSlam implements SlamEngine {
       score: 0,
       overlap: 0,
       mode: 'odometry',
+      quick: false,
       nodeAdded: false,
       nodes: 0,
       submaps: 0,
@@ -236,7 +239,8 @@ export class GridSlam implements SlamEngine {
       const ang = useOdom ? P.searchAngular : P.searchAngularNoOdom;
       const wT = useOdom ? P.priorTranslationWeight : P.priorTranslationWeightNoOdom;
       const wR = useOdom ? P.priorRotationWeight : P.priorRotationWeightNoOdom;
-      result = this.matchLocal(target, prep, predicted, lin, ang, wT, wR);
+      result = this.matchLocal(target, prep, predicted, lin, ang, wT, wR, useOdom);
+      info.quick = result?.quick ?? false;
     }
     info.matchMs = performance.now() - tm;
     info.score = result ? result.score : 0;
@@ -457,7 +461,7 @@ export class GridSlam implements SlamEngine {
   }
 
   /** Coarse correlative search, then Gauss-Newton on the coarse and the fine grid. */
-  private matchLocal(target: Submap | undefined, prep: PreparedScan, predicted: Pose2, lin: number, ang: number, wT: number, wR: number): MatchResult | null {
+  private matchLocal(target: Submap | undefined, prep: PreparedScan, predicted: Pose2, lin: number, ang: number, wT: number, wR: number, quick: boolean): MatchResult | null {
     if (!target || !target.grid || prep.match.length < 6) return null;
     const P = this.params;
     const g = target.grid;
@@ -472,6 +476,14 @@ export class GridSlam implements SlamEngine {
     };
     const fine: MatchGrid = { resolution: g.resolution, originX: g.originX, originY: g.originY, width: g.width, height: g.height, values: g.prob, outside: UNKNOWN_MATCH_PROB };
     const pts = prep.match;
+    if (quick) {
+      // Fast path: a good prediction lands in the right basin; Gauss-Newton alone confirms it.
+      const gq = gaussNewtonMatch(fine, pts, predicted, predicted, wT, wR, P.gaussNewtonIterations);
+      const moved = Math.hypot(gq.pose.x - predicted.x, gq.pose.y - predicted.y);
+      if (gq.knownScore >= P.quickMatchScore && gq.overlap >= 0.5 && moved < P.quickMaxCorrection && Math.abs(gq.pose.theta - predicted.theta) < P.quickMaxCorrectionAngle) {
+        return { pose: gq.pose, score: gq.knownScore, overlap: gq.overlap, quick: true };
+      }
+    }
     const few = subsample(pts, CORRELATIVE_POINTS);
     let rMax = 0;
     for (let k = 0; k < few.length; k += 2) rMax = Math.max(rMax, Math.hypot(few[k]!, few[k + 1]!));
@@ -480,7 +492,7 @@ export class GridSlam implements SlamEngine {
     // Priors pull toward the prediction: where the map is ambiguous (a corridor's axis) odometry decides.
     const gc = gaussNewtonMatch(coarse, pts, cs.pose, predicted, wT, wR, P.gaussNewtonIterations);
     const gf = gaussNewtonMatch(fine, pts, gc.pose, predicted, wT, wR, P.gaussNewtonIterations);
-    return { pose: gf.pose, score: gf.knownScore, overlap: gf.overlap };
+    return { pose: gf.pose, score: gf.knownScore, overlap: gf.overlap, quick: false };
   }
 
   /** Wide search (branch and bound) around `centre` in the target submap, for jumps and when lost. */
@@ -621,34 +633,17 @@ export class GridSlam implements SlamEngine {
     const window = sameSegment && Number.isFinite(travelled) ? Math.min(P.closureWindowMax, P.closureWindowBase + P.closureWindowPerMetre * travelled) : P.closureWindowMax;
     const angWindow = sameSegment && Number.isFinite(travelled) ? Math.min(P.closureAngularWindow, P.closureAngularBase + P.closureAngularPerMetre * travelled) : P.closureAngularWindow;
     const { precomp, field } = this.cacheFor(s);
-    // Refining the prediction first gives branch and bound a good bound to prune with.
-    const g0 = gaussNewtonMatch(field, node.points, predicted, predicted, P.priorTranslationWeight, P.priorRotationWeight, P.gaussNewtonIterations);
-    const bound = Math.max(P.closureMinScore, g0.score * BNB_BOUND_SHARE);
-    const hit = branchAndBound(precomp, node.points, predicted, window, angWindow, bound) ?? (g0.score >= P.closureMinScore ? { pose: g0.pose, score: g0.score } : null);
-    if (!hit) return false;
-    const gn = gaussNewtonMatch(field, node.points, hit.pose, hit.pose, P.priorTranslationWeight, P.priorRotationWeight, P.gaussNewtonIterations);
-    if (gn.score < P.closureMinScore) {
-      this.rejectedClosures++;
-      return false;
-    }
-    // Well constrained? A corridor leaves one direction free.
-    if (minTranslationEigen(gn.information) < P.closureMinConstraint) {
-      this.rejectedClosures++;
-      return false;
-    }
-    // Unique? A second peak elsewhere (identical rooms, periodic doors) makes it a guess.
-    const ex = P.closureExclusion;
-    const second = branchAndBound(precomp, node.points, predicted, window, angWindow, gn.score * P.closureAmbiguityRatio, (x, y) =>
-      Math.hypot(x - hit.pose.x, y - hit.pose.y) < ex,
-    );
-    if (second) {
-      this.rejectedClosures++;
+    this.closureStats.tried++;
+    const verdict = verifyClosure(precomp, field, node.points, predicted, window, angWindow, P);
+    if (!verdict.accepted) {
+      if (verdict.reason !== 'no-match') this.rejectedClosures++;
+      this.closureStats[verdict.reason]++;
       return false;
     }
     const loop = this.graph.addEdge({
       from: s.anchorNode,
       to: nodeId,
-      z: between(anchor.local, gn.pose),
+      z: between(anchor.local, verdict.pose),
       infoXY: 1 / (P.loopSigmaXY * P.loopSigmaXY),
       infoTheta: 1 / (P.loopSigmaTheta * P.loopSigmaTheta),
       huber: P.huberDelta,
@@ -677,6 +672,7 @@ export class GridSlam implements SlamEngine {
     if (dropped > 0) {
       this.loopClosures -= dropped;
       this.rejectedClosures += dropped;
+      this.closureStats.residual += dropped;
       this.graph.optimize(10);
     }
     this.pendingClosures = 0;

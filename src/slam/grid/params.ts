@@ -43,7 +43,14 @@ export interface GridSlamParams {
   priorRotationWeightNoOdom: number;
   /** Correlative score handicap per window-width of offset from the prediction (breaks ties toward it). */
   correlativeTieBreak: number;
-  /** Below this mean map probability at the matched points a scan is rejected (not inserted). */
+  /**
+   * Fast path: Gauss-Newton from the prediction is accepted without a correlative search when it
+   * scores at least quickMatchScore and corrected the prediction by less than these [m], [rad].
+   */
+  quickMatchScore: number;
+  quickMaxCorrection: number;
+  quickMaxCorrectionAngle: number;
+  /** Below this share of seen points on walls (GaussNewtonResult.knownScore) a scan is rejected (not inserted). */
   minMatchScore: number;
   /** Below this fraction of points on observed cells the match is not judged (new space): the scan is kept. */
   minOverlap: number;
@@ -79,8 +86,11 @@ export interface GridSlamParams {
   /** Loop search angular half-window: base plus per metre of path, capped by closureAngularWindow [rad], [rad/m]. */
   closureAngularBase: number;
   closureAngularPerMetre: number;
-  /** Minimum branch-and-bound score (mean probability) of a loop closure. */
+  /** Minimum branch-and-bound score (mean probability, unknown = 0) of a loop closure candidate. */
   closureMinScore: number;
+  /** After refinement, the share of the scan's seen points that must touch walls, and the share seen. */
+  closureMinHitShare: number;
+  closureMinOverlap: number;
   /** A second peak this close to the best one (ratio) farther than closureExclusion makes the match ambiguous. */
   closureAmbiguityRatio: number;
   closureExclusion: number;
@@ -133,15 +143,19 @@ export const DEFAULT_GRID_SLAM_PARAMS: Readonly<GridSlamParams> = Object.freeze(
   priorTranslationWeightNoOdom: 0.2,
   priorRotationWeightNoOdom: 0.05,
   correlativeTieBreak: 0.03,
-  // Over observed cells a matching scan averages p≈0.6–0.8; below 0.35 most points sit in known free space.
-  minMatchScore: 0.35,
+  // Matched scans put 85–95 % of their seen points on walls; small corrections mean odometry was in the basin.
+  quickMatchScore: 0.8,
+  quickMaxCorrection: 0.04,
+  quickMaxCorrectionAngle: (1.5 * Math.PI) / 180,
+  // On the shared logs 99 % of matched scans score ≥ 0.57; below 0.5 half the points sit in known free space.
+  minMatchScore: 0.5,
   // A scan with less than a quarter of its points on seen cells is exploring, not failing.
   minOverlap: 0.25,
   lostAfter: 3,
 
   // Cartographer's motion filter (0.2 m, 1°, 5 s) with a finer distance for small rooms.
-  nodeDistance: 0.1,
-  nodeAngle: (2 * Math.PI) / 180,
+  nodeDistance: 0.2,
+  nodeAngle: (4 * Math.PI) / 180,
   nodeTime: 5,
   submapScans: 60,
   submapPathLength: 12,
@@ -161,14 +175,17 @@ export const DEFAULT_GRID_SLAM_PARAMS: Readonly<GridSlamParams> = Object.freeze(
   // Heading drift of scan matching: a few degrees, growing slowly with distance.
   closureAngularBase: (5 * Math.PI) / 180,
   closureAngularPerMetre: (0.3 * Math.PI) / 180,
-  // A wrong closure is worse than none: demand most points on occupied cells.
-  closureMinScore: 0.6,
+  // Sparse logs see a wall cell only a few times (p≈0.65–0.85): 0.5 finds candidates, the checks after decide.
+  closureMinScore: 0.5,
+  // A wrong closure is worse than none: demand most points on walls and most of the scan on seen map.
+  closureMinHitShare: 0.8,
+  closureMinOverlap: 0.6,
   closureAmbiguityRatio: 0.95,
   closureExclusion: 0.5,
   closureMinConstraint: 0.02,
   closureMaxResidual: 0.3,
   closureMaxResidualAngle: (4 * Math.PI) / 180,
-  optimizeEveryNodes: 15,
+  optimizeEveryNodes: 30,
 
   odomSigmaXY: 0.02,
   odomSigmaTheta: (0.5 * Math.PI) / 180,

@@ -18,6 +18,16 @@ export const COARSE = 4;
 /** Growth granularity in cells; a multiple of COARSE so coarse blocks stay aligned. */
 const GROW_CELLS = 64;
 
+/** Sigmoid table over log-odds [-8, 8] in steps of 1/256 (far below the 1/254 resolution kept on export). */
+const LOGIT_TABLE_MIN = -8;
+const LOGIT_TABLE_SCALE = 256;
+const LOGIT_TABLE_SIZE = 16 * LOGIT_TABLE_SCALE + 1;
+const LOGIT_TABLE: Float32Array = (() => {
+  const t = new Float32Array(LOGIT_TABLE_SIZE);
+  for (let k = 0; k < LOGIT_TABLE_SIZE; k++) t[k] = 1 / (1 + Math.exp(-(LOGIT_TABLE_MIN + k / LOGIT_TABLE_SCALE)));
+  return t;
+})();
+
 export class ProbabilityGrid {
   readonly resolution: number;
   /** World coordinates of the lower-left corner of cell (0, 0) [m]. */
@@ -118,7 +128,9 @@ export class ProbabilityGrid {
     if (l < minL) l = minL;
     else if (l > maxL) l = maxL;
     this.logOdds[i] = l;
-    const p = 1 / (1 + Math.exp(-l));
+    // Table lookup instead of exp(): the hot loop of insertion runs this for every traversed cell.
+    const t = Math.round((l - LOGIT_TABLE_MIN) * LOGIT_TABLE_SCALE);
+    const p = LOGIT_TABLE[t < 0 ? 0 : t >= LOGIT_TABLE_SIZE ? LOGIT_TABLE_SIZE - 1 : t]!;
     this.prob[i] = p;
     const c = ((iy / COARSE) | 0) * this.coarseWidth + ((ix / COARSE) | 0);
     if (p > this.coarse[c]!) this.coarse[c] = p;
