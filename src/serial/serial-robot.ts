@@ -66,6 +66,19 @@ export interface SerialRobotTelemetry extends LinkTelemetry {
   hostLdsErrors: number;
   connected: boolean;
   disconnectReason: string | null;
+  /** Where the device's HELLO disagrees with the parameters the host drives with, or null. */
+  paramsMismatch: string | null;
+}
+
+/** Compares a device's HELLO with the host's robot parameters (1 % tolerance on lengths). */
+export function helloMismatch(h: HelloMsg, p: RobotParams): string | null {
+  const diffs: string[] = [];
+  const near = (a: number, b: number): boolean => Math.abs(a - b) <= 0.01 * Math.abs(b);
+  if (!near(h.wheelRadiusUm / 1e6, p.wheelRadius)) diffs.push(`wheel radius ${h.wheelRadiusUm / 1000} mm vs ${p.wheelRadius * 1000} mm`);
+  if (!near(h.wheelBaseUm / 1e6, p.wheelBase)) diffs.push(`wheel base ${h.wheelBaseUm / 1000} mm vs ${p.wheelBase * 1000} mm`);
+  if (h.stepsPerRev * h.microsteps !== p.stepsPerRev * p.microsteps)
+    diffs.push(`${h.stepsPerRev}×${h.microsteps} steps/rev vs ${p.stepsPerRev}×${p.microsteps}`);
+  return diffs.length ? `the device says ${diffs.join(', ')} (host value second)` : null;
 }
 
 /** Unwraps a u32 microsecond clock into seconds. */
@@ -139,6 +152,7 @@ export class SerialRobot implements Robot {
       hostLdsErrors: this.xv11.stats.checksumErrors,
       connected: this.gone === null,
       disconnectReason: this.gone?.reason ?? null,
+      paramsMismatch: this.hello ? helloMismatch(this.hello, this.params) : null,
     };
   }
 

@@ -2,7 +2,7 @@ import { describe, expect, it } from 'vitest';
 import { getPreset } from '../../src/io/scene/presets.js';
 import type { Scene } from '../../src/io/scene/types.js';
 import type { RobotGone, RobotSample } from '../../src/core/contracts.js';
-import { SerialRobot, type Scheduler } from '../../src/serial/serial-robot.js';
+import { helloMismatch, SerialRobot, type Scheduler } from '../../src/serial/serial-robot.js';
 import { VirtualDue } from '../../src/serial/virtual-due.js';
 import { memoryTransportPair } from '../../src/serial/transport.js';
 import { encodeFrame, LinkDecoder } from '../../src/serial/link/frame.js';
@@ -89,6 +89,8 @@ describe('SerialRobot over the VirtualDue', () => {
     if (s.kind !== 'scan') return;
     expect(s.scan.ranges.length).toBe(360);
     expect(robot.hello?.wheelRadiusUm).toBe(35000);
+    expect(robot.telemetry().paramsMismatch).toBeNull();
+    expect(helloMismatch(robot.hello!, { ...robot.params, wheelRadius: 0.04, microsteps: 8 })).toMatch(/wheel radius 35 mm vs 40 mm, 200×16 steps\/rev vs 200×8/);
     // The scan is the device's LDS turn (quantised to 1 mm), beam for beam.
     const truth = due.lastScan!;
     let compared = 0;

@@ -179,6 +179,8 @@ describe('XV-11 streaming decoder', () => {
             o += n;
           }
           expect(dec.pendingBytes).toBeLessThan(22);
+          // Memory: the decoder's only buffer is one frame, whatever it was fed.
+          expect((dec as unknown as { buf: Uint8Array }).buf.length).toBe(22);
           expect(dec.stats.packets * 22 + dec.stats.skippedBytes + dec.pendingBytes).toBe(all.length);
           expect(seen.at(-1)).toBe(0xa1);
         },

@@ -5,7 +5,9 @@
  * the MessagePort given to host.useRobot().
  */
 import type { RobotUiHost } from './host.js';
+import type { RobotParams } from '../../core/params.js';
 import { SerialPump } from '../../serial/message-port.js';
+import { helloMismatch } from '../../serial/serial-robot.js';
 import { Watchdog } from '../../serial/link/messages.js';
 import { FakeSerialPort } from '../../serial/fake-webserial.js';
 import { getSerial, grantedDuePort, requestDuePort, WebSerialTransport, WEBSERIAL_BROWSERS } from '../../serial/webserial.js';
@@ -31,8 +33,11 @@ export class RobotUi {
   private lostReason = '';
   private userClosing = false;
   private timer: ReturnType<typeof setInterval> | null = null;
+  private params: RobotParams;
+  private warnedMismatch = false;
 
   constructor(private readonly host: RobotUiHost) {
+    this.params = host.scene().robot;
     const c = host.container;
     this.button = document.createElement('button');
     this.button.type = 'button';
@@ -162,7 +167,9 @@ export class RobotUi {
     this.render();
     this.panel.show(label);
     this.timer = setInterval(() => this.tick(), 250);
-    this.host.useRobot(port2, this.host.scene().robot, label);
+    this.params = this.host.scene().robot;
+    this.warnedMismatch = false;
+    this.host.useRobot(port2, this.params, label);
     this.dialog.close();
   }
 
@@ -181,7 +188,13 @@ export class RobotUi {
     const device: DeviceView | null = d
       ? { watchdog: WD_NAME[d.watchdog], watchdogTrips: d.counters.watchdogTrips, wheels: d.wheelSpeeds }
       : null;
-    this.panel.update(this.pump.telemetry(), this.state === 'connected' ? 'connected' : `lost (${this.lostReason})`, device);
+    const t = this.pump.telemetry();
+    const mismatch = t.hello ? helloMismatch(t.hello, this.params) : null;
+    if (mismatch && !this.warnedMismatch) {
+      this.warnedMismatch = true;
+      this.host.notify(`${this.label}: ${mismatch}. Odometry uses the scene's values.`, 'warn');
+    }
+    this.panel.update(t, this.state === 'connected' ? 'connected' : `lost (${this.lostReason})`, device, mismatch);
   }
 
   /** Disconnect (or, after a loss, go back to the simulator). */

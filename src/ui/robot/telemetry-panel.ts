@@ -54,7 +54,7 @@ export class TelemetryPanel {
     this.el.hidden = true;
   }
 
-  update(t: LinkTelemetry, link: string, device: DeviceView | null): void {
+  update(t: LinkTelemetry, link: string, device: DeviceView | null, mismatch: string | null = null): void {
     this.set('Link', link, link !== 'connected');
     this.set('LDS speed', Number.isFinite(t.rpm) ? `${t.rpm.toFixed(1)} rpm` : '—', Number.isFinite(t.rpm) && Math.abs(t.rpm - 300) > 30);
     this.set('Link frame errors', `${pct(t.linkErrorRate)} (${t.linkErrors})`, t.linkErrorRate > 0.01);
@@ -63,6 +63,7 @@ export class TelemetryPanel {
     this.set('Watchdog', t.watchdog, t.watchdog === 'tripped');
     this.set('Dropped by device', String(t.txDropped), t.txDropped > 0);
     this.set('Stale drives', String(t.staleDrives));
+    if (mismatch) this.set('Parameters', mismatch, true);
     if (t.hello) this.set('Firmware', `${t.hello.fwMajor}.${t.hello.fwMinor}.${t.hello.fwPatch} (protocol ${t.hello.protocol})`);
     if (device) {
       this.set('Device watchdog', device.watchdog === 'tripped' ? 'tripped: wheels stopped' : device.watchdog, device.watchdog === 'tripped');
