@@ -149,7 +149,12 @@ TEST(link_decoder_fuzz_garbage_truncation_flips_oversize) {
       size_t cut = rng.below(3) == 0 ? rng.below(static_cast<unsigned>(f.size())) : f.size();
       s.insert(s.end(), f.begin(), f.begin() + static_cast<long>(cut));
     }
-    s.push_back(0);
+    // No extra delimiter: the garbage may swallow the first good frame, never the second.
+    Message first = hb;
+    first.f[HEARTBEAT_TOKEN] = 1;
+    uint8_t firstBuf[kMaxEncodedFrame + 1];
+    size_t firstLen = encodeFrame(first, firstBuf);
+    s.insert(s.end(), firstBuf, firstBuf + firstLen);
     s.insert(s.end(), good, good + goodLen);
     Collected c;
     LinkDecoder d(collect, &c);

@@ -113,6 +113,10 @@ export class SerialRobot implements Robot {
   private ldsStamp = 0;
   private lastSteps: { left: number; right: number } | null = null;
   private pose: Pose2 = { x: 0, y: 0, theta: 0 };
+  /** The last 64 ODOM poses (1.3 s at 50 Hz) as [t, x, y, θ] for interpolation at scan stamps. */
+  private readonly history = new Float64Array(64 * 4);
+  private historyNext = 0;
+  private historyCount = 0;
   private odomStamp = 0;
   private scans = 0;
   private scansDropped = 0;
@@ -129,7 +133,7 @@ export class SerialRobot implements Robot {
     const sch = this.opts.scheduler;
     this.monitor = new LinkMonitor(() => sch.now());
     this.lastRx = sch.now();
-    this.revs = new RevolutionAssembler((rev) => this.onScan(rev.scan), this.opts.lidar);
+    this.revs = new RevolutionAssembler((rev) => this.onScan(rev.scan, rev.firstStamp), this.opts.lidar);
     this.xv11 = new Xv11Decoder((f) => this.revs.push(f, this.ldsStamp));
     this.link = new LinkDecoder(({ msg }) => this.onMessage(msg));
     transport.onData((b) => {
@@ -239,8 +243,31 @@ export class SerialRobot implements Robot {
     }
   }
 
+  /** Odometry pose at `t` [s], linear between the ODOMs around it (clamped to the history). */
+  private poseAt(t: number): Pose2 {
+    const h = this.history;
+    const n = Math.min(this.historyCount, h.length / 4);
+    if (n === 0) return { ...this.pose };
+    const at = (k: number): number => ((this.historyNext - 1 - k + h.length / 4) % (h.length / 4)) * 4;
+    // Newest first: find the first sample not after t.
+    for (let k = 0; k < n; k++) {
+      const i = at(k);
+      if (h[i]! <= t) {
+        if (k === 0) return { ...this.pose };
+        const j = at(k - 1);
+        const f = (t - h[i]!) / (h[j]! - h[i]! || 1);
+        const dth = Math.atan2(Math.sin(h[j + 3]! - h[i + 3]!), Math.cos(h[j + 3]! - h[i + 3]!));
+        const th = h[i + 3]! + f * dth;
+        return { x: h[i + 1]! + f * (h[j + 1]! - h[i + 1]!), y: h[i + 2]! + f * (h[j + 2]! - h[i + 2]!), theta: Math.atan2(Math.sin(th), Math.cos(th)) };
+      }
+    }
+    const i = at(n - 1);
+    return { x: h[i + 1]!, y: h[i + 2]!, theta: h[i + 3]! };
+  }
+
   private onOdom(stamp: number, left: number, right: number): void {
     this.odomStamp = stamp;
+    this.recordOdom(stamp);
     const prev = this.lastSteps;
     this.lastSteps = { left, right };
     if (!prev) return;
@@ -265,11 +292,34 @@ export class SerialRobot implements Robot {
     }
     const t = th + dth;
     this.pose = { x: this.pose.x + dx, y: this.pose.y + dy, theta: Math.atan2(Math.sin(t), Math.cos(t)) };
+    this.recordOdom(stamp, true);
   }
 
-  private onScan(scan: Scan): void {
+  /** Appends (or, after integrating, overwrites) the newest [t, x, y, θ] of the history ring. */
+  private recordOdom(stamp: number, update = false): void {
+    const cap = this.history.length / 4;
+    if (!update) {
+      this.historyNext = (this.historyNext + 1) % cap;
+      this.historyCount = Math.min(this.historyCount + 1, cap);
+    }
+    const i = ((this.historyNext - 1 + cap) % cap) * 4;
+    this.history[i] = stamp;
+    this.history[i + 1] = this.pose.x;
+    this.history[i + 2] = this.pose.y;
+    this.history[i + 3] = this.pose.theta;
+  }
+
+  /**
+   * The real LDS measures a turn over its 0.2 s, so the scan is stamped at the middle of its
+   * frames' span and given the odometry interpolated at that time (halving the motion
+   * distortion a last-frame stamp would have). The virtual Due sends a turn at once: then the
+   * stamp is that instant.
+   */
+  private onScan(scan: Scan, firstStamp: number): void {
     this.scans++;
-    const odometry: Odometry = { stamp: this.odomStamp || scan.stamp, pose: { ...this.pose } };
+    const stamp = (firstStamp + scan.stamp) / 2;
+    scan.stamp = stamp;
+    const odometry: Odometry = { stamp, pose: this.poseAt(stamp) };
     const sample: RobotSample = { kind: 'scan', scan, odometry };
     const w = this.waiters.shift();
     if (w) {

@@ -115,9 +115,11 @@ describe('link codec', () => {
             if (p.flip >= 0 && p.flip < f.length * 8) f[p.flip >> 3]! ^= 1 << (p.flip & 7);
             stream.push(...f.subarray(0, Math.min(f.length, p.cut)));
           }
-          // Any prefix, then one delimiter and a good frame: that frame must come out.
-          const good = encodeFrame({ type: MsgType.HEARTBEAT, token: 0xc0ffee }, 1);
-          const all = Uint8Array.from([...stream, 0, ...good]);
+          // Any prefix, then two good frames and no extra delimiter: garbage can swallow at
+          // most the first (it has no 0x00 to end on), the second must come out.
+          const first = encodeFrame({ type: MsgType.HEARTBEAT, token: 1 }, 1);
+          const good = encodeFrame({ type: MsgType.HEARTBEAT, token: 0xc0ffee }, 2);
+          const all = Uint8Array.from([...stream, ...first, ...good]);
           const got: DecodedFrame[] = [];
           const dec = new LinkDecoder((x) => got.push(x));
           let o = 0;

@@ -28,7 +28,8 @@ describe('MessagePort pump and transport (the worker path)', () => {
       const s = await robot.next();
       expect(s.kind).toBe('scan');
       robot.drive({ left: 0.1, right: 0.1 });
-      await sleep(600);
+      // Real time on a shared machine: poll rather than trust one sleep.
+      for (let i = 0; i < 60 && Math.abs(due.wheelSpeeds.left - 0.1) > 1e-6; i++) await sleep(50);
       expect(due.wheelSpeeds.left).toBeCloseTo(0.1, 6);
       const t = pump.telemetry();
       expect(t.rpm).toBeGreaterThan(295);

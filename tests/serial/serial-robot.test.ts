@@ -7,6 +7,7 @@ import { VirtualDue } from '../../src/serial/virtual-due.js';
 import { memoryTransportPair } from '../../src/serial/transport.js';
 import { encodeFrame, LinkDecoder } from '../../src/serial/link/frame.js';
 import { MsgType, Watchdog, type LinkMessage } from '../../src/serial/link/messages.js';
+import { encodeRevolution } from '../../src/serial/xv11/encoder.js';
 
 /** Timers on a hand-driven clock. */
 class ManualScheduler implements Scheduler {
@@ -212,5 +213,43 @@ describe('VirtualDue', () => {
     expect(due.watchdog).toBe(Watchdog.IDLE);
     expect(frames.filter((m) => m.type === MsgType.HELLO).length).toBeGreaterThanOrEqual(2);
     expect(frames.filter((m) => m.type === MsgType.LDS).length).toBeGreaterThan(50);
+  });
+});
+
+describe('SerialRobot timing', () => {
+  it('stamps a swept turn at its middle, with the odometry interpolated there', async () => {
+    const sch = new ManualScheduler();
+    const [host, dev] = memoryTransportPair();
+    const params = quietScene().robot;
+    const robot = new SerialRobot(host, params, { scheduler: sch });
+    const perStep = (2 * Math.PI * params.wheelRadius) / (params.stepsPerRev * params.microsteps);
+    const v = 0.2; // m/s straight ahead
+    let seq = 0;
+    const send = (m: LinkMessage): void => dev.write(encodeFrame(m, seq++));
+    const turn = encodeRevolution(
+      { stamp: 0, angleMin: 0, angleIncrement: Math.PI / 180, rangeMin: 0.15, rangeMax: 6, ranges: new Float32Array(360).fill(2) },
+      300,
+    );
+    // Frames 0..89 over 1.0 s … 1.2 s (one every 2.22 ms), ODOM every 20 ms from 0.
+    const events: { t: number; m: LinkMessage }[] = [];
+    for (let k = 0; k <= 70; k++) {
+      const t = k * 0.02;
+      const steps = Math.round((v * t) / perStep);
+      events.push({ t, m: { type: MsgType.ODOM, deviceTimeUs: Math.round(t * 1e6), leftSteps: steps, rightSteps: steps } });
+    }
+    for (let f = 0; f < 90; f++) {
+      const t = 1 + (f * 0.2) / 89;
+      events.push({ t, m: { type: MsgType.LDS, deviceTimeUs: Math.round(t * 1e6), frames: turn.slice(f * 22, f * 22 + 22) } });
+    }
+    events.sort((a, b) => a.t - b.t);
+    for (const e of events) send(e.m);
+    const s = await robot.next();
+    expect(s.kind).toBe('scan');
+    if (s.kind !== 'scan') return;
+    expect(s.scan.stamp).toBeCloseTo(1.1, 6);
+    expect(s.odometry.stamp).toBeCloseTo(1.1, 6);
+    expect(s.odometry.pose.x).toBeCloseTo(v * 1.1, 3);
+    expect(Math.abs(s.odometry.pose.y)).toBeLessThan(1e-9);
+    await robot.close();
   });
 });

@@ -35,7 +35,10 @@ export const DEFAULT_REVOLUTION: Readonly<RevolutionOptions> = Object.freeze({
 });
 
 export interface Revolution {
+  /** Stamped with the time of the turn's last frame. */
   scan: Scan;
+  /** Time of the turn's first frame [s] (the real LDS measures the turn over this span). */
+  firstStamp: number;
   /** Mean of the frames' reported speeds [rpm]. */
   rpm: number;
   /** Frames received of the 90. */
@@ -68,6 +71,7 @@ export class RevolutionAssembler {
   private invalid = 0;
   private lastIndex = -1;
   private lastStamp = 0;
+  private firstStamp = 0;
   readonly stats: RevolutionStats = { revolutions: 0, droppedRevolutions: 0, readings: 0, invalidReadings: 0 };
 
   constructor(
@@ -86,6 +90,7 @@ export class RevolutionAssembler {
     this.lastStamp = stamp;
     if (this.seen[index]) return;
     this.seen[index] = 1;
+    if (this.frames === 0) this.firstStamp = stamp;
     this.frames++;
     this.rpmSum += (frame[2]! | (frame[3]! << 8)) / 64;
     const { direction, rangeMin, rangeMax } = this.opts;
@@ -120,6 +125,7 @@ export class RevolutionAssembler {
           rangeMax: this.opts.rangeMax,
           ranges: this.ranges,
         },
+        firstStamp: this.firstStamp,
         rpm: this.rpmSum / this.frames,
         frames: this.frames,
         readings: this.valid,
