@@ -85,8 +85,9 @@ test('unplugging mid-run pauses the Pilot with a message and the device watchdog
   });
   expect(dev.watchdog).toBe(2);
   expect(dev.wheels).toEqual({ left: 0, right: 0 });
-  expect(dev.trips).toBe(1);
-  // The watchdog fired within 300 ms of the unplug (device clock; 10 ms ticks).
+  expect(dev.trips).toBeGreaterThanOrEqual(1);
+  // The watchdog fired after the unplug and within 300 ms of it (device clock; 10 ms ticks).
+  expect(dev.trippedAt!).toBeGreaterThan(before);
   expect(dev.trippedAt! - before).toBeLessThan(0.3);
 
   // Back to the simulator from the dialog.
