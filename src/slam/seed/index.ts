@@ -25,7 +25,8 @@ export interface SeedSlamInfo extends SlamInfo {
   matched: number;
   iterations: number;
   association: Record<AssociationKind, number>;
-  timings: { clusteringMs: number; fitMs: number; correctionMs: number; associationMs: number };
+  /** Stage times [ms]; indexMs (rebuilding the segment index) is part of correctionMs. */
+  timings: { clusteringMs: number; fitMs: number; correctionMs: number; indexMs: number; associationMs: number };
   mapSegments: number;
 }
 
@@ -115,16 +116,18 @@ export class SeedSlam implements SlamEngine {
     let pose = predicted;
     let corrected = false;
     let note: string | undefined;
-    let matched = 0, iterations = 0;
+    let matched = 0, iterations = 0, indexMs = 0;
     if (this.lineMap.segments.length === 0) {
       note = this.poses.length === 0 ? 'first scan: map started at the odometry pose' : 'empty map: kept odometry';
     } else if (features.segments.length === 0) {
       note = 'no wall segments in this scan: kept odometry';
     } else {
+      const ti = performance.now();
       if (this.indexVersion !== this.lineMap.version) {
         this.index.rebuild(this.lineMap.segments);
         this.indexVersion = this.lineMap.version;
       }
+      indexMs = performance.now() - ti;
       const r = this.corrector.correct(scan, features, this.index, predicted, motion, turn, heading);
       pose = r.pose;
       corrected = r.ok;
@@ -160,7 +163,7 @@ export class SeedSlam implements SlamEngine {
       matched,
       iterations,
       association,
-      timings: { clusteringMs: ft.clusteringMs, fitMs: ft.fitMs, correctionMs: t2 - t1, associationMs: t3 - t2 },
+      timings: { clusteringMs: ft.clusteringMs, fitMs: ft.fitMs, correctionMs: t2 - t1, indexMs, associationMs: t3 - t2 },
       mapSegments: this.lineMap.segments.length,
     };
     if (note !== undefined) info.note = note;
