@@ -13,6 +13,8 @@ type RobotWindow = Window & {
         wheelSpeeds: { left: number; right: number };
         counters: { watchdogTrips: number };
         lastTripAt: number | null;
+        wheelsStoppedAt: number | null;
+        lastHostAt: number;
         deviceTime: number;
         sim: { truePose: { x: number; y: number }; collisions: number; scene: { goal: { x: number; y: number } } };
       };
@@ -81,14 +83,16 @@ test('unplugging mid-run pauses the Pilot with a message and the device watchdog
   await expect(panel.getByLabel('Device watchdog')).toHaveText('tripped: wheels stopped', { timeout: 5_000 });
   const dev = await page.evaluate(() => {
     const d = (window as unknown as RobotWindow).__rumboRobotUi.virtualPort!.device;
-    return { watchdog: d.watchdog, wheels: d.wheelSpeeds, trips: d.counters.watchdogTrips, trippedAt: d.lastTripAt };
+    return { watchdog: d.watchdog, wheels: d.wheelSpeeds, trips: d.counters.watchdogTrips, trippedAt: d.lastTripAt, stoppedAt: d.wheelsStoppedAt, lastHost: d.lastHostAt };
   });
   expect(dev.watchdog).toBe(2);
   expect(dev.wheels).toEqual({ left: 0, right: 0 });
   expect(dev.trips).toBeGreaterThanOrEqual(1);
-  // The watchdog fired after the unplug and within 300 ms of it (device clock; 10 ms ticks).
+  // The host was heard until the unplug; the watchdog fired after it and the wheels were at
+  // rest within 300 ms of the last DRIVE/HEARTBEAT (device clock, 10 ms ticks).
+  expect(dev.lastHost).toBeGreaterThan(before - 0.2);
   expect(dev.trippedAt!).toBeGreaterThan(before);
-  expect(dev.trippedAt! - before).toBeLessThan(0.3);
+  expect(dev.stoppedAt! - dev.lastHost).toBeLessThanOrEqual(0.3);
 
   // Back to the simulator from the dialog.
   await page.getByRole('button', { name: 'Robot: disconnected' }).click();

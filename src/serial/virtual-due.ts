@@ -81,8 +81,10 @@ export class VirtualDue {
   readonly counters: VirtualDueCounters = { staleDrives: 0, watchdogTrips: 0, drives: 0, heartbeats: 0, rxErrors: 0, txDropped: 0 };
   /** The scan the last LDS turn was encoded from (ground truth for tests). */
   lastScan: Scan | null = null;
-  /** Set when the watchdog last stopped the wheels [device s], for the UI and e2e. */
+  /** Set when the watchdog last fired [device s], for the UI and e2e. */
   lastTripAt: number | null = null;
+  /** When the wheels came to rest after the last trip [device s]. */
+  wheelsStoppedAt: number | null = null;
 
   /** @param emit receives every byte the device writes to USB */
   constructor(
@@ -107,6 +109,10 @@ export class VirtualDue {
   }
   get watchdog(): WatchdogState {
     return this.wd;
+  }
+  /** Device time of the last DRIVE or HEARTBEAT [s]. */
+  get lastHostAt(): number {
+    return this.lastHost;
   }
   /** The wheel speeds the steppers turn now [m/s]. */
   get wheelSpeeds(): { left: number; right: number } {
@@ -142,6 +148,7 @@ export class VirtualDue {
       this.wd = Watchdog.TRIPPED;
       this.counters.watchdogTrips++;
       this.lastTripAt = t;
+      this.wheelsStoppedAt = null;
       this.target = { left: 0, right: 0 };
       this.emergency = true;
       this.send(this.status());
@@ -149,6 +156,7 @@ export class VirtualDue {
     const a = (this.emergency ? this.opts.emergencyDecel : this.accel) * dt;
     const ramp = (v: number, w: number): number => (Math.abs(w - v) <= a ? w : v + Math.sign(w - v) * a);
     this.speed = { left: ramp(this.speed.left, this.target.left), right: ramp(this.speed.right, this.target.right) };
+    if (this.emergency && this.wheelsStoppedAt === null && this.speed.left === 0 && this.speed.right === 0) this.wheelsStoppedAt = t;
     this.sim.setWheels(this.speed);
     this.sim.advanceTo(t);
     if (t >= this.nextOdom - 1e-9) {

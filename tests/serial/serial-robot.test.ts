@@ -157,6 +157,9 @@ describe('SerialRobot over the VirtualDue', () => {
     run(0.3);
     expect(due.watchdog).toBe(Watchdog.TRIPPED);
     expect(due.wheelSpeeds).toEqual({ left: 0, right: 0 });
+    // From full speed to rest within 300 ms of the last DRIVE/HEARTBEAT.
+    expect(due.wheelsStoppedAt! - due.lastHostAt).toBeLessThanOrEqual(0.3);
+    expect(due.wheelsStoppedAt! - due.lastHostAt).toBeGreaterThan(0.2);
     expect(due.counters.watchdogTrips).toBe(1);
   });
 
