@@ -81,7 +81,8 @@ export class App {
     this.settings = settings;
     this.doc = new SceneDoc(scene);
     const canvas = $<HTMLCanvasElement>('canvas2d');
-    const ctx = canvas.getContext('2d');
+    // A CPU-rastered canvas: vector drawing this simple is faster on the CPU than through a software GL (SwiftShader, VMs).
+    const ctx = canvas.getContext('2d', { willReadFrequently: true });
     if (!ctx) throw new Error('this browser cannot draw on a 2D canvas');
     this.canvasView = new CanvasView(canvas, this.view, this.layers, () => this.drawContext(ctx));
     this.tools = new EditorTools(canvas, this.view, this.doc, {

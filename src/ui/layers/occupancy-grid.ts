@@ -35,7 +35,8 @@ function gridCanvas(g: OccupancyGrid, version: number): HTMLCanvasElement | Offs
   const c = typeof OffscreenCanvas !== 'undefined' ? new OffscreenCanvas(g.width, g.height) : document.createElement('canvas');
   c.width = g.width;
   c.height = g.height;
-  const cx = c.getContext('2d') as CanvasRenderingContext2D | OffscreenCanvasRenderingContext2D | null;
+  // CPU-backed like the view's canvas: blitting a GPU canvas into a CPU one reads it back every frame.
+  const cx = c.getContext('2d', { willReadFrequently: true }) as CanvasRenderingContext2D | OffscreenCanvasRenderingContext2D | null;
   if (!cx) return null;
   const img = cx.createImageData(g.width, g.height);
   gridToRgba(g, img.data);

@@ -17,8 +17,9 @@ import { makeSerialRobot } from './serial-link.js';
 
 const post = (m: FromWorker, transfer: Transferable[] = []): void => (self as unknown as Worker).postMessage(m, transfer);
 
-/** Frames go to the page at most this often [ms]: ~60 Hz, what a display shows. */
-const FRAME_PERIOD_MS = 16;
+/** Frames go to the page at most this often [ms]: 30 Hz keeps motion smooth and leaves the page
+ * (and a software compositor) time to spare. */
+const FRAME_PERIOD_MS = 33;
 /** At "as fast as possible" the loop yields to messages this often [ms]. */
 const YIELD_PERIOD_MS = 12;
 
