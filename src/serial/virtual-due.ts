@@ -66,7 +66,7 @@ export class VirtualDue {
   private lastHost = 0;
   private haveDriveSeq = false;
   private lastDriveSeq = 0;
-  private target = { left: 0, right: 0 };
+  private cmdTarget = { left: 0, right: 0 };
   private speed = { left: 0, right: 0 };
   private accel: number;
   private emergency = false;
@@ -114,6 +114,10 @@ export class VirtualDue {
   get lastHostAt(): number {
     return this.lastHost;
   }
+  /** The wheel speeds commanded (after clamping), which the ramp is heading for [m/s]. */
+  get target(): { left: number; right: number } {
+    return { ...this.cmdTarget };
+  }
   /** The wheel speeds the steppers turn now [m/s]. */
   get wheelSpeeds(): { left: number; right: number } {
     return { ...this.speed };
@@ -149,13 +153,13 @@ export class VirtualDue {
       this.counters.watchdogTrips++;
       this.lastTripAt = t;
       this.wheelsStoppedAt = null;
-      this.target = { left: 0, right: 0 };
+      this.cmdTarget = { left: 0, right: 0 };
       this.emergency = true;
       this.send(this.status());
     }
     const a = (this.emergency ? this.opts.emergencyDecel : this.accel) * dt;
     const ramp = (v: number, w: number): number => (Math.abs(w - v) <= a ? w : v + Math.sign(w - v) * a);
-    this.speed = { left: ramp(this.speed.left, this.target.left), right: ramp(this.speed.right, this.target.right) };
+    this.speed = { left: ramp(this.speed.left, this.cmdTarget.left), right: ramp(this.speed.right, this.cmdTarget.right) };
     if (this.emergency && this.wheelsStoppedAt === null && this.speed.left === 0 && this.speed.right === 0) this.wheelsStoppedAt = t;
     this.sim.setWheels(this.speed);
     this.sim.advanceTo(t);
@@ -226,12 +230,12 @@ export class VirtualDue {
         this.counters.drives++;
         const m = this.sim.robot.maxWheelSpeed;
         const clamp = (v: number): number => Math.max(-m, Math.min(m, v / 1e6));
-        this.target = { left: clamp(msg.leftUmS), right: clamp(msg.rightUmS) };
+        this.cmdTarget = { left: clamp(msg.leftUmS), right: clamp(msg.rightUmS) };
         this.emergency = false;
         break;
       }
       case MsgType.STOP:
-        this.target = { left: 0, right: 0 };
+        this.cmdTarget = { left: 0, right: 0 };
         this.emergency = false;
         break;
       case MsgType.HEARTBEAT:
