@@ -25,12 +25,22 @@ struct DuePins : rumbo::PinOut {
   }
 };
 
+// The CDC data IN endpoint of the Due's native port (USBDesc.h: CDC_FIRST_ENDPOINT + 2).
+constexpr uint32_t kCdcTxEndpoint = 3;
+// One full-speed bulk packet: small enough to fit any free bank.
+constexpr size_t kUsbChunk = 64;
+
 struct DueHal : rumbo::DeviceHal {
-  // Only what the USB endpoint takes right now: SerialUSB.write blocks when the host is
-  // not reading, and a blocked loop would starve the watchdog.
+  // SerialUSB.write must never block: a blocked loop starves the watchdog. On the SAM core
+  // SerialUSB.availableForWrite() is no help: it returns the constant EPX_SIZE − 1 (CDC.cpp),
+  // whatever the endpoint is doing, and write() ends in UDD_Send, which spins until the IN
+  // bank is free (TXINI, uotghs_device.c), i.e. forever when the host has the port open but
+  // stops reading. So ask the endpoint itself: with TXINI set a write of one packet fills a
+  // free bank and returns at once. (With the port closed, write() returns 0 without
+  // waiting: the queue keeps the frames, then drops and counts them.)
   size_t availableForWrite() override {
-    int n = SerialUSB.availableForWrite();
-    return n > 0 ? static_cast<size_t>(n) : 0;
+    if ((UOTGHS->UOTGHS_DEVEPTISR[kCdcTxEndpoint] & UOTGHS_DEVEPTISR_TXINI) == 0) return 0;
+    return kUsbChunk;
   }
   size_t write(const uint8_t* d, size_t n) override { return SerialUSB.write(d, n); }
   void setLdsPwm(uint8_t duty) override { analogWrite(PIN_LDS_PWM, duty); }
