@@ -49,6 +49,10 @@ export class WebSerialTransport implements ByteTransport {
   private done = false;
   private closing = false;
   private readonly onDisconnect = (): void => this.finish('unplugged');
+  /** navigator.serial's 'disconnect' names the port that went away as its target. */
+  private readonly onSerialDisconnect = (e: Event): void => {
+    if (e.target === this.port) this.finish('unplugged');
+  };
   private readLoop: Promise<void> = Promise.resolve();
 
   private constructor(
@@ -62,9 +66,7 @@ export class WebSerialTransport implements ByteTransport {
     await port.open({ baudRate, bufferSize: 1 << 16 });
     const t = new WebSerialTransport(port, serial);
     port.addEventListener('disconnect', t.onDisconnect);
-    serial?.addEventListener('disconnect', (e) => {
-      if (e.target === port) t.onDisconnect();
-    });
+    serial?.addEventListener('disconnect', t.onSerialDisconnect);
     if (!port.writable || !port.readable) throw new Error('the serial port opened without streams');
     t.writer = port.writable.getWriter();
     t.readLoop = t.read();
@@ -112,6 +114,7 @@ export class WebSerialTransport implements ByteTransport {
     if (this.done) return;
     this.done = true;
     this.port.removeEventListener('disconnect', this.onDisconnect);
+    this.serial?.removeEventListener('disconnect', this.onSerialDisconnect);
     this.closeCb?.(reason);
   }
 
