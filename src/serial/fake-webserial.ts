@@ -27,11 +27,7 @@ export class FakeSerialPort extends EventTarget implements SerialPortLike {
   /** Longest pause of the main thread between two device ticks [ms] (a stall > 200 ms starves the watchdog). */
   maxTickGapMs = 0;
 
-  constructor(
-    scene: Scene,
-    opts: Partial<VirtualDueOptions> = {},
-    private readonly owner: FakeSerial | null = null,
-  ) {
+  constructor(scene: Scene, opts: Partial<VirtualDueOptions> = {}) {
     super();
     this.device = new VirtualDue(scene, (b) => this.fromDevice(b), opts);
     let last = performance.now();
@@ -107,8 +103,9 @@ export class FakeSerialPort extends EventTarget implements SerialPortLike {
       // closed already
     }
     this.ctrl = null;
+    // Chrome fires 'disconnect' at the port (and it bubbles to navigator.serial with the
+    // port as target); the transport listens on the port.
     this.dispatchEvent(new Event('disconnect'));
-    this.owner?.dispatchEvent(Object.assign(new Event('disconnect'), {}));
   }
 
   /** Stops the device's clock (page teardown). */
@@ -146,7 +143,7 @@ export class FakeSerial extends EventTarget implements SerialLike {
   current(): FakeSerialPort {
     let p = this.ports.at(-1);
     if (!p || !p.plugged) {
-      p = new FakeSerialPort(this.scene(), this.opts, this);
+      p = new FakeSerialPort(this.scene(), this.opts);
       this.ports.push(p);
     }
     return p;
