@@ -136,6 +136,9 @@ export function gaussNewtonMatch(
  * interpolation neighbourhood): the knownScore. A scan that matches puts nearly all its
  * points on walls; a wrong pose puts them in space the map knows is free.
  */
+/** Field value of a cell counted as wall by the match quality (p > 0.5). */
+const WALL_VALUE = 0.5;
+
 export function qualityAt(g: MatchGrid, pts: Float64Array, x: number, y: number, th: number): { score: number; knownScore: number; overlap: number } {
   const n = pts.length >> 1;
   const c = Math.cos(th);
@@ -145,6 +148,7 @@ export function qualityAt(g: MatchGrid, pts: Float64Array, x: number, y: number,
   const w = g.width;
   const h = g.height;
   const vals = g.values;
+  const seenArr = g.seen;
   let sum = 0;
   let known = 0;
   let onWall = 0;
@@ -167,9 +171,10 @@ export function qualityAt(g: MatchGrid, pts: Float64Array, x: number, y: number,
         const i = i0 + di;
         if (i < 0 || i >= w) continue;
         const val = vals[j * w + i]!;
-        if (val !== unknown) {
+        const wasSeen = seenArr ? seenArr[j * w + i] === seenArr[j * w + i] : val !== unknown;
+        if (wasSeen) {
           seen = true;
-          if (val > 0.5) occ = true;
+          if (val > WALL_VALUE) occ = true;
         }
       }
     }

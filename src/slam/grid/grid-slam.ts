@@ -474,7 +474,7 @@ export class GridSlam implements SlamEngine {
       values: g.coarse,
       outside: UNKNOWN_MATCH_PROB,
     };
-    const fine: MatchGrid = { resolution: g.resolution, originX: g.originX, originY: g.originY, width: g.width, height: g.height, values: g.prob, outside: UNKNOWN_MATCH_PROB };
+    const fine: MatchGrid = { resolution: g.resolution, originX: g.originX, originY: g.originY, width: g.width, height: g.height, values: g.prob, outside: UNKNOWN_MATCH_PROB, seen: g.logOdds };
     const pts = prep.match;
     if (quick) {
       // Fast path: a good prediction lands in the right basin; Gauss-Newton alone confirms it.
@@ -505,7 +505,7 @@ export class GridSlam implements SlamEngine {
     const hit = branchAndBound(pc, pts, centre, RELOCALIZE_LINEAR, Math.PI, P.closureMinScore);
     if (!hit) return null;
     const g = target.grid;
-    const fine: MatchGrid = { resolution: g.resolution, originX: g.originX, originY: g.originY, width: g.width, height: g.height, values: g.prob, outside: UNKNOWN_MATCH_PROB };
+    const fine: MatchGrid = { resolution: g.resolution, originX: g.originX, originY: g.originY, width: g.width, height: g.height, values: g.prob, outside: UNKNOWN_MATCH_PROB, seen: g.logOdds };
     const gf = gaussNewtonMatch(fine, prep.match, hit.pose, hit.pose, P.priorTranslationWeight, P.priorRotationWeight, P.gaussNewtonIterations);
     if (gf.score < P.closureMinScore) return null;
     return { pose: gf.pose, score: gf.knownScore, overlap: gf.overlap };

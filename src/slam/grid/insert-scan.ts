@@ -7,6 +7,14 @@
 import type { Pose2 } from '../../core/pose.js';
 import type { ProbabilityGrid } from './probability-grid.js';
 
+/** Cells whose centre is within this many cells of a beam's end share its hit. */
+const HIT_RADIUS = 1.2;
+/** σ of the hit footprint in cells: 0.5 cell keeps walls one cell thick yet gap-free at 1° beam spacing. */
+const HIT_SIGMA = 0.5;
+const INV_TWO_SIGMA2 = 1 / (2 * HIT_SIGMA * HIT_SIGMA);
+/** Scratch: flat cell index → largest hit share of the current scan. */
+const splat = new Map<number, number>();
+
 export interface InsertParams {
   hitLogOdds: number;
   missLogOdds: number;
@@ -53,11 +61,37 @@ export function insertScan(
   const sy = (pose.y - grid.originY) * inv;
   const { minLogOdds: minL, maxLogOdds: maxL, hitLogOdds, missLogOdds } = p;
 
-  // Hits first, so a cell that is both hit and crossed in one scan counts as hit.
+  // Hits first, so a cell that is both hit and crossed in one scan counts as hit. A hit is not
+  // dropped into the one cell it falls in: every cell within HIT_RADIUS gets a share
+  // exp(−d²/2σ²) of it by the distance d from its centre to the beam's end (the largest share
+  // over the scan's hits). Sampled back bilinearly, a wall is then a continuous ridge centred on
+  // where the beams ended, not a dotted line of cell centres up to half a cell off, a bias and
+  // aliasing the matcher would otherwise inherit.
+  const w = grid.width;
+  splat.clear();
   for (let i = 0; i + 1 < hits.length; i += 2) {
-    const ex = (pose.x + c * hits[i]! - s * hits[i + 1]! - grid.originX) * inv;
-    const ey = (pose.y + s * hits[i]! + c * hits[i + 1]! - grid.originY) * inv;
-    grid.update(Math.floor(ex), Math.floor(ey), hitLogOdds, id, minL, maxL);
+    const u = (pose.x + c * hits[i]! - s * hits[i + 1]! - grid.originX) * inv;
+    const v = (pose.y + s * hits[i]! + c * hits[i + 1]! - grid.originY) * inv;
+    const i0 = Math.floor(u - HIT_RADIUS);
+    const i1 = Math.floor(u + HIT_RADIUS);
+    const j0 = Math.floor(v - HIT_RADIUS);
+    const j1 = Math.floor(v + HIT_RADIUS);
+    for (let j = j0; j <= j1; j++) {
+      const dy = j + 0.5 - v;
+      for (let ii = i0; ii <= i1; ii++) {
+        const dx = ii + 0.5 - u;
+        const d2 = dx * dx + dy * dy;
+        if (d2 > HIT_RADIUS * HIT_RADIUS) continue;
+        const share = Math.exp(-d2 * INV_TWO_SIGMA2);
+        const k = j * w + ii;
+        const old = splat.get(k);
+        if (old === undefined || share > old) splat.set(k, share);
+      }
+    }
+  }
+  for (const [k, share] of splat) {
+    const ix = k % w;
+    grid.update(ix, (k - ix) / w, hitLogOdds * share, id, minL, maxL);
   }
   const trace = (pts: Float64Array, includeEnd: boolean): void => {
     for (let i = 0; i + 1 < pts.length; i += 2) {

@@ -12,6 +12,8 @@ export interface MatchGrid {
   values: Float32Array;
   /** Value read outside the grid. */
   outside: number;
+  /** Optional: NaN where a cell was never observed (for overlap); without it, values ≠ outside count as seen. */
+  seen?: Float32Array;
 }
 
 /**

@@ -153,9 +153,10 @@ export const DEFAULT_GRID_SLAM_PARAMS: Readonly<GridSlamParams> = Object.freeze(
   minOverlap: 0.25,
   lostAfter: 3,
 
-  // Cartographer's motion filter (0.2 m, 1°, 5 s) with a finer distance for small rooms.
-  nodeDistance: 0.2,
-  nodeAngle: (4 * Math.PI) / 180,
+  // Cartographer's motion filter (0.2 m, 1°, 5 s) with a finer distance: small rooms need the
+  // insertions (ATE in a 6 m room halves from 0.2 m to 0.1 m spacing).
+  nodeDistance: 0.1,
+  nodeAngle: (3 * Math.PI) / 180,
   nodeTime: 5,
   submapScans: 60,
   submapPathLength: 12,
@@ -175,8 +176,8 @@ export const DEFAULT_GRID_SLAM_PARAMS: Readonly<GridSlamParams> = Object.freeze(
   // Heading drift of scan matching: a few degrees, growing slowly with distance.
   closureAngularBase: (5 * Math.PI) / 180,
   closureAngularPerMetre: (0.3 * Math.PI) / 180,
-  // Sparse logs see a wall cell only a few times (p≈0.65–0.85): 0.5 finds candidates, the checks after decide.
-  closureMinScore: 0.5,
+  // Sparse logs see a wall cell only a few times (p≈0.6–0.85): 0.4 finds candidates, the checks after decide.
+  closureMinScore: 0.4,
   // A wrong closure is worse than none: demand most points on walls and most of the scan on seen map.
   closureMinHitShare: 0.8,
   closureMinOverlap: 0.6,

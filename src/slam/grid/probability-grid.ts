@@ -5,26 +5,36 @@
  * a scan that leaves the grid costs one copy, not one per beam.
  *
  * Alongside the log-odds it keeps, for the scan matcher:
- *  - `prob`: occupancy probability per cell (UNKNOWN_MATCH_PROB where never seen), so the
- *    matcher's bilinear lookups cost no exp();
+ *  - `prob`: the matching field per cell, matchValue(p) (UNKNOWN_MATCH_PROB where never
+ *    seen), so the matcher's bilinear lookups cost no exp();
  *  - `coarse`: per COARSE×COARSE block, an upper bound of `prob` (raised on every update,
  *    never lowered) used by the coarse correlative search.
  */
 
-/** Probability the matcher reads for never-seen cells: like free space, so scans are not pulled into the unknown. */
+/**
+ * Probability the matcher reads for never-seen cells: between known free (≤ 0.45) and
+ * occupied, so scans are neither pulled into the unknown nor pushed out of it.
+ * (A field with free = unknown = 0 was tried: symmetric ridges, but on the shared logs it
+ * lost track where walls are seen once; the free-space evidence matters for matching.)
+ */
 export const UNKNOWN_MATCH_PROB = 0.4;
+
+/** The matching field of an occupancy probability (the probability itself). */
+export function matchValue(p: number): number {
+  return p;
+}
 /** Coarse level block edge in cells (5 cm → 20 cm). */
 export const COARSE = 4;
 /** Growth granularity in cells; a multiple of COARSE so coarse blocks stay aligned. */
 const GROW_CELLS = 64;
 
-/** Sigmoid table over log-odds [-8, 8] in steps of 1/256 (far below the 1/254 resolution kept on export). */
+/** matchValue(sigmoid) table over log-odds [-8, 8] in steps of 1/256 (far below the 1/254 resolution kept on export). */
 const LOGIT_TABLE_MIN = -8;
 const LOGIT_TABLE_SCALE = 256;
 const LOGIT_TABLE_SIZE = 16 * LOGIT_TABLE_SCALE + 1;
 const LOGIT_TABLE: Float32Array = (() => {
   const t = new Float32Array(LOGIT_TABLE_SIZE);
-  for (let k = 0; k < LOGIT_TABLE_SIZE; k++) t[k] = 1 / (1 + Math.exp(-(LOGIT_TABLE_MIN + k / LOGIT_TABLE_SCALE)));
+  for (let k = 0; k < LOGIT_TABLE_SIZE; k++) t[k] = matchValue(1 / (1 + Math.exp(-(LOGIT_TABLE_MIN + k / LOGIT_TABLE_SCALE))));
   return t;
 })();
 

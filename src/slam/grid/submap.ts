@@ -9,7 +9,7 @@
  * what was seen, which keeps fr079-sized runs well inside the memory budget.
  */
 import type { Pose2 } from '../../core/pose.js';
-import { ProbabilityGrid, UNKNOWN_MATCH_PROB } from './probability-grid.js';
+import { matchValue, ProbabilityGrid, UNKNOWN_MATCH_PROB } from './probability-grid.js';
 import type { MatchGrid } from './match-grid.js';
 
 export interface FrozenGrid {
@@ -22,11 +22,11 @@ export interface FrozenGrid {
   data: Uint8Array;
 }
 
-/** Byte → probability for matching (unknown reads like free space). */
+/** Byte → matching field value (unknown reads like free space). */
 export const BYTE_TO_MATCH_PROB: Float32Array = (() => {
   const t = new Float32Array(256);
   t[0] = UNKNOWN_MATCH_PROB;
-  for (let v = 1; v < 256; v++) t[v] = (v - 1) / 254;
+  for (let v = 1; v < 256; v++) t[v] = matchValue((v - 1) / 254);
   return t;
 })();
 
@@ -108,8 +108,13 @@ export class Submap {
 /** Float field of a frozen grid for Gauss-Newton refinement. */
 export function frozenField(f: FrozenGrid): MatchGrid {
   const values = new Float32Array(f.width * f.height);
-  for (let i = 0; i < values.length; i++) values[i] = BYTE_TO_MATCH_PROB[f.data[i]!]!;
-  return { resolution: f.resolution, originX: f.originX, originY: f.originY, width: f.width, height: f.height, values, outside: UNKNOWN_MATCH_PROB };
+  const seen = new Float32Array(f.width * f.height);
+  for (let i = 0; i < values.length; i++) {
+    const v = f.data[i]!;
+    values[i] = BYTE_TO_MATCH_PROB[v]!;
+    if (v === 0) seen[i] = NaN;
+  }
+  return { resolution: f.resolution, originX: f.originX, originY: f.originY, width: f.width, height: f.height, values, outside: UNKNOWN_MATCH_PROB, seen };
 }
 
 function cropToBytes(g: ProbabilityGrid): FrozenGrid {

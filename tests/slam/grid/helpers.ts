@@ -18,7 +18,7 @@ export function gridFrom(scans: { scan: Scan; pose: Pose2 }[], resolution = P.re
 }
 
 export function fineField(g: ProbabilityGrid): MatchGrid {
-  return { resolution: g.resolution, originX: g.originX, originY: g.originY, width: g.width, height: g.height, values: g.prob, outside: UNKNOWN_MATCH_PROB };
+  return { resolution: g.resolution, originX: g.originX, originY: g.originY, width: g.width, height: g.height, values: g.prob, outside: UNKNOWN_MATCH_PROB, seen: g.logOdds };
 }
 
 export function coarseField(g: ProbabilityGrid): MatchGrid {

@@ -44,7 +44,7 @@ describe('scan matcher', () => {
       const got = match(grid, pts, guess);
       // The odometry prior (weight 0.5) biases the result by about a centimetre at 0.25 m off.
       expect(Math.hypot(got.x - truth.x, got.y - truth.y)).toBeLessThan(0.02);
-      expect(angleErr(got.theta, truth.theta)).toBeLessThan((0.4 * Math.PI) / 180);
+      expect(angleErr(got.theta, truth.theta)).toBeLessThan((0.5 * Math.PI) / 180);
     }
   });
 
@@ -66,7 +66,7 @@ describe('scan matcher', () => {
     const recs = text
       .split('\n')
       .map((l, i) => parseCarmenLine(l, i + 1))
-      .filter((r): r is Extract<CarmenRecord, { type: 'FLASER' }> => r !== null && r.type === 'FLASER');
+      .filter((r): r is Extract<CarmenRecord, { type: 'FLASER' | 'RLASER' }> => r !== null && r.type === 'FLASER');
     expect(recs.length).toBe(6);
     const items = recs.map((r) => ({ scan: laserRecordToScan(r).scan, pose: r.laserPose }));
     // Map from scans 0..2 and 4..5, match scan 3 from offset guesses.

@@ -1,0 +1,82 @@
+import { describe, expect, it } from 'vitest';
+import type { Pose2 } from '../../../src/core/pose.js';
+import { Rng } from '../../../src/core/rng.js';
+import { Precomputation } from '../../../src/slam/grid/branch-and-bound.js';
+import { verifyClosure } from '../../../src/slam/grid/loop-closure.js';
+import { DEFAULT_GRID_SLAM_PARAMS as P } from '../../../src/slam/grid/params.js';
+import { prepareScan, subsample } from '../../../src/slam/grid/scan-points.js';
+import { frozenField, Submap } from '../../../src/slam/grid/submap.js';
+import { insertScan } from '../../../src/slam/grid/insert-scan.js';
+import { box, castScan, clutteredRoom, type Wall } from './synthetic.js';
+import { angleErr } from './helpers.js';
+
+/** A finished submap built from scans of `walls` at `poses`. */
+function submapOf(walls: Wall[], poses: Pose2[], rng: Rng): Submap {
+  const s = new Submap(0, P.resolution, 0);
+  for (const p of poses) {
+    const prep = prepareScan(castScan(walls, p, { sigma: 0.005, rng, rangeMax: 8 }), P.maxRange, P.clearDistance, P.matchPoints);
+    insertScan(s.grid!, p, prep.hits, prep.clears, ++s.insertions, P);
+  }
+  s.finish();
+  return s;
+}
+
+function verify(s: Submap, walls: Wall[], truth: Pose2, guess: Pose2, rng: Rng, window = 2) {
+  const prep = prepareScan(castScan(walls, truth, { sigma: 0.005, rng, rangeMax: 8 }), P.maxRange, P.clearDistance, P.matchPoints);
+  const pts = subsample(prep.match, 80);
+  return verifyClosure(new Precomputation(s.frozen!), frozenField(s.frozen!), pts, guess, window, (20 * Math.PI) / 180, P);
+}
+
+describe('loop closure verification', () => {
+  it('accepts a true closure in a distinctive room and finds the pose from a 1 m / 10° error', () => {
+    const rng = new Rng(3);
+    const walls = clutteredRoom();
+    const s = submapOf(walls, [{ x: 0, y: 0, theta: 0 }, { x: 1, y: 0.5, theta: 1 }, { x: 2, y: 1, theta: 2.5 }], rng);
+    const truth = { x: 1.5, y: 0.2, theta: 0.4 };
+    const v = verify(s, walls, truth, { x: 2.3, y: -0.4, theta: 0.4 + 0.17 }, rng);
+    expect(v.accepted).toBe(true);
+    if (v.accepted) {
+      expect(Math.hypot(v.pose.x - truth.x, v.pose.y - truth.y)).toBeLessThan(0.03);
+      expect(angleErr(v.pose.theta, truth.theta)).toBeLessThan(0.01);
+    }
+  });
+
+  it('rejects a candidate in a corridor with identical doors every 2.5 m as ambiguous', () => {
+    const rng = new Rng(4);
+    // A 1.6 m corridor with 0.8 m door niches, 0.5 m deep, every 2.5 m on both sides.
+    const walls: Wall[] = [];
+    for (let k = -6; k <= 8; k++) {
+      const x = k * 2.5;
+      for (const side of [-1, 1]) {
+        const y = 0.8 * side;
+        const yd = 1.3 * side;
+        walls.push([x, y, x + 1.7, y], [x + 1.7, y, x + 1.7, yd], [x + 1.7, yd, x + 2.5, yd], [x + 2.5, yd, x + 2.5, y]);
+      }
+    }
+    const s = submapOf(walls, [-5, -2.5, 0, 2.5, 5, 7.5].map((x) => ({ x, y: 0, theta: 0 })), rng);
+    // True pose at x = 0.3; the guess sits halfway to the next period: both fit in the window.
+    const v = verify(s, walls, { x: 0.3, y: 0, theta: 0 }, { x: 1.55, y: 0.05, theta: 0.02 }, rng, 2);
+    expect(v.accepted).toBe(false);
+    if (!v.accepted) expect(v.reason).toBe('ambiguous');
+  });
+
+  it('rejects a closure in a featureless corridor (it could slide along it)', () => {
+    const rng = new Rng(5);
+    const walls: Wall[] = [
+      [-20, -0.8, 20, -0.8],
+      [-20, 0.8, 20, 0.8],
+    ];
+    const s = submapOf(walls, [{ x: -1, y: 0, theta: 0 }, { x: 0, y: 0, theta: 0 }, { x: 1, y: 0, theta: 0 }], rng);
+    const v = verify(s, walls, { x: 0.3, y: 0, theta: 0 }, { x: 0.5, y: 0.1, theta: 0.02 }, rng, 1.5);
+    expect(v.accepted).toBe(false);
+    if (!v.accepted) expect(['degenerate', 'ambiguous']).toContain(v.reason);
+  });
+
+  it('a room with structure on every side is not mistaken for ambiguous (control for the test above)', () => {
+    const rng = new Rng(6);
+    const walls = [...box(0, 0, 4, 3), [1, 1, 1.8, 1] as Wall];
+    const s = submapOf(walls, [{ x: 2, y: 2, theta: 0 }, { x: 3, y: 1.5, theta: 2 }], rng);
+    const v = verify(s, walls, { x: 2.5, y: 2.1, theta: 0.2 }, { x: 2.7, y: 2.0, theta: 0.25 }, rng, 1);
+    expect(v.accepted).toBe(true);
+  });
+});
