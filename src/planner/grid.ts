@@ -33,6 +33,13 @@ export interface GridPlannerOptions {
   goalTolerance: number;
   /** Minimum time between replans triggered by map changes [s]. */
   replanPeriod: number;
+  /**
+   * When fetching the map (map.grid()) is slow, replan on map changes less often, so that
+   * fetching costs at most this many wall milliseconds per simulated second, up to
+   * maxReplanPeriod. A blocked path is still noticed at once, from the scan.
+   */
+  gridBudgetMsPerS: number;
+  maxReplanPeriod: number;
   /** Replan when the robot is farther than this from its path [m]. */
   maxCrossTrack: number;
   /** Scan points within the blocked radius of the next this-many metres of path trigger a replan. */
@@ -64,6 +71,9 @@ export const DEFAULT_GRID_PLANNER: Readonly<GridPlannerOptions> = Object.freeze(
   goalTolerance: 0.1,
   // One replan per second: the map changes every scan, the route rarely does.
   replanPeriod: 1,
+  // A grid render of a few ms costs nothing; a 100 ms one (a long mission's map) every 4 s.
+  gridBudgetMsPerS: 25,
+  maxReplanPeriod: 4,
   maxCrossTrack: 0.35,
   blockedLookahead: 1.2,
   // Three seconds of map updates (15 scans at 5 Hz) while turning on the spot to look.
@@ -88,6 +98,7 @@ export class GridPlanner implements Planner {
   /** The current path ends near, not at, a goal the map shows blocked. */
   private approaching = false;
   private lastGoalReason = '';
+  private lastGridMs = 0;
   private goalBlockedSince: number | null = null;
   private replans = 0;
   private lastNote = '';
@@ -144,7 +155,7 @@ export class GridPlanner implements Planner {
 
     let why = '';
     if (!this.path) why = this.replans === 0 ? 'first plan' : time - this.planTime >= 0.6 ? 'retry' : '';
-    else if (this.planVersion !== input.map.version && time - this.planTime >= o.replanPeriod) why = 'map changed';
+    else if (this.planVersion !== input.map.version && time - this.planTime >= this.replanPeriod()) why = 'map changed';
     else if (time - this.planTime >= 0.4 && this.pathBlocked(pose, input.scan)) why = 'path blocked';
     if (!why && this.path) {
       const pp = purePursuit(pose, this.path, this.segment, o.robot, o.follower);
@@ -177,6 +188,12 @@ export class GridPlanner implements Planner {
     return { kind: 'drive', cmd, path: this.path, note: this.lastNote };
   }
 
+  /** Replan period on map changes [s], stretched when map.grid() is slow. */
+  private replanPeriod(): number {
+    const o = this.options;
+    return Math.min(o.maxReplanPeriod, Math.max(o.replanPeriod, this.lastGridMs / o.gridBudgetMsPerS));
+  }
+
   private limit(cmd: DriveCommand, dt: number): DriveCommand {
     const out = limitAcceleration(cmd, this.lastCmd, dt, this.options.robot);
     this.lastCmd = out;
@@ -188,6 +205,7 @@ export class GridPlanner implements Planner {
     const grid = input.map.grid();
     const t1 = now();
     this.stats.gridMs += t1 - t0;
+    this.lastGridMs = t1 - t0;
     this.stats.plans++;
     this.stats.cells += grid.width * grid.height;
     this.planVersion = input.map.version;
