@@ -32,14 +32,34 @@ export function prepareScan(scan: Scan, maxRange: number, clearDistance: number,
       hits[h++] = r * Math.cos(a);
       hits[h++] = r * Math.sin(a);
     } else if (clearDistance > 0 && !(Number.isFinite(r) && r < rMin)) {
-      // No return (or a return too far to trust): free space up to clearDistance, or to the reading if nearer.
-      const d = Number.isFinite(r) && r > rMin ? Math.min(r, clearDistance) : clearDistance;
+      // No return (or a return too far to trust): free space up to clearDistance, or to the reading
+      // if nearer. A lone dropout between beams that hit something must not clear through that
+      // wall: then it clears only to just short of its nearest neighbours' returns.
+      let d = Number.isFinite(r) && r > rMin ? Math.min(r, clearDistance) : clearDistance;
+      const near = neighbourRange(scan.ranges, i, rMin, hitMax);
+      if (near < Infinity) d = Math.min(d, DROPOUT_CLEAR_SHARE * near);
       clears[c++] = d * Math.cos(a);
       clears[c++] = d * Math.sin(a);
     }
   }
   const hitArr = hits.slice(0, h);
   return { hits: hitArr, clears: clears.slice(0, c), match: thinPoints(hitArr, matchPoints) };
+}
+
+/** A dropout next to returns clears this share of their range (stays off the wall they hit). */
+const DROPOUT_CLEAR_SHARE = 0.9;
+/** How many beams either side are looked at for a dropout's neighbours. */
+const DROPOUT_NEIGHBOURS = 2;
+
+/** Smallest valid range among the beams within DROPOUT_NEIGHBOURS of i (Infinity if none). */
+function neighbourRange(ranges: Float32Array, i: number, rMin: number, rMax: number): number {
+  let best = Infinity;
+  for (let k = -DROPOUT_NEIGHBOURS; k <= DROPOUT_NEIGHBOURS; k++) {
+    if (k === 0) continue;
+    const r = ranges[(i + k + ranges.length) % ranges.length]!;
+    if (Number.isFinite(r) && r >= rMin && r < rMax && r < best) best = r;
+  }
+  return best;
 }
 
 /**
