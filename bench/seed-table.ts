@@ -3,9 +3,9 @@
  *
  * The table of issue 3: odometry vs SeedSlam on the local and revisit relative-motion errors
  * (Kümmerle et al. 2009) and ATE, for
- *   - a tour of the seed floor in simulation (GridPlanner driving through rooms 1, 2, 3, the
- *     corridor and back to the start, GridSlam in the loop; recorded as a CARMEN log with
- *     the simulator's noisy odometry and TRUEPOS), and
+ *   - a tour of the seed floor in simulation (rooms 2 → corridor → 1 → 3 → 2, driven by a
+ *     waypoint follower on the true pose; recorded as a CARMEN log with the simulator's
+ *     default noisy odometry and TRUEPOS), and
  *   - the three shared datasets corrupted by `rumbo log corrupt --seed 1` (defaults).
  * The logs it makes are left in --out-dir, so every row can be re-checked with the CLI:
  *   rumbo slam --log DIR/<name>.log.gz --out p.tsv && rumbo eval --log DIR/<name>.log.gz --est p.tsv
@@ -25,11 +25,8 @@ import { laserRecordToScan } from '../src/io/carmen/scan.js';
 import { collectLogTrajectories } from '../src/io/carmen/trajectory.js';
 import type { CarmenRecord } from '../src/io/carmen/types.js';
 import { getPreset } from '../src/io/scene/presets.js';
-import { Pilot, worldToMap } from '../src/pilot/pilot.js';
-import { CarmenRecorder } from '../src/pilot/recorder.js';
-import { createPlanner } from '../src/planner/index.js';
 import { SimRobot } from '../src/sim/sim-robot.js';
-import { createSlam, type SlamName } from '../src/slam/index.js';
+import { createSlam } from '../src/slam/index.js';
 
 const repo = join(dirname(fileURLToPath(import.meta.url)), '..');
 
@@ -39,36 +36,56 @@ async function writeLog(path: string, records: Iterable<CarmenRecord> | AsyncIte
   await w.close();
 }
 
-/** Drives the seed-floor tour and writes it as a log; returns the log path. */
-async function seedFloorTour(outDir: string, seed: number, maxSeconds: number, driveSlam: SlamName): Promise<string> {
+/**
+ * The seed-floor tour: through the door of room 2 into the corridor, west into room 1, back
+ * and east into room 3, through the door between rooms 3 and 2, back to the start. Scene
+ * world frame [m]; see src/io/scene/presets.ts (doors at x 1.0–1.9, 4.6–5.5, 8.2–9.1 on
+ * y = 1.5, and y 3.6–4.5 on x = 6.5).
+ */
+const TOUR: Point2[] = [
+  { x: 5.05, y: 2.6 }, { x: 5.05, y: 0.75 }, { x: 1.45, y: 0.75 }, { x: 1.45, y: 2.4 }, { x: 1.75, y: 4.2 },
+  { x: 2.6, y: 4.6 }, { x: 1.45, y: 2.4 }, { x: 1.45, y: 0.75 }, { x: 8.65, y: 0.75 }, { x: 8.65, y: 2.4 },
+  { x: 8.25, y: 4.6 }, { x: 7.3, y: 4.05 }, { x: 5.7, y: 4.05 }, { x: 5.0, y: 4.0 },
+];
+
+/**
+ * Drives the tour with a small waypoint follower on the simulator's true pose (so the run
+ * depends on the simulator only, not on any SLAM or planner), recording each LDS revolution as
+ * ROBOTLASER1 (laser pose = the simulator's noisy odometry) + TRUEPOS, like `rumbo sim --log`.
+ */
+async function seedFloorTour(outDir: string, seed: number, maxSeconds: number): Promise<string> {
   const scene = getPreset('seed-floor')!;
-  const tour: Point2[] = [...(scene.rooms ?? []).map((r) => ({ x: r.x, y: r.y })), { x: scene.start.x, y: scene.start.y }];
-  const records: CarmenRecord[] = [{ type: 'COMMENT', text: `seed-floor tour, seed ${seed}: rooms ${(scene.rooms ?? []).map((r) => r.name).join(', ')}, start` }];
-  const recorder = new CarmenRecorder((r) => records.push(r), scene.robot);
-  recorder.header();
   const robot = new SimRobot(scene, { seed });
-  const pilot = new Pilot({
-    robot,
-    slam: createSlam(driveSlam),
-    planner: createPlanner('grid', scene.robot),
-    goal: worldToMap(scene.start, tour[0]!),
-    worldFromMap: scene.start,
-    stopOnCollision: false,
-    onFrame: (f, raw) => recorder.frame(f, raw),
-  });
+  const records: CarmenRecord[] = [{ type: 'COMMENT', text: `rumbo bench seed-table: seed-floor tour, seed ${seed}, ROBOTLASER1 pose = odometry, TRUEPOS = world` }];
+  const L = scene.robot.wheelBase;
   let k = 0;
-  let last = -1;
+  let collisions = 0;
   for (;;) {
-    const f = await pilot.step();
-    if (f.outcome && f.step !== last) {
-      last = f.step;
-      process.stderr.write(`seed-table: tour goal ${k} ${f.outcome.kind} at ${f.time.toFixed(1)} s\n`);
-      if (++k >= tour.length) break;
-      pilot.setGoal(worldToMap(scene.start, tour[k]!));
-    }
-    if (f.time >= maxSeconds) break;
+    const s = await robot.next();
+    if (s.kind !== 'scan') break;
+    const t = s.truth!.pose;
+    collisions = s.truth!.collisions;
+    const st = { stamp: s.scan.stamp, host: 'rumbo-sim', loggerStamp: s.scan.stamp };
+    const ranges = s.scan.ranges.map((r) => (Number.isFinite(r) ? r : s.scan.rangeMax));
+    const odom = s.odometry.pose;
+    records.push({
+      type: 'ROBOTLASER1', laserType: 0, startAngle: s.scan.angleMin, fov: s.scan.angleIncrement * ranges.length,
+      angularResolution: s.scan.angleIncrement, maxRange: s.scan.rangeMax, accuracy: 0.01, remissionMode: 0, ranges,
+      remissions: new Float32Array(0), laserPose: odom, robotPose: odom, tv: 0, rv: 0, forwardSafetyDist: 0, sideSafetyDist: 0, turnAxis: 0, ...st,
+    });
+    records.push({ type: 'TRUEPOS', truePose: t, odomPose: odom, ...st });
+    let goal = TOUR[k];
+    while (goal && Math.hypot(goal.x - t.x, goal.y - t.y) < 0.12) goal = TOUR[++k];
+    if (!goal || s.scan.stamp >= maxSeconds) break;
+    const err = Math.atan2(Math.sin(Math.atan2(goal.y - t.y, goal.x - t.x) - t.theta), Math.cos(Math.atan2(goal.y - t.y, goal.x - t.x) - t.theta));
+    // Turn on the spot when far off the bearing, else drive at 0.2 m/s steering towards it.
+    const v = Math.abs(err) > 0.35 ? 0 : 0.2;
+    const w = Math.max(-1.2, Math.min(1.2, 2 * err));
+    robot.drive({ left: v - (w * L) / 2, right: v + (w * L) / 2 });
   }
+  robot.stop();
   await robot.close();
+  process.stderr.write(`seed-table: tour ${k >= TOUR.length ? 'complete' : `stopped at waypoint ${k}`}, ${(records.length / 2) | 0} scans, ${collisions} wall contacts\n`);
   const path = join(outDir, 'seed-floor-tour.log.gz');
   await writeLog(path, records);
   return path;
@@ -83,8 +100,8 @@ async function corrupt(src: string, dst: string, seed: number): Promise<void> {
   await writeLog(dst, out());
 }
 
-async function seedOnLog(path: string, maxRange: number): Promise<{ est: Pose2[]; msMedian: number; corrected: number }> {
-  const slam = createSlam('seed');
+async function seedOnLog(path: string, maxRange: number, params: Record<string, unknown> = {}): Promise<{ est: Pose2[]; msMedian: number; corrected: number }> {
+  const slam = createSlam('seed', params);
   const ms: number[] = [];
   let corrected = 0;
   for await (const { record } of readCarmenFileEntries(path)) {
@@ -126,8 +143,8 @@ export async function run(args: string[]): Promise<void> {
       datasets: { type: 'string', default: join(repo, '..', 'shared', 'datasets') },
       seed: { type: 'string', default: '1' },
       'tour-seconds': { type: 'string', default: '300' },
-      'drive-slam': { type: 'string', default: 'grid' },
       'skip-tour': { type: 'boolean', default: false },
+      ablation: { type: 'boolean', default: false },
     },
     strict: true,
   });
@@ -136,7 +153,7 @@ export async function run(args: string[]): Promise<void> {
   const seed = Number(values.seed);
   const logs: { name: string; path: string; maxRange: number }[] = [];
   if (!values['skip-tour']) {
-    logs.push({ name: 'seed-floor tour (sim)', path: await seedFloorTour(outDir, seed, Number(values['tour-seconds']), values['drive-slam'] as SlamName), maxRange: 80 });
+    logs.push({ name: 'seed-floor tour (sim)', path: await seedFloorTour(outDir, seed, Number(values['tour-seconds'])), maxRange: 80 });
   }
   for (const [name, file, maxRange] of [
     ['ACES', 'aces-corrected.log.gz', 50],
@@ -172,5 +189,29 @@ export async function run(args: string[]): Promise<void> {
     out.push(`| | | SeedSlam | ${fmt(r.seed).join(' | ')} | ${beats(r.seed, r.odo) ? 'yes' : 'NO'} |`);
   }
   out.push('', ...rows.map((r) => `${r.name}: SeedSlam corrected ${r.corrected}/${r.scans} scans, median ${r.msMedian.toFixed(2)} ms/scan, revisit pairs ${r.seed.revisit.count}`));
+  process.stdout.write(out.join('\n') + '\n');
+  if (values.ablation) await ablation(logs);
+}
+
+/** The thesis's literal scheme and each improvement of docs/seed-slam.md, one at a time. */
+const VARIANTS: [string, Record<string, unknown>][] = [
+  ['thesis: raycast, point, no prior', { correspondence: 'raycast', residual: 'point', priorEnabled: false }],
+  ['raycast, line residual, no prior', { correspondence: 'raycast', priorEnabled: false }],
+  ['nearest, line residual, no prior', { priorEnabled: false }],
+  ['default (nearest, line, prior)', {}],
+];
+
+async function ablation(logs: { name: string; path: string; maxRange: number }[]): Promise<void> {
+  const out = ['', 'Ablation: local trans [m] / local rot [deg] / ATE [m] (odometry first)', '', `| log | odometry | ${VARIANTS.map((v) => v[0]).join(' | ')} |`, `|---|---|${VARIANTS.map(() => '---').join('|')}|`];
+  for (const l of logs) {
+    const traj = await collectLogTrajectories(readCarmenFileEntries(l.path));
+    const cell = (s: TrajectoryScore): string => `${s.local.trans.mean.toFixed(4)} / ${s.local.rot.mean.toFixed(2)} / ${s.ate.rmse.toFixed(3)}`;
+    const cells = [cell(scoreTrajectory(traj.odometry, traj.truth!))];
+    for (const [, params] of VARIANTS) {
+      const { est } = await seedOnLog(l.path, l.maxRange, params);
+      cells.push(cell(scoreTrajectory(est, traj.truth!)));
+    }
+    out.push(`| ${l.name} | ${cells.join(' | ')} |`);
+  }
   process.stdout.write(out.join('\n') + '\n');
 }
