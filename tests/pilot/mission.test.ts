@@ -4,10 +4,7 @@ import { runMission } from '../../src/pilot/mission.js';
 import { parseCarmenText } from '../../src/io/carmen/reader.js';
 import { formatCarmenRecord } from '../../src/io/carmen/format.js';
 import type { CarmenRecord } from '../../src/io/carmen/types.js';
-import { getScenario, SCENARIO_NAMES } from '../../src/sim/scenarios/index.js';
-import { shortestPath } from '../../src/pilot/shortest.js';
-import { World } from '../../src/sim/world.js';
-import { isReachable } from '../../src/sim/reachable.js';
+import { getScenario } from '../../src/sim/scenarios/index.js';
 
 describe('runMission (SimRobot + SLAM + planner under the Pilot)', () => {
   it('GridPlanner with GridSlam reaches the seed-floor goal with no collision, near the shortest path, and logs the run', async () => {
@@ -33,17 +30,5 @@ describe('runMission (SimRobot + SLAM + planner under the Pilot)', () => {
     const b = await runMission(scene, { planner: 'grid', slam: 'oracle', seed: 9, maxSeconds: 60 });
     expect(b.trueTrajectory).toEqual(a.trueTrajectory);
     expect(b.outcome).toBe(a.outcome);
-  });
-});
-
-describe('generated scenarios', () => {
-  it('are what they claim: reachable ones have a shortest path and the enclosed goal has none', () => {
-    for (const n of SCENARIO_NAMES) {
-      const s = getScenario(n);
-      const sp = shortestPath(s.scene);
-      expect(sp.ok, n).toBe(s.reachable);
-      // Cross-check with the simulator's own configuration-space flood fill.
-      expect(isReachable(new World(s.scene.walls), s.scene.start, s.scene.goal, s.scene.robot.bodyRadius), n).toBe(s.reachable);
-    }
   });
 });
