@@ -8,7 +8,7 @@ import type { Moments } from '../features/tls.js';
 import { PoseCorrector } from './correction.js';
 import { LineMap, type AssociationKind } from './line-map.js';
 import { resolveSeedParams, type SeedSlamParams } from './params.js';
-import { rasterizeLineMap, type Keyframe } from './rasterize.js';
+import { LineMapRaster } from './rasterize.js';
 import { SegmentIndex } from './segment-index.js';
 
 export { DEFAULT_SEED_SLAM, resolveSeedParams, type SeedSlamParams } from './params.js';
@@ -66,7 +66,8 @@ export class SeedSlam implements SlamEngine {
   private current: Pose2 = { x: 0, y: 0, theta: 0 };
   private lastOdom: Pose2 | null = null;
   private readonly poses: Pose2[] = [];
-  private readonly keyframes: Keyframe[] = [];
+  private readonly raster: LineMapRaster;
+  private lastKeyframe: Pose2 | null = null;
   private gridCache: { version: number; grid: OccupancyGrid } | null = null;
   private mapVersion = 0;
   readonly map: SlamMap;
@@ -76,6 +77,7 @@ export class SeedSlam implements SlamEngine {
     this.lineMap = new LineMap(this.params.map);
     this.index = new SegmentIndex(this.params.indexCellM, this.params.gateStartM);
     this.corrector = new PoseCorrector(this.params);
+    this.raster = new LineMapRaster(this.params.gridResolutionM, this.params.features.maxRangeM);
     const version = (): number => this.mapVersion;
     this.map = {
       lines: (): Segment[] => this.lineMap.lines(),
@@ -172,18 +174,20 @@ export class SeedSlam implements SlamEngine {
 
   private maybeKeyframe(scan: Scan, pose: Pose2): void {
     if (!this.params.gridFreeSpace) return;
-    const last = this.keyframes[this.keyframes.length - 1];
+    const last = this.lastKeyframe;
     if (last) {
-      const d = Math.hypot(pose.x - last.pose.x, pose.y - last.pose.y);
-      if (d < this.params.keyframeDistanceM && Math.abs(wrapAngle(pose.theta - last.pose.theta)) < this.params.keyframeAngleRad) return;
+      const d = Math.hypot(pose.x - last.x, pose.y - last.y);
+      if (d < this.params.keyframeDistanceM && Math.abs(wrapAngle(pose.theta - last.theta)) < this.params.keyframeAngleRad) return;
     }
-    this.keyframes.push({ pose: { ...pose }, angleMin: scan.angleMin, angleIncrement: scan.angleIncrement, ranges: scan.ranges.slice() });
+    this.lastKeyframe = { ...pose };
+    this.raster.addKeyframe({ pose, angleMin: scan.angleMin, angleIncrement: scan.angleIncrement, ranges: scan.ranges });
+    this.mapVersion++;
   }
 
   /** The line map rasterised (cached per map version). */
   grid(): OccupancyGrid {
     if (this.gridCache && this.gridCache.version === this.mapVersion) return this.gridCache.grid;
-    const grid = rasterizeLineMap(this.lineMap.segments, this.keyframes, this.params.gridResolutionM, this.params.features.maxRangeM);
+    const grid = this.raster.grid(this.lineMap.segments);
     this.gridCache = { version: this.mapVersion, grid };
     return grid;
   }

@@ -116,8 +116,9 @@ export class LineMap {
   /** Does the line of `o` match the map segment's (thesis 6.3.2: θ and ρ within tolerance)? */
   linesMatch(s: MapSegment, o: ObservedSegment): boolean {
     if (lineAngleDiff(s.theta, o.theta) > this.params.matchAngleRad) return false;
+    const d = this.params.matchDistanceM;
     const mx = (o.x1 + o.x2) / 2, my = (o.y1 + o.y2) / 2;
-    return this.lineDistance(s, mx, my) <= this.params.matchDistanceM;
+    return this.lineDistance(s, mx, my) <= d;
   }
 
   overlaps(s: MapSegment, o: { x1: number; y1: number; x2: number; y2: number }): boolean {
