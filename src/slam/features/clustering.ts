@@ -26,7 +26,7 @@ export const DEFAULT_CLUSTERING: Readonly<ClusteringParams> = Object.freeze({
   incidenceRad: (10 * Math.PI) / 180, // Borges & Aldon's λ = 10°
   gapNoiseM: 0.03, // 3σ of a 1 cm LDS / SICK range noise
   minGapM: 0.05,
-  maxGapM: 1.0, // a doorway's half width: never bridge a door
+  maxGapM: 0.5, // below a doorway (≥ 0.6 m): a wall seen at a grazing angle must not close a door
   minPoints: 5,
 });
 
