@@ -14,7 +14,7 @@ test('replay a shared CARMEN log (.gz): progress reaches 100 %, the timeline see
   await expect(page.locator('#replay')).toHaveAttribute('data-state', 'done', { timeout: 150_000 });
   await expect(region).toContainText('100%');
   await expect(page.getByLabel('Log progress')).toHaveJSProperty('value', 1);
-  expect(await metric(page, 'Scans')).toBe('440');
+  await expect.poll(() => metric(page, 'Scans')).toBe('440');
 
   // Seek to the middle: the metrics follow the timeline.
   const timeline = page.getByRole('slider', { name: 'Timeline' });
