@@ -58,15 +58,19 @@ export interface RunResult {
   peakRssMB: number;
   corrected: number;
   info: Record<string, unknown>;
+  /** update() times [ms], from each SlamUpdate.info.elapsedMs. */
+  elapsedMs: number[];
 }
 
 export function runEngine(engine: SlamEngine, log: LoadedLog, onScan?: (i: number) => void): RunResult {
   let peak = process.memoryUsage().rss;
   let corrected = 0;
   let info: Record<string, unknown> = {};
+  const elapsedMs: number[] = [];
   const t0 = performance.now();
   for (let i = 0; i < log.scans.length; i++) {
     const u = engine.update(log.scans[i]!, log.odometry[i]!);
+    elapsedMs.push(u.info.elapsedMs);
     if (u.info.corrected) corrected++;
     info = u.info;
     if ((i & 63) === 0) peak = Math.max(peak, process.memoryUsage().rss);
@@ -75,7 +79,7 @@ export function runEngine(engine: SlamEngine, log: LoadedLog, onScan?: (i: numbe
   const traj = engine.trajectory();
   const seconds = (performance.now() - t0) / 1000;
   peak = Math.max(peak, process.memoryUsage().rss);
-  return { score: scoreTrajectory(traj, log.truth), seconds, peakRssMB: peak / 2 ** 20, corrected, info };
+  return { score: scoreTrajectory(traj, log.truth), seconds, peakRssMB: peak / 2 ** 20, corrected, info, elapsedMs };
 }
 
 export function odometryScore(log: LoadedLog): TrajectoryScore {

@@ -126,6 +126,8 @@ export class GridSlam implements SlamEngine {
   private failures = 0;
   private lost = false;
   private nodesSinceSearch = 0;
+  private pathAtSearch = 0;
+  private pathAtOptimize = 0;
   private nodesSinceOptimize = 0;
   private pendingClosures = 0;
   private loopClosures = 0;
@@ -134,6 +136,7 @@ export class GridSlam implements SlamEngine {
   readonly closureStats = { 'no-match': 0, 'low-score': 0, degenerate: 0, ambiguous: 0, residual: 0, tried: 0 };
   private readonly cacheOrder: Submap[] = [];
   private closureCursor = 0;
+  private distScratch = new Float64Array(0);
   /** Graph adjacency for uncertainty (graph distance) estimates: [neighbour, edge length m]. */
   private readonly adjacency: [number, number][][] = [];
 
@@ -292,12 +295,13 @@ export class GridSlam implements SlamEngine {
       const tc = performance.now();
       this.nodesSinceSearch++;
       this.nodesSinceOptimize++;
-      if (this.nodesSinceSearch >= P.closureEveryNodes) {
+      if (this.nodesSinceSearch >= P.closureEveryNodes || (this.nodesSinceSearch > 0 && this.pathLength - this.pathAtSearch >= P.closureEveryMetres)) {
         this.nodesSinceSearch = 0;
+        this.pathAtSearch = this.pathLength;
         this.searchClosures(this.nodes.length - 1);
       }
       info.closureMs = performance.now() - tc;
-      if (this.pendingClosures > 0 && this.nodesSinceOptimize >= P.optimizeEveryNodes) {
+      if (this.pendingClosures > 0 && (this.nodesSinceOptimize >= P.optimizeEveryNodes || this.pathLength - this.pathAtOptimize >= P.optimizeEveryMetres)) {
         const to = performance.now();
         this.optimize();
         info.optimizeMs = performance.now() - to;
@@ -540,6 +544,8 @@ export class GridSlam implements SlamEngine {
     for (const s of this.submaps) {
       if (!s.finished || s.frozen!.width === 0) continue;
       if (node.submaps.includes(s.index)) continue;
+      // Just tied to this submap: another closure a few nodes on adds little and costs a search.
+      if (node.path - s.lastClosurePath < P.closureCooldown) continue;
       const T = this.submapToMap(s);
       const c = s.center();
       const cx = T.x + Math.cos(T.theta) * c.x - Math.sin(T.theta) * c.y;
@@ -562,57 +568,86 @@ export class GridSlam implements SlamEngine {
       (P.closureWindowMax - P.closureWindowBase) / Math.max(1e-9, P.closureWindowPerMetre),
       (P.closureAngularWindow - P.closureAngularBase) / Math.max(1e-9, P.closureAngularPerMetre),
     );
-    const dist = this.graphDistances(nodeId, maxDist);
-    for (const s of tries) {
-      let d = Infinity;
-      for (const m of s.nodes) d = Math.min(d, dist.get(m) ?? Infinity);
-      this.tryClosure(nodeId, s, d);
-    }
+    const dist = this.graphDistances(nodeId, maxDist, tries);
+    for (const s of tries) this.tryClosure(nodeId, s, dist.get(s.index) ?? Infinity);
   }
 
-  /** Dijkstra over enabled edges, edge length = measured translation [m]; nodes farther than maxDist are left out. */
-  private graphDistances(source: number, maxDist: number): Map<number, number> {
-    const dist = new Map<number, number>([[source, 0]]);
-    const heap: [number, number][] = [[0, source]];
-    const pop = (): [number, number] => {
-      const top = heap[0]!;
-      const last = heap.pop()!;
-      if (heap.length > 0) {
-        heap[0] = last;
+  /**
+   * Graph distance [m] from `source` to each submap in `targets` (to its nearest node): Dijkstra
+   * over enabled edges, edge length = measured translation; stops once every target is reached
+   * or beyond maxDist (unreached targets are absent from the result).
+   */
+  private graphDistances(source: number, maxDist: number, targets: Submap[]): Map<number, number> {
+    const want = new Map<number, number[]>();
+    for (const t of targets) for (const m of t.nodes) (want.get(m) ?? want.set(m, []).get(m)!).push(t.index);
+    let remaining = targets.length;
+    const n = this.nodes.length;
+    if (this.distScratch.length < n) {
+      this.distScratch = new Float64Array(Math.max(n, 2 * this.distScratch.length)).fill(Infinity);
+    }
+    const dist = this.distScratch;
+    const touched: number[] = [source];
+    dist[source] = 0;
+    // Binary heap on parallel arrays (distance, node), lazy deletion.
+    const hd: number[] = [0];
+    const hv: number[] = [source];
+    const out = new Map<number, number>();
+    while (hd.length > 0) {
+      const d = hd[0]!;
+      const v = hv[0]!;
+      const ld = hd.pop()!;
+      const lv = hv.pop()!;
+      if (hd.length > 0) {
         let i = 0;
         for (;;) {
           const l = 2 * i + 1;
-          if (l >= heap.length) break;
-          const m = l + 1 < heap.length && heap[l + 1]![0] < heap[l]![0] ? l + 1 : l;
-          if (heap[m]![0] >= heap[i]![0]) break;
-          [heap[i], heap[m]] = [heap[m]!, heap[i]!];
+          if (l >= hd.length) break;
+          const m = l + 1 < hd.length && hd[l + 1]! < hd[l]! ? l + 1 : l;
+          if (hd[m]! >= ld) break;
+          hd[i] = hd[m]!;
+          hv[i] = hv[m]!;
           i = m;
         }
+        hd[i] = ld;
+        hv[i] = lv;
       }
-      return top;
-    };
-    const push = (e: [number, number]): void => {
-      heap.push(e);
-      let i = heap.length - 1;
-      while (i > 0) {
-        const p = (i - 1) >> 1;
-        if (heap[p]![0] <= heap[i]![0]) break;
-        [heap[i], heap[p]] = [heap[p]!, heap[i]!];
-        i = p;
+      if (d > dist[v]!) continue;
+      const hit = want.get(v);
+      if (hit) {
+        for (const si of hit) {
+          if (!out.has(si)) {
+            out.set(si, d);
+            remaining--;
+          }
+        }
+        want.delete(v);
+        if (remaining === 0) break;
       }
-    };
-    while (heap.length > 0) {
-      const [d, v] = pop();
-      if (d > (dist.get(v) ?? Infinity)) continue;
-      for (const [w, len] of this.adjacency[v] ?? []) {
+      const adj = this.adjacency[v];
+      if (!adj) continue;
+      for (let k = 0; k < adj.length; k++) {
+        const [w, len] = adj[k]!;
         const nd = d + len;
-        if (nd <= maxDist && nd < (dist.get(w) ?? Infinity)) {
-          dist.set(w, nd);
-          push([nd, w]);
+        if (nd <= maxDist && nd < dist[w]!) {
+          if (dist[w] === Infinity) touched.push(w);
+          dist[w] = nd;
+          let i = hd.length;
+          hd.push(nd);
+          hv.push(w);
+          while (i > 0) {
+            const p = (i - 1) >> 1;
+            if (hd[p]! <= nd) break;
+            hd[i] = hd[p]!;
+            hv[i] = hv[p]!;
+            i = p;
+          }
+          hd[i] = nd;
+          hv[i] = w;
         }
       }
     }
-    return dist;
+    for (const t of touched) dist[t] = Infinity;
+    return out;
   }
 
   private link(e: PoseEdge): void {
@@ -650,6 +685,7 @@ export class GridSlam implements SlamEngine {
       kind: 'loop',
     });
     this.link(loop);
+    s.lastClosurePath = node.path;
     this.pendingClosures++;
     this.loopClosures++;
     return true;
@@ -677,6 +713,7 @@ export class GridSlam implements SlamEngine {
     }
     this.pendingClosures = 0;
     this.nodesSinceOptimize = 0;
+    this.pathAtOptimize = this.pathLength;
     this.mapVersion++;
   }
 }

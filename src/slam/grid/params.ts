@@ -72,8 +72,11 @@ export interface GridSlamParams {
   /** Odometry steps above this are always a jump, whatever the stamps say [m]. */
   jumpDistance: number;
 
-  /** Loop closure search runs every this many new nodes. */
+  /** Loop closure search runs after this much travel [m], or after closureEveryNodes new nodes (turning in place). */
+  closureEveryMetres: number;
   closureEveryNodes: number;
+  /** After a closure into a submap, it is not searched again until the robot has travelled this far [m]. */
+  closureCooldown: number;
   /** At most this many submaps are tried per search (nearest first). */
   closureSubmapsPerSearch: number;
   /** Submaps whose centre is farther than this from the node are not tried [m]. */
@@ -99,8 +102,9 @@ export interface GridSlamParams {
   /** Loop edges whose residual after optimisation exceeds these are dropped [m], [rad]. */
   closureMaxResidual: number;
   closureMaxResidualAngle: number;
-  /** Optimise when closures are pending and this many nodes were added since the last optimisation. */
+  /** Optimise when closures are pending and this many nodes were added, or this much travel [m], since the last optimisation. */
   optimizeEveryNodes: number;
+  optimizeEveryMetres: number;
 
   /** Standard deviations of sequential (scan-matching) edges [m], [rad]. */
   odomSigmaXY: number;
@@ -166,7 +170,11 @@ export const DEFAULT_GRID_SLAM_PARAMS: Readonly<GridSlamParams> = Object.freeze(
   jumpAngularSpeed: 8,
   jumpDistance: 2,
 
-  closureEveryNodes: 4,
+  // About one search per metre travelled: the budget that keeps fr079 above 50× real time.
+  closureEveryMetres: 0.75,
+  closureEveryNodes: 12,
+  // A corridor tied to an old submap every metre is plenty; more closures only cost searches.
+  closureCooldown: 1,
   closureSubmapsPerSearch: 2,
   closureMaxDistance: 8,
   closureWindowBase: 0.5,
@@ -181,12 +189,15 @@ export const DEFAULT_GRID_SLAM_PARAMS: Readonly<GridSlamParams> = Object.freeze(
   // A wrong closure is worse than none: demand most points on walls and most of the scan on seen map.
   closureMinHitShare: 0.8,
   closureMinOverlap: 0.6,
-  closureAmbiguityRatio: 0.95,
+  closureAmbiguityRatio: 0.9,
   closureExclusion: 0.5,
   closureMinConstraint: 0.02,
   closureMaxResidual: 0.3,
   closureMaxResidualAngle: (4 * Math.PI) / 180,
-  optimizeEveryNodes: 30,
+  // Each optimisation costs ~20–50 ms on fr079-sized graphs: batch closures over ~6 m of travel.
+  optimizeEveryNodes: 60,
+  // Sparse logs (0.7 m per node) must not wait 60 nodes: closures piling up unoptimised mislead the checks.
+  optimizeEveryMetres: 5,
 
   odomSigmaXY: 0.02,
   odomSigmaTheta: (0.5 * Math.PI) / 180,

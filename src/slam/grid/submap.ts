@@ -57,6 +57,8 @@ export class Submap {
   pathEnd = 0;
   /** Segment (disconnected trajectory piece) the submap belongs to. */
   segment = 0;
+  /** Trajectory length [m] at the latest accepted loop closure into this submap (−∞ if none). */
+  lastClosurePath = -Infinity;
   /** Insertion counter, also the per-scan stamp of the grid. */
   insertions = 0;
   /** Cached matcher data (built lazily for loop closure, evicted LRU by the engine). */
