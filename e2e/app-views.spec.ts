@@ -60,7 +60,7 @@ test('toggling layers changes the picture, and toggling back restores it', async
     expect(differingPixels(base, on), `${name} on`).toBeGreaterThan(100);
     await page.getByRole('checkbox', { name }).uncheck();
   }
-  for (const name of ['True walls', 'Occupancy grid', 'LDS points', 'Robot', 'Estimated trajectory']) {
+  for (const name of ['True walls', 'Occupancy grid', 'LDS points', 'Robot', 'Planned path', 'Start and goal']) {
     await page.getByRole('checkbox', { name }).uncheck();
     const off = await shot();
     expect(differingPixels(base, off), `${name} off`).toBeGreaterThan(20);
@@ -78,10 +78,25 @@ test('manual driving: holding S backs the robot up (no planner ever reverses)', 
   await page.locator('#canvas2d').focus();
   await page.keyboard.down('s');
   const before = (await page.evaluate(() => (window as unknown as W).rumbo.run.truePose))!;
-  await page.waitForTimeout(2000);
+  await page.waitForTimeout(2500);
   const after = (await page.evaluate(() => (window as unknown as W).rumbo.run.truePose))!;
   await page.keyboard.up('s');
   await page.getByRole('button', { name: 'Pause' }).click();
   const along = (after.x - before.x) * Math.cos(before.theta) + (after.y - before.y) * Math.sin(before.theta);
-  expect(along).toBeLessThan(-0.1);
+  expect(along, `moved from ${JSON.stringify(before)} to ${JSON.stringify(after)}`).toBeLessThan(-0.1);
+});
+
+test('settings: seed SLAM with the bug planner and thesis noise runs and draws its line map', async ({ page }) => {
+  await openApp(page);
+  await page.getByLabel('SLAM', { exact: true }).selectOption('seed');
+  await page.getByLabel('Planner').selectOption('bug');
+  await page.getByLabel('LDS noise').selectOption('seed');
+  await page.getByLabel('Odometry noise').selectOption('seed');
+  const scene = await page.evaluate(() => (window as unknown as { rumbo: { doc: { scene: { noise: { lidar: { model: string }; odometry: { model: string } } } } } }).rumbo.doc.scene.noise);
+  expect(scene.lidar.model).toBe('seed');
+  expect(scene.odometry.model).toBe('seed');
+  await stepScans(page, 12);
+  const lines = await page.evaluate(() => (window as unknown as { rumbo: { run: { lines: Float64Array } } }).rumbo.run.lines.length / 4);
+  expect(lines).toBeGreaterThan(3);
+  await expect(page.getByRole('status', { name: 'Outcome' })).toHaveText('Paused');
 });

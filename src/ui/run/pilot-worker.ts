@@ -52,7 +52,7 @@ class RunSession {
     readonly mode: 'sim' | 'robot',
   ) {
     this.worldFromMap = { ...scene.start };
-    this.slam = makeSlam(settings.slam, robot.params);
+    this.slam = makeSlam(settings.slam);
     const planner = makePlanner(settings.planner, robot.params);
     this.pilot = new Pilot({
       robot,

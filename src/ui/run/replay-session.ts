@@ -90,7 +90,7 @@ export class ReplaySession {
     }
     await progress('load', 1, `${this.scans.length} scans`, true);
 
-    const slam = makeSlam(this.settings.slam, { wheelRadius: 0, wheelBase: 0, bodyRadius: 0.2, maxWheelSpeed: 1, maxWheelAccel: 1, stepsPerRev: 200, microsteps: 16 });
+    const slam = makeSlam(this.settings.slam);
     this.slam = slam;
     const n = this.scans.length;
     for (let i = 0; i < n; i++) {
