@@ -6,6 +6,7 @@ import type { OccupancyGrid, Odometry, Scan } from '../../core/types.js';
 import { extractFeatures, type FeatureTimings, type ScanFeatures } from '../features/extract.js';
 import type { Moments } from '../features/tls.js';
 import { PoseCorrector } from './correction.js';
+import { OdometryCalibration } from './odometry-calibration.js';
 import { LineMap, type AssociationKind } from './line-map.js';
 import { resolveSeedParams, type SeedSlamParams } from './params.js';
 import { LineMapRaster } from './rasterize.js';
@@ -25,6 +26,8 @@ export interface SeedSlamInfo extends SlamInfo {
   matched: number;
   iterations: number;
   association: Record<AssociationKind, number>;
+  /** Learnt odometry scale factors (distance, turn) applied to the prediction. */
+  odometryScale: { trans: number; rot: number };
   /** Stage times [ms]; indexMs (rebuilding the segment index) is part of correctionMs. */
   timings: { clusteringMs: number; fitMs: number; correctionMs: number; indexMs: number; associationMs: number };
   mapSegments: number;
@@ -67,6 +70,7 @@ export class SeedSlam implements SlamEngine {
   private lastOdom: Pose2 | null = null;
   private readonly poses: Pose2[] = [];
   private readonly raster: LineMapRaster;
+  private readonly calibration: OdometryCalibration;
   private lastKeyframe: Pose2 | null = null;
   private gridCache: { version: number; grid: OccupancyGrid } | null = null;
   private mapVersion = 0;
@@ -77,6 +81,7 @@ export class SeedSlam implements SlamEngine {
     this.lineMap = new LineMap(this.params.map);
     this.index = new SegmentIndex(this.params.indexCellM, this.params.gateStartM);
     this.corrector = new PoseCorrector(this.params);
+    this.calibration = new OdometryCalibration(this.params);
     this.raster = new LineMapRaster(this.params.gridResolutionM, this.params.features.maxRangeM);
     const version = (): number => this.mapVersion;
     this.map = {
@@ -103,10 +108,12 @@ export class SeedSlam implements SlamEngine {
     const features = extractFeatures(scan, p.features, ft);
     let predicted: Pose2;
     let motion = 0, turn = 0, heading = 0;
+    let raw: Pose2 | null = null;
     if (this.lastOdom === null) {
       predicted = { ...odometry.pose };
     } else {
-      const d = between(this.lastOdom, odometry.pose);
+      raw = between(this.lastOdom, odometry.pose);
+      const d = this.calibration.apply(raw);
       motion = Math.hypot(d.x, d.y);
       turn = d.theta;
       predicted = compose(this.current, d);
@@ -153,6 +160,7 @@ export class SeedSlam implements SlamEngine {
     if (features.segments.length) this.mapVersion++;
     const t3 = performance.now();
 
+    if (raw && corrected) this.calibration.learn(raw, between(this.current, pose));
     this.current = pose;
     this.poses.push({ ...pose });
     this.maybeKeyframe(scan, pose);
@@ -165,6 +173,7 @@ export class SeedSlam implements SlamEngine {
       matched,
       iterations,
       association,
+      odometryScale: { trans: this.calibration.trans, rot: this.calibration.rot },
       timings: { clusteringMs: ft.clusteringMs, fitMs: ft.fitMs, correctionMs: t2 - t1, indexMs, associationMs: t3 - t2 },
       mapSegments: this.lineMap.segments.length,
     };

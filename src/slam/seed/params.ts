@@ -46,6 +46,15 @@ export interface SeedSlamParams {
   priorBaseRad: number;
   priorPerRad: number;
   priorRadPerM: number;
+  /**
+   * Learn the odometry's distance and turn scale (a wrong wheel radius or base) from the
+   * corrected motions and apply it to the prediction.
+   */
+  calibrateOdometry: boolean;
+  /** Per-scan forgetting factor of the calibration (≈ 1/(1 − f) scans of memory). */
+  calibrationForgetting: number;
+  /** The scale factors stay within [1 − calibrationMaxError, 1 + calibrationMaxError]. */
+  calibrationMaxError: number;
   /** Bucket size of the segment index [m]. */
   indexCellM: number;
   /** Occupancy grid export. */
@@ -84,6 +93,9 @@ export const DEFAULT_SEED_SLAM: Readonly<SeedSlamParams> = Object.freeze({
   priorBaseRad: 0.002,
   priorPerRad: 0.05,
   priorRadPerM: 0.05,
+  calibrateOdometry: true,
+  calibrationForgetting: 0.995, // remembers the last ~200 scans
+  calibrationMaxError: 0.2, // a 20 % wheel error is a broken robot, not a calibration
   indexCellM: 1.0,
   gridResolutionM: 0.05,
   gridFreeSpace: true,
