@@ -56,6 +56,8 @@ test('a file that is not a CARMEN log says why; the scene stays', async ({ page 
   await page.getByLabel('Open CARMEN log').setInputFiles({ name: 'notes.log', mimeType: 'text/plain', buffer: Buffer.from('hello world\nthis is not a log\n') });
   await expect(page.getByRole('alert')).toContainText('notes.log');
   await expect(page.getByRole('alert')).toContainText(/no laser scans/);
-  await page.getByRole('button', { name: 'Close log' }).click();
+  // Back to the scene by itself, untouched.
+  await expect(page.getByRole('region', { name: 'Log replay' })).toBeHidden();
   await expect(page.getByLabel('Wall count')).toHaveText(walls!);
+  expect(await page.evaluate(() => (window as unknown as { rumbo: { currentScene(): { walls: unknown[] } } }).rumbo.currentScene().walls.length)).toBe(Number(walls!.split(' ')[0]));
 });

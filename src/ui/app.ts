@@ -252,6 +252,8 @@ export class App {
       case 'error':
         this.notify(m.message, 'error');
         this.setRunningUi(false);
+        // A log that could not be read or mapped: back to the scene, which was never touched.
+        if (this.replay && this.replay.scans === 0) this.closeReplay();
         break;
       case 'notice':
         this.notify(m.message, m.level);
