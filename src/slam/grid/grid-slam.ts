@@ -36,6 +36,8 @@ const CORRELATIVE_POINTS = 90;
 const CLOSURE_POINTS = 80;
 /** Submaps whose matcher caches stay in memory (LRU). */
 const CACHE_SUBMAPS = 24;
+/** Window growth of the retry after a failed match. */
+const RETRY_WIDEN = 2.5;
 /** Shortest time span [s] over which odometry speed is judged for jumps. */
 const JUMP_MIN_DT = 0.2;
 /** Relocalisation after a jump or when lost: half-window [m]. */
@@ -240,10 +242,27 @@ export class GridSlam implements SlamEngine {
     } else {
       const lin = useOdom ? P.searchLinear : P.searchLinearNoOdom;
       const ang = useOdom ? P.searchAngular : P.searchAngularNoOdom;
-      const wT = useOdom ? P.priorTranslationWeight : P.priorTranslationWeightNoOdom;
-      const wR = useOdom ? P.priorRotationWeight : P.priorRotationWeightNoOdom;
+      // The odometry prior is as strong as odometry is good for this step: a few millimetres when
+      // the robot barely moved (matching noise would only add jitter), weak after a long step.
+      let wT = P.priorTranslationWeightNoOdom;
+      let wR = P.priorRotationWeightNoOdom;
+      if (useOdom && delta) {
+        const motion = Math.hypot(delta.x, delta.y) + Math.abs(delta.theta);
+        const sigma = P.odomPriorSigmaBase + P.odomPriorSigmaPerMetre * motion;
+        const w = Math.min(P.odomPriorMaxWeight, P.odomPriorGain / (sigma * sigma));
+        wT = Math.max(P.priorTranslationWeight, w);
+        wR = Math.max(P.priorRotationWeight, w);
+      }
       result = this.matchLocal(target, prep, predicted, lin, ang, wT, wR, useOdom);
       info.quick = result?.quick ?? false;
+      if (result && result.overlap >= P.minOverlap && result.score < P.minMatchScore) {
+        // Odometry can be off by more than the window (a slip): one retry over a wider one, trusting it less.
+        const retry = this.matchLocal(target, prep, predicted, lin * RETRY_WIDEN, Math.min(Math.PI / 2, ang * RETRY_WIDEN), wT * 0.1, wR * 0.1, false);
+        if (retry && retry.score > result.score) {
+          result = retry;
+          if (retry.score >= P.minMatchScore) notes.push('matched on a wider search (odometry off by more than the window)');
+        }
+      }
     }
     info.matchMs = performance.now() - tm;
     info.score = result ? result.score : 0;

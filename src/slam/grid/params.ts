@@ -38,6 +38,16 @@ export interface GridSlamParams {
    */
   priorTranslationWeight: number;
   priorRotationWeight: number;
+  /**
+   * Odometry prior from the step's expected odometry error σ = base + perMetre · (metres + radians):
+   * weight = gain / σ², capped; priorTranslationWeight / priorRotationWeight are the floor.
+   * gain converts true information [1/m²] to the matcher's cost units: with 1/600 a 1 m / 0.5 rad
+   * step (σ ≈ 5 cm) weighs 0.5, which the shared logs showed best, and a standstill up to the cap.
+   */
+  odomPriorGain: number;
+  odomPriorSigmaBase: number;
+  odomPriorSigmaPerMetre: number;
+  odomPriorMaxWeight: number;
   /** The same without odometry (constant velocity is a weaker guess). */
   priorTranslationWeightNoOdom: number;
   priorRotationWeightNoOdom: number;
@@ -144,6 +154,13 @@ export const DEFAULT_GRID_SLAM_PARAMS: Readonly<GridSlamParams> = Object.freeze(
   // Odometry drifts ~5 % of a step: a weak pull that decides only where the map cannot.
   priorTranslationWeight: 0.5,
   priorRotationWeight: 2,
+  odomPriorGain: 1 / 600,
+  // Wheel odometry: ~2 mm of jitter plus ~5 % of the motion (`rumbo log corrupt` defaults, sim `motion`).
+  odomPriorSigmaBase: 0.002,
+  odomPriorSigmaPerMetre: 0.05,
+  // Caps the pull at ~10× the map's own curvature (~5–20 per m² in cost units): a stationary robot
+  // stays put, yet a slip still shows as a bad score.
+  odomPriorMaxWeight: 100,
   priorTranslationWeightNoOdom: 0.2,
   priorRotationWeightNoOdom: 0.05,
   correlativeTieBreak: 0.03,
