@@ -195,10 +195,11 @@ export async function run(args: string[]): Promise<void> {
 
 /** The thesis's literal scheme and each improvement of docs/seed-slam.md, one at a time. */
 const VARIANTS: [string, Record<string, unknown>][] = [
-  ['thesis: raycast, point, no prior', { correspondence: 'raycast', residual: 'point', priorEnabled: false }],
-  ['raycast, line residual, no prior', { correspondence: 'raycast', priorEnabled: false }],
-  ['nearest, line residual, no prior', { priorEnabled: false }],
-  ['default (nearest, line, prior)', {}],
+  ['thesis: raycast, point', { correspondence: 'raycast', residual: 'point', priorEnabled: false, calibrateOdometry: false }],
+  ['raycast, line', { correspondence: 'raycast', priorEnabled: false, calibrateOdometry: false }],
+  ['nearest, line', { priorEnabled: false, calibrateOdometry: false }],
+  ['+ odometry prior', { calibrateOdometry: false }],
+  ['+ calibration (default)', {}],
 ];
 
 async function ablation(logs: { name: string; path: string; maxRange: number }[]): Promise<void> {
