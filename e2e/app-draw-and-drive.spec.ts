@@ -1,4 +1,5 @@
-import { clickWorld, dragWorld, expect, metric, openApp, sceneOf, test, wallCount } from './fixtures.js';
+import { readFile } from 'node:fs/promises';
+import { clickWorld, dragWorld, expect, metric, openApp, pngStats, sceneOf, test, wallCount } from './fixtures.js';
 
 test('a user draws a closed room, places start and goal, presses play: the robot reaches the goal without touching a wall', async ({ page }) => {
   await openApp(page);
@@ -49,4 +50,41 @@ test('a user draws a closed room, places start and goal, presses play: the robot
     return t;
   });
   expect(Math.hypot(end!.x - 5.2, end!.y - 3.3)).toBeLessThan(0.25);
+
+  // The run exports: its trajectory (one TSV line per scan) and its map as a PNG.
+  const scans = Number(await metric(page, 'Scans'));
+  await page.getByText('Export', { exact: true }).click();
+  const [tsv] = await Promise.all([page.waitForEvent('download'), page.getByRole('button', { name: 'Export trajectory (TSV)' }).click()]);
+  const lines = (await readFile((await tsv.path())!, 'utf8')).trim().split('\n');
+  expect(lines[0]).toMatch(/^# index\tstamp\tx\ty\ttheta/);
+  expect(lines.length - 1).toBe(scans);
+  const last = lines.at(-1)!.split('\t').map(Number);
+  // Columns 8–10 are the truth in the world frame: the robot ended at the goal.
+  expect(Math.hypot(last[8]! - 5.2, last[9]! - 3.3)).toBeLessThan(0.25);
+  await page.getByText('Export', { exact: true }).click();
+  const [png] = await Promise.all([page.waitForEvent('download'), page.getByRole('button', { name: 'Export map (PNG)' }).click()]);
+  expect(png.suggestedFilename()).toBe('map.png');
+  const img = await pngStats(await readFile((await png.path())!));
+  expect(img.width * img.height).toBeGreaterThan(1000);
+  expect(img.colours).toBeGreaterThan(2);
+});
+
+test('a goal walled in on all sides ends as unreachable, with the reason shown', async ({ page }) => {
+  await openApp(page);
+  await page.getByRole('button', { name: 'Draw walls' }).click();
+  // A closed 1 m box around the seed floor's goal (1.5, 4.5).
+  for (const [x, y] of [
+    [1, 4],
+    [2, 4],
+    [2, 5],
+    [1, 5],
+    [1, 4],
+  ] as const)
+    await clickWorld(page, x, y);
+  await page.getByText('max', { exact: true }).click();
+  await page.getByRole('button', { name: 'Play' }).click();
+  const outcome = page.getByRole('status', { name: 'Outcome' });
+  await expect(outcome).toHaveText(/^Unreachable: .+/, { timeout: 90_000 });
+  await expect(outcome).toHaveAttribute('data-kind', 'unreachable');
+  expect(await metric(page, 'Collisions')).toBe('0');
 });

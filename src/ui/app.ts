@@ -339,7 +339,10 @@ export class App {
         ? { kind: this.replayTimer ? 'running' : 'idle', text: `Log replay: ${this.replay.name}` }
         : outcomeText(this.run.outcome, this.runningUi, this.started || (this.run.metrics?.scans ?? 0) > 0);
       const el = $('outcome');
-      if (el.textContent !== o.text) el.textContent = o.text;
+      if (el.textContent !== o.text) {
+        el.textContent = o.text;
+        el.title = o.text;
+      }
       el.dataset.kind = o.kind;
       $('status-fps').textContent = `${this.canvasView.fps.toFixed(0)} fps`;
       if (this.run.metrics?.warning) $('status-hint').textContent = `SLAM: ${this.run.metrics.warning}`;
@@ -490,6 +493,10 @@ export class App {
       download(`${name}.json`, serializeScene(s), 'application/json');
     });
     $('share').addEventListener('click', () => this.share());
+    // The export menu closes once an item is chosen, like any menu.
+    for (const b of document.querySelectorAll<HTMLButtonElement>('.menu-items button')) {
+      b.addEventListener('click', () => b.closest('details')?.removeAttribute('open'));
+    }
     $('export-map').addEventListener('click', () => {
       const g = this.run.grid;
       if (!g) return this.notify('No map yet: run the robot or replay a log first', 'warn');
