@@ -7,5 +7,6 @@ const noHmr = Boolean(process.env.RUMBO_NO_HMR);
 export default defineConfig({
   server: { host: '127.0.0.1', port: 5173, ...(noHmr ? { hmr: false, watch: null } : {}) },
   worker: { format: 'es' },
-  build: { target: 'es2022', sourcemap: true },
+  // three.js alone is ~560 kB minified; it loads only when the 3D tab opens.
+  build: { target: 'es2022', sourcemap: true, chunkSizeWarningLimit: 700 },
 });

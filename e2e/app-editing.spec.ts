@@ -91,3 +91,28 @@ test('measure two points in metres; place the goal; help lists the shortcuts', a
   await help.getByRole('button', { name: 'Close' }).click();
   await expect(help).toBeHidden();
 });
+
+test('Space plays and pauses; R resets; the wheel zooms about the cursor', async ({ page }) => {
+  await openApp(page);
+  const outcome = page.getByRole('status', { name: 'Outcome' });
+  await page.getByText('1×', { exact: true }).click();
+  await page.locator('#canvas2d').focus();
+  await page.keyboard.press('Space');
+  await expect(outcome).toHaveText('Running');
+  await expect(page.getByRole('button', { name: 'Pause' })).toBeVisible();
+  await page.keyboard.press('Space');
+  await expect(outcome).toHaveText('Paused');
+  await page.keyboard.press('r');
+  await expect(outcome).toHaveText('Ready');
+
+  type V = { rumbo: { view: { scale: number; toWorld(x: number, y: number): { x: number; y: number } } } };
+  const box = (await page.locator('#canvas2d').boundingBox())!;
+  const at = { x: box.x + 200, y: box.y + 150 };
+  const before = await page.evaluate(() => (window as unknown as V).rumbo.view.scale);
+  const under = await page.evaluate(() => (window as unknown as V).rumbo.view.toWorld(200, 150));
+  await page.mouse.move(at.x, at.y);
+  await page.mouse.wheel(0, -300);
+  await expect.poll(() => page.evaluate(() => (window as unknown as V).rumbo.view.scale)).toBeGreaterThan(before * 1.2);
+  const still = await page.evaluate(() => (window as unknown as V).rumbo.view.toWorld(200, 150));
+  expect(Math.hypot(still.x - under.x, still.y - under.y)).toBeLessThan(0.01);
+});

@@ -96,3 +96,18 @@ test('autosave: a reload keeps the edited scene', async ({ page }) => {
   await page.waitForFunction(() => 'rumbo' in window);
   expect(await sceneOf(page)).toEqual(scene);
 });
+
+test('drop a scene file on the page to load it', async ({ page }) => {
+  await openApp(page);
+  const maze = JSON.stringify({ format: 'rumbo-scene', version: 1, name: 'Dropped box', walls: [[0, 0, 4, 0], [4, 0, 4, 3], [4, 3, 0, 3], [0, 3, 0, 0]], start: { x: 1, y: 1, theta: 0 }, goal: { x: 3, y: 2 }, seed: 8 });
+  await page.evaluate((text) => {
+    const dt = new DataTransfer();
+    dt.items.add(new File([text], 'box.json', { type: 'application/json' }));
+    document.dispatchEvent(new DragEvent('dragenter', { dataTransfer: dt, bubbles: true }));
+    document.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+  }, maze);
+  await expect.poll(async () => (await sceneOf(page)).name).toBe('Dropped box');
+  expect(await wallCount(page)).toBe(4);
+  await expect(page.getByLabel('Seed')).toHaveValue('8');
+  await expect(page.locator('#drop-hint')).toBeHidden();
+});

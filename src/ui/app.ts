@@ -290,7 +290,8 @@ export class App {
     const b = $<HTMLButtonElement>('play');
     b.textContent = on ? 'Pause' : 'Play';
     b.setAttribute('aria-pressed', String(on));
-    this.tools.locked = on;
+    // No editing while the robot moves, nor while a log (which has no scene) is shown.
+    this.tools.locked = on || this.replay !== null;
   }
 
   setRunning(on: boolean): void {
@@ -582,6 +583,7 @@ export class App {
     const data = await file.arrayBuffer();
     this.run.clear();
     this.replay = { name: file.name, scans: 0, duration: 0 };
+    this.tools.locked = true;
     this.canvasView.requestDraw();
     this.pilot.send({ type: 'replay-open', name: file.name, data, settings: this.settings }, [data]);
   }
@@ -628,6 +630,7 @@ export class App {
     if (!this.replay && $('replay').hidden) return;
     this.stopReplayTimer();
     this.replay = null;
+    this.tools.locked = this.runningUi;
     $('replay').hidden = true;
     this.sceneDirty = true;
     this.pushScene();
