@@ -1,4 +1,4 @@
-import { compose, IDENTITY_POSE, type Pose2 } from '../core/pose.js';
+import { IDENTITY_POSE, type Pose2 } from '../core/pose.js';
 import type { RobotParams } from '../core/params.js';
 import { getPreset, parseScene, PRESET_NAMES, serializeScene } from '../io/scene/index.js';
 import { formatSceneError, type Scene } from '../io/scene/types.js';
@@ -795,10 +795,5 @@ export class App {
       (m) => m.mountRobotUi?.(this.robotHost()),
       (e: unknown) => this.notify(`The robot connection UI failed to load: ${(e as Error).message}`, 'warn'),
     );
-  }
-
-  /** Where a pose in the map frame is in the world (for tests and the 3D view). */
-  mapPoseToWorld(p: Pose2): Pose2 {
-    return compose(this.mapToWorld(), p);
   }
 }

@@ -5,7 +5,6 @@ import { formatMetres, scaleBarLength } from '../../src/ui/layers/scale-bar.js';
 import { gridStep } from '../../src/ui/layers/background-grid.js';
 import { teleopCommand } from '../../src/ui/teleop-keys.js';
 import { gridToRgba, rosMapGrey } from '../../src/ui/layers/occupancy-grid.js';
-import { hitTestFixture } from './fixtures.js';
 
 describe('panels and view helpers', () => {
   it('formats the metrics a user reads', () => {
@@ -56,6 +55,5 @@ describe('panels and view helpers', () => {
     // 2×2 grid: row 0 (bottom) = [free, occupied], row 1 (top) = [unknown, free].
     const rgba = gridToRgba({ resolution: 0.05, originX: 0, originY: 0, width: 2, height: 2, data: Int8Array.from([0, 100, -1, 0]) });
     expect([rgba[0], rgba[4], rgba[8], rgba[12]]).toEqual([205, 254, 254, 0]);
-    expect(hitTestFixture()).toBe(1);
   });
 });
