@@ -791,9 +791,9 @@ export class App {
     const mods = import.meta.glob<{ mountRobotUi?: (host: RobotUiHost) => void }>('./robot/index.ts');
     const load = mods['./robot/index.ts'];
     if (!load) return;
-    load().then(
-      (m) => m.mountRobotUi?.(this.robotHost()),
-      (e: unknown) => this.notify(`The robot connection UI failed to load: ${(e as Error).message}`, 'warn'),
-    );
+    // Whatever goes wrong there (a browser without some API), the rest of the app works.
+    load()
+      .then((m) => m.mountRobotUi?.(this.robotHost()))
+      .catch((e: unknown) => this.notify(`The robot connection is unavailable: ${(e as Error).message}`, 'warn'));
   }
 }
