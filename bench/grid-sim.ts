@@ -86,6 +86,8 @@ function driveRing(): Recorded {
   return out;
 }
 
+export { driveRing };
+
 export async function run(args: string[]): Promise<void> {
   const { values } = parseArgs({ args, options: { 'out-dir': { type: 'string', default: '/tmp/rumbo-grid-bench' } }, strict: true });
   const outDir = values['out-dir']!;
@@ -110,7 +112,7 @@ export async function run(args: string[]): Promise<void> {
   const odoAte = absoluteTrajectoryError(rec.odometry.map((o) => o.pose), rec.truth);
   process.stdout.write(`odometry ATE ${odoAte.rmse.toFixed(3)} m\n`);
   for (const [label, options] of [
-    ['before (no loop closure)', { closureEveryNodes: 1e9 }],
+    ['before (no loop closure)', { closureEveryNodes: 1e9, closureEveryMetres: 1e9 }],
     ['after (loop closure)', {}],
   ] as const) {
     const slam = new GridSlam(options);
@@ -120,5 +122,6 @@ export async function run(args: string[]): Promise<void> {
     const file = join(outDir, `ring-${label.startsWith('before') ? 'before' : 'after'}.yaml`);
     const pgm = writeMapServerFiles(file, slam.map.grid());
     process.stdout.write(`${label}: ATE ${ate.rmse.toFixed(3)} m (max ${ate.max.toFixed(3)} m), loop closures ${closures}, map → ${file}, ${pgm}\n`);
+    process.stdout.write(`  closure candidates: ${JSON.stringify(slam.closureStats)}\n`);
   }
 }

@@ -206,7 +206,7 @@ export const DEFAULT_GRID_SLAM_PARAMS: Readonly<GridSlamParams> = Object.freeze(
   // A wrong closure is worse than none: demand most points on walls and most of the scan on seen map.
   closureMinHitShare: 0.8,
   closureMinOverlap: 0.6,
-  closureAmbiguityRatio: 0.9,
+  closureAmbiguityRatio: 0.85,
   closureExclusion: 0.5,
   closureMinConstraint: 0.02,
   closureMaxResidual: 0.3,
