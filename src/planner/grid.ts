@@ -175,7 +175,8 @@ export class GridPlanner implements Planner {
     if (!this.path) {
       this.noPathSince ??= time;
       if (time - this.noPathSince >= this.noPathConfirm) {
-        return { kind: 'unreachable', why: `${this.noPathReason} for ${(time - this.noPathSince).toFixed(1)} s of map updates` };
+        const since = this.noPathConfirm === o.unreachableConfirm ? this.noPathSince : (this.goalBlockedSince ?? this.noPathSince);
+        return { kind: 'unreachable', why: `${this.noPathReason} for ${(time - since).toFixed(1)} s of map updates` };
       }
       // Look around: turning on the spot is always safe for a round robot and fills the map.
       const cmd = this.limit(twistToWheels(0, o.searchTurnRate, o.robot), dt);
