@@ -206,6 +206,8 @@ export const DEFAULT_GRID_SLAM_PARAMS: Readonly<GridSlamParams> = Object.freeze(
   // A wrong closure is worse than none: demand most points on walls and most of the scan on seen map.
   closureMinHitShare: 0.8,
   closureMinOverlap: 0.6,
+  // A second peak within 85 % of the best elsewhere means the place is repetitive: at 0.9 a ring
+  // corridor with evenly spaced pillars slipped one wrong closure through (bench grid-sim).
   closureAmbiguityRatio: 0.85,
   closureExclusion: 0.5,
   closureMinConstraint: 0.02,
