@@ -21,6 +21,16 @@ test('replay a shared CARMEN log (.gz): progress reaches 100 %, the timeline see
   await timeline.fill('219');
   await expect.poll(() => metric(page, 'Scans')).toBe('220');
   await expect(region).toContainText('scan 220 / 440');
+  // Replay plays the log back from there.
+  await region.getByRole('button', { name: 'Replay' }).click();
+  await expect.poll(async () => Number(await metric(page, 'Scans'))).toBeGreaterThan(235);
+  await region.getByRole('button', { name: 'Pause replay' }).click();
+  await expect(region.getByRole('button', { name: 'Replay' })).toBeVisible();
+  // The panel refreshes five times a second: let it catch up, then nothing moves.
+  await page.waitForTimeout(400);
+  const paused = Number(await metric(page, 'Scans'));
+  await page.waitForTimeout(600);
+  expect(Number(await metric(page, 'Scans'))).toBe(paused);
 
   // Export the map: a ROS map_server YAML and a trinary PGM.
   await page.getByText('Export', { exact: true }).click();
