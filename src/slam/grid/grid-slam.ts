@@ -36,6 +36,8 @@ const CORRELATIVE_POINTS = 90;
 const CLOSURE_POINTS = 80;
 /** Submaps whose matcher caches stay in memory (LRU). */
 const CACHE_SUBMAPS = 24;
+/** Fewer valid returns than this and a scan is neither matched nor inserted (nor a failure). */
+const MIN_MATCH_POINTS = 10;
 /** Window growth of the retry after a failed match. */
 const RETRY_WIDEN = 2.5;
 /** Shortest time span [s] over which odometry speed is judged for jumps. */
@@ -214,6 +216,16 @@ export class GridSlam implements SlamEngine {
     else if (!useOdom && dt > 0)
       predicted = compose(this.local, { x: this.velocity.x * dt, y: this.velocity.y * dt, theta: this.velocity.theta * dt });
     else predicted = { ...this.local };
+
+    // ── too few returns to say anything (open space, sensor blinded): keep the prediction ──
+    if (prep.match.length < 2 * MIN_MATCH_POINTS) {
+      this.setLocal(predicted, dt, false);
+      this.recordScan();
+      this.lastStamp = scan.stamp;
+      notes.push(`only ${prep.match.length / 2} returns: scan not matched nor inserted, kept ${useOdom ? 'odometry' : 'prediction'}`);
+      note(info, notes, warnings);
+      return this.finishUpdate(info, t0);
+    }
 
     // ── a fresh segment (after being lost) starts from this scan ──
     if (this.active.length === 0) {

@@ -134,6 +134,24 @@ describe('GridSlam engine', () => {
     expect(at(2.02, 0)).toBeGreaterThan(50); // the wall
   });
 
+  it('blind scans (no returns at all) keep odometry and neither corrupt the map nor split it', () => {
+    const path = loopPath(1, 0.5, 0.8, 100, 0.5);
+    const rng = new Rng(4);
+    const slam = new GridSlam();
+    const notes: string[] = [];
+    let last: GridSlamInfo | null = null;
+    for (let k = 0; k < path.length; k++) {
+      const scan = castScan(room, path[k]!, { sigma: 0.01, rng, stamp: k * 0.2 });
+      if (k >= 20 && k < 32) scan.ranges.fill(NaN);
+      const u = slam.update(scan, { stamp: k * 0.2, pose: between(path[0]!, path[k]!) });
+      last = u.info as GridSlamInfo;
+      if (k >= 20 && k < 32) notes.push(u.info.note ?? '');
+    }
+    expect(notes.every((n) => /returns: scan not matched nor inserted/.test(n))).toBe(true);
+    expect(last!.segment).toBe(0);
+    expect(ate(slam.trajectory(), path)).toBeLessThan(0.03);
+  });
+
   it('maps a room from scans alone when odometry is identity (no wheels)', () => {
     const path = loopPath(1, 0.5, 0.8, 100, 1);
     const { slam, infos, truth } = drive(room, path, { odometry: 'none' });
