@@ -55,6 +55,12 @@ export interface GridPlannerOptions {
   goalApproachRadius: number;
   /** Turn rate while looking around with no path [rad/s]. */
   searchTurnRate: number;
+  /**
+   * Returns of the latest scan within this range are obstacles for planning on top of the
+   * map [m] (a costmap's obstacle layer): a thing the map missed — a column too small for a
+   * line map — still gets planned round once the robot sees it.
+   */
+  scanObstacleRange: number;
 }
 
 export const DEFAULT_GRID_PLANNER: Readonly<GridPlannerOptions> = Object.freeze({
@@ -81,6 +87,8 @@ export const DEFAULT_GRID_PLANNER: Readonly<GridPlannerOptions> = Object.freeze(
   goalBlockedConfirm: 15,
   goalApproachRadius: 0.6,
   searchTurnRate: 0.8,
+  // Near enough that a few centimetres of heading error misplace a return by less than a cell.
+  scanObstacleRange: 3,
 });
 
 export class GridPlanner implements Planner {
@@ -212,11 +220,12 @@ export class GridPlanner implements Planner {
     this.planVersion = input.map.version;
     this.planTime = input.time;
     this.replans++;
-    let r = planPath(grid, input.pose, input.goal, this.query(false));
+    const seen = scanObstacles(input.pose, input.scan, this.options.scanObstacleRange);
+    let r = planPath(grid, input.pose, input.goal, this.query(false), seen);
     let tight = false;
     if (!r.ok) {
       // A doorway narrowed by map noise: try once more with almost no margin.
-      const r2 = planPath(grid, input.pose, input.goal, this.query(true));
+      const r2 = planPath(grid, input.pose, input.goal, this.query(true), seen);
       if (r2.ok) {
         r = r2;
         tight = true;
@@ -226,7 +235,7 @@ export class GridPlanner implements Planner {
     this.approaching = false;
     if (!r.ok && r.code === 'goal-blocked') {
       this.lastGoalReason = r.reason;
-      const near = planPath(grid, input.pose, input.goal, { ...this.query(false), goalSlack: this.options.goalApproachRadius });
+      const near = planPath(grid, input.pose, input.goal, { ...this.query(false), goalSlack: this.options.goalApproachRadius }, seen);
       if (near.ok) {
         this.approaching = true;
         // Keep the clock running from the first time the goal looked blocked.
@@ -295,4 +304,20 @@ function pointSegDist(px: number, py: number, x1: number, y1: number, x2: number
 
 function now(): number {
   return typeof performance !== 'undefined' ? performance.now() : Date.now();
+}
+
+/** Returns of `scan` within `range` [m], in the map frame, packed [x0, y0, …]. */
+function scanObstacles(pose: Pose2, scan: Scan, range: number): Float64Array {
+  const c = Math.cos(pose.theta);
+  const s = Math.sin(pose.theta);
+  const out: number[] = [];
+  for (let i = 0; i < scan.ranges.length; i++) {
+    const d = scan.ranges[i]!;
+    if (!Number.isFinite(d) || d > range) continue;
+    const a = scan.angleMin + i * scan.angleIncrement;
+    const lx = d * Math.cos(a);
+    const ly = d * Math.sin(a);
+    out.push(pose.x + c * lx - s * ly, pose.y + s * lx + c * ly);
+  }
+  return Float64Array.from(out);
 }

@@ -24,8 +24,19 @@ export type PlanResult =
   | { ok: true; path: Point2[]; lengthM: number; expanded: number; costMap: CostMap; goalMovedM: number }
   | { ok: false; code: 'start-blocked' | 'goal-blocked' | 'no-path'; reason: string; expanded: number; costMap: CostMap };
 
-export function planPath(map: OccupancyGrid, start: Point2, goal: Point2, q: PlanQuery): PlanResult {
+/**
+ * `obstacles`: extra obstacle points [x0, y0, x1, y1, …] in the map frame, marked occupied on
+ * top of the map (the latest scan's returns: what the robot sees now counts even if the map
+ * missed it, like a costmap's obstacle layer).
+ */
+export function planPath(map: OccupancyGrid, start: Point2, goal: Point2, q: PlanQuery, obstacles?: Float64Array): PlanResult {
   const pg = toPlanningGrid(map, [start, goal], q.grid);
+  if (obstacles) {
+    for (let k = 0; k + 1 < obstacles.length; k += 2) {
+      const i = cellIndex(pg, { x: obstacles[k]!, y: obstacles[k + 1]! });
+      if (i >= 0) pg.state[i] = OCCUPIED;
+    }
+  }
   const cm = inflate(pg, q.inflation);
   const { cost } = cm;
   const W = pg.width;

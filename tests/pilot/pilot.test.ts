@@ -71,7 +71,8 @@ describe('Pilot closed loop (ground-truth-map SLAM double)', () => {
   it('the safety layer stops GridPlanner before a wall its map does not have', async () => {
     const walls: Wall[] = [...rect(-1, -2, 6, 2), [3, -2, 3, 2]];
     const robot = new FakeRobot(walls, { x: 0, y: 0, theta: 0 });
-    const pilot = new Pilot({ robot, slam: new BlindSlam(), planner: new GridPlanner(), goal: { x: 5, y: 0 } });
+    // The planner's own use of the scan is switched off: only the safety layer sees the wall.
+    const pilot = new Pilot({ robot, slam: new BlindSlam(), planner: new GridPlanner({ scanObstacleRange: 0 }), goal: { x: 5, y: 0 } });
     const f = await pilot.run(undefined, { maxSeconds: 60 });
     expect(robot.collisions).toBe(0);
     expect(f.metrics.safetyInterventions).toBeGreaterThan(0);
@@ -80,6 +81,17 @@ describe('Pilot closed loop (ground-truth-map SLAM double)', () => {
     // The planner never learns (its map stays empty): stuck detection ends it with a reason.
     expect(f.outcome?.kind).toBe('unreachable');
     expect(f.outcome?.reason).toMatch(/stuck/);
+  });
+
+  it("GridPlanner plans round what the scan shows even when the map misses it (obstacle layer)", async () => {
+    // A wall across the room with a 0.8 m gap at the top: the map never shows it.
+    const walls: Wall[] = [...rect(-1, -2, 6, 2), [3, -2, 3, 1.1], [3, 1.9, 3, 2]];
+    const robot = new FakeRobot(walls, { x: 0, y: 0, theta: 0 });
+    const pilot = new Pilot({ robot, slam: new BlindSlam(), planner: new GridPlanner(), goal: { x: 5, y: 0 } });
+    const f = await pilot.run(undefined, { maxSeconds: 90 });
+    expect(f.outcome?.kind).toBe('reached');
+    expect(robot.collisions).toBe(0);
+    expect(pilot.truths.some((p) => Math.abs(p.x - 3) < 0.1 && p.y > 1.1 && p.y < 1.9)).toBe(true);
   });
 
   it('without the safety layer the same reckless planner hits the wall (the test can fail)', async () => {
