@@ -84,7 +84,8 @@ export const DEFAULT_GRID_PLANNER: Readonly<GridPlannerOptions> = Object.freeze(
   blockedLookahead: 1.2,
   // Three seconds of map updates (15 scans at 5 Hz) while turning on the spot to look.
   unreachableConfirm: 3,
-  goalBlockedConfirm: 15,
+  // Shorter than the Pilot's 10 s stuck window, so waiting at a blocked goal ends with this reason.
+  goalBlockedConfirm: 8,
   goalApproachRadius: 0.6,
   searchTurnRate: 0.8,
   // Near enough that a few centimetres of heading error misplace a return by less than a cell.
@@ -235,12 +236,21 @@ export class GridPlanner implements Planner {
     this.approaching = false;
     if (!r.ok && r.code === 'goal-blocked') {
       this.lastGoalReason = r.reason;
+      // Keep the clock running from the first time the goal looked blocked.
+      this.goalBlockedSince ??= input.time;
       const near = planPath(grid, input.pose, input.goal, { ...this.query(false), goalSlack: this.options.goalApproachRadius }, seen);
       if (near.ok) {
         this.approaching = true;
-        // Keep the clock running from the first time the goal looked blocked.
-        this.goalBlockedSince ??= input.time;
         if (input.time - this.goalBlockedSince < this.options.goalBlockedConfirm) r = near;
+      }
+    } else if (r.ok && r.goalMovedM > 0) {
+      // The goal's own cell is blocked but a cell next to it is open: go there, and if the
+      // goal is still blocked when the robot arrives, it is the same wait as above.
+      this.approaching = true;
+      this.lastGoalReason = `the goal (${input.goal.x.toFixed(2)}, ${input.goal.y.toFixed(2)}) is closer than ${this.query(false).inflation.blockedRadius.toFixed(2)} m to an obstacle on the map`;
+      this.goalBlockedSince ??= input.time;
+      if (input.time - this.goalBlockedSince >= this.options.goalBlockedConfirm) {
+        r = { ok: false, code: 'goal-blocked', reason: this.lastGoalReason, expanded: r.expanded, costMap: r.costMap };
       }
     } else this.goalBlockedSince = null;
     if (r.ok) {
