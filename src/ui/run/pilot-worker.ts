@@ -20,6 +20,11 @@ const post = (m: FromWorker, transfer: Transferable[] = []): void => (self as un
 /** Frames go to the page at most this often [ms]: 30 Hz keeps motion smooth and leaves the page
  * (and a software compositor) time to spare. */
 const FRAME_PERIOD_MS = 33;
+/**
+ * A simulated mission with no outcome after this long [s] ends as a timeout, like `rumbo sim`'s
+ * default --max-seconds (a planner that neither arrives nor gives up must not run forever).
+ */
+const MAX_MISSION_SECONDS = 600;
 /** At "as fast as possible" the loop yields to messages this often [ms]. */
 const YIELD_PERIOD_MS = 12;
 
@@ -63,9 +68,18 @@ class RunSession {
     });
   }
 
+  /** Set when the mission ran out of simulated time. */
+  timedOut: string | null = null;
+
   outcome(): Outcome {
+    if (this.timedOut) return { kind: 'timeout', reason: this.timedOut };
     const o = this.last?.outcome;
     return o ? { kind: o.kind, reason: o.reason } : { kind: 'running' };
+  }
+
+  /** True once the mission is over (an outcome from the Pilot, or the time limit). */
+  get finished(): boolean {
+    return this.timedOut !== null || this.last?.outcome !== undefined;
   }
 
   metrics(): Metrics {
@@ -90,6 +104,10 @@ class RunSession {
   async step(): Promise<PilotFrame> {
     const f = await this.pilot.step();
     this.last = f;
+    if (this.mode === 'sim' && f.mode === 'auto' && !f.outcome && f.time >= MAX_MISSION_SECONDS && !this.timedOut) {
+      this.timedOut = `no outcome within ${MAX_MISSION_SECONDS} s of simulated time`;
+      this.pilot.abort(this.timedOut);
+    }
     this.frames.add(f.time, f.pose, f.odometry, truthToWorld(this.worldFromMap, f.truth), f.metrics.poseErrorM);
     return f;
   }
@@ -190,10 +208,10 @@ async function loop(): Promise<void> {
       }
       if (generation !== gen || session !== s) break;
       if (stepping) s.pendingSteps--;
-      if (f.outcome) {
+      if (f.outcome || s.finished) {
         s.running = false;
         s.pendingSteps = 0;
-        if (f.outcome.kind === 'disconnected') post({ type: 'notice', message: `Robot disconnected: ${f.outcome.reason}. The run is paused.`, level: 'error' });
+        if (f.outcome?.kind === 'disconnected') post({ type: 'notice', message: `Robot disconnected: ${f.outcome.reason}. The run is paused.`, level: 'error' });
       }
       const now = performance.now();
       if (now - lastPost >= FRAME_PERIOD_MS || !s.running) {
@@ -241,7 +259,7 @@ self.onmessage = (e: MessageEvent<ToWorker>) => {
       break;
     case 'play':
       if (!session) return;
-      if (session.last?.outcome) {
+      if (session.finished) {
         // Play after an outcome starts the mission again from the start.
         if (session.mode === 'sim' && lastScene) newSimSession(lastScene.scene, lastScene.settings);
         if (!session) return;
@@ -256,7 +274,7 @@ self.onmessage = (e: MessageEvent<ToWorker>) => {
       session.post(true);
       break;
     case 'step':
-      if (!session || session.last?.outcome) return;
+      if (!session || session.finished) return;
       session.pendingSteps += Math.max(1, Math.floor(m.scans));
       void loop();
       break;
