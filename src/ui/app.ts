@@ -346,7 +346,6 @@ export class App {
       }
       el.dataset.kind = o.kind;
       $('status-fps').textContent = `${this.canvasView.fps.toFixed(0)} fps`;
-      if (this.run.metrics?.warning) $('status-hint').textContent = `SLAM: ${this.run.metrics.warning}`;
     }
     this.view3d?.update(this.currentScene(), this.run, this.mapToWorld());
   }

@@ -16,6 +16,12 @@ describe('panels and view helpers', () => {
     expect(rows['ATE (RMSE)']).toBe('0.030 m');
     expect(rows['SLAM time / scan']).toBe('1.23 ms (mean 2.00)');
     expect(rows['Frame rate']).toBe('60 fps');
+    expect(rows['Planner says']).toBe('—');
+    const said = Object.fromEntries(metricRows({ time: 1, scans: 5, collisions: 0, slamMs: 1, slamMeanMs: 1, pathLengthM: 0, note: 'following the path to the goal through the door of room 3, then on' }, 60));
+    expect(said['Planner says']).toHaveLength(48);
+    expect(said['Planner says']!.endsWith('…')).toBe(true);
+    const warned = Object.fromEntries(metricRows({ time: 1, scans: 5, collisions: 0, slamMs: 1, slamMeanMs: 1, pathLengthM: 0, note: 'x', warning: 'odometry jump detected' }, 60));
+    expect(warned['Planner says']).toBe('SLAM: odometry jump detected');
     expect(Object.fromEntries(metricRows(null, 0))['Pose error now']).toBe('—');
   });
 

@@ -16,6 +16,8 @@ export function metricRows(m: Metrics | null, fps: number): [string, string][] {
     ['Path length', fmt(m?.pathLengthM, 2, 'm')],
     ['To goal', fmt(m?.distanceToGoalM, 2, 'm')],
     ['Frame rate', `${fps.toFixed(0)} fps`],
+    // The planner's own words on what it is doing (or the SLAM's warning), cut to fit.
+    ['Planner says', m?.warning ? `SLAM: ${m.warning}` : m?.note ? (m.note.length > 48 ? `${m.note.slice(0, 47)}…` : m.note) : '—'],
   ];
 }
 
