@@ -122,6 +122,8 @@ class ThreeView implements View3D {
   setFollow(on: boolean): void {
     this.follow = on;
     this.controls.enabled = !on;
+    // Place the camera now, not at the next frame from the worker (there may be none: paused).
+    this.runVersion = -1;
     this.dirty = true;
   }
 
