@@ -234,22 +234,27 @@ export class GridPlanner implements Planner {
     }
     this.stats.planMs += now() - t1;
     this.approaching = false;
+    // The wait for a blocked goal to clear only counts once the robot is next to it: from
+    // afar the map near the goal is coarse, and it often sharpens as the robot comes closer.
+    const o = this.options;
+    const nearGoal = Math.hypot(input.goal.x - input.pose.x, input.goal.y - input.pose.y) <= o.goalApproachRadius + 0.2;
     if (!r.ok && r.code === 'goal-blocked') {
       this.lastGoalReason = r.reason;
-      // Keep the clock running from the first time the goal looked blocked.
-      this.goalBlockedSince ??= input.time;
-      const near = planPath(grid, input.pose, input.goal, { ...this.query(false), goalSlack: this.options.goalApproachRadius }, seen);
+      const near = planPath(grid, input.pose, input.goal, { ...this.query(false), goalSlack: o.goalApproachRadius }, seen);
       if (near.ok) {
         this.approaching = true;
-        if (input.time - this.goalBlockedSince < this.options.goalBlockedConfirm) r = near;
-      }
+        if (nearGoal) this.goalBlockedSince ??= input.time;
+        else this.goalBlockedSince = null;
+        if (this.goalBlockedSince === null || input.time - this.goalBlockedSince < o.goalBlockedConfirm) r = near;
+      } else this.goalBlockedSince ??= input.time;
     } else if (r.ok && r.goalMovedM > 0) {
       // The goal's own cell is blocked but a cell next to it is open: go there, and if the
       // goal is still blocked when the robot arrives, it is the same wait as above.
       this.approaching = true;
       this.lastGoalReason = `the goal (${input.goal.x.toFixed(2)}, ${input.goal.y.toFixed(2)}) is closer than ${this.query(false).inflation.blockedRadius.toFixed(2)} m to an obstacle on the map`;
-      this.goalBlockedSince ??= input.time;
-      if (input.time - this.goalBlockedSince >= this.options.goalBlockedConfirm) {
+      if (nearGoal) this.goalBlockedSince ??= input.time;
+      else this.goalBlockedSince = null;
+      if (this.goalBlockedSince !== null && input.time - this.goalBlockedSince >= o.goalBlockedConfirm) {
         r = { ok: false, code: 'goal-blocked', reason: this.lastGoalReason, expanded: r.expanded, costMap: r.costMap };
       }
     } else this.goalBlockedSince = null;
