@@ -13,7 +13,7 @@ test('seed floor, seed 1, 25 scans matches the committed baseline', async ({ pag
   await page.getByLabel('Seed').fill('1');
   await page.getByLabel('Seed').press('Enter');
   await page.getByLabel('SLAM', { exact: true }).selectOption('seed');
-  await page.getByLabel('Planner').selectOption('bug');
+  await page.getByLabel('Planner', { exact: true }).selectOption('bug');
   for (const name of ['Occupancy grid', 'Line map', 'Planned path', 'Odometry trajectory', 'Estimated trajectory']) await page.getByRole('checkbox', { name }).uncheck();
   for (const name of ['LDS rays', 'Clusters', 'Extracted segments']) await page.getByRole('checkbox', { name }).check();
   for (let i = 0; i < 25; i++) await page.getByRole('button', { name: 'Step' }).click();

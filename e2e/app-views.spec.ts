@@ -89,7 +89,7 @@ test('manual driving: holding S backs the robot up (no planner ever reverses)', 
 test('settings: seed SLAM with the bug planner and thesis noise runs and draws its line map', async ({ page }) => {
   await openApp(page);
   await page.getByLabel('SLAM', { exact: true }).selectOption('seed');
-  await page.getByLabel('Planner').selectOption('bug');
+  await page.getByLabel('Planner', { exact: true }).selectOption('bug');
   await page.getByLabel('LDS noise').selectOption('seed');
   await page.getByLabel('Odometry noise').selectOption('seed');
   const scene = await page.evaluate(() => (window as unknown as { rumbo: { doc: { scene: { noise: { lidar: { model: string }; odometry: { model: string } } } } } }).rumbo.doc.scene.noise);
