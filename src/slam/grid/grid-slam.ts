@@ -22,7 +22,7 @@ import { correlativeSearch } from './correlative-search.js';
 import { gaussNewtonMatch } from './gauss-newton-matcher.js';
 import { verifyClosure } from './loop-closure.js';
 import { insertScan } from './insert-scan.js';
-import { renderSubmaps, type PlacedSubmap } from './map-render.js';
+import { MapRenderer, type PlacedSubmap } from './map-render.js';
 import type { MatchGrid } from './match-grid.js';
 import { resolveGridSlamParams, type GridSlamParams } from './params.js';
 import { PoseGraph, type PoseEdge } from './pose-graph.js';
@@ -112,6 +112,7 @@ export class GridSlam implements SlamEngine {
   mapVersion = 0;
 
   private readonly graph = new PoseGraph();
+  private renderer: MapRenderer;
   private readonly nodes: NodeData[] = [];
   private readonly submaps: Submap[] = [];
   private active: Submap[] = [];
@@ -146,6 +147,7 @@ export class GridSlam implements SlamEngine {
 
   constructor(options: Partial<GridSlamParams> | Record<string, unknown> = {}) {
     this.params = resolveGridSlamParams(options as Record<string, unknown>);
+    this.renderer = new MapRenderer(this.params.resolution);
     this.map = new GridSlamMap(this);
   }
 
@@ -375,12 +377,14 @@ export class GridSlam implements SlamEngine {
   }
 
   renderGrid(): OccupancyGrid {
-    const placed: PlacedSubmap[] = [];
+    // Finished submaps are cached by the renderer until the pose graph moves them.
+    const finished: PlacedSubmap[] = [];
+    const live: PlacedSubmap[] = [];
     for (const s of this.submaps) {
       if (s.nodes.length === 0) continue;
-      placed.push({ grid: s.bytes(), toMap: this.submapToMap(s) });
+      (s.finished && s.frozen ? finished : live).push({ grid: s.bytes(), toMap: this.submapToMap(s) });
     }
-    return renderSubmaps(placed, this.params.resolution);
+    return this.renderer.render(finished, live);
   }
 
   // ───────────────────────────── internals ─────────────────────────────

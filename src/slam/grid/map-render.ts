@@ -2,6 +2,12 @@
  * The global occupancy grid: every submap drawn at its optimised pose and their log-odds
  * summed (so loop closure re-renders the map for free: submaps move, their insides don't).
  * Output follows ROS nav_msgs/OccupancyGrid: 0..100 percent, −1 unknown.
+ *
+ * Planners ask for the grid after every scan, and most submaps are finished and have not
+ * moved since the last call, so `MapRenderer` keeps their summed log-odds in a padded layer
+ * and only draws what is new or live on top; the layer is rebuilt when a finished submap
+ * moves (pose graph optimisation) or the map outgrows the padding. Map cells are addressed
+ * by global integer indices, so the incremental and the full render give identical grids.
  */
 import type { Pose2 } from '../../core/pose.js';
 import type { OccupancyGrid } from '../../core/types.js';
@@ -13,78 +19,168 @@ export interface PlacedSubmap {
   toMap: Pose2;
 }
 
-export function renderSubmaps(placed: PlacedSubmap[], resolution: number): OccupancyGrid {
-  let x0 = Infinity;
-  let y0 = Infinity;
-  let x1 = -Infinity;
-  let y1 = -Infinity;
-  for (const { grid: g, toMap: T } of placed) {
-    if (g.width === 0) continue;
-    const c = Math.cos(T.theta);
-    const s = Math.sin(T.theta);
-    for (const [lx, ly] of [
-      [g.originX, g.originY],
-      [g.originX + g.width * g.resolution, g.originY],
-      [g.originX, g.originY + g.height * g.resolution],
-      [g.originX + g.width * g.resolution, g.originY + g.height * g.resolution],
-    ] as const) {
-      const wx = T.x + c * lx - s * ly;
-      const wy = T.y + s * lx + c * ly;
-      x0 = Math.min(x0, wx);
-      y0 = Math.min(y0, wy);
-      x1 = Math.max(x1, wx);
-      y1 = Math.max(y1, wy);
+/** Cell-index bounds [ix0, ix1] × [iy0, iy1] of a placed submap, in global map cells. */
+interface CellBox {
+  ix0: number;
+  iy0: number;
+  ix1: number;
+  iy1: number;
+}
+
+/** Summed log-odds over a window of global cells starting at (ix0, iy0). */
+interface Layer {
+  ix0: number;
+  iy0: number;
+  width: number;
+  height: number;
+  sum: Float32Array;
+  seen: Uint8Array;
+}
+
+function placedBox({ grid: g, toMap: T }: PlacedSubmap, resolution: number): CellBox | null {
+  if (g.width === 0) return null;
+  const c = Math.cos(T.theta);
+  const s = Math.sin(T.theta);
+  let x0 = Infinity, y0 = Infinity, x1 = -Infinity, y1 = -Infinity;
+  for (const [lx, ly] of [
+    [g.originX, g.originY],
+    [g.originX + g.width * g.resolution, g.originY],
+    [g.originX, g.originY + g.height * g.resolution],
+    [g.originX + g.width * g.resolution, g.originY + g.height * g.resolution],
+  ] as const) {
+    const wx = T.x + c * lx - s * ly;
+    const wy = T.y + s * lx + c * ly;
+    x0 = Math.min(x0, wx); y0 = Math.min(y0, wy); x1 = Math.max(x1, wx); y1 = Math.max(y1, wy);
+  }
+  return { ix0: Math.floor(x0 / resolution), iy0: Math.floor(y0 / resolution), ix1: Math.ceil(x1 / resolution), iy1: Math.ceil(y1 / resolution) };
+}
+
+function union(a: CellBox | null, b: CellBox | null): CellBox | null {
+  if (!a) return b;
+  if (!b) return a;
+  return { ix0: Math.min(a.ix0, b.ix0), iy0: Math.min(a.iy0, b.iy0), ix1: Math.max(a.ix1, b.ix1), iy1: Math.max(a.iy1, b.iy1) };
+}
+
+function newLayer(box: CellBox): Layer {
+  const width = box.ix1 - box.ix0 + 1;
+  const height = box.iy1 - box.iy0 + 1;
+  return { ix0: box.ix0, iy0: box.iy0, width, height, sum: new Float32Array(width * height), seen: new Uint8Array(width * height) };
+}
+
+/** Adds one placed submap's log-odds into the layer (nearest-neighbour inverse mapping). */
+function accumulate(layer: Layer, placed: PlacedSubmap, resolution: number): void {
+  const box = placedBox(placed, resolution);
+  if (!box) return;
+  const { grid: g, toMap: T } = placed;
+  const c = Math.cos(T.theta);
+  const s = Math.sin(T.theta);
+  const cx0 = Math.max(0, box.ix0 - layer.ix0);
+  const cy0 = Math.max(0, box.iy0 - layer.iy0);
+  const cx1 = Math.min(layer.width - 1, box.ix1 - layer.ix0);
+  const cy1 = Math.min(layer.height - 1, box.iy1 - layer.iy0);
+  const inv = 1 / g.resolution;
+  const { sum, seen, width } = layer;
+  for (let cy = cy0; cy <= cy1; cy++) {
+    const wy = (layer.iy0 + cy + 0.5) * resolution - T.y;
+    for (let cx = cx0; cx <= cx1; cx++) {
+      const wx = (layer.ix0 + cx + 0.5) * resolution - T.x;
+      const lx = c * wx + s * wy;
+      const ly = -s * wx + c * wy;
+      const ix = Math.floor((lx - g.originX) * inv);
+      const iy = Math.floor((ly - g.originY) * inv);
+      if (ix < 0 || iy < 0 || ix >= g.width || iy >= g.height) continue;
+      const v = g.data[iy * g.width + ix]!;
+      if (v === 0) continue;
+      const k = cy * width + cx;
+      sum[k]! += BYTE_TO_LOG_ODDS[v]!;
+      seen[k] = 1;
     }
   }
-  if (!(x1 > x0)) return { resolution, originX: 0, originY: 0, width: 0, height: 0, data: new Int8Array(0) };
-  const originX = Math.floor(x0 / resolution) * resolution;
-  const originY = Math.floor(y0 / resolution) * resolution;
-  const width = Math.ceil((x1 - originX) / resolution) + 1;
-  const height = Math.ceil((y1 - originY) / resolution) + 1;
-  const sum = new Float32Array(width * height);
-  const seen = new Uint8Array(width * height);
-  for (const { grid: g, toMap: T } of placed) {
-    if (g.width === 0) continue;
-    const c = Math.cos(T.theta);
-    const s = Math.sin(T.theta);
-    // Bounding box of the placed submap in map cells.
-    let bx0 = Infinity, by0 = Infinity, bx1 = -Infinity, by1 = -Infinity;
-    for (const [lx, ly] of [
-      [g.originX, g.originY],
-      [g.originX + g.width * g.resolution, g.originY],
-      [g.originX, g.originY + g.height * g.resolution],
-      [g.originX + g.width * g.resolution, g.originY + g.height * g.resolution],
-    ] as const) {
-      const wx = T.x + c * lx - s * ly;
-      const wy = T.y + s * lx + c * ly;
-      bx0 = Math.min(bx0, wx); by0 = Math.min(by0, wy); bx1 = Math.max(bx1, wx); by1 = Math.max(by1, wy);
-    }
-    const cx0 = Math.max(0, Math.floor((bx0 - originX) / resolution));
-    const cy0 = Math.max(0, Math.floor((by0 - originY) / resolution));
-    const cx1 = Math.min(width - 1, Math.floor((bx1 - originX) / resolution));
-    const cy1 = Math.min(height - 1, Math.floor((by1 - originY) / resolution));
-    const inv = 1 / g.resolution;
-    // Inverse mapping: for each map cell centre, the submap cell it falls in (nearest neighbour).
-    for (let cy = cy0; cy <= cy1; cy++) {
-      const wy = originY + (cy + 0.5) * resolution - T.y;
-      for (let cx = cx0; cx <= cx1; cx++) {
-        const wx = originX + (cx + 0.5) * resolution - T.x;
-        const lx = c * wx + s * wy;
-        const ly = -s * wx + c * wy;
-        const ix = Math.floor((lx - g.originX) * inv);
-        const iy = Math.floor((ly - g.originY) * inv);
-        if (ix < 0 || iy < 0 || ix >= g.width || iy >= g.height) continue;
-        const v = g.data[iy * g.width + ix]!;
-        if (v === 0) continue;
-        const k = cy * width + cx;
-        sum[k]! += BYTE_TO_LOG_ODDS[v]!;
-        seen[k] = 1;
-      }
-    }
+}
+
+/** The window `box` of a layer (plus extra submaps drawn on top) as a ROS grid. */
+function toOccupancy(layer: Layer, box: CellBox, extra: PlacedSubmap[], resolution: number): OccupancyGrid {
+  const out = newLayer(box);
+  const dx = box.ix0 - layer.ix0;
+  const dy = box.iy0 - layer.iy0;
+  for (let y = 0; y < out.height; y++) {
+    const src = (y + dy) * layer.width + dx;
+    out.sum.set(layer.sum.subarray(src, src + out.width), y * out.width);
+    out.seen.set(layer.seen.subarray(src, src + out.width), y * out.width);
   }
-  const data = new Int8Array(width * height);
+  for (const p of extra) accumulate(out, p, resolution);
+  const data = new Int8Array(out.width * out.height);
   for (let k = 0; k < data.length; k++) {
-    data[k] = seen[k] ? Math.round(100 / (1 + Math.exp(-sum[k]!))) : -1;
+    data[k] = out.seen[k] ? Math.round(100 / (1 + Math.exp(-out.sum[k]!))) : -1;
   }
-  return { resolution, originX, originY, width, height, data };
+  return { resolution, originX: box.ix0 * resolution, originY: box.iy0 * resolution, width: out.width, height: out.height, data };
+}
+
+function emptyGrid(resolution: number): OccupancyGrid {
+  return { resolution, originX: 0, originY: 0, width: 0, height: 0, data: new Int8Array(0) };
+}
+
+/** Renders all submaps from scratch. */
+export function renderSubmaps(placed: PlacedSubmap[], resolution: number): OccupancyGrid {
+  let box: CellBox | null = null;
+  for (const p of placed) box = union(box, placedBox(p, resolution));
+  if (!box) return emptyGrid(resolution);
+  const layer = newLayer(box);
+  for (const p of placed) accumulate(layer, p, resolution);
+  return toOccupancy(layer, box, [], resolution);
+}
+
+/** Margin of the cached layer [cells]: 10 m at 5 cm, so a growing map rarely forces a rebuild. */
+const DEFAULT_PADDING_CELLS = 200;
+
+/** Incremental renderer: finished submaps cached in a layer, live ones drawn per call. */
+export class MapRenderer {
+  private layer: Layer | null = null;
+  /** Finished submaps in the layer, in drawing order, with the pose they were drawn at. */
+  private drawn: { grid: FrozenGrid; toMap: Pose2 }[] = [];
+  /** Layer rebuilds and incremental renders so far (for benchmarks and tests). */
+  readonly stats = { rebuilds: 0, incremental: 0 };
+
+  constructor(
+    private readonly resolution: number,
+    private readonly paddingCells = DEFAULT_PADDING_CELLS,
+  ) {}
+
+  /**
+   * `finished` must keep its order from call to call (new ones appended), and its grids
+   * must not change once finished; `live` submaps are drawn after them on every call.
+   */
+  render(finished: PlacedSubmap[], live: PlacedSubmap[]): OccupancyGrid {
+    const r = this.resolution;
+    let box: CellBox | null = null;
+    for (const p of finished) box = union(box, placedBox(p, r));
+    for (const p of live) box = union(box, placedBox(p, r));
+    if (!box) return emptyGrid(r);
+    if (!this.layerStillValid(finished, box)) this.rebuild(box);
+    else this.stats.incremental++;
+    for (let i = this.drawn.length; i < finished.length; i++) {
+      accumulate(this.layer!, finished[i]!, r);
+      this.drawn.push({ grid: finished[i]!.grid, toMap: { ...finished[i]!.toMap } });
+    }
+    return toOccupancy(this.layer!, box, live, r);
+  }
+
+  private layerStillValid(finished: PlacedSubmap[], box: CellBox): boolean {
+    const L = this.layer;
+    if (!L || finished.length < this.drawn.length) return false;
+    if (box.ix0 < L.ix0 || box.iy0 < L.iy0 || box.ix1 >= L.ix0 + L.width || box.iy1 >= L.iy0 + L.height) return false;
+    for (let i = 0; i < this.drawn.length; i++) {
+      const d = this.drawn[i]!;
+      const f = finished[i]!;
+      if (d.grid !== f.grid || d.toMap.x !== f.toMap.x || d.toMap.y !== f.toMap.y || d.toMap.theta !== f.toMap.theta) return false;
+    }
+    return true;
+  }
+
+  private rebuild(box: CellBox): void {
+    const pad = this.paddingCells;
+    this.layer = newLayer({ ix0: box.ix0 - pad, iy0: box.iy0 - pad, ix1: box.ix1 + pad, iy1: box.iy1 + pad });
+    this.drawn = [];
+    this.stats.rebuilds++;
+  }
 }
