@@ -96,7 +96,9 @@ class GridSlamMap implements SlamMap {
     return [];
   }
   grid(): OccupancyGrid {
-    this.engine.flush();
+    // No flush here: planners read the map every replan, and forcing the pose graph
+    // optimisation on each read would defeat its budget (optimizeEvery*). Pending closures
+    // show once the budget runs it, or after trajectory() (which flushes; exports call it).
     if (!this.cached || this.cachedVersion !== this.engine.mapVersion) {
       this.cached = this.engine.renderGrid();
       this.cachedVersion = this.engine.mapVersion;

@@ -6,8 +6,9 @@
  * Planners ask for the grid after every scan, and most submaps are finished and have not
  * moved since the last call, so `MapRenderer` keeps their summed log-odds in a padded layer
  * and only draws what is new or live on top; the layer is rebuilt when a finished submap
- * moves (pose graph optimisation) or the map outgrows the padding. Map cells are addressed
- * by global integer indices, so the incremental and the full render give identical grids.
+ * moves by more than a quarter cell (pose graph optimisation) or the map outgrows the
+ * padding. Map cells are addressed by global integer indices, so the incremental render is
+ * identical to the full render of the submaps at the poses they were drawn at.
  */
 import type { Pose2 } from '../../core/pose.js';
 import type { OccupancyGrid } from '../../core/types.js';
@@ -133,17 +134,46 @@ export function renderSubmaps(placed: PlacedSubmap[], resolution: number): Occup
 /** Margin of the cached layer [cells]: 10 m at 5 cm, so a growing map rarely forces a rebuild. */
 const DEFAULT_PADDING_CELLS = 200;
 
+/** A quarter cell: 1.25 cm at 5 cm, well inside what a planner's inflation margin absorbs. */
+const DEFAULT_MOVE_TOLERANCE_CELLS = 0.25;
+
+/** How far [cells] any corner of a submap moves between the drawn placement and `toMap`. */
+function movedCells(drawn: PlacedSubmap, toMap: Pose2, resolution: number): number {
+  const g = drawn.grid;
+  const a = drawn.toMap;
+  let worst = 0;
+  for (const [lx, ly] of [
+    [g.originX, g.originY],
+    [g.originX + g.width * g.resolution, g.originY],
+    [g.originX, g.originY + g.height * g.resolution],
+    [g.originX + g.width * g.resolution, g.originY + g.height * g.resolution],
+  ] as const) {
+    const ax = a.x + Math.cos(a.theta) * lx - Math.sin(a.theta) * ly;
+    const ay = a.y + Math.sin(a.theta) * lx + Math.cos(a.theta) * ly;
+    const bx = toMap.x + Math.cos(toMap.theta) * lx - Math.sin(toMap.theta) * ly;
+    const by = toMap.y + Math.sin(toMap.theta) * lx + Math.cos(toMap.theta) * ly;
+    worst = Math.max(worst, Math.hypot(bx - ax, by - ay));
+  }
+  return worst / resolution;
+}
+
 /** Incremental renderer: finished submaps cached in a layer, live ones drawn per call. */
 export class MapRenderer {
   private layer: Layer | null = null;
   /** Finished submaps in the layer, in drawing order, with the pose they were drawn at. */
-  private drawn: { grid: FrozenGrid; toMap: Pose2 }[] = [];
+  private drawn: PlacedSubmap[] = [];
   /** Layer rebuilds and incremental renders so far (for benchmarks and tests). */
   readonly stats = { rebuilds: 0, incremental: 0 };
 
   constructor(
     private readonly resolution: number,
     private readonly paddingCells = DEFAULT_PADDING_CELLS,
+    /**
+     * A finished submap that moved less than this [cells] since it was drawn is not redrawn:
+     * pose graph optimisation nudges every submap by millimetres, and redrawing all of them
+     * for that would cost more than the rest of a planning step. 0 = always exact.
+     */
+    private readonly moveToleranceCells = DEFAULT_MOVE_TOLERANCE_CELLS,
   ) {}
 
   /**
@@ -172,7 +202,7 @@ export class MapRenderer {
     for (let i = 0; i < this.drawn.length; i++) {
       const d = this.drawn[i]!;
       const f = finished[i]!;
-      if (d.grid !== f.grid || d.toMap.x !== f.toMap.x || d.toMap.y !== f.toMap.y || d.toMap.theta !== f.toMap.theta) return false;
+      if (d.grid !== f.grid || movedCells(d, f.toMap, this.resolution) > this.moveToleranceCells) return false;
     }
     return true;
   }

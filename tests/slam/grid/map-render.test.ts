@@ -19,7 +19,7 @@ function place(rng: Rng, g: FrozenGrid, spread: number): PlacedSubmap {
 describe('MapRenderer (incremental global grid)', () => {
   it('gives exactly the full render while submaps finish, move and the map grows', () => {
     const rng = new Rng(11);
-    const renderer = new MapRenderer(0.05, 40);
+    const renderer = new MapRenderer(0.05, 40, 0);
     const finished: PlacedSubmap[] = [];
     let spread = 1;
     for (let step = 0; step < 40; step++) {
@@ -38,6 +38,24 @@ describe('MapRenderer (incremental global grid)', () => {
     }
     expect(renderer.stats.incremental).toBeGreaterThan(renderer.stats.rebuilds);
     expect(renderer.stats.rebuilds).toBeGreaterThan(1);
+  });
+
+  it('redraws a finished submap only when it moved by more than the tolerance', () => {
+    const rng = new Rng(5);
+    const renderer = new MapRenderer(0.05, 40, 0.25);
+    const sub = place(rng, randomSubmap(rng), 1);
+    const drawnAt = { ...sub.toMap };
+    renderer.render([sub], []);
+    sub.toMap = { ...drawnAt, x: drawnAt.x + 0.005 }; // 0.1 cell: keep the drawn placement
+    const nudged = renderer.render([sub], []);
+    const atDrawn = renderSubmaps([{ grid: sub.grid, toMap: drawnAt }], 0.05);
+    expect(Buffer.from(nudged.data.buffer).equals(Buffer.from(atDrawn.data.buffer))).toBe(true);
+    expect(renderer.stats.rebuilds).toBe(1);
+    sub.toMap = { ...drawnAt, x: drawnAt.x + 0.05 }; // a whole cell: redraw where it is now
+    const moved = renderer.render([sub], []);
+    const atNew = renderSubmaps([sub], 0.05);
+    expect(renderer.stats.rebuilds).toBe(2);
+    expect(Buffer.from(moved.data.buffer).equals(Buffer.from(atNew.data.buffer))).toBe(true);
   });
 
   it('draws log-odds as ROS occupancy: unknown −1, walls high, free low', () => {
