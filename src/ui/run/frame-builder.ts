@@ -41,6 +41,8 @@ export class FrameBuilder {
   private lastGridAt = -Infinity;
   private sqErr = 0;
   private nErr = 0;
+  /** The first error the SLAM map gave when asked for its lines or grid (shown once). */
+  mapError: string | undefined;
 
   /** Starts over (a reset or a new session): the page truncates its tracks to 0. */
   reset(): void {
@@ -156,31 +158,35 @@ export class FrameBuilder {
       transfer.push(p.buffer);
     }
     if (slam) {
-      let map;
+      // A map that cannot be drawn is a view problem, not a reason to stop the run.
       try {
-        map = slam.map;
-      } catch {
-        map = null;
-      }
-      if (map && map.version !== this.sentLinesVersion && (force || now - this.lastLinesAt >= LINES_PERIOD_MS)) {
-        const lines = map.lines();
-        const l = new Float64Array(4 * lines.length);
-        lines.forEach((s, i) => l.set([s.x1, s.y1, s.x2, s.y2], 4 * i));
-        msg.lines = l;
-        transfer.push(l.buffer);
-        this.sentLinesVersion = map.version;
-        this.lastLinesAt = now;
-      }
-      if (map && map.version !== this.sentGridVersion && (force || now - this.lastGridAt >= GRID_PERIOD_MS)) {
-        const g = map.grid();
-        const data = g.data.slice();
-        transfer.push(data.buffer);
-        msg.grid = { resolution: g.resolution, originX: g.originX, originY: g.originY, width: g.width, height: g.height, data };
-        this.sentGridVersion = map.version;
-        this.lastGridAt = now;
+        this.addMaps(msg, transfer, slam, force, now);
+      } catch (e) {
+        this.mapError ??= (e as Error).message;
       }
     }
     return { msg, transfer };
+  }
+
+  private addMaps(msg: FrameMsg, transfer: Transferable[], slam: SlamEngine, force: boolean, now: number): void {
+    const map = slam.map;
+    if (map.version !== this.sentLinesVersion && (force || now - this.lastLinesAt >= LINES_PERIOD_MS)) {
+      const lines = map.lines();
+      const l = new Float64Array(4 * lines.length);
+      lines.forEach((s, i) => l.set([s.x1, s.y1, s.x2, s.y2], 4 * i));
+      msg.lines = l;
+      transfer.push(l.buffer);
+      this.sentLinesVersion = map.version;
+      this.lastLinesAt = now;
+    }
+    if (map.version !== this.sentGridVersion && (force || now - this.lastGridAt >= GRID_PERIOD_MS)) {
+      const g = map.grid();
+      const data = g.data.slice();
+      transfer.push(data.buffer);
+      msg.grid = { resolution: g.resolution, originX: g.originX, originY: g.originY, width: g.width, height: g.height, data };
+      this.sentGridVersion = map.version;
+      this.lastGridAt = now;
+    }
   }
 }
 

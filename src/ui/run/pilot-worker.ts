@@ -131,7 +131,13 @@ class RunSession {
       true,
     );
     post(msg, transfer);
+    if (this.frames.mapError && !this.mapErrorShown) {
+      this.mapErrorShown = true;
+      post({ type: 'notice', level: 'warn', message: `The ${this.slam.name} SLAM map cannot be drawn (${this.frames.mapError}); the run goes on.` });
+    }
   }
+
+  private mapErrorShown = false;
 
   async close(): Promise<void> {
     this.running = false;
