@@ -89,7 +89,7 @@ function driveRing(): Recorded {
 export { driveRing };
 
 export async function run(args: string[]): Promise<void> {
-  const { values } = parseArgs({ args, options: { 'out-dir': { type: 'string', default: '/tmp/rumbo-grid-bench' } }, strict: true });
+  const { values } = parseArgs({ args, options: { 'out-dir': { type: 'string', default: '/tmp/rumbo-grid-bench' }, 'ring-params': { type: 'string', default: '{}' } }, strict: true });
   const outDir = values['out-dir']!;
   mkdirSync(outDir, { recursive: true });
   const cli = join(dirname(fileURLToPath(import.meta.url)), '..', 'bin', 'rumbo.js');
@@ -115,7 +115,8 @@ export async function run(args: string[]): Promise<void> {
     ['before (no loop closure)', { closureEveryNodes: 1e9, closureEveryMetres: 1e9 }],
     ['after (loop closure)', {}],
   ] as const) {
-    const slam = new GridSlam(options);
+    // --ring-params '{...}': GridSlam options for the ring only (the tours use rumbo sim's defaults).
+    const slam = new GridSlam({ ...(JSON.parse(values['ring-params']!) as Record<string, unknown>), ...options });
     let closures = 0;
     for (let i = 0; i < rec.scans.length; i++) closures = slam.update(rec.scans[i]!, rec.odometry[i]!).info.loopClosures as number;
     const ate = absoluteTrajectoryError(slam.trajectory(), rec.truth);

@@ -41,8 +41,8 @@ export interface GridSlamParams {
   /**
    * Odometry prior from the step's expected odometry error σ = base + perMetre · (metres + radians):
    * weight = gain / σ², capped; priorTranslationWeight / priorRotationWeight are the floor.
-   * gain converts true information [1/m²] to the matcher's cost units: with 1/600 a 1 m / 0.5 rad
-   * step (σ ≈ 5 cm) weighs 0.5, which the shared logs showed best, and a standstill up to the cap.
+   * gain converts true information [1/m²] to the matcher's cost units: with 1/150 a 1 m / 0.5 rad
+   * step (σ ≈ 8 cm) weighs 1, a 0.7 m key-framed step (σ ≈ 4 cm) ~4, and a standstill up to the cap.
    */
   odomPriorGain: number;
   odomPriorSigmaBase: number;
@@ -154,7 +154,13 @@ export const DEFAULT_GRID_SLAM_PARAMS: Readonly<GridSlamParams> = Object.freeze(
   // Odometry drifts ~5 % of a step: a weak pull that decides only where the map cannot.
   priorTranslationWeight: 0.5,
   priorRotationWeight: 2,
-  odomPriorGain: 1 / 600,
+  // On the corrupted shared logs the matcher alone errs ~3 cm per 0.7 m ACES step (even fed true
+  // odometry), about as much as odometry itself (5 %): weighting the two comparably beats trusting
+  // the map. Local error vs gain (bench grid-errors, seed 1), ACES / Intel / fr079 [cm]: 1/600 → 3.1 /
+  // 2.5 / 1.0; 1/150 → 2.8 / 2.2 / 0.6; 1/100 → 2.8 / 2.1 / 0.6 but Intel rotation 0.47° (target
+  // 0.5°); 1/40 breaks ACES (7 cm): matches can no longer leave a bad prediction. The price: the
+  // odometry's wheel bias leaks into long corridor steps, ACES ATE 0.12 → 0.19 m (revisit unchanged).
+  odomPriorGain: 1 / 150,
   // Wheel odometry: ~2 mm of jitter plus ~5 % of the motion (`rumbo log corrupt` defaults, sim `motion`).
   odomPriorSigmaBase: 0.002,
   odomPriorSigmaPerMetre: 0.05,
