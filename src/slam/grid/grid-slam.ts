@@ -42,6 +42,20 @@ const MIN_MATCH_POINTS = 10;
 const RETRY_WIDEN = 2.5;
 /** Shortest time span [s] over which odometry speed is judged for jumps. */
 const JUMP_MIN_DT = 0.2;
+/**
+ * Odometry calibration starts once its least-squares information (decayed Σ of squared odometry
+ * increments) reaches this [m²], [rad²]: a few hundred ~10 cm steps or a dozen 0.7 m ones. With
+ * small steps and decay 0.999 (Σ tends to 1000·d²) it needs steps ≳ 6 cm / 2° per matched scan, so
+ * slow robots (the sims' 5 Hz × 0.3 m/s) keep raw odometry; 10 m or 6 rad of path instead started
+ * it too early on ACES (+0.9 mm local).
+ */
+const CALIBRATION_MIN_METRES2 = 4;
+const CALIBRATION_MIN_RADIANS2 = 1;
+
+function clampScale(s: number, max: number): number {
+  return Number.isFinite(s) ? Math.min(1 + max, Math.max(1 - max, s)) : 1;
+}
+
 /** Relocalisation after a jump or when lost: half-window [m]. */
 const RELOCALIZE_LINEAR = 2;
 
@@ -83,6 +97,9 @@ export interface GridSlamInfo extends SlamInfo {
   insertMs: number;
   closureMs: number;
   optimizeMs: number;
+  /** Online odometry calibration applied to this scan's prediction: distance and turn factors (1 = none yet). */
+  odometryScale: number;
+  odometryTurnScale: number;
 }
 
 class GridSlamMap implements SlamMap {
@@ -124,6 +141,11 @@ export class GridSlam implements SlamEngine {
 
   private local: Pose2 = { x: 0, y: 0, theta: 0 };
   private lastOdom: Pose2 | null = null;
+  /** Online odometry calibration: Σ matched·odometry and Σ odometry² (translation, rotation), decayed. */
+  private scaleNumT = 0;
+  private scaleDenT = 0;
+  private scaleNumR = 0;
+  private scaleDenR = 0;
   private lastStamp = NaN;
   /** Local motion of the last scan per second (robot frame), for constant-velocity prediction. */
   private velocity: Pose2 = { x: 0, y: 0, theta: 0 };
@@ -176,6 +198,8 @@ export class GridSlam implements SlamEngine {
       insertMs: 0,
       closureMs: 0,
       optimizeMs: 0,
+      odometryScale: 1,
+      odometryTurnScale: 1,
     };
     const notes: string[] = [];
     const warnings: string[] = [];
@@ -216,7 +240,13 @@ export class GridSlam implements SlamEngine {
 
     // ── prediction ──
     let predicted: Pose2;
-    if (delta && !jumped) predicted = compose(this.local, delta);
+    // Odometry scaled by the online calibration (wheel radius → distance, wheel base → turn).
+    const calMax = P.odomCalibrationMax;
+    const sT = calMax > 0 && this.scaleDenT >= CALIBRATION_MIN_METRES2 ? clampScale(this.scaleNumT / this.scaleDenT, calMax) : 1;
+    const sR = calMax > 0 && this.scaleDenR >= CALIBRATION_MIN_RADIANS2 ? clampScale(this.scaleNumR / this.scaleDenR, calMax) : 1;
+    info.odometryScale = sT;
+    info.odometryTurnScale = sR;
+    if (delta && !jumped) predicted = compose(this.local, { x: delta.x * sT, y: delta.y * sT, theta: delta.theta * sR });
     else if (!useOdom && dt > 0)
       predicted = compose(this.local, { x: this.velocity.x * dt, y: this.velocity.y * dt, theta: this.velocity.theta * dt });
     else predicted = { ...this.local };
@@ -313,6 +343,16 @@ export class GridSlam implements SlamEngine {
     this.failures = 0;
     this.lost = false;
     info.corrected = true;
+    if (delta && !jumped && !littleOverlap && result.score >= P.quickMatchScore) {
+      // Calibration: least-squares scale of the matched increment over the raw odometry one,
+      // from confident matches only, with a long exponential memory (a wheel's error is steady).
+      const m = between(this.local, result.pose);
+      const decay = P.odomCalibrationDecay;
+      this.scaleNumT = decay * this.scaleNumT + m.x * delta.x + m.y * delta.y;
+      this.scaleDenT = decay * this.scaleDenT + delta.x * delta.x + delta.y * delta.y;
+      this.scaleNumR = decay * this.scaleNumR + m.theta * delta.theta;
+      this.scaleDenR = decay * this.scaleDenR + delta.theta * delta.theta;
+    }
     this.setLocal(result.pose, dt, true);
 
     // ── node + insertion when moved enough ──

@@ -45,6 +45,13 @@ export interface GridSlamParams {
    * step (σ ≈ 8 cm) weighs 1, a 0.7 m key-framed step (σ ≈ 4 cm) ~4, and a standstill up to the cap.
    */
   odomPriorGain: number;
+  /**
+   * Online odometry calibration: predictions scale the odometry's distance and turn by the
+   * least-squares ratio of matched to odometry increments (confident matches only), kept with
+   * this exponential decay per matched scan and clamped to 1 ± odomCalibrationMax (0 = off).
+   */
+  odomCalibrationDecay: number;
+  odomCalibrationMax: number;
   odomPriorSigmaBase: number;
   odomPriorSigmaPerMetre: number;
   odomPriorMaxWeight: number;
@@ -161,6 +168,13 @@ export const DEFAULT_GRID_SLAM_PARAMS: Readonly<GridSlamParams> = Object.freeze(
   // 0.5°); 1/40 breaks ACES (7 cm): matches can no longer leave a bad prediction. The price: the
   // odometry's wheel bias leaks into long corridor steps, ACES ATE 0.12 → 0.19 m (revisit unchanged).
   odomPriorGain: 1 / 150,
+  // A strong prior lets the odometry's wheel-radius / wheel-base bias (`rumbo log corrupt`: 2 % / 3 %)
+  // into long corridor steps (ACES ATE 0.12 → 0.19 m); calibrating it out brings ATE back (0.12 m)
+  // at ≤ 1 mm of local error. A wheel's bias is steady: memory ~1000 matched scans (0.98 followed
+  // matching noise: +1.4 mm ACES local).
+  odomCalibrationDecay: 0.999,
+  // Tyre wear and load change a wheel by a few %: ±10 % covers any real one; beyond is slip.
+  odomCalibrationMax: 0.1,
   // Wheel odometry: ~2 mm of jitter plus ~5 % of the motion (`rumbo log corrupt` defaults, sim `motion`).
   odomPriorSigmaBase: 0.002,
   odomPriorSigmaPerMetre: 0.05,
