@@ -165,8 +165,8 @@ export const DEFAULT_GRID_SLAM_PARAMS: Readonly<GridSlamParams> = Object.freeze(
   // odometry), about as much as odometry itself (5 %): weighting the two comparably beats trusting
   // the map. Local error vs gain (bench grid-errors, seed 1), ACES / Intel / fr079 [cm]: 1/600 → 3.1 /
   // 2.5 / 1.0; 1/150 → 2.8 / 2.2 / 0.6; 1/100 → 2.8 / 2.1 / 0.6 but Intel rotation 0.47° (target
-  // 0.5°); 1/40 breaks ACES (7 cm): matches can no longer leave a bad prediction. The price: the
-  // odometry's wheel bias leaks into long corridor steps, ACES ATE 0.12 → 0.19 m (revisit unchanged).
+  // 0.5°); 1/40 breaks ACES (7 cm): matches can no longer leave a bad prediction. Alone it let the
+  // odometry's wheel bias into long corridor steps (ACES ATE 0.12 → 0.19 m): see odomCalibration*.
   odomPriorGain: 1 / 150,
   // A strong prior lets the odometry's wheel-radius / wheel-base bias (`rumbo log corrupt`: 2 % / 3 %)
   // into long corridor steps (ACES ATE 0.12 → 0.19 m); calibrating it out brings ATE back (0.12 m)
