@@ -173,8 +173,11 @@ export const DEFAULT_GRID_SLAM_PARAMS: Readonly<GridSlamParams> = Object.freeze(
   // at ≤ 1 mm of local error. A wheel's bias is steady: memory ~1000 matched scans (0.98 followed
   // matching noise: +1.4 mm ACES local).
   odomCalibrationDecay: 0.999,
-  // Tyre wear and load change a wheel by a few %: ±10 % covers any real one; beyond is slip.
-  odomCalibrationMax: 0.1,
+  // Off by default. Tyre wear and load change a wheel by a few %, and ±0.1 cuts the shared logs'
+  // ATE (ACES 0.19 → 0.12 m), but in closed loop it learnt a wrong turn scale from the short
+  // in-place turns of the maze (bench planners, maze, seeds 5 and 16: a wall drawn across the
+  // goal cell → unreachable; off: reached). Local and revisit targets are met without it.
+  odomCalibrationMax: 0,
   // Wheel odometry: ~2 mm of jitter plus ~5 % of the motion (`rumbo log corrupt` defaults, sim `motion`).
   odomPriorSigmaBase: 0.002,
   odomPriorSigmaPerMetre: 0.05,

@@ -103,15 +103,16 @@ describe('GridSlam engine', () => {
   it('calibrates biased odometry online from long steps (distance +2 %, turn +3 %)', () => {
     // 0.29 m / 15° steps, three turns: enough least-squares information for both factors.
     const path = loopPath(1, 0.5, 1.1, 24, 3);
-    const { infos, slam, truth } = drive(room, path, { odomNoise: 0.01 });
+    // Off by default (params.ts says why): switched on with the ±10 % clamp.
+    const { infos, slam, truth } = drive(room, path, { odomNoise: 0.01, options: { odomCalibrationMax: 0.1 } });
     const last = infos[infos.length - 1]!;
     expect(last.odometryScale).toBeGreaterThan(0.97);
     expect(last.odometryScale).toBeLessThan(0.99); // odometry says 1.02× the distance → 0.98
     expect(last.odometryTurnScale).toBeGreaterThan(0.96);
     expect(last.odometryTurnScale).toBeLessThan(0.985); // 1.03× the turn → 0.971
     expect(ate(slam.trajectory(), truth)).toBeLessThan(0.03);
-    // Switched off, the prediction uses raw odometry.
-    const off = drive(room, path, { odomNoise: 0.01, options: { odomCalibrationMax: 0 } });
+    // Off (the default), the prediction uses raw odometry.
+    const off = drive(room, path, { odomNoise: 0.01 });
     expect(off.infos[off.infos.length - 1]!.odometryScale).toBe(1);
   });
 
