@@ -17,6 +17,7 @@ import { Simulator } from '../sim/simulator.js';
 import type { DriveCommand, Scan } from '../core/types.js';
 import type { Pose2 } from '../core/pose.js';
 import type { CarmenRecord } from '../io/carmen/types.js';
+import { robotStepRecords } from '../io/carmen/robot-records.js';
 import { createCarmenFileWriter, type CarmenFileWriter } from '../io/carmen/node.js';
 
 export interface TimedCommand extends DriveCommand {
@@ -73,43 +74,15 @@ export interface OpenLoopResult {
 
 /** The CARMEN records of one LDS revolution: ODOM, ROBOTLASER1, TRUEPOS (same stamp). */
 export function revolutionRecords(sim: Simulator, scan: Scan): CarmenRecord[] {
-  const odom = sim.odometryPose;
-  const truth = sim.truePose;
   const sp = sim.wheelSpeeds;
-  const tv = (sp.left + sp.right) / 2;
-  const rv = (sp.right - sp.left) / sim.robot.wheelBase;
-  const st = { stamp: scan.stamp, host: 'rumbo-sim', loggerStamp: scan.stamp };
-  // CARMEN has no NaN convention: a missing return is written as the maximum range.
-  const ranges = new Float32Array(scan.ranges.length);
-  for (let i = 0; i < ranges.length; i++) {
-    const r = scan.ranges[i]!;
-    ranges[i] = Number.isFinite(r) ? r : scan.rangeMax;
-  }
-  return [
-    { type: 'ODOM', pose: odom, tv, rv, accel: 0, ...st },
-    {
-      type: 'ROBOTLASER1',
-      laserType: 0,
-      startAngle: scan.angleMin,
-      fov: scan.angleIncrement * scan.ranges.length,
-      angularResolution: scan.angleIncrement,
-      maxRange: scan.rangeMax,
-      accuracy: 0.01,
-      remissionMode: 0,
-      ranges,
-      remissions: new Float32Array(0),
-      // The LDS sits at the robot centre; its yaw is in startAngle.
-      laserPose: odom,
-      robotPose: odom,
-      tv,
-      rv,
-      forwardSafetyDist: 0,
-      sideSafetyDist: 0,
-      turnAxis: 0,
-      ...st,
-    },
-    { type: 'TRUEPOS', truePose: truth, odomPose: odom, ...st },
-  ];
+  return robotStepRecords({
+    scan,
+    odometry: sim.odometryPose,
+    truth: sim.truePose,
+    tv: (sp.left + sp.right) / 2,
+    rv: (sp.right - sp.left) / sim.robot.wheelBase,
+    host: 'rumbo-sim',
+  });
 }
 
 export async function runOpenLoop(args: string[]): Promise<number> {

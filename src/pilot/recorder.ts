@@ -7,6 +7,7 @@
 import type { RobotParams } from '../core/params.js';
 import type { Pose2 } from '../core/pose.js';
 import type { CarmenRecord } from '../io/carmen/types.js';
+import { robotStepRecords } from '../io/carmen/robot-records.js';
 import type { PilotFrame } from './frame.js';
 
 export class CarmenRecorder {
@@ -30,38 +31,15 @@ export class CarmenRecorder {
 
   /** Records one Pilot step; pass it as the Pilot's onFrame. */
   frame(f: PilotFrame, raw: { odometryRaw: Pose2; truthWorld?: Pose2 }): void {
-    const st = { stamp: f.scan.stamp, host: this.host, loggerStamp: f.scan.stamp };
-    const odom = raw.odometryRaw;
-    const tv = (f.command.left + f.command.right) / 2;
-    const rv = (f.command.right - f.command.left) / this.robot.wheelBase;
-    // CARMEN has no NaN: a missing return is written as the maximum range (as sim-open does).
-    const ranges = new Float32Array(f.scan.ranges.length);
-    for (let i = 0; i < ranges.length; i++) {
-      const r = f.scan.ranges[i]!;
-      ranges[i] = Number.isFinite(r) ? r : f.scan.rangeMax;
-    }
-    this.emit({ type: 'ODOM', pose: odom, tv, rv, accel: 0, ...st });
-    this.emit({
-      type: 'ROBOTLASER1',
-      laserType: 0,
-      startAngle: f.scan.angleMin,
-      fov: f.scan.angleIncrement * f.scan.ranges.length,
-      angularResolution: f.scan.angleIncrement,
-      maxRange: f.scan.rangeMax,
-      accuracy: 0.01,
-      remissionMode: 0,
-      ranges,
-      remissions: new Float32Array(0),
-      laserPose: odom,
-      robotPose: odom,
-      tv,
-      rv,
-      forwardSafetyDist: 0,
-      sideSafetyDist: 0,
-      turnAxis: 0,
-      ...st,
+    const records = robotStepRecords({
+      scan: f.scan,
+      odometry: raw.odometryRaw,
+      truth: raw.truthWorld,
+      tv: (f.command.left + f.command.right) / 2,
+      rv: (f.command.right - f.command.left) / this.robot.wheelBase,
+      host: this.host,
     });
-    if (raw.truthWorld) this.emit({ type: 'TRUEPOS', truePose: raw.truthWorld, odomPose: odom, ...st });
+    for (const rec of records) this.emit(rec);
     if (f.outcome && !this.ended) {
       this.ended = true;
       this.emit({ type: 'COMMENT', text: `outcome ${f.outcome.kind}: ${f.outcome.reason}` });

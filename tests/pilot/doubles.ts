@@ -4,11 +4,12 @@
  * robot, is the true pose): a ground-truth-map SLAM, so planner tests do not depend on
  * SLAM quality.
  */
-import type { Robot, RobotGone, RobotSample, SlamEngine, SlamMap, SlamUpdate } from '../../src/core/contracts.js';
+import type { Robot, RobotGone, RobotSample } from '../../src/core/contracts.js';
+import { OracleSlam } from '../../src/pilot/oracle-slam.js';
 import { DEFAULT_ROBOT, type RobotParams } from '../../src/core/params.js';
 import { between, type Pose2 } from '../../src/core/pose.js';
 import { raySegmentDistance, pointSegmentDistance, segment } from '../../src/core/segment.js';
-import type { DriveCommand, OccupancyGrid, Odometry, Scan } from '../../src/core/types.js';
+import type { DriveCommand, Scan } from '../../src/core/types.js';
 
 export type Wall = [number, number, number, number];
 
@@ -86,83 +87,13 @@ export class FakeRobot implements Robot {
   }
 }
 
-/** Maps each scan at the odometry pose into a fixed occupancy grid (ground truth with FakeRobot). */
-export class OdometryMapper implements SlamEngine {
-  readonly name = 'odometry-mapper';
-  private readonly logOdds: Float32Array;
-  private readonly g: OccupancyGrid;
-  private current: Pose2 = { x: 0, y: 0, theta: 0 };
-  private readonly poses: Pose2[] = [];
-  private ver = 0;
-  readonly map: SlamMap;
-
+/**
+ * Maps each scan at the odometry pose into a fixed occupancy grid: with FakeRobot's perfect
+ * odometry that is the ground-truth map. The oracle SLAM with odometry as its "truth".
+ */
+export class OdometryMapper extends OracleSlam {
   constructor(half = 12, res = 0.05) {
-    const n = Math.round((2 * half) / res);
-    this.g = { resolution: res, originX: -half, originY: -half, width: n, height: n, data: new Int8Array(n * n).fill(-1) };
-    this.logOdds = new Float32Array(n * n);
-    const g = this.g;
-    const version = (): number => this.ver;
-    this.map = {
-      lines: () => [],
-      grid: () => g,
-      get version() {
-        return version();
-      },
-    };
-  }
-
-  update(scan: Scan, odometry: Odometry): SlamUpdate {
-    const p = odometry.pose;
-    this.current = { ...p };
-    this.poses.push(this.current);
-    const g = this.g;
-    const toCell = (x: number, y: number): [number, number] => [Math.floor((x - g.originX) / g.resolution), Math.floor((y - g.originY) / g.resolution)];
-    const [cx0, cy0] = toCell(p.x, p.y);
-    for (let i = 0; i < scan.ranges.length; i++) {
-      const r = scan.ranges[i]!;
-      if (!Number.isFinite(r)) continue;
-      const a = p.theta + scan.angleMin + i * scan.angleIncrement;
-      const [cx1, cy1] = toCell(p.x + r * Math.cos(a), p.y + r * Math.sin(a));
-      // Bresenham from the robot to the hit: free cells, then the hit.
-      let x = cx0;
-      let y = cy0;
-      const dx = Math.abs(cx1 - x);
-      const dy = -Math.abs(cy1 - y);
-      const sx = x < cx1 ? 1 : -1;
-      const sy = y < cy1 ? 1 : -1;
-      let err = dx + dy;
-      while (x !== cx1 || y !== cy1) {
-        this.add(x, y, -0.4);
-        const e2 = 2 * err;
-        if (e2 >= dy) {
-          err += dy;
-          x += sx;
-        }
-        if (e2 <= dx) {
-          err += dx;
-          y += sy;
-        }
-      }
-      this.add(cx1, cy1, 0.9);
-    }
-    this.ver++;
-    return { pose: { ...p }, map: this.map, info: { corrected: false, note: 'odometry only', elapsedMs: 0 } };
-  }
-
-  private add(x: number, y: number, d: number): void {
-    const g = this.g;
-    if (x < 0 || y < 0 || x >= g.width || y >= g.height) return;
-    const i = y * g.width + x;
-    const l = Math.max(-4, Math.min(4, this.logOdds[i]! + d));
-    this.logOdds[i] = l;
-    g.data[i] = Math.round(100 / (1 + Math.exp(-l)));
-  }
-
-  pose(): Pose2 {
-    return { ...this.current };
-  }
-  trajectory(): Pose2[] {
-    return this.poses.map((p) => ({ ...p }));
+    super((odometry) => ({ ...odometry.pose }), { minX: -half, minY: -half, maxX: half, maxY: half, resolution: res });
   }
 }
 

@@ -38,20 +38,23 @@ interface Layer {
   seen: Uint8Array;
 }
 
+/** The four corners of a submap grid placed by `toMap`, in map coordinates [x0, y0, …, x3, y3]. */
+function placedCorners(g: FrozenGrid, toMap: Pose2): number[] {
+  const c = Math.cos(toMap.theta);
+  const s = Math.sin(toMap.theta);
+  const xs = [g.originX, g.originX + g.width * g.resolution];
+  const ys = [g.originY, g.originY + g.height * g.resolution];
+  const out: number[] = [];
+  for (const ly of ys) for (const lx of xs) out.push(toMap.x + c * lx - s * ly, toMap.y + s * lx + c * ly);
+  return out;
+}
+
 function placedBox({ grid: g, toMap: T }: PlacedSubmap, resolution: number): CellBox | null {
   if (g.width === 0) return null;
-  const c = Math.cos(T.theta);
-  const s = Math.sin(T.theta);
+  const k = placedCorners(g, T);
   let x0 = Infinity, y0 = Infinity, x1 = -Infinity, y1 = -Infinity;
-  for (const [lx, ly] of [
-    [g.originX, g.originY],
-    [g.originX + g.width * g.resolution, g.originY],
-    [g.originX, g.originY + g.height * g.resolution],
-    [g.originX + g.width * g.resolution, g.originY + g.height * g.resolution],
-  ] as const) {
-    const wx = T.x + c * lx - s * ly;
-    const wy = T.y + s * lx + c * ly;
-    x0 = Math.min(x0, wx); y0 = Math.min(y0, wy); x1 = Math.max(x1, wx); y1 = Math.max(y1, wy);
+  for (let i = 0; i < k.length; i += 2) {
+    x0 = Math.min(x0, k[i]!); y0 = Math.min(y0, k[i + 1]!); x1 = Math.max(x1, k[i]!); y1 = Math.max(y1, k[i + 1]!);
   }
   return { ix0: Math.floor(x0 / resolution), iy0: Math.floor(y0 / resolution), ix1: Math.ceil(x1 / resolution), iy1: Math.ceil(y1 / resolution) };
 }
@@ -139,21 +142,10 @@ const DEFAULT_MOVE_TOLERANCE_CELLS = 0.25;
 
 /** How far [cells] any corner of a submap moves between the drawn placement and `toMap`. */
 function movedCells(drawn: PlacedSubmap, toMap: Pose2, resolution: number): number {
-  const g = drawn.grid;
-  const a = drawn.toMap;
+  const a = placedCorners(drawn.grid, drawn.toMap);
+  const b = placedCorners(drawn.grid, toMap);
   let worst = 0;
-  for (const [lx, ly] of [
-    [g.originX, g.originY],
-    [g.originX + g.width * g.resolution, g.originY],
-    [g.originX, g.originY + g.height * g.resolution],
-    [g.originX + g.width * g.resolution, g.originY + g.height * g.resolution],
-  ] as const) {
-    const ax = a.x + Math.cos(a.theta) * lx - Math.sin(a.theta) * ly;
-    const ay = a.y + Math.sin(a.theta) * lx + Math.cos(a.theta) * ly;
-    const bx = toMap.x + Math.cos(toMap.theta) * lx - Math.sin(toMap.theta) * ly;
-    const by = toMap.y + Math.sin(toMap.theta) * lx + Math.cos(toMap.theta) * ly;
-    worst = Math.max(worst, Math.hypot(bx - ax, by - ay));
-  }
+  for (let i = 0; i < a.length; i += 2) worst = Math.max(worst, Math.hypot(b[i]! - a[i]!, b[i + 1]! - a[i + 1]!));
   return worst / resolution;
 }
 
