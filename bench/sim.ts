@@ -11,6 +11,7 @@ import { parseArgs } from 'node:util';
 import { CliError } from '../src/cli/errors.js';
 import { getPreset } from '../src/io/scene/presets.js';
 import type { Scene } from '../src/io/scene/types.js';
+import { sceneBounds } from '../src/io/scene/walls.js';
 import { World } from '../src/sim/world.js';
 import { Simulator } from '../src/sim/simulator.js';
 import { generateRoomGrid } from '../src/sim/generate.js';
@@ -22,16 +23,7 @@ const REPEATS = 3;
 
 function freePoses(scene: Scene, world: World, n: number, seed: number): Pose2[] {
   const rng = new Rng(seed);
-  let minX = Infinity;
-  let minY = Infinity;
-  let maxX = -Infinity;
-  let maxY = -Infinity;
-  for (const [x1, y1, x2, y2] of scene.walls) {
-    minX = Math.min(minX, x1, x2);
-    maxX = Math.max(maxX, x1, x2);
-    minY = Math.min(minY, y1, y2);
-    maxY = Math.max(maxY, y1, y2);
-  }
+  const { minX, minY, maxX, maxY } = sceneBounds(scene);
   const out: Pose2[] = [];
   while (out.length < n) {
     const x = rng.uniform(minX, maxX);

@@ -6,6 +6,7 @@ import { writeFileSync } from 'node:fs';
 import { PNG } from 'pngjs';
 import type { Point2 } from '../../src/core/pose.js';
 import type { Scene } from '../../src/io/scene/types.js';
+import { sceneBounds } from '../../src/io/scene/walls.js';
 
 export interface Layer {
   points: readonly Point2[];
@@ -15,16 +16,7 @@ export interface Layer {
 }
 
 export function renderRun(scene: Scene, layers: Layer[], file: string, pxPerM = 60): void {
-  let minX = Infinity;
-  let minY = Infinity;
-  let maxX = -Infinity;
-  let maxY = -Infinity;
-  for (const [x1, y1, x2, y2] of scene.walls) {
-    minX = Math.min(minX, x1, x2);
-    maxX = Math.max(maxX, x1, x2);
-    minY = Math.min(minY, y1, y2);
-    maxY = Math.max(maxY, y1, y2);
-  }
+  let { minX, minY, maxX, maxY } = sceneBounds(scene);
   const pad = 0.3;
   minX -= pad;
   minY -= pad;

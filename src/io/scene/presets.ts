@@ -6,35 +6,8 @@
 import type { Scene } from './types.js';
 import { parseSceneOrThrow } from './parse.js';
 import { mazeWalls } from './maze.js';
+import { box, hWall, vWall } from './walls.js';
 
-type Wall = [number, number, number, number];
-
-/** A horizontal wall at y from x0 to x1 with door gaps [a, b] (sorted, inside [x0, x1]). */
-function hWall(y: number, x0: number, x1: number, doors: [number, number][] = []): Wall[] {
-  const out: Wall[] = [];
-  let x = x0;
-  for (const [a, b] of doors) {
-    if (a > x) out.push([x, y, a, y]);
-    x = b;
-  }
-  if (x1 > x) out.push([x, y, x1, y]);
-  return out;
-}
-
-/** A vertical wall at x from y0 to y1 with door gaps [a, b]. */
-function vWall(x: number, y0: number, y1: number, doors: [number, number][] = []): Wall[] {
-  return hWall(x, y0, y1, doors).map(([a, , b]) => [x, a, x, b] as Wall);
-}
-
-/** The four sides of an axis-aligned box (a table, a column, a cabinet). */
-function box(x0: number, y0: number, x1: number, y1: number): Wall[] {
-  return [
-    [x0, y0, x1, y0],
-    [x1, y0, x1, y1],
-    [x1, y1, x0, y1],
-    [x0, y1, x0, y0],
-  ];
-}
 
 /**
  * Three rooms and a corridor, like the thesis's simulated floor (figures 22, 26–27, 33,

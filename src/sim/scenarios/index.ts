@@ -13,28 +13,8 @@
 import type { Scene } from '../../io/scene/types.js';
 import { parseSceneOrThrow } from '../../io/scene/parse.js';
 import { mazeWalls } from '../../io/scene/maze.js';
+import { box, hWall, vWall, type Wall } from '../../io/scene/walls.js';
 
-type Wall = [number, number, number, number];
-
-/** Horizontal wall at y from x0 to x1 with door gaps [a, b]. */
-function hWall(y: number, x0: number, x1: number, doors: [number, number][] = []): Wall[] {
-  const out: Wall[] = [];
-  let x = x0;
-  for (const [a, b] of doors) {
-    if (a > x) out.push([x, y, a, y]);
-    x = b;
-  }
-  if (x1 > x) out.push([x, y, x1, y]);
-  return out;
-}
-
-function vWall(x: number, y0: number, y1: number, doors: [number, number][] = []): Wall[] {
-  return hWall(x, y0, y1, doors).map(([a, , b]) => [x, a, x, b] as Wall);
-}
-
-function box(x0: number, y0: number, x1: number, y1: number): Wall[] {
-  return [...hWall(y0, x0, x1), ...vWall(x1, y0, y1), ...hWall(y1, x0, x1), ...vWall(x0, y0, y1)];
-}
 
 export interface Scenario {
   name: ScenarioName;

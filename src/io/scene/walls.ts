@@ -1,0 +1,46 @@
+/** Builders of wall lists for scenes written in code (presets, generated scenarios). */
+import type { Scene } from './types.js';
+
+export type Wall = [number, number, number, number];
+
+/** A horizontal wall at y from x0 to x1 with door gaps [a, b] (sorted, inside [x0, x1]). */
+export function hWall(y: number, x0: number, x1: number, doors: [number, number][] = []): Wall[] {
+  const out: Wall[] = [];
+  let x = x0;
+  for (const [a, b] of doors) {
+    if (a > x) out.push([x, y, a, y]);
+    x = b;
+  }
+  if (x1 > x) out.push([x, y, x1, y]);
+  return out;
+}
+
+/** A vertical wall at x from y0 to y1 with door gaps [a, b]. */
+export function vWall(x: number, y0: number, y1: number, doors: [number, number][] = []): Wall[] {
+  return hWall(x, y0, y1, doors).map(([a, , b]) => [x, a, x, b] as Wall);
+}
+
+/** The four sides of an axis-aligned box (a room, a table, a column, a cabinet). */
+export function box(x0: number, y0: number, x1: number, y1: number): Wall[] {
+  return [
+    [x0, y0, x1, y0],
+    [x1, y0, x1, y1],
+    [x1, y1, x0, y1],
+    [x0, y1, x0, y0],
+  ];
+}
+
+/** The bounding box of a scene's walls [m]. */
+export function sceneBounds(scene: Pick<Scene, 'walls'>): { minX: number; minY: number; maxX: number; maxY: number } {
+  let minX = Infinity;
+  let minY = Infinity;
+  let maxX = -Infinity;
+  let maxY = -Infinity;
+  for (const [x1, y1, x2, y2] of scene.walls) {
+    minX = Math.min(minX, x1, x2);
+    maxX = Math.max(maxX, x1, x2);
+    minY = Math.min(minY, y1, y2);
+    maxY = Math.max(maxY, y1, y2);
+  }
+  return { minX, minY, maxX, maxY };
+}
