@@ -8,23 +8,11 @@
 #include "../rumbo_due/src/rumbo/crc16.h"
 #include "../rumbo_due/src/rumbo/link.h"
 #include "check.h"
+#include "json_field.h"
 
 using namespace rumbo;
 
 namespace {
-
-// Value of "key" in a one-line JSON object: a string (without quotes), a number or an
-// array body (without brackets). Enough for the flat objects of link.json.
-std::string field(const std::string& line, const std::string& key) {
-  std::string k = "\"" + key + "\":";
-  size_t p = line.find(k);
-  if (p == std::string::npos) return "";
-  p += k.size();
-  if (line[p] == '"') return line.substr(p + 1, line.find('"', p + 1) - p - 1);
-  if (line[p] == '[') return line.substr(p + 1, line.find(']', p) - p - 1);
-  size_t e = line.find_first_of(",}", p);
-  return line.substr(p, e - p);
-}
 
 std::vector<std::string> vectorLines(const std::string& kind) {
   std::stringstream ss(readFile("../tests/vectors/link.json"));

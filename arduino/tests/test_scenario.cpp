@@ -5,20 +5,11 @@
 
 #include "../rumbo_due/src/rumbo/device.h"
 #include "check.h"
+#include "json_field.h"
 
 using namespace rumbo;
 
 namespace {
-
-std::string field(const std::string& line, const std::string& key) {
-  std::string k = "\"" + key + "\":";
-  size_t p = line.find(k);
-  if (p == std::string::npos) return "";
-  p += k.size();
-  if (line[p] == '"') return line.substr(p + 1, line.find('"', p + 1) - p - 1);
-  size_t e = line.find_first_of(",}", p);
-  return line.substr(p, e - p);
-}
 
 struct NullPins : PinOut {
   void write(uint8_t, bool) override {}

@@ -46,19 +46,11 @@ export class FrameBuilder {
 
   /** Starts over (a reset or a new session): the page truncates its tracks to 0. */
   reset(): void {
-    this.est = [];
-    this.odom = [];
-    this.truth = [];
-    this.t = [];
-    this.err = [];
-    this.from = 0;
-    this.count = 0;
+    this.resetTrack();
     this.sentLinesVersion = -1;
     this.sentGridVersion = -1;
     this.lastLinesAt = -Infinity;
     this.lastGridAt = -Infinity;
-    this.sqErr = 0;
-    this.nErr = 0;
   }
 
   /** Records one step. `truthWorld` in the world frame; est and odom in the map frame. */

@@ -14,6 +14,7 @@ import { FrameBuilder, truthToWorld } from './frame-builder.js';
 import type { FromWorker, Metrics, Outcome, RunSettings, ToWorker } from './protocol.js';
 import { ReplaySession } from './replay-session.js';
 import { makeSerialRobot } from './serial-link.js';
+import { yieldTask } from './yield-task.js';
 
 const post = (m: FromWorker, transfer: Transferable[] = []): void => (self as unknown as Worker).postMessage(m, transfer);
 
@@ -28,16 +29,6 @@ const MAX_MISSION_SECONDS = 600;
 /** At "as fast as possible" the loop yields to messages this often [ms]. */
 const YIELD_PERIOD_MS = 12;
 
-/** A macrotask yield that is not clamped like nested setTimeout(0). */
-const channel = new MessageChannel();
-const waiting: (() => void)[] = [];
-channel.port1.onmessage = () => waiting.shift()?.();
-function yieldTask(): Promise<void> {
-  return new Promise((r) => {
-    waiting.push(r);
-    channel.port2.postMessage(0);
-  });
-}
 const sleep = (ms: number): Promise<void> => new Promise((r) => setTimeout(r, ms));
 
 class RunSession {

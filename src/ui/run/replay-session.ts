@@ -7,21 +7,13 @@ import type { CarmenError } from '../../io/carmen/types.js';
 import { makeSlam } from './factories.js';
 import { FrameBuilder } from './frame-builder.js';
 import type { FromWorker, Metrics, RunSettings } from './protocol.js';
+import { yieldTask } from './yield-task.js';
 
 /** Bytes handed to the reader at a time: small enough for a smooth progress bar. */
 const CHUNK_BYTES = 64 * 1024;
 /** Progress and live frames at most this often [ms]. */
 const PROGRESS_PERIOD_MS = 100;
 
-const channel = new MessageChannel();
-const waiting: (() => void)[] = [];
-channel.port1.onmessage = () => waiting.shift()?.();
-function yieldTask(): Promise<void> {
-  return new Promise((r) => {
-    waiting.push(r);
-    channel.port2.postMessage(0);
-  });
-}
 
 /**
  * A CARMEN log through SLAM, in the worker: read (gzip or not) with progress, run the chosen
