@@ -17,33 +17,21 @@ import type { Pose2 } from '../src/core/pose.js';
 import type { Odometry, Scan } from '../src/core/types.js';
 import { absoluteTrajectoryError } from '../src/eval/index.js';
 import { writeMapServerFiles } from '../src/io/map/node.js';
-import { parseSceneOrThrow } from '../src/io/scene/parse.js';
+import { makeScene } from '../src/scene/defaults.js';
+import type { Scene, Wall } from '../src/scene/types.js';
+import { box } from '../src/scene/walls.js';
 import { SimRobot } from '../src/sim/sim-robot.js';
 import { GridSlam } from '../src/slam/grid/index.js';
 
-type Wall = [number, number, number, number];
-
-function box(x0: number, y0: number, x1: number, y1: number): Wall[] {
-  return [
-    [x0, y0, x1, y0],
-    [x1, y0, x1, y1],
-    [x1, y1, x0, y1],
-    [x0, y1, x0, y0],
-  ];
-}
-
 /** A ring corridor 2 m wide around a 10 m × 6 m block, with niches and pillars so it is not featureless. */
-function ringScene(): ReturnType<typeof parseSceneOrThrow> {
+function ringScene(): Scene {
   const walls: Wall[] = [...box(-1, -1, 13, 9), ...box(1, 1, 11, 7)];
   for (const [x, y] of [[3, -1], [7, 9], [13, 4], [-1, 3]] as const) walls.push(...box(x - 0.15, y - 0.15, x + 0.15, y + 0.15));
   walls.push([4, 1, 4, 0.4], [8, 7, 8, 7.6], [11, 3, 11.5, 3], [1, 5, 0.5, 5], [5.5, -1, 5.5, -0.5], [2, 9, 2, 8.6]);
   const noise = {
     odometry: { ...DEFAULT_ODOMETRY_NOISE, alpha1: 0.06, alpha2: 0.03, alpha3: 0.03, alpha4: 0.015, radiusBias: 0.015, baseBias: 0.03 },
   };
-  return parseSceneOrThrow(
-    { format: 'rumbo-scene', version: 1, name: 'Ring corridor', walls, start: { x: 0, y: 0, theta: 0 }, goal: { x: 0, y: 1 }, seed: 3, noise },
-    'ring corridor',
-  );
+  return makeScene({ name: 'Ring corridor', walls, start: { x: 0, y: 0, theta: 0 }, goal: { x: 0, y: 1 }, seed: 3, noise });
 }
 
 interface Recorded {

@@ -8,7 +8,7 @@
  * goals reached, collisions and ATE.
  */
 import { parseArgs } from 'node:util';
-import { getPreset } from '../src/io/scene/presets.js';
+import { getPreset } from '../src/scene/presets.js';
 import type { Point2 } from '../src/core/pose.js';
 import { absoluteTrajectoryError } from '../src/eval/ate.js';
 import { Pilot, worldToMap } from '../src/pilot/pilot.js';

@@ -10,11 +10,11 @@
  */
 import { appendFileSync, readFileSync } from 'node:fs';
 import { parseArgs } from 'node:util';
-import { getPreset, PRESET_NAMES } from '../src/io/scene/presets.js';
-import type { Scene } from '../src/io/scene/types.js';
+import { getPreset, PRESET_NAMES } from '../src/scene/presets.js';
+import type { Scene } from '../src/scene/types.js';
 import { runMission, type MissionResult } from '../src/pilot/mission.js';
 import type { PlannerName } from '../src/planner/index.js';
-import { getScenario, SCENARIO_NAMES } from '../src/sim/scenarios/index.js';
+import { getScenario, SCENARIO_NAMES } from '../src/scene/scenarios.js';
 
 export interface BenchScene {
   name: string;

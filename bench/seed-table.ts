@@ -24,7 +24,7 @@ import { createCarmenFileWriter, readCarmenFileEntries } from '../src/io/carmen/
 import { laserRecordToScan } from '../src/io/carmen/scan.js';
 import { collectLogTrajectories } from '../src/io/carmen/trajectory.js';
 import type { CarmenRecord } from '../src/io/carmen/types.js';
-import { getPreset } from '../src/io/scene/presets.js';
+import { getPreset } from '../src/scene/presets.js';
 import { SimRobot } from '../src/sim/sim-robot.js';
 import { createSlam } from '../src/slam/index.js';
 
@@ -39,7 +39,7 @@ async function writeLog(path: string, records: Iterable<CarmenRecord> | AsyncIte
 /**
  * The seed-floor tour: through the door of room 2 into the corridor, west into room 1, back
  * and east into room 3, through the door between rooms 3 and 2, back to the start. Scene
- * world frame [m]; see src/io/scene/presets.ts (doors at x 1.0–1.9, 4.6–5.5, 8.2–9.1 on
+ * world frame [m]; see src/scene/presets.ts (doors at x 1.0–1.9, 4.6–5.5, 8.2–9.1 on
  * y = 1.5, and y 3.6–4.5 on x = 6.5).
  */
 const TOUR: Point2[] = [

@@ -9,7 +9,7 @@
  * Prints figures; never passes or fails.
  */
 import { Rng } from '../src/core/rng.js';
-import { getPreset } from '../src/io/scene/presets.js';
+import { getPreset } from '../src/scene/presets.js';
 import { encodeFrame, LinkDecoder } from '../src/serial/link/frame.js';
 import { MsgType } from '../src/serial/link/messages.js';
 import { SerialRobot, type Scheduler } from '../src/serial/serial-robot.js';

@@ -9,12 +9,12 @@
  */
 import { parseArgs } from 'node:util';
 import { CliError } from '../src/cli/errors.js';
-import { getPreset } from '../src/io/scene/presets.js';
-import type { Scene } from '../src/io/scene/types.js';
-import { sceneBounds } from '../src/io/scene/walls.js';
+import { getPreset } from '../src/scene/presets.js';
+import type { Scene } from '../src/scene/types.js';
+import { sceneBounds } from '../src/scene/walls.js';
 import { World } from '../src/sim/world.js';
 import { Simulator } from '../src/sim/simulator.js';
-import { generateRoomGrid } from '../src/sim/generate.js';
+import { generateRoomGrid } from '../src/scene/generate.js';
 import { Rng } from '../src/core/rng.js';
 import type { Pose2 } from '../src/core/pose.js';
 

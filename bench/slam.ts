@@ -18,7 +18,7 @@ import type { Point2, Pose2 } from '../src/core/pose.js';
 import type { Odometry, Scan } from '../src/core/types.js';
 import { readCarmenFileEntries } from '../src/io/carmen/node.js';
 import { laserRecordToScan } from '../src/io/carmen/scan.js';
-import { getPreset } from '../src/io/scene/presets.js';
+import { getPreset } from '../src/scene/presets.js';
 import { Pilot, worldToMap } from '../src/pilot/pilot.js';
 import { createPlanner } from '../src/planner/index.js';
 import { SimRobot } from '../src/sim/sim-robot.js';

@@ -9,8 +9,8 @@
 import { mkdirSync } from 'node:fs';
 import { join } from 'node:path';
 import { parseArgs } from 'node:util';
-import { getPreset } from '../src/io/scene/presets.js';
-import type { Scene } from '../src/io/scene/types.js';
+import { getPreset } from '../src/scene/presets.js';
+import type { Scene } from '../src/scene/types.js';
 import { runMission, type MissionResult } from '../src/pilot/mission.js';
 import { renderRun } from './lib/render-png.js';
 

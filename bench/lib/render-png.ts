@@ -5,8 +5,8 @@
 import { writeFileSync } from 'node:fs';
 import { PNG } from 'pngjs';
 import type { Point2 } from '../../src/core/pose.js';
-import type { Scene } from '../../src/io/scene/types.js';
-import { sceneBounds } from '../../src/io/scene/walls.js';
+import type { Scene } from '../../src/scene/types.js';
+import { sceneBounds } from '../../src/scene/walls.js';
 
 export interface Layer {
   points: readonly Point2[];

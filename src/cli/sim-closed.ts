@@ -6,19 +6,19 @@
  * a SLAM engine and a planner (src/pilot/mission.ts). Prints the result JSON (or writes it
  * to --out); --log writes the run as a CARMEN log with TRUEPOS. S is a preset
  * (seed-floor, office, maze), a generated scenario (rooms-doors, u-trap, maze-6x6,
- * long-corridor, enclosed-goal; see src/sim/scenarios) or a rumbo-scene JSON file.
+ * long-corridor, enclosed-goal; see src/scene/scenarios.ts) or a rumbo-scene JSON file.
  */
 import { writeFileSync } from 'node:fs';
 import { parseArgs } from 'node:util';
 import { CliError } from './errors.js';
 import { loadSceneArg, SceneLoadError } from '../io/scene/load-node.js';
-import { isPresetName } from '../io/scene/presets.js';
-import type { Scene } from '../io/scene/types.js';
+import { isPresetName } from '../scene/presets.js';
+import type { Scene } from '../scene/types.js';
 import { createCarmenFileWriter } from '../io/carmen/node.js';
 import type { CarmenRecord } from '../io/carmen/types.js';
 import { runMission, type MissionResult } from '../pilot/mission.js';
 import { PLANNER_NAMES, type PlannerName } from '../planner/index.js';
-import { getScenario, isScenarioName, SCENARIO_NAMES } from '../sim/scenarios/index.js';
+import { getScenario, isScenarioName, SCENARIO_NAMES } from '../scene/scenarios.js';
 
 const SLAMS = ['seed', 'grid', 'oracle'] as const;
 type SlamChoice = (typeof SLAMS)[number];

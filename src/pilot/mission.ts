@@ -7,7 +7,7 @@
 import type { Planner, SlamEngine } from '../core/contracts.js';
 import type { Point2, Pose2 } from '../core/pose.js';
 import type { CarmenRecord } from '../io/carmen/types.js';
-import type { Scene } from '../io/scene/types.js';
+import type { Scene } from '../scene/types.js';
 import { absoluteTrajectoryError } from '../eval/ate.js';
 import { createPlanner, type PlannerName } from '../planner/index.js';
 import { SimRobot } from '../sim/sim-robot.js';

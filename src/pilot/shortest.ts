@@ -7,7 +7,7 @@
 import type { Point2, Pose2 } from '../core/pose.js';
 import { inverse } from '../core/pose.js';
 import { DEFAULT_ROBOT, type RobotParams } from '../core/params.js';
-import type { Scene } from '../io/scene/types.js';
+import type { Scene } from '../scene/types.js';
 import { DEFAULT_GRID_PLANNER } from '../planner/grid.js';
 import { planPath, type PlanResult } from '../planner/plan-path.js';
 import { rasterizeWalls } from '../planner/rasterize.js';

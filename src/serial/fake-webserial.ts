@@ -9,7 +9,7 @@
  * powered robot; `unplug()` cuts the USB cable: the page sees a read error and a
  * 'disconnect' event, the device keeps running and its watchdog stops the wheels.
  */
-import type { Scene } from '../io/scene/types.js';
+import type { Scene } from '../scene/types.js';
 import { VirtualDue, type VirtualDueOptions } from './virtual-due.js';
 import { DUE_NATIVE_USB, ERASE_BAUD } from './webserial.js';
 import type { SerialLike, SerialOpenOptions, SerialPortInfoLike, SerialPortLike } from './webserial-types.js';

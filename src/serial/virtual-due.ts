@@ -10,7 +10,7 @@
  * loop in the browser, or step it by hand in tests.
  */
 import type { Scan } from '../core/types.js';
-import type { Scene } from '../io/scene/types.js';
+import type { Scene } from '../scene/types.js';
 import { Simulator } from '../sim/simulator.js';
 import { encodeFrame, LinkDecoder } from './link/frame.js';
 import { MAX_LDS_FRAMES_PER_MESSAGE, MsgType, PROTOCOL_VERSION, Watchdog, type LinkMessage, type WatchdogState } from './link/messages.js';

@@ -5,5 +5,4 @@ export * from './kinematics.js';
 export * from './odometry-noise.js';
 export * from './simulator.js';
 export * from './sim-robot.js';
-export * from './generate.js';
 export * from './reachable.js';

@@ -7,7 +7,7 @@
 import type { Robot, RobotGone, RobotSample } from '../core/contracts.js';
 import type { RobotParams } from '../core/params.js';
 import type { DriveCommand } from '../core/types.js';
-import type { Scene } from '../io/scene/types.js';
+import type { Scene } from '../scene/types.js';
 import { Simulator, type SimulatorOptions } from './simulator.js';
 
 export interface SimRobotOptions extends SimulatorOptions {

@@ -25,7 +25,7 @@ import type { Pose2 } from '../core/pose.js';
 import { between, compose } from '../core/pose.js';
 import { Rng } from '../core/rng.js';
 import { wrapAngle } from '../core/angle.js';
-import type { Scene } from '../io/scene/types.js';
+import type { Scene } from '../scene/types.js';
 import { World } from './world.js';
 import { Lds } from './lidar.js';
 import { arcStepDistances, rampWheel } from './kinematics.js';

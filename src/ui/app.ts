@@ -1,7 +1,8 @@
 import { IDENTITY_POSE, type Pose2 } from '../core/pose.js';
 import type { RobotParams } from '../core/params.js';
-import { getPreset, parseScene, PRESET_NAMES, serializeScene } from '../io/scene/index.js';
-import { formatSceneError, type Scene } from '../io/scene/types.js';
+import { formatSceneError, parseScene, serializeScene } from '../io/scene/index.js';
+import { getPreset, PRESET_NAMES } from '../scene/presets.js';
+import type { Scene } from '../scene/types.js';
 import type { RobotUiHost } from './robot/host.js';
 import { SceneDoc, type DocChange } from './editor/scene-doc.js';
 import { EditorTools, TOOLS, type ToolName } from './editor/tools.js';

@@ -1,10 +1,10 @@
 import { describe, expect, it } from 'vitest';
-import { getPreset } from '../../src/io/scene/presets.js';
+import { getPreset } from '../../src/scene/presets.js';
 import { runMission } from '../../src/pilot/mission.js';
 import { parseCarmenText } from '../../src/io/carmen/reader.js';
 import { formatCarmenRecord } from '../../src/io/carmen/format.js';
 import type { CarmenRecord } from '../../src/io/carmen/types.js';
-import { getScenario } from '../../src/sim/scenarios/index.js';
+import { getScenario } from '../../src/scene/scenarios.js';
 
 describe('runMission (SimRobot + SLAM + planner under the Pilot)', () => {
   it('GridPlanner with GridSlam reaches the seed-floor goal with no collision, near the shortest path, and logs the run', async () => {

@@ -3,8 +3,8 @@ import { BugPlanner, DEFAULT_BUG, shortestBearing } from '../../src/planner/bug.
 import type { SlamMap } from '../../src/core/contracts.js';
 import type { Scan } from '../../src/core/types.js';
 import { runMission } from '../../src/pilot/mission.js';
-import { getPreset } from '../../src/io/scene/presets.js';
-import type { Scene } from '../../src/io/scene/types.js';
+import { getPreset } from '../../src/scene/presets.js';
+import type { Scene } from '../../src/scene/types.js';
 import type { Point2 } from '../../src/core/pose.js';
 
 /** A 360-beam scan of a wall x = d in front of the robot (robot frame), nothing else. */

@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { readFileSync } from 'node:fs';
-import { getPreset } from '../../src/io/scene/presets.js';
+import { getPreset } from '../../src/scene/presets.js';
 import { encodeFrame } from '../../src/serial/link/frame.js';
 import { MsgType, type LinkMessage } from '../../src/serial/link/messages.js';
 import { VirtualDue } from '../../src/serial/virtual-due.js';

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { getPreset } from '../../src/io/scene/presets.js';
+import { getPreset } from '../../src/scene/presets.js';
 import { MessagePortTransport, SerialPump, type MessagePortLike } from '../../src/serial/message-port.js';
 import { SerialRobot } from '../../src/serial/serial-robot.js';
 import { memoryTransportPair } from '../../src/serial/transport.js';

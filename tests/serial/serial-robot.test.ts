@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
-import { getPreset } from '../../src/io/scene/presets.js';
-import type { Scene } from '../../src/io/scene/types.js';
+import { getPreset } from '../../src/scene/presets.js';
+import type { Scene } from '../../src/scene/types.js';
 import type { RobotGone, RobotSample } from '../../src/core/contracts.js';
 import { helloMismatch, SerialRobot, type Scheduler } from '../../src/serial/serial-robot.js';
 import { VirtualDue } from '../../src/serial/virtual-due.js';

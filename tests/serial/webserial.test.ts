@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { getPreset } from '../../src/io/scene/presets.js';
+import { getPreset } from '../../src/scene/presets.js';
 import { FakeSerial, FakeSerialPort } from '../../src/serial/fake-webserial.js';
 import { LinkDecoder } from '../../src/serial/link/frame.js';
 import { MsgType, type LinkMessage } from '../../src/serial/link/messages.js';

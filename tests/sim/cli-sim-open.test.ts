@@ -4,7 +4,7 @@ import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { parseCarmenText } from '../../src/io/carmen/index.js';
-import { getPreset } from '../../src/io/scene/presets.js';
+import { getPreset } from '../../src/scene/presets.js';
 
 const root = join(import.meta.dirname, '..', '..');
 const dir = mkdtempSync(join(tmpdir(), 'rumbo-sim-open-'));

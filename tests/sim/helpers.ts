@@ -1,8 +1,6 @@
 import fc from 'fast-check';
-import { parseSceneOrThrow } from '../../src/io/scene/parse.js';
-import type { Scene } from '../../src/io/scene/types.js';
-
-type Wall = [number, number, number, number];
+import { makeScene, type SceneSpec } from '../../src/scene/defaults.js';
+import type { Scene, Wall } from '../../src/scene/types.js';
 
 /** A square room of half-size h centred on the origin. */
 export function squareRoom(h: number): Wall[] {
@@ -14,9 +12,9 @@ export function squareRoom(h: number): Wall[] {
   ];
 }
 
-/** A validated scene from walls plus any rumbo-scene fields (noise off unless given). */
-export function testScene(walls: Wall[], extra: Record<string, unknown> = {}): Scene {
-  return parseSceneOrThrow({
+/** A complete scene from walls plus any scene fields (noise off unless given). */
+export function testScene(walls: Wall[], extra: Partial<SceneSpec> = {}): Scene {
+  return makeScene({
     walls,
     start: { x: 0, y: 0, theta: 0 },
     goal: { x: 0.5, y: 0 },

@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import fc from 'fast-check';
 import { Simulator } from '../../src/sim/simulator.js';
-import { getPreset } from '../../src/io/scene/presets.js';
+import { getPreset } from '../../src/scene/presets.js';
 
 describe('the body never overlaps a wall', () => {
   it('under random wheel commands at top speed on every preset', () => {

@@ -3,7 +3,7 @@ import { Simulator } from '../../src/sim/simulator.js';
 import { SimRobot } from '../../src/sim/sim-robot.js';
 import { World } from '../../src/sim/world.js';
 import { between } from '../../src/core/pose.js';
-import { getPreset } from '../../src/io/scene/presets.js';
+import { getPreset } from '../../src/scene/presets.js';
 import type { RobotSample } from '../../src/core/contracts.js';
 import { squareRoom, testScene } from './helpers.js';
 

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { getPreset } from '../../src/io/scene/index.js';
+import { getPreset } from '../../src/scene/presets.js';
 import { SceneDoc } from '../../src/ui/editor/scene-doc.js';
 
 const empty = () => ({ ...getPreset('seed-floor')!, walls: [] as [number, number, number, number][] });

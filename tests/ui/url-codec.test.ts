@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { getPreset } from '../../src/io/scene/index.js';
+import { getPreset } from '../../src/scene/presets.js';
 import { decodeRun, encodeRun } from '../../src/ui/share/url-codec.js';
 
 describe('URL codec', () => {

@@ -10,7 +10,7 @@ import { writeFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { Rng } from '../../src/core/rng.js';
-import { getPreset } from '../../src/io/scene/presets.js';
+import { getPreset } from '../../src/scene/presets.js';
 import { Simulator } from '../../src/sim/simulator.js';
 import { encodeRevolution } from '../../src/serial/xv11/encoder.js';
 import { decodeCapture } from '../../src/serial/xv11/capture.js';

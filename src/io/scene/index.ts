@@ -1,5 +1,3 @@
-/** Scene files (rumbo-scene v1): types, parser/validator, serializer, presets. Pure, no file access. */
-export * from './types.js';
+/** Scene files (rumbo-scene v1): parser/validator and serializer. Pure, no file access. */
+export * from './errors.js';
 export * from './parse.js';
-export * from './presets.js';
-export * from './maze.js';

@@ -3,10 +3,10 @@
  * Kept apart from the pure parser so the browser bundle never imports node:fs.
  */
 import { readFileSync } from 'node:fs';
-import type { Scene } from './types.js';
-import { formatSceneError } from './types.js';
+import { getPreset, isPresetName, PRESET_NAMES } from '../../scene/presets.js';
+import type { Scene } from '../../scene/types.js';
+import { formatSceneError } from './errors.js';
 import { parseScene } from './parse.js';
-import { getPreset, isPresetName, PRESET_NAMES } from './presets.js';
 
 /** A scene that could not be loaded; the message names the file and says what and where. */
 export class SceneLoadError extends Error {

@@ -13,17 +13,15 @@ import {
   DEFAULT_ROBOT,
   type LidarNoise,
   type LidarParams,
+  type NoiseParams,
   type OdometryNoise,
   type RobotParams,
 } from '../../core/params.js';
+import type { Point2, Pose2 } from '../../core/pose.js';
 import { pointSegmentDistance } from '../../core/segment.js';
-import type { Scene, SceneError, SceneResult } from './types.js';
-
-export const SCENE_FORMAT = 'rumbo-scene';
-export const SCENE_VERSION = 1;
-/** Seed when the file gives none (the DESIGN.md example's). */
-export const DEFAULT_SCENE_SEED = 1;
-export const DEFAULT_SCENE_NAME = 'Untitled scene';
+import { DEFAULT_SCENE_NAME, DEFAULT_SCENE_SEED, makeScene, SCENE_FORMAT, SCENE_VERSION } from '../../scene/defaults.js';
+import type { Scene, SceneRoom, Wall } from '../../scene/types.js';
+import type { SceneError, SceneResult } from './errors.js';
 /** More beams than this is a typo, not a sensor (and would cost memory per scan). */
 const MAX_BEAMS = 100_000;
 const LIDAR_MODELS = ['none', 'seed', 'realistic'] as const;
@@ -155,84 +153,76 @@ function modelField(c: Checker, models: readonly string[]) {
   };
 }
 
-/**
- * Parses and validates a rumbo-scene v1, from JSON text or an already parsed value, and
- * fills the defaults (robot, lidar, noise: src/core/params.ts; seed 1).
- */
-export function parseScene(input: string | unknown): SceneResult {
-  let value: unknown = input;
-  if (typeof input === 'string') {
-    const j = parseJsonText(input);
-    if (!j.ok) return { ok: false, errors: [j.error] };
-    value = j.value;
+/** walls: an array of [x1, y1, x2, y2], none of zero length; ok false if any is unusable. */
+function parseWalls(c: Checker, v: unknown): { walls: Wall[]; ok: boolean } {
+  const walls: Wall[] = [];
+  if (v === undefined) {
+    c.err('walls', 'missing');
+    return { walls, ok: false };
   }
-  const c = new Checker();
-  if (!isObj(value)) return { ok: false, errors: [{ path: '', message: 'expected a JSON object (a rumbo-scene)' }] };
-  const o = value;
+  if (!Array.isArray(v)) {
+    c.err('walls', 'expected an array of [x1, y1, x2, y2]');
+    return { walls, ok: false };
+  }
+  let ok = true;
+  v.forEach((w: unknown, i: number) => {
+    const p = `walls[${i}]`;
+    if (!Array.isArray(w) || w.length !== 4) {
+      c.err(p, `expected [x1, y1, x2, y2]${Array.isArray(w) ? `, got ${w.length} numbers` : ''}`);
+      ok = false;
+      return;
+    }
+    const nums: number[] = [];
+    w.forEach((x: unknown, k: number) => {
+      const n = c.num(x, `${p}[${k}]`);
+      if (n === undefined) ok = false;
+      else nums.push(n);
+    });
+    if (nums.length !== 4) return;
+    if (nums[0] === nums[2] && nums[1] === nums[3]) {
+      c.err(p, 'zero-length wall (both ends are the same point)');
+      ok = false;
+      return;
+    }
+    walls.push(nums as Wall);
+  });
+  return { walls, ok };
+}
 
+/** start (x, y, optional theta) or goal (x, y). */
+function parsePoint(c: Checker, v: unknown, path: string, withTheta: boolean): Pose2 | undefined {
+  if (v === undefined) {
+    c.err(path, 'missing');
+    return undefined;
+  }
+  if (!isObj(v)) {
+    c.err(path, withTheta ? 'expected { "x": m, "y": m, "theta": rad }' : 'expected { "x": m, "y": m }');
+    return undefined;
+  }
+  for (const k of Object.keys(v)) if (k !== 'x' && k !== 'y' && !(withTheta && k === 'theta')) c.err(`${path}.${k}`, 'unknown field');
+  const x = c.num(v.x, `${path}.x`);
+  const y = c.num(v.y, `${path}.y`);
+  const theta = withTheta && v.theta !== undefined ? c.num(v.theta, `${path}.theta`) : 0;
+  if (x === undefined || y === undefined || theta === undefined) return undefined;
+  return { x, y, theta };
+}
+
+/** format, version and name. */
+function parseHeader(c: Checker, o: Obj): string {
   for (const k of Object.keys(o)) if (!TOP_FIELDS.includes(k)) c.err(k, 'unknown field');
   if (o.format !== undefined && o.format !== SCENE_FORMAT) c.err('format', `expected "${SCENE_FORMAT}", got ${JSON.stringify(o.format)}`);
   if (o.version !== undefined) {
     if (typeof o.version !== 'number') c.err('version', 'expected a number');
     else if (o.version !== SCENE_VERSION) c.err('', `version ${o.version} is not supported (this rumbo reads version ${SCENE_VERSION})`);
   }
-  let name = DEFAULT_SCENE_NAME;
-  if (o.name !== undefined) {
-    if (typeof o.name === 'string') name = o.name;
-    else c.err('name', 'expected a string');
-  }
+  if (o.name === undefined) return DEFAULT_SCENE_NAME;
+  if (typeof o.name === 'string') return o.name;
+  c.err('name', 'expected a string');
+  return DEFAULT_SCENE_NAME;
+}
 
-  const walls: [number, number, number, number][] = [];
-  let wallsOk = true;
-  if (o.walls === undefined) {
-    c.err('walls', 'missing');
-    wallsOk = false;
-  } else if (!Array.isArray(o.walls)) {
-    c.err('walls', 'expected an array of [x1, y1, x2, y2]');
-    wallsOk = false;
-  } else {
-    o.walls.forEach((w: unknown, i: number) => {
-      const p = `walls[${i}]`;
-      if (!Array.isArray(w) || w.length !== 4) {
-        c.err(p, `expected [x1, y1, x2, y2]${Array.isArray(w) ? `, got ${w.length} numbers` : ''}`);
-        wallsOk = false;
-        return;
-      }
-      const nums: number[] = [];
-      w.forEach((v: unknown, k: number) => {
-        const n = c.num(v, `${p}[${k}]`);
-        if (n === undefined) wallsOk = false;
-        else nums.push(n);
-      });
-      if (nums.length !== 4) return;
-      if (nums[0] === nums[2] && nums[1] === nums[3]) {
-        c.err(p, 'zero-length wall (both ends are the same point)');
-        wallsOk = false;
-        return;
-      }
-      walls.push(nums as [number, number, number, number]);
-    });
-  }
-
-  const point = (v: unknown, path: string, withTheta: boolean): { x: number; y: number; theta: number } | undefined => {
-    if (v === undefined) {
-      c.err(path, 'missing');
-      return undefined;
-    }
-    if (!isObj(v)) {
-      c.err(path, withTheta ? 'expected { "x": m, "y": m, "theta": rad }' : 'expected { "x": m, "y": m }');
-      return undefined;
-    }
-    for (const k of Object.keys(v)) if (k !== 'x' && k !== 'y' && !(withTheta && k === 'theta')) c.err(`${path}.${k}`, 'unknown field');
-    const x = c.num(v.x, `${path}.x`);
-    const y = c.num(v.y, `${path}.y`);
-    const theta = withTheta && v.theta !== undefined ? c.num(v.theta, `${path}.theta`) : 0;
-    if (x === undefined || y === undefined || theta === undefined) return undefined;
-    return { x, y, theta };
-  };
-  const start = point(o.start, 'start', true);
-  const goalP = point(o.goal, 'goal', false);
-
+/** robot, lidar and noise: partial overrides of the defaults; robotOk says robot.bodyRadius is usable. */
+function parseModels(c: Checker, o: Obj): { robot: RobotParams; robotOk: boolean; lidar: LidarParams; noise: NoiseParams } {
   const robotErrors = c.errors.length;
   const robot = c.params<RobotParams>(o.robot, 'robot', DEFAULT_ROBOT, robotRule);
   const robotOk = c.errors.length === robotErrors;
@@ -254,75 +244,74 @@ export function parseScene(input: string | unknown): SceneResult {
       });
     }
   }
-
-  let seed = DEFAULT_SCENE_SEED;
-  if (o.seed !== undefined) {
-    const s = c.num(o.seed, 'seed');
-    if (s !== undefined) {
-      if (Number.isInteger(s) && s >= 0 && s <= 0xffffffff) seed = s;
-      else c.err('seed', 'must be an integer in 0..4294967295');
-    }
-  }
-
-  let rooms: Scene['rooms'];
-  if (o.rooms !== undefined) {
-    if (!Array.isArray(o.rooms)) c.err('rooms', 'expected an array of { "name", "x", "y" }');
-    else {
-      rooms = [];
-      o.rooms.forEach((r: unknown, i: number) => {
-        const p = `rooms[${i}]`;
-        if (!isObj(r)) return c.err(p, 'expected { "name": string, "x": m, "y": m }');
-        for (const k of Object.keys(r)) if (k !== 'name' && k !== 'x' && k !== 'y') c.err(`${p}.${k}`, 'unknown field');
-        if (typeof r.name !== 'string') c.err(`${p}.name`, r.name === undefined ? 'missing' : 'expected a string');
-        const x = c.num(r.x, `${p}.x`);
-        const y = c.num(r.y, `${p}.y`);
-        if (typeof r.name === 'string' && x !== undefined && y !== undefined) rooms!.push({ name: r.name, x, y });
-      });
-    }
-  }
-
-  // Geometry checks need sound walls and robot size.
-  if (wallsOk && robotOk) {
-    const rad = robot.bodyRadius;
-    const clash = (x: number, y: number): number => {
-      for (let i = 0; i < walls.length; i++) {
-        const w = walls[i]!;
-        if (pointSegmentDistance({ x1: w[0], y1: w[1], x2: w[2], y2: w[3] }, { x, y }) < rad) return i;
-      }
-      return -1;
-    };
-    if (start) {
-      const i = clash(start.x, start.y);
-      if (i >= 0) c.err('start', `inside wall ${i} (the robot's ${rad} m radius overlaps it)`);
-    }
-    if (goalP) {
-      const i = clash(goalP.x, goalP.y);
-      if (i >= 0) c.err('goal', `inside wall ${i} (closer than the robot's ${rad} m radius, unreachable)`);
-    }
-  }
-
-  if (c.errors.length > 0 || !start || !goalP) return { ok: false, errors: c.errors };
-  const scene: Scene = {
-    format: SCENE_FORMAT,
-    version: SCENE_VERSION,
-    name,
-    walls,
-    start,
-    goal: { x: goalP.x, y: goalP.y },
-    robot,
-    lidar,
-    noise: { lidar: lidarNoise, odometry: odometryNoise },
-    seed,
-  };
-  if (rooms) scene.rooms = rooms;
-  return { ok: true, scene };
+  return { robot, robotOk, lidar, noise: { lidar: lidarNoise, odometry: odometryNoise } };
 }
 
-/** Like parseScene, but throws an Error listing the problems (for presets and tests). */
-export function parseSceneOrThrow(input: string | unknown, what = 'scene'): Scene {
-  const r = parseScene(input);
-  if (r.ok) return r.scene;
-  throw new Error(`${what}: ${r.errors.map((e) => (e.path ? `${e.path}: ${e.message}` : e.message)).join('; ')}`);
+function parseSeed(c: Checker, v: unknown): number {
+  if (v === undefined) return DEFAULT_SCENE_SEED;
+  const s = c.num(v, 'seed');
+  if (s === undefined) return DEFAULT_SCENE_SEED;
+  if (Number.isInteger(s) && s >= 0 && s <= 0xffffffff) return s;
+  c.err('seed', 'must be an integer in 0..4294967295');
+  return DEFAULT_SCENE_SEED;
+}
+
+function parseRooms(c: Checker, v: unknown): SceneRoom[] | undefined {
+  if (v === undefined) return undefined;
+  if (!Array.isArray(v)) {
+    c.err('rooms', 'expected an array of { "name", "x", "y" }');
+    return undefined;
+  }
+  const rooms: SceneRoom[] = [];
+  v.forEach((r: unknown, i: number) => {
+    const p = `rooms[${i}]`;
+    if (!isObj(r)) return c.err(p, 'expected { "name": string, "x": m, "y": m }');
+    for (const k of Object.keys(r)) if (k !== 'name' && k !== 'x' && k !== 'y') c.err(`${p}.${k}`, 'unknown field');
+    if (typeof r.name !== 'string') c.err(`${p}.name`, r.name === undefined ? 'missing' : 'expected a string');
+    const x = c.num(r.x, `${p}.x`);
+    const y = c.num(r.y, `${p}.y`);
+    if (typeof r.name === 'string' && x !== undefined && y !== undefined) rooms.push({ name: r.name, x, y });
+  });
+  return rooms;
+}
+
+/** The start and the goal must leave the robot's disc clear of every wall. */
+function checkClearance(c: Checker, walls: Wall[], radius: number, start: Point2 | undefined, goal: Point2 | undefined): void {
+  const clash = (p: Point2): number => walls.findIndex((w) => pointSegmentDistance({ x1: w[0], y1: w[1], x2: w[2], y2: w[3] }, p) < radius);
+  if (start) {
+    const i = clash(start);
+    if (i >= 0) c.err('start', `inside wall ${i} (the robot's ${radius} m radius overlaps it)`);
+  }
+  if (goal) {
+    const i = clash(goal);
+    if (i >= 0) c.err('goal', `inside wall ${i} (closer than the robot's ${radius} m radius, unreachable)`);
+  }
+}
+
+/**
+ * Parses and validates a rumbo-scene v1, from JSON text or an already parsed value, and
+ * fills the defaults (src/scene/defaults.ts, the same ones scenes written in code get).
+ */
+export function parseScene(input: string | unknown): SceneResult {
+  let value: unknown = input;
+  if (typeof input === 'string') {
+    const j = parseJsonText(input);
+    if (!j.ok) return { ok: false, errors: [j.error] };
+    value = j.value;
+  }
+  if (!isObj(value)) return { ok: false, errors: [{ path: '', message: 'expected a JSON object (a rumbo-scene)' }] };
+  const c = new Checker();
+  const name = parseHeader(c, value);
+  const walls = parseWalls(c, value.walls);
+  const start = parsePoint(c, value.start, 'start', true);
+  const goal = parsePoint(c, value.goal, 'goal', false);
+  const { robot, robotOk, lidar, noise } = parseModels(c, value);
+  const seed = parseSeed(c, value.seed);
+  const rooms = parseRooms(c, value.rooms);
+  // Geometry checks need sound walls and robot size.
+  if (walls.ok && robotOk) checkClearance(c, walls.walls, robot.bodyRadius, start, goal);
+  if (c.errors.length > 0 || !start || !goal) return { ok: false, errors: c.errors };
+  return { ok: true, scene: makeScene({ name, walls: walls.walls, start, goal, robot, lidar, noise, seed, ...(rooms ? { rooms } : {}) }) };
 }
 
 /**

@@ -1,5 +1,5 @@
 import type { Point2, Pose2 } from '../../core/pose.js';
-import type { Scene } from '../../io/scene/types.js';
+import type { Scene } from '../../scene/types.js';
 import { UndoStack } from './undo.js';
 
 export type Wall = [number, number, number, number];

@@ -1,5 +1,5 @@
 import type { Point2, Pose2 } from '../../core/pose.js';
-import type { Scene } from '../../io/scene/types.js';
+import type { Scene } from '../../scene/types.js';
 import type { ViewTransform } from '../editor/view-transform.js';
 import type { RunState } from '../run/run-state.js';
 import type { Layer } from './registry.js';

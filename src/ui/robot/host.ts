@@ -1,5 +1,5 @@
 import type { RobotParams } from '../../core/params.js';
-import type { Scene } from '../../io/scene/types.js';
+import type { Scene } from '../../scene/types.js';
 
 /**
  * What the app shell offers the robot-link UI (src/ui/robot/, the serial issue). The shell

@@ -5,7 +5,7 @@
  */
 import type { Robot, SlamEngine } from '../../core/contracts.js';
 import { type Pose2 } from '../../core/pose.js';
-import type { Scene } from '../../io/scene/types.js';
+import type { Scene } from '../../scene/types.js';
 import { Pilot, worldToMap } from '../../pilot/pilot.js';
 import type { PilotFrame } from '../../pilot/frame.js';
 import { SimRobot } from '../../sim/sim-robot.js';

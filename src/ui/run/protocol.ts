@@ -6,7 +6,7 @@
 import type { Pose2 } from '../../core/pose.js';
 import type { DriveCommand, OccupancyGrid } from '../../core/types.js';
 import type { RobotParams } from '../../core/params.js';
-import type { Scene } from '../../io/scene/types.js';
+import type { Scene } from '../../scene/types.js';
 
 export type SlamChoice = 'seed' | 'grid';
 export type PlannerChoice = 'bug' | 'grid';

@@ -1,7 +1,7 @@
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import { compose, type Pose2 } from '../../core/pose.js';
-import type { Scene } from '../../io/scene/types.js';
+import type { Scene } from '../../scene/types.js';
 import { gridToRgba } from '../layers/occupancy-grid.js';
 import type { RunState } from '../run/run-state.js';
 import { webglProblem } from './webgl-support.js';

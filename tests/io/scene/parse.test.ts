@@ -1,6 +1,7 @@
 import { describe, expect, it } from 'vitest';
-import { parseScene, serializeScene, DEFAULT_SCENE_SEED } from '../../../src/io/scene/parse.js';
-import { formatSceneError, type SceneResult } from '../../../src/io/scene/types.js';
+import { parseScene, serializeScene } from '../../../src/io/scene/parse.js';
+import { DEFAULT_SCENE_SEED } from '../../../src/scene/defaults.js';
+import { formatSceneError, type SceneResult } from '../../../src/io/scene/errors.js';
 import { DEFAULT_LIDAR, DEFAULT_NOISE, DEFAULT_ROBOT } from '../../../src/core/params.js';
 
 const base = () => ({

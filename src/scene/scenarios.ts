@@ -1,6 +1,6 @@
 /**
- * Generated test scenes for the planners (rumbo-scene Scene objects, defaults filled in by
- * the scene parser): each one a classic way for a planner to fail.
+ * Generated test scenes for the planners (complete Scenes, defaults from ./defaults.ts):
+ * each one a classic way for a planner to fail.
  * - `rooms-doors`: a 3 × 2 grid of 3 m rooms whose doors are staggered, so the route zigzags.
  * - `u-trap`: a U-shaped obstacle opening towards the start with the goal behind it (the
  *   bug planner's trap: the straight line leads into the cup).
@@ -10,11 +10,11 @@
  * - `enclosed-goal`: the goal in a room without a door: it must be reported unreachable.
  * `reachable` says what the planner should conclude.
  */
-import type { Scene } from '../../io/scene/types.js';
-import { parseSceneOrThrow } from '../../io/scene/parse.js';
-import { mazeWalls } from '../../io/scene/maze.js';
-import { box, hWall, vWall, type Wall } from '../../io/scene/walls.js';
-
+import type { Point2, Pose2 } from '../core/pose.js';
+import { makeScene } from './defaults.js';
+import { mazeWalls } from './maze.js';
+import type { Scene, Wall } from './types.js';
+import { box, hWall, vWall } from './walls.js';
 
 export interface Scenario {
   name: ScenarioName;
@@ -23,8 +23,8 @@ export interface Scenario {
   reachable: boolean;
 }
 
-function scene(name: string, walls: Wall[], start: { x: number; y: number; theta: number }, goal: { x: number; y: number }, rooms?: { name: string; x: number; y: number }[]): Scene {
-  return parseSceneOrThrow({ format: 'rumbo-scene', version: 1, name, walls, start, goal, seed: 1, ...(rooms ? { rooms } : {}) }, `scenario ${name}`);
+function scene(name: string, walls: Wall[], start: Pose2, goal: Point2): Scene {
+  return makeScene({ name, walls, start, goal, seed: 1 });
 }
 
 const BUILDERS = {

@@ -5,8 +5,8 @@
  * makes "ray casting cost flat in the number of walls" a fair claim.
  */
 import { Rng } from '../core/rng.js';
-import type { Scene } from '../io/scene/types.js';
-import { parseSceneOrThrow } from '../io/scene/parse.js';
+import { makeScene } from './defaults.js';
+import type { Scene, Wall } from './types.js';
 
 export interface RoomGridOptions {
   seed: number;
@@ -19,8 +19,6 @@ export interface RoomGridOptions {
   /** Door width [m]. */
   doorWidth?: number;
 }
-
-type Wall = [number, number, number, number];
 
 /** 4 m rooms with 0.9 m doors: an ordinary flat. */
 export const DEFAULT_ROOM_SIZE = 4;
@@ -74,16 +72,11 @@ export function generateRoomGrid(o: RoomGridOptions): Scene {
       walls.push([x0, y0, x0 + w, y0 + h]);
     }
   }
-  return parseSceneOrThrow(
-    {
-      format: 'rumbo-scene',
-      version: 1,
-      name: `Generated ${n}×${n} rooms, ${walls.length} walls (seed ${o.seed})`,
-      walls,
-      start: { x: size / 2, y: size / 2, theta: 0 },
-      goal: { x: span - size / 2, y: span - size / 2 },
-      seed: o.seed,
-    },
-    'generated scene',
-  );
+  return makeScene({
+    name: `Generated ${n}×${n} rooms, ${walls.length} walls (seed ${o.seed})`,
+    walls,
+    start: { x: size / 2, y: size / 2, theta: 0 },
+    goal: { x: span - size / 2, y: span - size / 2 },
+    seed: o.seed,
+  });
 }

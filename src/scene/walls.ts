@@ -1,7 +1,5 @@
 /** Builders of wall lists for scenes written in code (presets, generated scenarios). */
-import type { Scene } from './types.js';
-
-export type Wall = [number, number, number, number];
+import type { Scene, Wall } from './types.js';
 
 /** A horizontal wall at y from x0 to x1 with door gaps [a, b] (sorted, inside [x0, x1]). */
 export function hWall(y: number, x0: number, x1: number, doors: [number, number][] = []): Wall[] {

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { generateRoomGrid } from '../../src/sim/generate.js';
+import { generateRoomGrid } from '../../src/scene/generate.js';
 import { World } from '../../src/sim/world.js';
 import { isReachable } from '../../src/sim/reachable.js';
 

@@ -4,10 +4,9 @@
  * both with a configuration-space flood fill).
  */
 import type { Scene } from './types.js';
-import { parseSceneOrThrow } from './parse.js';
+import { makeScene, type SceneSpec } from './defaults.js';
 import { mazeWalls } from './maze.js';
 import { box, hWall, vWall } from './walls.js';
-
 
 /**
  * Three rooms and a corridor, like the thesis's simulated floor (figures 22, 26–27, 33,
@@ -16,10 +15,8 @@ import { box, hWall, vWall } from './walls.js';
  * 2 (the thesis's bug planner wanders into rooms on its line, figure 38). 10 m × 6 m.
  * The mission of figure 37: from room 2 to room 1.
  */
-function seedFloor(): unknown {
+function seedFloor(): SceneSpec {
   return {
-    format: 'rumbo-scene',
-    version: 1,
     name: 'Seed floor',
     walls: [
       ...hWall(0, 0, 10),
@@ -52,10 +49,8 @@ function seedFloor(): unknown {
  * meeting room with a table and an open-plan area with desks below. Start in the meeting
  * room, goal in the far office.
  */
-function office(): unknown {
+function office(): SceneSpec {
   return {
-    format: 'rumbo-scene',
-    version: 1,
     name: 'Office',
     walls: [
       ...hWall(0, 0, 14),
@@ -100,10 +95,8 @@ function office(): unknown {
 }
 
 /** An 8 × 8 perfect maze of 1 m cells (fixed seed): start in one corner, goal in the opposite. */
-function maze(): unknown {
+function maze(): SceneSpec {
   return {
-    format: 'rumbo-scene',
-    version: 1,
     name: 'Maze',
     walls: mazeWalls({ cols: 8, rows: 8, cell: 1, seed: 2018 }),
     start: { x: 0.5, y: 0.5, theta: 0 },
@@ -124,5 +117,5 @@ export function isPresetName(name: string): name is PresetName {
 /** A fresh copy of the preset scene (defaults filled in), or undefined for an unknown name. */
 export function getPreset(name: string): Scene | undefined {
   if (!isPresetName(name)) return undefined;
-  return parseSceneOrThrow(PRESETS[name](), `preset ${name}`);
+  return makeScene(PRESETS[name]());
 }

@@ -2,12 +2,12 @@ import { describe, expect, it } from 'vitest';
 import { mkdtempSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { getPreset, PRESET_NAMES } from '../../../src/io/scene/presets.js';
-import { loadSceneArg, SceneLoadError } from '../../../src/io/scene/load-node.js';
-import { parseScene, serializeScene } from '../../../src/io/scene/parse.js';
-import { mazeWalls } from '../../../src/io/scene/maze.js';
-import { World } from '../../../src/sim/world.js';
-import { isReachable } from '../../../src/sim/reachable.js';
+import { getPreset, PRESET_NAMES } from '../../src/scene/presets.js';
+import { loadSceneArg, SceneLoadError } from '../../src/io/scene/load-node.js';
+import { parseScene, serializeScene } from '../../src/io/scene/parse.js';
+import { mazeWalls } from '../../src/scene/maze.js';
+import { World } from '../../src/sim/world.js';
+import { isReachable } from '../../src/sim/reachable.js';
 
 describe('presets', () => {
   it('are seed-floor, office and maze, each a valid scene that survives a round trip', () => {

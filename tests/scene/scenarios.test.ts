@@ -1,9 +1,9 @@
 import { describe, expect, it } from 'vitest';
-import { getScenario, isScenarioName, SCENARIO_NAMES } from '../../../src/sim/scenarios/index.js';
-import { shortestPath } from '../../../src/pilot/shortest.js';
-import { World } from '../../../src/sim/world.js';
-import { isReachable } from '../../../src/sim/reachable.js';
-import { parseScene, serializeScene } from '../../../src/io/scene/parse.js';
+import { getScenario, isScenarioName, SCENARIO_NAMES } from '../../src/scene/scenarios.js';
+import { shortestPath } from '../../src/pilot/shortest.js';
+import { World } from '../../src/sim/world.js';
+import { isReachable } from '../../src/sim/reachable.js';
+import { parseScene, serializeScene } from '../../src/io/scene/parse.js';
 
 describe('generated scenarios', () => {
   it('are what they claim: reachable ones have a shortest path and the enclosed goal has none', () => {

@@ -3,7 +3,8 @@
  * randomised depth-first search (recursive backtracker) with a seeded Rng. Walls come out
  * merged: collinear neighbouring wall pieces become one segment.
  */
-import { Rng } from '../../core/rng.js';
+import { Rng } from '../core/rng.js';
+import type { Wall } from './types.js';
 
 export interface MazeOptions {
   cols: number;
@@ -17,7 +18,7 @@ export interface MazeOptions {
 }
 
 /** Walls [x1, y1, x2, y2] of the maze, outer boundary included. */
-export function mazeWalls(o: MazeOptions): [number, number, number, number][] {
+export function mazeWalls(o: MazeOptions): Wall[] {
   const { cols, rows, cell } = o;
   const ox = o.originX ?? 0;
   const oy = o.originY ?? 0;
@@ -46,7 +47,7 @@ export function mazeWalls(o: MazeOptions): [number, number, number, number][] {
     seen[nj]![ni] = true;
     stack.push([ni, nj]);
   }
-  const out: [number, number, number, number][] = [];
+  const out: Wall[] = [];
   for (let j = 0; j <= rows; j++) {
     let runStart = -1;
     for (let i = 0; i <= cols; i++) {
