@@ -4,4 +4,5 @@ export * from './segment.js';
 export * from './rng.js';
 export * from './types.js';
 export * from './params.js';
+export * from './drive.js';
 export * from './contracts.js';

@@ -50,6 +50,9 @@ export const DEFAULT_LIDAR: Readonly<LidarParams> = Object.freeze({
   mountYaw: 0,
 });
 
+/** One LDS revolution at the default rate [s] (0.2 s): the loop's period where nothing measures it. */
+export const DEFAULT_SCAN_PERIOD = 1 / DEFAULT_LIDAR.rateHz;
+
 /** Range noise of the simulated LDS. */
 export interface LidarNoise {
   /**

@@ -8,7 +8,8 @@
  * scene's walls (WORLD frame), compose with `worldFromMap` (= scene.start in a simulation).
  */
 import type { Point2, Pose2 } from '../core/pose.js';
-import type { DriveCommand } from '../core/types.js';
+import type { DriveCommand, Scan } from '../core/types.js';
+import type { PilotMetrics } from './metrics.js';
 
 export type OutcomeKind = 'reached' | 'unreachable' | 'timeout' | 'collision' | 'disconnected' | 'stopped';
 
@@ -16,40 +17,6 @@ export interface PilotOutcome {
   kind: OutcomeKind;
   /** Why, in words a user can act on. */
   reason: string;
-}
-
-export interface PilotMetrics {
-  /** Seconds since the mission started (scan clock) [s]. */
-  time: number;
-  /** Steps (scans) so far. */
-  steps: number;
-  /** Wall contacts counted by the simulator (0 where there is no ground truth). */
-  collisions: number;
-  /** Distance travelled [m]: along the true trajectory when there is one, else the estimate's. */
-  pathLengthM: number;
-  /** Distance from the robot to the goal now [m], truth when known, else estimate. */
-  goalDistanceM: number;
-  /** Distance from the estimated pose to the goal [m]. */
-  estGoalDistanceM: number;
-  /** |estimate − truth| now [m], when there is ground truth. */
-  poseErrorM?: number;
-  /** |odometry − truth| now [m], when there is ground truth. */
-  odometryErrorM?: number;
-  /** Mean SLAM update time [ms]. */
-  slamMsMean: number;
-  /** Times the safety layer overrode the planner. */
-  safetyInterventions: number;
-  /** Times stuck detection asked for a replan. */
-  stuckReplans: number;
-}
-
-export interface ScanData {
-  stamp: number;
-  angleMin: number;
-  angleIncrement: number;
-  rangeMin: number;
-  rangeMax: number;
-  ranges: Float32Array;
 }
 
 export interface PilotFrame {
@@ -65,7 +32,8 @@ export interface PilotFrame {
   /** World pose of the map origin, when known (a simulation's scene.start). */
   worldFromMap?: Pose2;
   goal: Point2 | null;
-  scan: ScanData;
+  /** The scan of this step (its own copy of the ranges). */
+  scan: Scan;
   /** Wheel command sent to the robot this step. */
   command: DriveCommand;
   /** What the planner (or teleop) asked for, before the safety layer. */

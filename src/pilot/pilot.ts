@@ -12,13 +12,19 @@
  * through the safety layer unless disabled; SLAM keeps running, there is no outcome
  * except a collision count).
  */
-import type { Planner, PlannerOutput, Robot, SlamEngine, SlamUpdate } from '../core/contracts.js';
+import type { Planner, PlannerOutput, Robot, RobotSample, SlamEngine, SlamUpdate } from '../core/contracts.js';
+import { limitAcceleration, wheelsToTwist } from '../core/drive.js';
+import { DEFAULT_SCAN_PERIOD } from '../core/params.js';
 import { between, compose, inverse, type Point2, type Pose2 } from '../core/pose.js';
-import type { DriveCommand } from '../core/types.js';
-import { limitAcceleration, wheelsToTwist } from '../planner/wheel-limits.js';
-import type { OutcomeKind, PilotFrame, PilotMetrics, PilotOutcome } from './frame.js';
+import { STOP, type DriveCommand, type Scan } from '../core/types.js';
+import type { OutcomeKind, PilotFrame, PilotOutcome } from './frame.js';
+import { MetricsCounter } from './metrics.js';
 import { applySafety, DEFAULT_SAFETY, type SafetyOptions } from './safety.js';
 import { DEFAULT_STUCK, StuckDetector, type StuckOptions } from './stuck.js';
+
+/** Below these the planner is not asking to move (stuck detection waits) [m/s], [rad/s]. */
+const MOVING_SPEED = 0.01;
+const MOVING_TURN_RATE = 0.05;
 
 export interface PilotOptions {
   robot: Robot;
@@ -38,6 +44,26 @@ export interface PilotOptions {
   onFrame?: (frame: PilotFrame, sample: { odometryRaw: Pose2; truthWorld?: Pose2 }) => void;
 }
 
+/** What one step saw: the scan, SLAM's answer and the poses it implies (map frame). */
+interface Seen {
+  scan: Scan;
+  time: number;
+  dt: number;
+  upd: SlamUpdate;
+  est: Pose2;
+  odo: Pose2;
+  truth: Pose2 | undefined;
+}
+
+/** What one step decided: the request (planner or teleop), the command sent and why. */
+interface Decision {
+  requested: DriveCommand;
+  cmd: DriveCommand;
+  out: PlannerOutput | null;
+  note?: string;
+  safety?: string;
+}
+
 export class Pilot {
   readonly robot: Robot;
   readonly slam: SlamEngine;
@@ -52,20 +78,12 @@ export class Pilot {
   private mapFromWorld: Pose2 | undefined;
   private odom0: Pose2 | null = null;
   private t0: number | null = null;
-  private steps = 0;
-  private lastCmd: DriveCommand = { left: 0, right: 0 };
+  /** The command last sent to the robot: the acceleration limit ramps from it. */
+  private lastCmd: DriveCommand = { ...STOP };
   private lastTime: number | null = null;
-  private teleopCmd: DriveCommand = { left: 0, right: 0 };
+  private teleopCmd: DriveCommand = { ...STOP };
   private result: PilotOutcome | null = null;
-  private lastTruth: Pose2 | null = null;
-  private lastEst: Pose2 | null = null;
-  private pathLength = 0;
-  private estPathLength = 0;
-  private collisions = 0;
-  private collisions0: number | null = null;
-  private slamMsTotal = 0;
-  private interventions = 0;
-  private stuckReplans = 0;
+  private readonly counts = new MetricsCounter();
   private lastFrame: PilotFrame | null = null;
   /** Online estimates, odometry and truth (map frame), one per step, for ATE. */
   readonly estimates: Pose2[] = [];
@@ -102,7 +120,7 @@ export class Pilot {
   setMode(mode: 'auto' | 'teleop'): void {
     if (mode === this.mode) return;
     this.mode = mode;
-    this.teleopCmd = { left: 0, right: 0 };
+    this.teleopCmd = { ...STOP };
     this.planner?.reset();
     this.stuck?.reset();
     if (mode === 'auto') this.result = null;
@@ -128,7 +146,7 @@ export class Pilot {
 
   private finish(kind: OutcomeKind, reason: string): void {
     if (!this.result) this.result = { kind, reason };
-    this.lastCmd = { left: 0, right: 0 };
+    this.lastCmd = { ...STOP };
     this.robot.stop();
   }
 
@@ -138,129 +156,108 @@ export class Pilot {
     if (sample.kind === 'disconnected') {
       this.finish('disconnected', `robot gone: ${sample.reason}`);
       if (this.lastFrame) {
-        const f = { ...this.lastFrame, outcome: this.result!, command: { left: 0, right: 0 } };
+        const f = { ...this.lastFrame, outcome: this.result!, command: { ...STOP } };
         this.lastFrame = f;
         return f;
       }
       throw new Error(`robot gone before the first scan: ${sample.reason}`);
     }
+    const seen = this.observe(sample);
+    const d = this.decide(seen);
+    if (this.result) this.robot.stop();
+    else this.robot.drive(d.cmd);
+    this.lastCmd = d.cmd;
+    const frame = this.buildFrame(seen, d);
+    this.lastFrame = frame;
+    this.onFrame?.(frame, { odometryRaw: { ...sample.odometry.pose }, ...(sample.truth ? { truthWorld: { ...sample.truth.pose } } : {}) });
+    return frame;
+  }
+
+  /** The clock, SLAM, and the record of estimate, odometry and truth for one sample. */
+  private observe(sample: RobotSample): Seen {
     const { scan, odometry } = sample;
     this.t0 ??= scan.stamp;
     const time = scan.stamp - this.t0;
     const dt = this.lastTime === null ? 0 : Math.max(0, time - this.lastTime);
     this.lastTime = time;
-    this.steps++;
-
-    const upd: SlamUpdate = this.slam.update(scan, odometry);
-    this.slamMsTotal += upd.info.elapsedMs;
+    const upd = this.slam.update(scan, odometry);
     const est = upd.pose;
     this.odom0 ??= { ...odometry.pose };
     const odo = between(this.odom0, odometry.pose);
-
     let truth: Pose2 | undefined;
     if (sample.truth) {
       if (!this.mapFromWorld) this.setWorldFromMap(sample.truth.pose);
       truth = compose(this.mapFromWorld!, sample.truth.pose);
-      this.collisions0 ??= sample.truth.collisions;
-      this.collisions = sample.truth.collisions - this.collisions0;
-      if (this.lastTruth) this.pathLength += Math.hypot(truth.x - this.lastTruth.x, truth.y - this.lastTruth.y);
-      this.lastTruth = truth;
       this.truths.push(truth);
     }
-    if (this.lastEst) this.estPathLength += Math.hypot(est.x - this.lastEst.x, est.y - this.lastEst.y);
-    this.lastEst = est;
+    this.counts.addStep(upd.info.elapsedMs, est, truth ? { pose: truth, collisions: sample.truth!.collisions } : undefined);
     this.estimates.push({ ...est });
     this.odometries.push(odo);
     this.stamps.push(scan.stamp);
+    return { scan, time, dt, upd, est, odo, truth };
+  }
 
-    let requested: DriveCommand = { left: 0, right: 0 };
-    let out: PlannerOutput | null = null;
-    let note: string | undefined;
-    if (this.result) {
-      note = `finished: ${this.result.kind}`;
-    } else if (this.mode === 'teleop') {
-      requested = this.teleopCmd;
-    } else if (!this.goal) {
-      note = 'no goal set';
-    } else if (!this.planner) {
-      note = 'no planner';
-    } else {
-      out = this.planner.step({ pose: est, map: upd.map, scan, goal: this.goal, time });
-      if (out.kind === 'drive') {
-        requested = out.cmd;
-        note = out.note;
-      } else if (out.kind === 'done') {
-        this.finish('reached', `within the planner's tolerance of the goal after ${time.toFixed(1)} s`);
-      } else {
-        this.finish('unreachable', out.why);
+  /** The planner's (or the user's) request, then the wheel limits, the safety layer and stuck detection. */
+  private decide(s: Seen): Decision {
+    const d: Decision = { requested: { ...STOP }, cmd: { ...STOP }, out: null };
+    if (this.result) d.note = `finished: ${this.result.kind}`;
+    else if (this.mode === 'teleop') d.requested = this.teleopCmd;
+    else if (!this.goal) d.note = 'no goal set';
+    else if (!this.planner) d.note = 'no planner';
+    else {
+      d.out = this.planner.step({ pose: s.est, map: s.upd.map, scan: s.scan, goal: this.goal, time: s.time });
+      if (d.out.kind === 'drive') {
+        d.requested = d.out.cmd;
+        d.note = d.out.note;
+      } else if (d.out.kind === 'done') this.finish('reached', `within the planner's tolerance of the goal after ${s.time.toFixed(1)} s`);
+      else this.finish('unreachable', d.out.why);
+    }
+    if (this.mode === 'auto' && this.stopOnCollision && this.counts.collisions > 0 && !this.result) {
+      this.finish('collision', `touched a wall at (${s.truth!.x.toFixed(2)}, ${s.truth!.y.toFixed(2)}) after ${s.time.toFixed(1)} s`);
+      d.requested = { ...STOP };
+    }
+    if (this.result) return d;
+    // Never ask the steppers for more than they can do between two scans. The safety layer
+    // then judges what will really be sent; it only brakes or turns on the spot, which the
+    // robot's own ramp carries out.
+    d.cmd = limitAcceleration(d.requested, this.lastCmd, s.dt > 0 ? s.dt : DEFAULT_SCAN_PERIOD, this.robot.params);
+    if (this.safety) {
+      const r = applySafety(d.cmd, s.scan, this.robot.params, this.safety);
+      if (r.action) {
+        this.counts.addSafetyIntervention();
+        d.safety = `${r.action} (free ${Number.isFinite(r.freeDistance) ? r.freeDistance.toFixed(2) : '∞'} m)`;
       }
+      d.cmd = r.cmd;
     }
+    if (d.out?.kind === 'drive') this.checkStuck(s, d);
+    return d;
+  }
 
-    if (this.mode === 'auto' && this.stopOnCollision && this.collisions > 0 && !this.result) {
-      this.finish('collision', `touched a wall at (${truth!.x.toFixed(2)}, ${truth!.y.toFixed(2)}) after ${time.toFixed(1)} s`);
-      requested = { left: 0, right: 0 };
+  /** Auto mode, while the planner wants to move: replan when stuck, give up after a few tries. */
+  private checkStuck(s: Seen, d: Decision): void {
+    if (!this.stuck) return;
+    const tw = wheelsToTwist(d.requested, this.robot.params.wheelBase);
+    if (Math.abs(tw.v) <= MOVING_SPEED && Math.abs(tw.w) <= MOVING_TURN_RATE) return;
+    const gdEst = this.goal ? Math.hypot(this.goal.x - s.est.x, this.goal.y - s.est.y) : Infinity;
+    const v = this.stuck.update(s.time, s.est, gdEst);
+    if (v.kind === 'replan') {
+      this.counts.addStuckReplan();
+      this.planner?.reset();
+      d.note = `stuck: replanning (${v.count})`;
+    } else if (v.kind === 'give-up') {
+      this.finish('unreachable', v.why);
+      d.cmd = { ...STOP };
     }
+  }
 
-    let cmd = requested;
-    let safetyNote: string | undefined;
-    if (!this.result && this.safety) {
-      const s = applySafety(requested, scan, this.robot.params, this.safety);
-      if (s.action) {
-        this.interventions++;
-        safetyNote = `${s.action} (free ${Number.isFinite(s.freeDistance) ? s.freeDistance.toFixed(2) : '∞'} m)`;
-      }
-      cmd = s.cmd;
-    }
-    if (this.result) cmd = { left: 0, right: 0 };
-    // Never ask the steppers for more than they can do between two scans (speeding up only:
-    // braking as hard as the safety layer asks is what the robot's own ramp will try to do).
-    const lim = limitAcceleration(cmd, this.lastCmd, dt || 0.2, this.robot.params);
-    const speedingUp = Math.abs(cmd.left) + Math.abs(cmd.right) > Math.abs(this.lastCmd.left) + Math.abs(this.lastCmd.right);
-    if (speedingUp) cmd = lim;
-
-    // Stuck detection (auto mode, while the planner wants to move).
-    const gdEst = this.goal ? Math.hypot(this.goal.x - est.x, this.goal.y - est.y) : Infinity;
-    if (this.stuck && !this.result && this.mode === 'auto' && out?.kind === 'drive') {
-      const tw = wheelsToTwist(requested, this.robot.params);
-      if (Math.abs(tw.v) > 0.01 || Math.abs(tw.w) > 0.05) {
-        const v = this.stuck.update(time, est, gdEst);
-        if (v.kind === 'replan') {
-          this.stuckReplans++;
-          this.planner?.reset();
-          note = `stuck: replanning (${v.count})`;
-        } else if (v.kind === 'give-up') {
-          this.finish('unreachable', v.why);
-          cmd = { left: 0, right: 0 };
-        }
-      }
-    }
-
-    if (this.result) this.robot.stop();
-    else this.robot.drive(cmd);
-    this.lastCmd = cmd;
-
-    const gd = this.goal && truth ? Math.hypot(this.goal.x - truth.x, this.goal.y - truth.y) : gdEst;
-    const metrics: PilotMetrics = {
-      time,
-      steps: this.steps,
-      collisions: this.collisions,
-      pathLengthM: truth ? this.pathLength : this.estPathLength,
-      goalDistanceM: gd,
-      estGoalDistanceM: gdEst,
-      slamMsMean: this.slamMsTotal / this.steps,
-      safetyInterventions: this.interventions,
-      stuckReplans: this.stuckReplans,
-    };
-    if (truth) {
-      metrics.poseErrorM = Math.hypot(est.x - truth.x, est.y - truth.y);
-      metrics.odometryErrorM = Math.hypot(odo.x - truth.x, odo.y - truth.y);
-    }
+  private buildFrame(s: Seen, d: Decision): PilotFrame {
+    const { scan, upd } = s;
     const frame: PilotFrame = {
-      step: this.steps,
-      time,
+      step: this.counts.stepCount,
+      time: s.time,
       mode: this.mode,
-      pose: { ...est },
-      odometry: odo,
+      pose: { ...s.est },
+      odometry: s.odo,
       goal: this.goal,
       scan: {
         stamp: scan.stamp,
@@ -270,9 +267,9 @@ export class Pilot {
         rangeMax: scan.rangeMax,
         ranges: scan.ranges.slice(),
       },
-      command: { ...cmd },
-      requested: { ...requested },
-      metrics,
+      command: { ...d.cmd },
+      requested: { ...d.requested },
+      metrics: this.counts.snapshot(s.time, this.goal, s.est, s.odo, s.truth),
       slam: {
         name: this.slam.name,
         corrected: upd.info.corrected,
@@ -282,14 +279,12 @@ export class Pilot {
         ...(upd.info.warning ? { warning: upd.info.warning } : {}),
       },
     };
-    if (truth) frame.truth = truth;
+    if (s.truth) frame.truth = s.truth;
     if (this.worldFromMap) frame.worldFromMap = { ...this.worldFromMap };
-    if (safetyNote) frame.safety = safetyNote;
-    if (out?.kind === 'drive' && out.path) frame.path = out.path.map((p) => ({ x: p.x, y: p.y }));
-    if (note) frame.note = note;
+    if (d.safety) frame.safety = d.safety;
+    if (d.out?.kind === 'drive' && d.out.path) frame.path = d.out.path.map((p) => ({ x: p.x, y: p.y }));
+    if (d.note) frame.note = d.note;
     if (this.result) frame.outcome = { ...this.result };
-    this.lastFrame = frame;
-    this.onFrame?.(frame, { odometryRaw: { ...odometry.pose }, ...(sample.truth ? { truthWorld: { ...sample.truth.pose } } : {}) });
     return frame;
   }
 
@@ -306,7 +301,7 @@ export class Pilot {
       if (f.outcome || untilDone?.(f)) break;
       if (f.time >= maxSeconds || f.step >= maxSteps) {
         this.finish('timeout', `no outcome within ${maxSeconds} s of simulated time`);
-        f = { ...f, outcome: { ...this.result! }, command: { left: 0, right: 0 } };
+        f = { ...f, outcome: { ...this.result! }, command: { ...STOP } };
         this.lastFrame = f;
         break;
       }

@@ -4,6 +4,7 @@
  * every closed-loop run is also a dataset `rumbo slam` and `rumbo eval` read. Pure: the
  * records go to a sink you pass (a file writer in Node, an array in a Worker).
  */
+import { wheelsToTwist } from '../core/drive.js';
 import type { RobotParams } from '../core/params.js';
 import type { Pose2 } from '../core/pose.js';
 import type { CarmenRecord } from '../io/carmen/types.js';
@@ -31,12 +32,13 @@ export class CarmenRecorder {
 
   /** Records one Pilot step; pass it as the Pilot's onFrame. */
   frame(f: PilotFrame, raw: { odometryRaw: Pose2; truthWorld?: Pose2 }): void {
+    const twist = wheelsToTwist(f.command, this.robot.wheelBase);
     const records = robotStepRecords({
       scan: f.scan,
       odometry: raw.odometryRaw,
       truth: raw.truthWorld,
-      tv: (f.command.left + f.command.right) / 2,
-      rv: (f.command.right - f.command.left) / this.robot.wheelBase,
+      tv: twist.v,
+      rv: twist.w,
       host: this.host,
     });
     for (const rec of records) this.emit(rec);

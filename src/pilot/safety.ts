@@ -7,7 +7,7 @@
  */
 import type { RobotParams } from '../core/params.js';
 import type { DriveCommand, Scan } from '../core/types.js';
-import { twistToWheels, wheelsToTwist } from '../planner/wheel-limits.js';
+import { twistToWheels, wheelsToTwist } from '../core/drive.js';
 
 export interface SafetyOptions {
   /** Kept clear beyond the body radius [m]. */
@@ -71,7 +71,7 @@ function nearestBearing(scan: Scan): number | null {
 }
 
 export function applySafety(cmd: DriveCommand, scan: Scan, robot: RobotParams, o: SafetyOptions = DEFAULT_SAFETY): SafetyResult {
-  const { v, w } = wheelsToTwist(cmd, robot);
+  const { v, w } = wheelsToTwist(cmd, robot.wheelBase);
   if (Math.abs(v) < 1e-6) return { cmd, freeDistance: Infinity };
   const dir: 1 | -1 = v > 0 ? 1 : -1;
   const free = freeTravel(scan, robot.bodyRadius + o.margin, dir);

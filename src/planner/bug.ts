@@ -21,11 +21,10 @@
  * CCW, so "parallel with the obstacle on the right" is bearing −90°).
  */
 import { angleDiff, wrapAngle } from '../core/angle.js';
+import { twistToWheels } from '../core/drive.js';
 import type { Planner, PlannerInput, PlannerOutput } from '../core/contracts.js';
 import { DEFAULT_ROBOT, type RobotParams } from '../core/params.js';
 import type { Scan } from '../core/types.js';
-import { limitAcceleration, twistToWheels } from './wheel-limits.js';
-import type { DriveCommand } from '../core/types.js';
 
 export interface BugOptions {
   robot: RobotParams;
@@ -82,8 +81,6 @@ export class BugPlanner implements Planner {
   readonly name = 'bug';
   readonly options: BugOptions;
   private state: State = { kind: 'aim' };
-  private lastCmd: DriveCommand = { left: 0, right: 0 };
-  private lastTime: number | null = null;
   /** State transitions so far, for tests and the UI. */
   readonly log: string[] = [];
 
@@ -93,8 +90,6 @@ export class BugPlanner implements Planner {
 
   reset(): void {
     this.setState({ kind: 'aim' });
-    this.lastCmd = { left: 0, right: 0 };
-    this.lastTime = null;
   }
 
   private setState(s: State): void {
@@ -104,9 +99,7 @@ export class BugPlanner implements Planner {
 
   step(input: PlannerInput): PlannerOutput {
     const o = this.options;
-    const { pose, goal, scan, time } = input;
-    const dt = this.lastTime === null ? 0.2 : Math.max(0, time - this.lastTime);
-    this.lastTime = time;
+    const { pose, goal, scan } = input;
     const dx = goal.x - pose.x;
     const dy = goal.y - pose.y;
     const dGoal = Math.hypot(dx, dy);
@@ -204,9 +197,7 @@ export class BugPlanner implements Planner {
         break;
       }
     }
-    const cmd = limitAcceleration(twistToWheels(v, w, o.robot), this.lastCmd, dt, o.robot);
-    this.lastCmd = cmd;
-    return { kind: 'drive', cmd, note: `bug: ${this.state.kind}: ${note}` };
+    return { kind: 'drive', cmd: twistToWheels(v, w, o.robot), note: `bug: ${this.state.kind}: ${note}` };
   }
 
   /**

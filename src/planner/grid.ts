@@ -10,13 +10,13 @@
  * a noisy cell in a doorway does not end the mission).
  */
 import type { Planner, PlannerInput, PlannerOutput } from '../core/contracts.js';
+import { twistToWheels } from '../core/drive.js';
 import { DEFAULT_ROBOT, type RobotParams } from '../core/params.js';
 import type { Point2, Pose2 } from '../core/pose.js';
-import type { DriveCommand, Scan } from '../core/types.js';
+import type { Scan } from '../core/types.js';
 import { planPath, type PlanQuery } from './plan-path.js';
 import { DEFAULT_PLANNING_GRID, type PlanningGridOptions } from './planning-grid.js';
 import { DEFAULT_PURE_PURSUIT, purePursuit, type PurePursuitOptions } from './pure-pursuit.js';
-import { limitAcceleration, twistToWheels } from './wheel-limits.js';
 
 export interface GridPlannerOptions {
   robot: RobotParams;
@@ -99,8 +99,6 @@ export class GridPlanner implements Planner {
   private segment = 0;
   private planVersion = -1;
   private planTime = -Infinity;
-  private lastTime: number | null = null;
-  private lastCmd: DriveCommand = { left: 0, right: 0 };
   private noPathSince: number | null = null;
   private noPathReason = '';
   private noPathConfirm = 3;
@@ -126,8 +124,6 @@ export class GridPlanner implements Planner {
     this.noPathSince = null;
     this.approaching = false;
     this.goalBlockedSince = null;
-    this.lastCmd = { left: 0, right: 0 };
-    this.lastTime = null;
   }
 
   /** The current plan in the map frame (for views), or null. */
@@ -154,13 +150,8 @@ export class GridPlanner implements Planner {
   step(input: PlannerInput): PlannerOutput {
     const o = this.options;
     const { pose, goal, time } = input;
-    const dt = this.lastTime === null ? 0.2 : Math.max(0, time - this.lastTime);
-    this.lastTime = time;
     const dGoal = Math.hypot(goal.x - pose.x, goal.y - pose.y);
-    if (dGoal <= o.goalTolerance) {
-      this.lastCmd = { left: 0, right: 0 };
-      return { kind: 'done' };
-    }
+    if (dGoal <= o.goalTolerance) return { kind: 'done' };
 
     let why = '';
     if (!this.path) why = this.replans === 0 ? 'first plan' : time - this.planTime >= 0.6 ? 'retry' : '';
@@ -188,26 +179,18 @@ export class GridPlanner implements Planner {
         return { kind: 'unreachable', why: `${this.noPathReason} for ${(time - since).toFixed(1)} s of map updates` };
       }
       // Look around: turning on the spot is always safe for a round robot and fills the map.
-      const cmd = this.limit(twistToWheels(0, o.searchTurnRate, o.robot), dt);
-      return { kind: 'drive', cmd, note: `no path yet (${this.noPathReason}); looking around` };
+      return { kind: 'drive', cmd: twistToWheels(0, o.searchTurnRate, o.robot), note: `no path yet (${this.noPathReason}); looking around` };
     }
     this.noPathSince = null;
     const pp = purePursuit(pose, this.path, this.segment, o.robot, o.follower);
     this.segment = pp.segment;
-    const cmd = this.limit(twistToWheels(pp.v, pp.w, o.robot), dt);
-    return { kind: 'drive', cmd, path: this.path, note: this.lastNote };
+    return { kind: 'drive', cmd: twistToWheels(pp.v, pp.w, o.robot), path: this.path, note: this.lastNote };
   }
 
   /** Replan period on map changes [s], stretched when map.grid() is slow. */
   private replanPeriod(): number {
     const o = this.options;
     return Math.min(o.maxReplanPeriod, Math.max(o.replanPeriod, this.lastGridMs / o.gridBudgetMsPerS));
-  }
-
-  private limit(cmd: DriveCommand, dt: number): DriveCommand {
-    const out = limitAcceleration(cmd, this.lastCmd, dt, this.options.robot);
-    this.lastCmd = out;
-    return out;
   }
 
   private plan(input: PlannerInput, why: string): void {

@@ -7,7 +7,7 @@
 import { wrapAngle } from '../core/angle.js';
 import type { Point2, Pose2 } from '../core/pose.js';
 import type { RobotParams } from '../core/params.js';
-import { stoppingSpeed } from './wheel-limits.js';
+import { stoppingSpeed } from '../core/drive.js';
 
 export interface PurePursuitOptions {
   /** Lookahead distance along the path [m]. */

@@ -13,6 +13,7 @@
  * - Unplug, close or a silent device: next() resolves { kind: 'disconnected', reason }.
  */
 import type { Robot, RobotGone, RobotSample } from '../core/contracts.js';
+import { arcStepDistances, clampWheelSpeed, stepLength } from '../core/drive.js';
 import type { RobotParams } from '../core/params.js';
 import type { Pose2 } from '../core/pose.js';
 import type { DriveCommand, Odometry, Scan } from '../core/types.js';
@@ -175,8 +176,7 @@ export class SerialRobot implements Robot {
   drive(cmd: DriveCommand): void {
     if (this.gone) return;
     const m = this.params.maxWheelSpeed;
-    const clamp = (v: number): number => (Number.isFinite(v) ? Math.max(-m, Math.min(m, v)) : 0);
-    this.cmd = { left: clamp(cmd.left), right: clamp(cmd.right) };
+    this.cmd = { left: clampWheelSpeed(cmd.left, m), right: clampWheelSpeed(cmd.right, m) };
     this.sendDrive();
   }
 
@@ -271,27 +271,11 @@ export class SerialRobot implements Robot {
     const prev = this.lastSteps;
     this.lastSteps = { left, right };
     if (!prev) return;
-    const p = this.params;
-    const perStep = (2 * Math.PI * p.wheelRadius) / (p.stepsPerRev * p.microsteps);
+    const perStep = stepLength(this.params);
     // int32 wrap-around: the difference of two int32 counters is exact modulo 2^32.
     const dl = ((left - prev.left) | 0) * perStep;
     const dr = ((right - prev.right) | 0) * perStep;
-    const ds = (dl + dr) / 2;
-    const dth = (dr - dl) / p.wheelBase;
-    const th = this.pose.theta;
-    // Exact arc (thesis ch. 4 kinematics, written in REP-103: x forward).
-    let dx: number;
-    let dy: number;
-    if (Math.abs(dth) < 1e-9) {
-      dx = ds * Math.cos(th);
-      dy = ds * Math.sin(th);
-    } else {
-      const rad = ds / dth;
-      dx = rad * (Math.sin(th + dth) - Math.sin(th));
-      dy = -rad * (Math.cos(th + dth) - Math.cos(th));
-    }
-    const t = th + dth;
-    this.pose = { x: this.pose.x + dx, y: this.pose.y + dy, theta: Math.atan2(Math.sin(t), Math.cos(t)) };
+    this.pose = arcStepDistances(this.pose, dl, dr, this.params.wheelBase, { x: 0, y: 0, theta: 0 });
     this.recordOdom(stamp, true);
   }
 

@@ -23,6 +23,7 @@ import type { OdometryNoise, RobotParams } from '../core/params.js';
 import type { Pose2 } from '../core/pose.js';
 import type { Rng } from '../core/rng.js';
 import { wrapAngle } from '../core/angle.js';
+import { integrateArc } from '../core/drive.js';
 
 /** Heading error of one slip [rad, σ]: about 3°, what a wheel skidding on a rug does. */
 export const DEFAULT_SLIP_HEADING = 0.05;
@@ -69,20 +70,6 @@ export class OdometryIntegrator {
     }
     integrateArc(this.pose, ds, dth);
   }
-}
-
-/** Moves p along an arc of length ds [m] turning dth [rad] (exact for constant curvature). */
-export function integrateArc(p: Pose2, ds: number, dth: number): void {
-  const th = p.theta;
-  if (Math.abs(dth) < 1e-9) {
-    p.x += ds * Math.cos(th + dth / 2);
-    p.y += ds * Math.sin(th + dth / 2);
-  } else {
-    const r = ds / dth;
-    p.x += r * (Math.sin(th + dth) - Math.sin(th));
-    p.y -= r * (Math.cos(th + dth) - Math.cos(th));
-  }
-  p.theta = wrapAngle(th + dth);
 }
 
 /** Multipliers (1 + u·f) of the thesis 5.1 pose noise, one per component, u uniform in [−1, 1]. */

@@ -28,7 +28,7 @@ import { wrapAngle } from '../core/angle.js';
 import type { Scene } from '../scene/types.js';
 import { World } from './world.js';
 import { Lds } from './lidar.js';
-import { arcStepDistances, rampWheel } from './kinematics.js';
+import { arcStepDistances, clampWheelSpeed, rampWheel, stepLength } from '../core/drive.js';
 import { drawSeedMultipliers, OdometryIntegrator, seedPerturb, type SeedMultipliers } from './odometry-noise.js';
 
 export interface SimulatorOptions {
@@ -105,7 +105,7 @@ export class Simulator {
     this.lds = new Lds(this.world, this.lidar, this.lidarNoise, lidarRng);
     this.odo = new OdometryIntegrator(this.robot, this.odometryNoise, odoRng);
     if (this.odometryNoise.model === 'seed') this.seedMul = drawSeedMultipliers(this.odometryNoise.f, this.seedRng);
-    this.stepLength = (2 * Math.PI * this.robot.wheelRadius) / (this.robot.stepsPerRev * this.robot.microsteps);
+    this.stepLength = stepLength(this.robot);
     this.histLen = Math.ceil(hz / this.lidar.rateHz) + 2;
     this.hist = new Float64Array(3 * this.histLen);
     this.record();
@@ -190,10 +190,8 @@ export class Simulator {
 
   /** Sets the wheel speeds [m/s], held until the next command, clamped to ±maxWheelSpeed. */
   setWheels(cmd: DriveCommand): void {
-    const m = this.robot.maxWheelSpeed;
-    const clamp = (v: number): number => (Number.isFinite(v) ? (v > m ? m : v < -m ? -m : v) : 0);
-    this.cmd.left = clamp(cmd.left);
-    this.cmd.right = clamp(cmd.right);
+    this.cmd.left = clampWheelSpeed(cmd.left, this.robot.maxWheelSpeed);
+    this.cmd.right = clampWheelSpeed(cmd.right, this.robot.maxWheelSpeed);
   }
 
   /** Advances one physics tick. */

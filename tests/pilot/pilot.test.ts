@@ -1,5 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import type { Planner, PlannerInput, PlannerOutput } from '../../src/core/contracts.js';
+import { BugPlanner, DEFAULT_BUG } from '../../src/planner/bug.js';
 import { GridPlanner } from '../../src/planner/grid.js';
 import { Pilot } from '../../src/pilot/pilot.js';
 import type { SlamEngine, SlamMap } from '../../src/core/contracts.js';
@@ -125,5 +126,49 @@ describe('Pilot closed loop (ground-truth-map SLAM double)', () => {
     expect(robot.pose.x).toBeLessThan(2 - 0.15);
     expect(slam.map.version).toBe(60);
     expect(pilot.outcome).toBeNull();
+  });
+});
+
+describe('Pilot: the wheel acceleration limit, applied once', () => {
+  const open: Wall[] = rect(-20, -20, 20, 20);
+  const biggestChange = (cmds: { left: number; right: number }[]): number => {
+    let m = 0;
+    for (let k = 1; k < cmds.length; k++) m = Math.max(m, Math.abs(cmds[k]!.left - cmds[k - 1]!.left), Math.abs(cmds[k]!.right - cmds[k - 1]!.right));
+    return m;
+  };
+
+  it('ramps a planner that asks for top speed at once: at most maxWheelAccel·dt a scan', async () => {
+    const robot = new FakeRobot(open, { x: 0, y: 0, theta: 0 });
+    const pilot = new Pilot({ robot, slam: new OdometryMapper(), planner: new Reckless(), goal: { x: 15, y: 0 } });
+    const frames = [];
+    for (let k = 0; k < 8; k++) frames.push(await pilot.step());
+    const perScan = robot.params.maxWheelAccel * 0.2; // 0.1 m/s per 0.2 s scan
+    expect(robot.commands[0]!.left).toBeCloseTo(perScan, 12); // from standstill
+    expect(biggestChange([{ left: 0, right: 0 }, ...robot.commands])).toBeLessThanOrEqual(perScan + 1e-12);
+    expect(robot.commands[7]).toEqual({ left: 0.3, right: 0.3 }); // top speed after 0.6 s
+    // The frame shows both: what the planner asked for and what was sent.
+    expect(frames[0]!.requested).toEqual({ left: 0.3, right: 0.3 });
+    expect(frames[0]!.command.left).toBeCloseTo(perScan, 12);
+  });
+
+  it('a new goal (planner reset) does not brake: the ramp goes on from the command last sent', async () => {
+    const robot = new FakeRobot(open, { x: 0, y: 0, theta: 0 });
+    const pilot = new Pilot({ robot, slam: new OdometryMapper(), planner: new BugPlanner(), goal: { x: 15, y: 0 } });
+    for (let k = 0; k < 8; k++) await pilot.step();
+    const cruise = robot.commands[7]!;
+    expect(cruise.left).toBeCloseTo(DEFAULT_BUG.speed, 6); // straight at the goal at cruise speed
+    pilot.setGoal({ x: 16, y: 0 }); // further along the same line
+    await pilot.step();
+    expect(robot.commands[8]!.left).toBeCloseTo(cruise.left, 6);
+    expect(robot.commands[8]!.right).toBeCloseTo(cruise.right, 6);
+  });
+
+  it('ramps teleop too, and the safety layer still sees the command that is sent', async () => {
+    const robot = new FakeRobot(open, { x: 0, y: 0, theta: 0 });
+    const pilot = new Pilot({ robot, slam: new OdometryMapper(), mode: 'teleop' });
+    pilot.teleop({ left: -0.3, right: 0.3 });
+    for (let k = 0; k < 5; k++) await pilot.step();
+    expect(biggestChange([{ left: 0, right: 0 }, ...robot.commands])).toBeLessThanOrEqual(0.1 + 1e-12);
+    expect(robot.commands[4]).toEqual({ left: -0.3, right: 0.3 });
   });
 });

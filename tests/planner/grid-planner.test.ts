@@ -5,7 +5,7 @@ import type { Pose2 } from '../../src/core/pose.js';
 import type { OccupancyGrid, Scan } from '../../src/core/types.js';
 import { GridPlanner } from '../../src/planner/grid.js';
 import { purePursuit } from '../../src/planner/pure-pursuit.js';
-import { limitAcceleration, twistToWheels } from '../../src/planner/wheel-limits.js';
+import { limitAcceleration, twistToWheels } from '../../src/core/drive.js';
 import { boxGrid } from './grids.js';
 
 const emptyScan: Scan = { stamp: 0, angleMin: 0, angleIncrement: Math.PI / 180, rangeMin: 0.15, rangeMax: 6, ranges: new Float32Array(360).fill(NaN) };
