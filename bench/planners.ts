@@ -12,7 +12,7 @@ import { appendFileSync, readFileSync } from 'node:fs';
 import { parseArgs } from 'node:util';
 import { getPreset, PRESET_NAMES } from '../src/scene/presets.js';
 import type { Scene } from '../src/scene/types.js';
-import { runMission, type MissionResult } from '../src/pilot/mission.js';
+import { runMission, type MissionResult, type MissionSlamName } from '../src/pilot/mission.js';
 import type { PlannerName } from '../src/planner/index.js';
 import { getScenario, SCENARIO_NAMES } from '../src/scene/scenarios.js';
 
@@ -108,7 +108,7 @@ export async function run(args: string[]): Promise<void> {
   const first = Number(values['first-seed']);
   const maxSeconds = Number(values['max-seconds']);
   const planners = values.planners!.split(',') as PlannerName[];
-  const slams = values.slams!.split(',') as ('seed' | 'grid' | 'oracle')[];
+  const slams = values.slams!.split(',') as MissionSlamName[];
   const wanted = values.scenes?.split(',');
   const scenes = benchScenes().filter((s) => !wanted || wanted.includes(s.name));
   const rows: RunRow[] = [];

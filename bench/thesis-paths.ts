@@ -11,7 +11,7 @@ import { join } from 'node:path';
 import { parseArgs } from 'node:util';
 import { getPreset } from '../src/scene/presets.js';
 import type { Scene } from '../src/scene/types.js';
-import { runMission, type MissionResult } from '../src/pilot/mission.js';
+import { runMission, type MissionResult, type MissionSlamName } from '../src/pilot/mission.js';
 import { renderRun } from './lib/render-png.js';
 
 /** seed-floor with the start in room `from` and the goal in room `to` (room centres from scene.rooms). */
@@ -40,7 +40,7 @@ export async function run(args: string[]): Promise<void> {
   });
   const out = values.out!;
   mkdirSync(out, { recursive: true });
-  const slam = values.slam as 'grid' | 'seed' | 'oracle';
+  const slam = values.slam as MissionSlamName;
   const seed = Number(values.seed);
   const lines: string[] = ['| mission | planner | outcome | path m | shortest m | ratio | sim s | collisions |', '|---|---|---|---|---|---|---|---|'];
   for (const [from, to] of [

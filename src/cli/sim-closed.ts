@@ -16,12 +16,10 @@ import { isPresetName } from '../scene/presets.js';
 import type { Scene } from '../scene/types.js';
 import { createCarmenFileWriter } from '../io/carmen/node.js';
 import type { CarmenRecord } from '../io/carmen/types.js';
-import { runMission, type MissionResult } from '../pilot/mission.js';
+import { MISSION_SLAM_NAMES, runMission, type MissionResult, type MissionSlamName } from '../pilot/mission.js';
 import { PLANNER_NAMES, type PlannerName } from '../planner/index.js';
 import { getScenario, isScenarioName, SCENARIO_NAMES } from '../scene/scenarios.js';
 
-const SLAMS = ['seed', 'grid', 'oracle'] as const;
-type SlamChoice = (typeof SLAMS)[number];
 
 const USAGE = `usage: rumbo sim --scene <file|preset|scenario> [--planner bug|grid] [--slam seed|grid|oracle]
                  [--seed N] [--max-seconds T] [--out result.json] [--log run.clf]
@@ -64,7 +62,7 @@ export async function runClosedLoop(args: string[]): Promise<number> {
   const planner = values.planner!;
   if (!(PLANNER_NAMES as readonly string[]).includes(planner)) throw new CliError(`--planner: expected one of ${PLANNER_NAMES.join(', ')}, got '${planner}'`);
   const slam = values.slam!;
-  if (!(SLAMS as readonly string[]).includes(slam)) throw new CliError(`--slam: expected one of ${SLAMS.join(', ')}, got '${slam}'`);
+  if (!(MISSION_SLAM_NAMES as readonly string[]).includes(slam)) throw new CliError(`--slam: expected one of ${MISSION_SLAM_NAMES.join(', ')}, got '${slam}'`);
   const loaded = loadClosedLoopScene(values.scene);
   let seed = loaded.scene.seed;
   if (values.seed !== undefined) {
@@ -94,7 +92,7 @@ export async function runClosedLoop(args: string[]): Promise<number> {
   process.stderr.write(`rumbo sim: ${loaded.scene.name}, planner ${planner}, slam ${slam}, seed ${seed}, up to ${maxSeconds} s\n`);
   const r = await runMission(loaded.scene, {
     planner: planner as PlannerName,
-    slam: slam as SlamChoice,
+    slam: slam as MissionSlamName,
     seed,
     maxSeconds,
     ...(log ? { log } : {}),

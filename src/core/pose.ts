@@ -70,7 +70,7 @@ export function inverseTransformPoint(p: Pose2, q: Point2): Point2 {
  * Transforms packed points [x0, y0, x1, y1, ...] in place (or into `out`) from the pose's
  * frame to the parent frame. Hot loops use this instead of allocating Point2 per beam.
  */
-export function transformPointsInPlace(p: Pose2, xy: Float64Array | Float32Array, out = xy): typeof out {
+export function transformPointsInPlace<T extends Float64Array | Float32Array>(p: Pose2, xy: T, out: T = xy): T {
   const c = Math.cos(p.theta);
   const s = Math.sin(p.theta);
   for (let i = 0; i + 1 < xy.length; i += 2) {

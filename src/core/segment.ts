@@ -29,8 +29,19 @@ export function closestPointOnSegment(s: Segment, p: Point2): Point2 {
 
 /** Euclidean distance from p to the segment [m]. */
 export function pointSegmentDistance(s: Segment, p: Point2): number {
-  const c = closestPointOnSegment(s, p);
-  return Math.hypot(p.x - c.x, p.y - c.y);
+  return Math.sqrt(pointSegmentDistanceSq(p.x, p.y, s.x1, s.y1, s.x2, s.y2));
+}
+
+/** Squared distance from (px, py) to the segment (x1, y1)–(x2, y2) [m²]; allocation-free for hot loops. */
+export function pointSegmentDistanceSq(px: number, py: number, x1: number, y1: number, x2: number, y2: number): number {
+  const dx = x2 - x1;
+  const dy = y2 - y1;
+  const len2 = dx * dx + dy * dy;
+  let t = len2 > 0 ? ((px - x1) * dx + (py - y1) * dy) / len2 : 0;
+  t = t < 0 ? 0 : t > 1 ? 1 : t;
+  const ex = x1 + t * dx - px;
+  const ey = y1 + t * dy - py;
+  return ex * ex + ey * ey;
 }
 
 /**

@@ -44,15 +44,21 @@ export interface OccupancyGrid {
   data: Int8Array;
 }
 
-/** The end points of every valid beam of a scan, in the robot frame, packed [x0, y0, x1, y1, ...]. */
-export function scanToPoints(scan: Scan): Float64Array {
+/**
+ * The end points of every valid beam of a scan no farther than maxRange [m], in the robot
+ * frame, packed [x0, y0, x1, y1, ...] (transformPointsInPlace takes them to another frame).
+ */
+export function scanToPoints(scan: Scan, maxRange = Infinity): Float64Array {
   let n = 0;
-  for (let i = 0; i < scan.ranges.length; i++) if (Number.isFinite(scan.ranges[i]!)) n++;
+  for (let i = 0; i < scan.ranges.length; i++) {
+    const r = scan.ranges[i]!;
+    if (Number.isFinite(r) && r <= maxRange) n++;
+  }
   const out = new Float64Array(2 * n);
   let k = 0;
   for (let i = 0; i < scan.ranges.length; i++) {
     const r = scan.ranges[i]!;
-    if (!Number.isFinite(r)) continue;
+    if (!Number.isFinite(r) || r > maxRange) continue;
     const a = scan.angleMin + i * scan.angleIncrement;
     out[k++] = r * Math.cos(a);
     out[k++] = r * Math.sin(a);

@@ -11,7 +11,7 @@ import type { Scene } from '../scene/types.js';
 import { absoluteTrajectoryError } from '../eval/ate.js';
 import { createPlanner, type PlannerName } from '../planner/index.js';
 import { SimRobot } from '../sim/sim-robot.js';
-import { createSlam, type SlamName } from '../slam/index.js';
+import { createSlam, SLAM_NAMES, type SlamName } from '../slam/index.js';
 import type { OutcomeKind, PilotFrame } from './frame.js';
 import { Pilot, worldToMap } from './pilot.js';
 import { OracleSlam, type OracleSlamOptions } from './oracle-slam.js';
@@ -19,10 +19,13 @@ import { compose, inverse } from '../core/pose.js';
 import { CarmenRecorder } from './recorder.js';
 import { shortestPath } from './shortest.js';
 
+/** A SLAM by name, or 'oracle' = OracleSlam (true pose, map built from scans): the planner with perfect localisation. */
+export type MissionSlamName = SlamName | 'oracle';
+export const MISSION_SLAM_NAMES: readonly MissionSlamName[] = [...SLAM_NAMES, 'oracle'];
+
 export interface MissionOptions {
   planner: PlannerName | Planner;
-  /** 'oracle' = OracleSlam (true pose, map built from scans): the planner with perfect localisation. */
-  slam: SlamName | 'oracle' | SlamEngine;
+  slam: MissionSlamName | SlamEngine;
   /** Noise seed (default the scene's). */
   seed?: number;
   /** Simulated seconds before `timeout` (default 600: ten minutes). */
@@ -43,7 +46,7 @@ export interface MissionResult {
   seed: number;
   planner: string;
   slam: string;
-  outcome: Exclude<OutcomeKind, 'disconnected'> | 'disconnected';
+  outcome: OutcomeKind;
   reason: string;
   simSeconds: number;
   wallSeconds: number;

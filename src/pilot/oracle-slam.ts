@@ -6,8 +6,8 @@
  * a real robot: it has no truth to read.
  */
 import type { SlamEngine, SlamMap, SlamUpdate } from '../core/contracts.js';
-import type { Pose2 } from '../core/pose.js';
-import type { OccupancyGrid, Odometry, Scan } from '../core/types.js';
+import { transformPointsInPlace, type Pose2 } from '../core/pose.js';
+import { scanToPoints, type OccupancyGrid, type Odometry, type Scan } from '../core/types.js';
 
 export interface OracleSlamOptions {
   /** Map-frame bounds the grid covers [m]. */
@@ -55,12 +55,10 @@ export class OracleSlam implements SlamEngine {
     const res = g.resolution;
     const cx0 = Math.floor((p.x - g.originX) / res);
     const cy0 = Math.floor((p.y - g.originY) / res);
-    for (let i = 0; i < scan.ranges.length; i++) {
-      const r = scan.ranges[i]!;
-      if (!Number.isFinite(r)) continue;
-      const a = p.theta + scan.angleMin + i * scan.angleIncrement;
-      const cx1 = Math.floor((p.x + r * Math.cos(a) - g.originX) / res);
-      const cy1 = Math.floor((p.y + r * Math.sin(a) - g.originY) / res);
+    const hits = transformPointsInPlace(p, scanToPoints(scan));
+    for (let i = 0; i < hits.length; i += 2) {
+      const cx1 = Math.floor((hits[i]! - g.originX) / res);
+      const cy1 = Math.floor((hits[i + 1]! - g.originY) / res);
       // Bresenham: free cells up to the hit, then the hit cell.
       let x = cx0;
       let y = cy0;

@@ -79,9 +79,9 @@ export class Pilot {
   private odom0: Pose2 | null = null;
   private t0: number | null = null;
   /** The command last sent to the robot: the acceleration limit ramps from it. */
-  private lastCmd: DriveCommand = { ...STOP };
+  private lastCmd: DriveCommand = STOP;
   private lastTime: number | null = null;
-  private teleopCmd: DriveCommand = { ...STOP };
+  private teleopCmd: DriveCommand = STOP;
   private result: PilotOutcome | null = null;
   private readonly counts = new MetricsCounter();
   private lastFrame: PilotFrame | null = null;
@@ -120,7 +120,7 @@ export class Pilot {
   setMode(mode: 'auto' | 'teleop'): void {
     if (mode === this.mode) return;
     this.mode = mode;
-    this.teleopCmd = { ...STOP };
+    this.teleopCmd = STOP;
     this.planner?.reset();
     this.stuck?.reset();
     if (mode === 'auto') this.result = null;
@@ -146,7 +146,7 @@ export class Pilot {
 
   private finish(kind: OutcomeKind, reason: string): void {
     if (!this.result) this.result = { kind, reason };
-    this.lastCmd = { ...STOP };
+    this.lastCmd = STOP;
     this.robot.stop();
   }
 
@@ -199,7 +199,7 @@ export class Pilot {
 
   /** The planner's (or the user's) request, then the wheel limits, the safety layer and stuck detection. */
   private decide(s: Seen): Decision {
-    const d: Decision = { requested: { ...STOP }, cmd: { ...STOP }, out: null };
+    const d: Decision = { requested: STOP, cmd: STOP, out: null };
     if (this.result) d.note = `finished: ${this.result.kind}`;
     else if (this.mode === 'teleop') d.requested = this.teleopCmd;
     else if (!this.goal) d.note = 'no goal set';
@@ -214,7 +214,7 @@ export class Pilot {
     }
     if (this.mode === 'auto' && this.stopOnCollision && this.counts.collisions > 0 && !this.result) {
       this.finish('collision', `touched a wall at (${s.truth!.x.toFixed(2)}, ${s.truth!.y.toFixed(2)}) after ${s.time.toFixed(1)} s`);
-      d.requested = { ...STOP };
+      d.requested = STOP;
     }
     if (this.result) return d;
     // Never ask the steppers for more than they can do between two scans. The safety layer
@@ -246,7 +246,7 @@ export class Pilot {
       d.note = `stuck: replanning (${v.count})`;
     } else if (v.kind === 'give-up') {
       this.finish('unreachable', v.why);
-      d.cmd = { ...STOP };
+      d.cmd = STOP;
     }
   }
 

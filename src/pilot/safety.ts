@@ -6,7 +6,7 @@
  * obstacle instead of standing still (a round robot can always turn on the spot).
  */
 import type { RobotParams } from '../core/params.js';
-import type { DriveCommand, Scan } from '../core/types.js';
+import { scanToPoints, type DriveCommand, type Scan } from '../core/types.js';
 import { twistToWheels, wheelsToTwist } from '../core/drive.js';
 
 export interface SafetyOptions {
@@ -41,13 +41,10 @@ export interface SafetyResult {
 export function freeTravel(scan: Scan, radius: number, dir: 1 | -1): number {
   let best = Infinity;
   const r2 = radius * radius;
-  const n = scan.ranges.length;
-  for (let i = 0; i < n; i++) {
-    const d = scan.ranges[i]!;
-    if (!Number.isFinite(d)) continue;
-    const a = scan.angleMin + i * scan.angleIncrement;
-    const px = dir * d * Math.cos(a);
-    const py = d * Math.sin(a);
+  const pts = scanToPoints(scan);
+  for (let i = 0; i < pts.length; i += 2) {
+    const px = dir * pts[i]!;
+    const py = pts[i + 1]!;
     // Only what lies ahead in the direction of travel matters: moving away is always allowed.
     if (px <= 0 || py * py >= r2) continue;
     const t = Math.max(0, px - Math.sqrt(r2 - py * py));

@@ -24,7 +24,7 @@ import { angleDiff, wrapAngle } from '../core/angle.js';
 import { twistToWheels } from '../core/drive.js';
 import type { Planner, PlannerInput, PlannerOutput } from '../core/contracts.js';
 import { DEFAULT_ROBOT, type RobotParams } from '../core/params.js';
-import type { Scan } from '../core/types.js';
+import { scanToPoints, type Scan } from '../core/types.js';
 
 export interface BugOptions {
   robot: RobotParams;
@@ -239,12 +239,10 @@ export function freeAlong(scan: Scan, bearing: number, halfWidth: number): numbe
   let best = Infinity;
   const c = Math.cos(bearing);
   const sn = Math.sin(bearing);
-  for (let i = 0; i < scan.ranges.length; i++) {
-    const r = scan.ranges[i]!;
-    if (!Number.isFinite(r)) continue;
-    const a = scan.angleMin + i * scan.angleIncrement;
-    const px = r * Math.cos(a);
-    const py = r * Math.sin(a);
+  const pts = scanToPoints(scan);
+  for (let i = 0; i < pts.length; i += 2) {
+    const px = pts[i]!;
+    const py = pts[i + 1]!;
     const x = c * px + sn * py;
     const y = -sn * px + c * py;
     if (x > 0 && Math.abs(y) < halfWidth && x < best) best = x;

@@ -12,8 +12,9 @@
 import type { Planner, PlannerInput, PlannerOutput } from '../core/contracts.js';
 import { twistToWheels } from '../core/drive.js';
 import { DEFAULT_ROBOT, type RobotParams } from '../core/params.js';
-import type { Point2, Pose2 } from '../core/pose.js';
-import type { Scan } from '../core/types.js';
+import { transformPointsInPlace, type Point2, type Pose2 } from '../core/pose.js';
+import { pointSegmentDistanceSq } from '../core/segment.js';
+import { scanToPoints, type Scan } from '../core/types.js';
 import { planPath, type PlanQuery } from './plan-path.js';
 import { DEFAULT_PLANNING_GRID, type PlanningGridOptions } from './planning-grid.js';
 import { DEFAULT_PURE_PURSUIT, purePursuit, type PurePursuitOptions } from './pure-pursuit.js';
@@ -204,7 +205,7 @@ export class GridPlanner implements Planner {
     this.planVersion = input.map.version;
     this.planTime = input.time;
     this.replans++;
-    const seen = scanObstacles(input.pose, input.scan, this.options.scanObstacleRange);
+    const seen = transformPointsInPlace(input.pose, scanToPoints(input.scan, this.options.scanObstacleRange));
     let r = planPath(grid, input.pose, input.goal, this.query(false), seen);
     let tight = false;
     if (!r.ok) {
@@ -272,50 +273,19 @@ export class GridPlanner implements Planner {
       left -= l;
       prev = p;
     }
-    const c = Math.cos(pose.theta);
-    const s = Math.sin(pose.theta);
-    const r = scan.ranges;
-    for (let i = 0; i < r.length; i++) {
-      const d = r[i]!;
-      if (!Number.isFinite(d) || d > o.blockedLookahead + rad) continue;
-      const a = scan.angleMin + i * scan.angleIncrement;
-      const lx = d * Math.cos(a);
-      const ly = d * Math.sin(a);
-      const x = pose.x + c * lx - s * ly;
-      const y = pose.y + s * lx + c * ly;
+    const pts = transformPointsInPlace(pose, scanToPoints(scan, o.blockedLookahead + rad));
+    const rad2 = rad * rad;
+    for (let i = 0; i < pts.length; i += 2) {
+      const x = pts[i]!;
+      const y = pts[i + 1]!;
       for (let k = 0; k < segs.length; k += 4) {
-        if (pointSegDist(x, y, segs[k]!, segs[k + 1]!, segs[k + 2]!, segs[k + 3]!) < rad) return true;
+        if (pointSegmentDistanceSq(x, y, segs[k]!, segs[k + 1]!, segs[k + 2]!, segs[k + 3]!) < rad2) return true;
       }
     }
     return false;
   }
 }
 
-function pointSegDist(px: number, py: number, x1: number, y1: number, x2: number, y2: number): number {
-  const dx = x2 - x1;
-  const dy = y2 - y1;
-  const l2 = dx * dx + dy * dy;
-  let t = l2 > 0 ? ((px - x1) * dx + (py - y1) * dy) / l2 : 0;
-  t = t < 0 ? 0 : t > 1 ? 1 : t;
-  return Math.hypot(px - (x1 + t * dx), py - (y1 + t * dy));
-}
-
 function now(): number {
   return typeof performance !== 'undefined' ? performance.now() : Date.now();
-}
-
-/** Returns of `scan` within `range` [m], in the map frame, packed [x0, y0, …]. */
-function scanObstacles(pose: Pose2, scan: Scan, range: number): Float64Array {
-  const c = Math.cos(pose.theta);
-  const s = Math.sin(pose.theta);
-  const out: number[] = [];
-  for (let i = 0; i < scan.ranges.length; i++) {
-    const d = scan.ranges[i]!;
-    if (!Number.isFinite(d) || d > range) continue;
-    const a = scan.angleMin + i * scan.angleIncrement;
-    const lx = d * Math.cos(a);
-    const ly = d * Math.sin(a);
-    out.push(pose.x + c * lx - s * ly, pose.y + s * lx + c * ly);
-  }
-  return Float64Array.from(out);
 }

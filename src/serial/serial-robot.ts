@@ -16,7 +16,7 @@ import type { Robot, RobotGone, RobotSample } from '../core/contracts.js';
 import { arcStepDistances, clampWheelSpeed, stepLength } from '../core/drive.js';
 import type { RobotParams } from '../core/params.js';
 import type { Pose2 } from '../core/pose.js';
-import type { DriveCommand, Odometry, Scan } from '../core/types.js';
+import { STOP, type DriveCommand, type Odometry, type Scan } from '../core/types.js';
 import { encodeFrame, LinkDecoder } from './link/frame.js';
 import { MsgType, type HelloMsg, type LinkMessage } from './link/messages.js';
 import { LinkMonitor, type LinkTelemetry } from './link-monitor.js';
@@ -105,7 +105,7 @@ export class SerialRobot implements Robot {
   private waiters: ((s: RobotSample | RobotGone) => void)[] = [];
   private gone: RobotGone | null = null;
   private timer: unknown = null;
-  private cmd: DriveCommand = { left: 0, right: 0 };
+  private cmd: DriveCommand = STOP;
   private seq = 0;
   private driveSeq = 0;
   private token = 0;
@@ -181,7 +181,7 @@ export class SerialRobot implements Robot {
   }
 
   stop(): void {
-    this.cmd = { left: 0, right: 0 };
+    this.cmd = STOP;
     if (this.gone) return;
     this.send({ type: MsgType.STOP });
     this.sendDrive();

@@ -6,7 +6,7 @@
  */
 import type { Robot, RobotGone, RobotSample } from '../core/contracts.js';
 import type { RobotParams } from '../core/params.js';
-import type { DriveCommand } from '../core/types.js';
+import { STOP, type DriveCommand } from '../core/types.js';
 import type { Scene } from '../scene/types.js';
 import { Simulator, type SimulatorOptions } from './simulator.js';
 
@@ -57,7 +57,7 @@ export class SimRobot implements Robot {
   }
 
   stop(): void {
-    this.sim.setWheels({ left: 0, right: 0 });
+    this.sim.setWheels(STOP);
   }
 
   close(): Promise<void> {

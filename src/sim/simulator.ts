@@ -19,7 +19,7 @@
  * body is blocked (the wheels slip), so the wheel step counts and the odometry keep
  * advancing: like the real robot, which has no encoders.
  */
-import type { DriveCommand, Scan } from '../core/types.js';
+import { STOP, type DriveCommand, type Scan } from '../core/types.js';
 import type { LidarNoise, LidarParams, OdometryNoise, RobotParams } from '../core/params.js';
 import type { Pose2 } from '../core/pose.js';
 import { between, compose } from '../core/pose.js';
@@ -66,8 +66,8 @@ export class Simulator {
   private ticks = 0;
   private readonly body: Pose2;
   private readonly next: Pose2 = { x: 0, y: 0, theta: 0 };
-  private readonly cmd: DriveCommand = { left: 0, right: 0 };
-  private readonly speed: DriveCommand = { left: 0, right: 0 };
+  private readonly cmd: DriveCommand = { ...STOP };
+  private readonly speed: DriveCommand = { ...STOP };
   private readonly wheelDist = { left: 0, right: 0 };
   private readonly odo: OdometryIntegrator;
   /** Exact integration of the wheel motion in the odom frame (what perfect odometry reads). */

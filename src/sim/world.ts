@@ -9,7 +9,7 @@
  */
 import type { Pose2 } from '../core/pose.js';
 import type { LidarParams } from '../core/params.js';
-import type { Segment } from '../core/segment.js';
+import { pointSegmentDistanceSq, type Segment } from '../core/segment.js';
 
 /** Tuning of the spatial index. */
 export interface WorldIndexOptions {
@@ -28,18 +28,6 @@ const GRID_MARGIN = 0.5;
 /** Tolerance when registering walls in cells [m]: a hit exactly on a cell border must find the wall. */
 const REGISTER_EPS = 1e-7;
 
-/** Squared distance from (px, py) to the segment (x1, y1)–(x2, y2). */
-function pointSegDist2(px: number, py: number, x1: number, y1: number, x2: number, y2: number): number {
-  const dx = x2 - x1;
-  const dy = y2 - y1;
-  const len2 = dx * dx + dy * dy;
-  let t = len2 > 0 ? ((px - x1) * dx + (py - y1) * dy) / len2 : 0;
-  t = t < 0 ? 0 : t > 1 ? 1 : t;
-  const ex = x1 + t * dx - px;
-  const ey = y1 + t * dy - py;
-  return ex * ex + ey * ey;
-}
-
 /**
  * Smallest s ≥ 0 at which the moving point o + s·d comes within r of the segment
  * (x1, y1)–(x2, y2), i.e. enters the capsule around it; Infinity if never.
@@ -57,7 +45,7 @@ function capsuleEntry(
   y2: number,
 ): number {
   const r2 = r * r;
-  if (pointSegDist2(ox, oy, x1, y1, x2, y2) < r2) return 0;
+  if (pointSegmentDistanceSq(ox, oy, x1, y1, x2, y2) < r2) return 0;
   let best = Infinity;
   const dd = dx * dx + dy * dy;
   if (dd === 0) return best;
@@ -357,7 +345,7 @@ export class World {
     let found = -1;
     this.forEachWallNear(x - r, y - r, x + r, y + r, (i) => {
       const w = this.walls;
-      if ((found === -1 || i < found) && pointSegDist2(x, y, w[4 * i]!, w[4 * i + 1]!, w[4 * i + 2]!, w[4 * i + 3]!) < r2) found = i;
+      if ((found === -1 || i < found) && pointSegmentDistanceSq(x, y, w[4 * i]!, w[4 * i + 1]!, w[4 * i + 2]!, w[4 * i + 3]!) < r2) found = i;
     });
     return found;
   }
@@ -374,7 +362,7 @@ export class World {
     let index = -1;
     const w = this.walls;
     const test = (i: number): void => {
-      const d2 = pointSegDist2(x, y, w[4 * i]!, w[4 * i + 1]!, w[4 * i + 2]!, w[4 * i + 3]!);
+      const d2 = pointSegmentDistanceSq(x, y, w[4 * i]!, w[4 * i + 1]!, w[4 * i + 2]!, w[4 * i + 3]!);
       if (d2 < best2 || (d2 === best2 && i < index)) {
         best2 = d2;
         index = i;
@@ -450,10 +438,10 @@ export class World {
           const ay = w[4 * i + 1]!;
           const bx = w[4 * i + 2]!;
           const by = w[4 * i + 3]!;
-          const d0 = pointSegDist2(x0, y0, ax, ay, bx, by);
+          const d0 = pointSegmentDistanceSq(x0, y0, ax, ay, bx, by);
           if (d0 < r2) {
             // Already overlapping (numerical contact): only moves that do not go deeper pass.
-            if (pointSegDist2(x1, y1, ax, ay, bx, by) < d0) best = 0;
+            if (pointSegmentDistanceSq(x1, y1, ax, ay, bx, by) < d0) best = 0;
             continue;
           }
           const sHit = capsuleEntry(x0, y0, dx, dy, r, ax, ay, bx, by);

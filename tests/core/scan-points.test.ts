@@ -21,6 +21,9 @@ describe('scanToPoints', () => {
     expect(p[1]).toBeCloseTo(-1, 12);
     expect(p[2]).toBeCloseTo(0, 6); // beam 2 at +90°: the left
     expect(p[3]).toBeCloseTo(2, 6);
+    // Up to a range: the 2 m return is dropped at 1.5 m, kept at exactly 2 m.
+    expect(Array.from(scanToPoints(scan, 1.5))).toEqual(Array.from(p.slice(0, 2)));
+    expect(scanToPoints(scan, 2).length).toBe(4);
   });
 });
 

@@ -4,7 +4,8 @@ import type { Scan } from '../../core/types.js';
 import type { ScanFeatures } from '../features/extract.js';
 import { allocCorrespondences, anisotropicPrior, evaluateObjective, solve3, type Correspondences, type PosePrior } from './objective.js';
 import type { SeedSlamParams } from './params.js';
-import { pointSegDist, type SegmentIndex } from './segment-index.js';
+import { pointSegmentDistanceSq } from '../../core/segment.js';
+import type { SegmentIndex } from './segment-index.js';
 
 /**
  * Pose correction against the line map (thesis 6.4): from the odometry prediction, find the
@@ -67,13 +68,13 @@ export class PoseCorrector {
           tx = pose.x + Math.cos(a) * hit.t;
           ty = pose.y + Math.sin(a) * hit.t;
         } else {
-          let best = gate;
+          let best = gate * gate;
           for (const j of index.near(wx, wy)) {
             const m = index.segment(j);
             if (lineAngleDiff(m.theta, segTheta) > p.gateAngleRad) continue;
-            const d = pointSegDist(wx, wy, m);
-            if (d < best) {
-              best = d;
+            const d2 = pointSegmentDistanceSq(wx, wy, m.x1, m.y1, m.x2, m.y2);
+            if (d2 < best) {
+              best = d2;
               k = j;
             }
           }

@@ -1,3 +1,4 @@
+import { pointSegmentDistanceSq } from '../../core/segment.js';
 import type { MapSegment } from './line-map.js';
 
 /**
@@ -27,13 +28,14 @@ export class SegmentIndex {
     if (this.mark.length < segments.length) this.mark = new Uint32Array(segments.length * 2 + 16);
     const c = this.cellM;
     const reach = this.reachM + c * Math.SQRT1_2;
+    const reach2 = reach * reach;
     for (let k = 0; k < segments.length; k++) {
       const s = segments[k]!;
       const x0 = Math.floor((Math.min(s.x1, s.x2) - this.reachM) / c), x1 = Math.floor((Math.max(s.x1, s.x2) + this.reachM) / c);
       const y0 = Math.floor((Math.min(s.y1, s.y2) - this.reachM) / c), y1 = Math.floor((Math.max(s.y1, s.y2) + this.reachM) / c);
       for (let ix = x0; ix <= x1; ix++) {
         for (let iy = y0; iy <= y1; iy++) {
-          if (pointSegDist((ix + 0.5) * c, (iy + 0.5) * c, s) > reach) continue;
+          if (pointSegmentDistanceSq((ix + 0.5) * c, (iy + 0.5) * c, s.x1, s.y1, s.x2, s.y2) > reach2) continue;
           const key = this.key(ix, iy);
           let list = this.cells.get(key);
           if (!list) this.cells.set(key, (list = []));
@@ -84,14 +86,6 @@ export class SegmentIndex {
 }
 
 const EMPTY: readonly number[] = Object.freeze([]);
-
-export function pointSegDist(px: number, py: number, s: { x1: number; y1: number; x2: number; y2: number }): number {
-  const dx = s.x2 - s.x1, dy = s.y2 - s.y1;
-  const len2 = dx * dx + dy * dy;
-  let t = len2 > 0 ? ((px - s.x1) * dx + (py - s.y1) * dy) / len2 : 0;
-  t = t < 0 ? 0 : t > 1 ? 1 : t;
-  return Math.hypot(px - s.x1 - t * dx, py - s.y1 - t * dy);
-}
 
 function rayHit(ox: number, oy: number, dx: number, dy: number, s: MapSegment): number {
   const sx = s.x2 - s.x1, sy = s.y2 - s.y1;

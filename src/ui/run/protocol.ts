@@ -4,18 +4,18 @@
  * `map` frame (the start pose is its origin, thesis 4.2); truth is in the world frame of the scene.
  */
 import type { Pose2 } from '../../core/pose.js';
-import type { DriveCommand, OccupancyGrid } from '../../core/types.js';
+import type { DriveCommand, OccupancyGrid, Scan } from '../../core/types.js';
 import type { RobotParams } from '../../core/params.js';
+import type { OutcomeKind } from '../../pilot/frame.js';
+import type { PlannerName } from '../../planner/index.js';
 import type { Scene } from '../../scene/types.js';
-
-export type SlamChoice = 'seed' | 'grid';
-export type PlannerChoice = 'bug' | 'grid';
+import type { SlamName } from '../../slam/index.js';
 /** Simulated seconds per wall-clock second; 0 = as fast as possible. */
 export type Speed = number;
 
 export interface RunSettings {
-  slam: SlamChoice;
-  planner: PlannerChoice;
+  slam: SlamName;
+  planner: PlannerName;
 }
 
 export const DEFAULT_RUN_SETTINGS: Readonly<RunSettings> = Object.freeze({ slam: 'grid', planner: 'grid' });
@@ -33,10 +33,9 @@ export type ToWorker =
   | { type: 'replay-open'; name: string; data: ArrayBuffer; settings: RunSettings }
   | { type: 'replay-seek'; index: number };
 
-export type OutcomeKind = 'running' | 'reached' | 'unreachable' | 'collision' | 'timeout' | 'disconnected' | 'stopped';
-
+/** The Pilot's outcome, or `running` while there is none. */
 export interface Outcome {
-  kind: OutcomeKind;
+  kind: OutcomeKind | 'running';
   reason?: string;
 }
 
@@ -50,12 +49,8 @@ export interface FeatureData {
   segments: Float64Array;
 }
 
-export interface ScanData {
-  angleMin: number;
-  angleIncrement: number;
-  rangeMax: number;
-  ranges: Float32Array;
-}
+/** The part of a Scan the page draws. */
+export type ScanData = Pick<Scan, 'angleMin' | 'angleIncrement' | 'rangeMax' | 'ranges'>;
 
 export interface Metrics {
   /** Simulated (or log) time [s]. */
