@@ -81,6 +81,39 @@ export function table(rows: RunRow[]): string {
   return out.join('\n');
 }
 
+/** One mission as a table row (a thrown error is a row too, so a long bench keeps going). */
+async function runOne(s: BenchScene, planner: PlannerName, slam: MissionSlamName, seed: number, maxSeconds: number): Promise<RunRow> {
+  const base = { scene: s.name, planner, slam, seed, reachable: s.reachable };
+  try {
+    const r: MissionResult = await runMission(s.scene, { planner, slam, seed, maxSeconds });
+    return {
+      ...base,
+      outcome: r.outcome,
+      reason: r.reason,
+      collisions: r.collisions,
+      pathLengthM: r.pathLengthM,
+      shortestPathM: r.shortestPathM,
+      simSeconds: r.simSeconds,
+      wallSeconds: r.wallSeconds,
+      ateRmseM: r.ateRmseM,
+      finalGoalDistanceM: r.finalGoalDistanceM,
+    };
+  } catch (e) {
+    return {
+      ...base,
+      outcome: 'error',
+      reason: (e as Error).message,
+      collisions: 0,
+      pathLengthM: NaN,
+      shortestPathM: null,
+      simSeconds: NaN,
+      wallSeconds: NaN,
+      ateRmseM: NaN,
+      finalGoalDistanceM: NaN,
+    };
+  }
+}
+
 export async function run(args: string[]): Promise<void> {
   const { values } = parseArgs({
     args,
@@ -117,43 +150,7 @@ export async function run(args: string[]): Promise<void> {
     for (const planner of planners) {
       for (const slam of slams) {
         for (let seed = first; seed < first + seeds; seed++) {
-          let row: RunRow;
-          try {
-            const r: MissionResult = await runMission(s.scene, { planner, slam, seed, maxSeconds });
-            row = {
-              scene: s.name,
-              planner,
-              slam,
-              seed,
-              reachable: s.reachable,
-              outcome: r.outcome,
-              reason: r.reason,
-              collisions: r.collisions,
-              pathLengthM: r.pathLengthM,
-              shortestPathM: r.shortestPathM,
-              simSeconds: r.simSeconds,
-              wallSeconds: r.wallSeconds,
-              ateRmseM: r.ateRmseM,
-              finalGoalDistanceM: r.finalGoalDistanceM,
-            };
-          } catch (e) {
-            row = {
-              scene: s.name,
-              planner,
-              slam,
-              seed,
-              reachable: s.reachable,
-              outcome: 'error',
-              reason: (e as Error).message,
-              collisions: 0,
-              pathLengthM: NaN,
-              shortestPathM: null,
-              simSeconds: NaN,
-              wallSeconds: NaN,
-              ateRmseM: NaN,
-              finalGoalDistanceM: NaN,
-            };
-          }
+          const row = await runOne(s, planner, slam, seed, maxSeconds);
           rows.push(row);
           if (values.jsonl) appendFileSync(values.jsonl, JSON.stringify(row) + '\n');
           process.stderr.write(

@@ -31,10 +31,8 @@ function best(fn: () => number): number {
   return b;
 }
 
-export async function run(_args: string[]): Promise<void> {
-  const rng = new Rng(1);
-  const ranges = Float32Array.from({ length: 360 }, () => rng.uniform(0.2, 5.5));
-  const turn = encodeRevolution({ stamp: 0, angleMin: 0, angleIncrement: Math.PI / 180, rangeMin: 0.15, rangeMax: 6, ranges }, 300);
+/** XV-11 streaming decoder + revolution assembler on clean bytes and with 10 % garbage. */
+function benchDecoder(turn: Uint8Array, rng: Rng): void {
   const turns = 500;
   const clean = new Uint8Array(turn.length * turns);
   for (let i = 0; i < turns; i++) clean.set(turn, i * turn.length);
@@ -56,7 +54,10 @@ export async function run(_args: string[]): Promise<void> {
   const mbps = (n: number, ms: number): string => ((n / 1e6) / (ms / 1000)).toFixed(1);
   process.stdout.write(`xv11 decode+assemble, clean:     ${mbps(clean.length, cleanMs)} MB/s (${((clean.length / 9900) / (cleanMs / 1000)).toFixed(0)}× the LDS's 9.9 kB/s)\n`);
   process.stdout.write(`xv11 decode+assemble, 10% noise: ${mbps(noisyBytes.length, noisyMs)} MB/s\n`);
+}
 
+/** The link codec on LDS messages of three frames. */
+function benchLinkCodec(turn: Uint8Array): void {
   const frames = turn.subarray(0, 66);
   const n = 20000;
   let wire: Uint8Array = new Uint8Array(0);
@@ -72,8 +73,10 @@ export async function run(_args: string[]): Promise<void> {
     return c;
   });
   process.stdout.write(`link LDS message (3 frames, ${wire.length} B on the wire): encode ${((n / encMs) * 1000).toFixed(0)}/s, decode ${((n / decMs) * 1000).toFixed(0)}/s (the device sends 150/s)\n`);
+}
 
-  // Whole path on a hand-driven clock.
+/** SerialRobot and VirtualDue over memory, the whole byte path, on a hand-driven clock. */
+async function benchSerialRobot(): Promise<void> {
   const scene = getPreset('seed-floor')!;
   let now = 0;
   const timers: { fn: () => void; ms: number; next: number }[] = [];
@@ -117,4 +120,13 @@ export async function run(_args: string[]): Promise<void> {
   );
   process.stdout.write(`wire: device → host ${(bytesToHost / simSeconds / 1000).toFixed(1)} kB/s, host → device ${(bytesToDev / simSeconds / 1000).toFixed(2)} kB/s\n`);
   await robot.close();
+}
+
+export async function run(_args: string[]): Promise<void> {
+  const rng = new Rng(1);
+  const ranges = Float32Array.from({ length: 360 }, () => rng.uniform(0.2, 5.5));
+  const turn = encodeRevolution({ stamp: 0, angleMin: 0, angleIncrement: Math.PI / 180, rangeMin: 0.15, rangeMax: 6, ranges }, 300);
+  benchDecoder(turn, rng);
+  benchLinkCodec(turn);
+  await benchSerialRobot();
 }

@@ -14,8 +14,10 @@ import { CliError } from './errors.js';
 import { loadSceneArg, SceneLoadError } from '../io/scene/load-node.js';
 import { parseJsonText } from '../io/scene/parse.js';
 import { Simulator } from '../sim/simulator.js';
+import { wheelsToTwist } from '../core/drive.js';
 import type { DriveCommand, Scan } from '../core/types.js';
 import type { Pose2 } from '../core/pose.js';
+import type { Scene } from '../scene/types.js';
 import type { CarmenRecord } from '../io/carmen/types.js';
 import { robotStepRecords } from '../io/carmen/robot-records.js';
 import { createCarmenFileWriter, type CarmenFileWriter } from '../io/carmen/node.js';
@@ -74,18 +76,29 @@ export interface OpenLoopResult {
 
 /** The CARMEN records of one LDS revolution: ODOM, ROBOTLASER1, TRUEPOS (same stamp). */
 export function revolutionRecords(sim: Simulator, scan: Scan): CarmenRecord[] {
-  const sp = sim.wheelSpeeds;
+  const twist = wheelsToTwist(sim.wheelSpeeds, sim.robot.wheelBase);
   return robotStepRecords({
     scan,
     odometry: sim.odometryPose,
     truth: sim.truePose,
-    tv: (sp.left + sp.right) / 2,
-    rv: (sp.right - sp.left) / sim.robot.wheelBase,
+    tv: twist.v,
+    rv: twist.w,
     host: 'rumbo-sim',
   });
 }
 
-export async function runOpenLoop(args: string[]): Promise<number> {
+interface OpenLoopArgs {
+  loaded: { scene: Scene; source: string };
+  commands: TimedCommand[];
+  seed: number;
+  maxSeconds: number;
+  motionDistortion: boolean;
+  out?: string;
+  log?: string;
+}
+
+/** The options, checked, with the scene and the commands read: null for --help. */
+function parseOpenLoopArgs(args: string[]): OpenLoopArgs | null {
   const { values } = parseArgs({
     args,
     options: {
@@ -100,10 +113,7 @@ export async function runOpenLoop(args: string[]): Promise<number> {
     },
     strict: true,
   });
-  if (values.help) {
-    process.stdout.write(USAGE + '\n');
-    return 0;
-  }
+  if (values.help) return null;
   if (!values.scene) throw new CliError('--scene <file|preset> is required');
   if (!values.commands) throw new CliError('--commands <file.json> is required');
 
@@ -135,39 +145,61 @@ export async function runOpenLoop(args: string[]): Promise<number> {
     if (!Number.isFinite(m) || m < 0) throw new CliError(`--max-seconds: expected a non-negative number, got '${values['max-seconds']}'`);
     maxSeconds = m;
   }
+  return {
+    loaded,
+    commands,
+    seed,
+    maxSeconds,
+    motionDistortion: values['motion-distortion'] ?? false,
+    ...(values.out ? { out: values.out } : {}),
+    ...(values.log ? { log: values.log } : {}),
+  };
+}
 
-  let log: CarmenFileWriter | null = null;
-  if (values.log) {
-    log = createCarmenFileWriter(values.log);
-  }
-  const sim = new Simulator(loaded.scene, { seed, motionDistortion: values['motion-distortion'] ?? false });
-  const t0 = performance.now();
-  const totalTicks = Math.floor(maxSeconds / sim.dt + 1e-9);
+/** Runs the commands on the simulator for the whole run, logging every revolution; returns the revolutions. */
+async function driveOpenLoop(a: OpenLoopArgs, sim: Simulator, log: CarmenFileWriter | null): Promise<number> {
+  const { commands } = a;
+  const totalTicks = Math.floor(a.maxSeconds / sim.dt + 1e-9);
   const ticksPerRev = 1 / (sim.lidar.rateHz * sim.dt);
   let nextCmd = 0;
   let revs = 0;
   const scanBuf = new Float32Array(sim.lidar.beams);
+  if (log) {
+    await log.write({ type: 'COMMENT', text: `rumbo sim open loop: scene ${a.loaded.source} (${a.loaded.scene.name}), seed ${a.seed}` });
+    await log.write({ type: 'COMMENT', text: 'ODOM = noisy odometry (odom frame = start pose), TRUEPOS = true pose (scene world frame)' });
+    await log.write({ type: 'PARAM', name: 'robot_wheel_base', value: String(sim.robot.wheelBase) });
+    await log.write({ type: 'PARAM', name: 'robot_radius', value: String(sim.robot.bodyRadius) });
+  }
+  for (let tick = 0; tick < totalTicks; tick++) {
+    while (nextCmd < commands.length && commands[nextCmd]!.t <= sim.time + 1e-9) sim.setWheels(commands[nextCmd++]!);
+    sim.step();
+    // An LDS revolution ends on this tick.
+    if (Math.floor(sim.tickCount / ticksPerRev + 1e-9) > revs) {
+      revs++;
+      const scan = sim.scan(scanBuf);
+      if (log) for (const rec of revolutionRecords(sim, scan)) await log.write(rec);
+    }
+  }
+  if (log) await log.close();
+  return revs;
+}
+
+export async function runOpenLoop(args: string[]): Promise<number> {
+  const a = parseOpenLoopArgs(args);
+  if (!a) {
+    process.stdout.write(USAGE + '\n');
+    return 0;
+  }
+  const { loaded, seed } = a;
+  const log = a.log ? createCarmenFileWriter(a.log) : null;
+  const sim = new Simulator(loaded.scene, { seed, motionDistortion: a.motionDistortion });
+  const t0 = performance.now();
+  let revs: number;
   try {
-    if (log) {
-      await log.write({ type: 'COMMENT', text: `rumbo sim open loop: scene ${loaded.source} (${loaded.scene.name}), seed ${seed}` });
-      await log.write({ type: 'COMMENT', text: 'ODOM = noisy odometry (odom frame = start pose), TRUEPOS = true pose (scene world frame)' });
-      await log.write({ type: 'PARAM', name: 'robot_wheel_base', value: String(sim.robot.wheelBase) });
-      await log.write({ type: 'PARAM', name: 'robot_radius', value: String(sim.robot.bodyRadius) });
-    }
-    for (let tick = 0; tick < totalTicks; tick++) {
-      while (nextCmd < commands.length && commands[nextCmd]!.t <= sim.time + 1e-9) sim.setWheels(commands[nextCmd++]!);
-      sim.step();
-      // An LDS revolution ends on this tick.
-      if (Math.floor(sim.tickCount / ticksPerRev + 1e-9) > revs) {
-        revs++;
-        const scan = sim.scan(scanBuf);
-        if (log) for (const rec of revolutionRecords(sim, scan)) await log.write(rec);
-      }
-    }
-    if (log) await log.close();
+    revs = await driveOpenLoop(a, sim, log);
   } catch (e) {
     const err = e as NodeJS.ErrnoException;
-    if (err.code && values.log) throw new CliError(`${values.log}: cannot write the log (${err.code})`);
+    if (err.code && a.log) throw new CliError(`${a.log}: cannot write the log (${err.code})`);
     throw e;
   }
   const wallSeconds = (performance.now() - t0) / 1000;
@@ -187,13 +219,13 @@ export async function runOpenLoop(args: string[]): Promise<number> {
     wheelSteps: sim.wheelSteps,
   };
   const text = JSON.stringify(result, null, 2) + '\n';
-  if (values.out) {
+  if (a.out) {
     try {
-      writeFileSync(values.out, text);
+      writeFileSync(a.out, text);
     } catch (e) {
-      throw new CliError(`${values.out}: cannot write the result (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`);
+      throw new CliError(`${a.out}: cannot write the result (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`);
     }
-    process.stderr.write(`rumbo sim: ${result.outcome}, ${result.simSeconds.toFixed(1)} s simulated, result in ${values.out}\n`);
+    process.stderr.write(`rumbo sim: ${result.outcome}, ${result.simSeconds.toFixed(1)} s simulated, result in ${a.out}\n`);
   } else process.stdout.write(text);
   return 0;
 }

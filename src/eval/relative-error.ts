@@ -31,7 +31,7 @@ export interface RelativeErrorOptions {
   maxDistanceM: number;
 }
 
-/** 100 scans apart and within 2 m: the robot came back to a place it had left (issue 3). */
+/** 100 scans apart and within 2 m: the robot came back to a place it had left. */
 export const DEFAULT_RELATIVE_ERROR: Readonly<RelativeErrorOptions> = Object.freeze({ minIndexGap: 100, maxDistanceM: 2 });
 
 /** Streaming mean and population standard deviation (Welford). */

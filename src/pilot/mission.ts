@@ -132,7 +132,7 @@ export async function runMission(scene: Scene, o: MissionOptions): Promise<Missi
   };
 }
 
-/** The scene's walls' bounding box in the map frame, plus 1 m. */
+/** The scene's walls' bounding box in the map frame, plus 1 m, at the SLAM grid's 5 cm cell. */
 function mapBounds(scene: Scene, mapFromWorld: Pose2): OracleSlamOptions {
   let minX = Infinity;
   let minY = Infinity;

@@ -5,7 +5,7 @@
  * anything in its swept corridor. If it has to stop, it turns away from the nearest
  * obstacle instead of standing still (a round robot can always turn on the spot).
  */
-import type { RobotParams } from '../core/params.js';
+import { DEFAULT_SCAN_PERIOD, type RobotParams } from '../core/params.js';
 import { scanToPoints, type DriveCommand, type Scan } from '../core/types.js';
 import { twistToWheels, wheelsToTwist } from '../core/drive.js';
 
@@ -22,9 +22,16 @@ export const DEFAULT_SAFETY: Readonly<SafetyOptions> = Object.freeze({
   // Smaller than the planner's 5 cm margin, so it only acts when the plan or the map is wrong.
   margin: 0.03,
   // One LDS revolution at 5 Hz.
-  latency: 0.2,
+  latency: DEFAULT_SCAN_PERIOD,
   turnAwayRate: 0.8,
 });
+
+/** Below this forward speed the robot is turning on the spot, which is always safe for a round robot [m/s]. */
+const STANDING = 1e-6;
+/** Slowing to less than this is as good as stopping: turn instead [m/s]. */
+const CRAWL = 0.02;
+/** A planner turning faster than this already knows where to go: keep its turn when stopping [rad/s]. */
+const TURNING = 0.05;
 
 export interface SafetyResult {
   cmd: DriveCommand;
@@ -69,7 +76,7 @@ function nearestBearing(scan: Scan): number | null {
 
 export function applySafety(cmd: DriveCommand, scan: Scan, robot: RobotParams, o: SafetyOptions = DEFAULT_SAFETY): SafetyResult {
   const { v, w } = wheelsToTwist(cmd, robot.wheelBase);
-  if (Math.abs(v) < 1e-6) return { cmd, freeDistance: Infinity };
+  if (Math.abs(v) < STANDING) return { cmd, freeDistance: Infinity };
   const dir: 1 | -1 = v > 0 ? 1 : -1;
   const free = freeTravel(scan, robot.bodyRadius + o.margin, dir);
   // Largest v with v·latency + v²/(2a) ≤ free.
@@ -77,11 +84,11 @@ export function applySafety(cmd: DriveCommand, scan: Scan, robot: RobotParams, o
   const T = o.latency;
   const vMax = free <= 0 ? 0 : -a * T + Math.sqrt(a * a * T * T + 2 * a * free);
   if (Math.abs(v) <= vMax) return { cmd, freeDistance: free };
-  if (vMax > 0.02) {
+  if (vMax > CRAWL) {
     const out = twistToWheels(dir * vMax, w * (vMax / Math.abs(v)), robot);
     return { cmd: out, action: 'slowed', freeDistance: free };
   }
-  if (Math.abs(w) > 0.05) return { cmd: twistToWheels(0, w, robot), action: 'stopped', freeDistance: free };
+  if (Math.abs(w) > TURNING) return { cmd: twistToWheels(0, w, robot), action: 'stopped', freeDistance: free };
   // Nothing to do but turn: away from the nearest thing, the way the planner leaned if it did.
   const b = nearestBearing(scan);
   const sign = b === null ? 1 : b >= 0 ? -1 : 1;

@@ -21,9 +21,10 @@
  * CCW, so "parallel with the obstacle on the right" is bearing −90°).
  */
 import { angleDiff, wrapAngle } from '../core/angle.js';
-import { twistToWheels } from '../core/drive.js';
+import { stoppingSpeed, twistToWheels } from '../core/drive.js';
 import type { Planner, PlannerInput, PlannerOutput } from '../core/contracts.js';
 import { DEFAULT_ROBOT, type RobotParams } from '../core/params.js';
+import type { Pose2 } from '../core/pose.js';
 import { scanToPoints, type Scan } from '../core/types.js';
 
 export interface BugOptions {
@@ -77,6 +78,36 @@ type State =
   | { kind: 'leave-run'; heading: number; side: 1 | -1; fromX: number; fromY: number; leg: 1 | 2 }
   | { kind: 'leave-turn'; heading: number; side: 1 | -1 };
 
+/** Leaves `aim` for `go` within this many turn tolerances of the goal's bearing (go keeps correcting). */
+const AIMED_TOLERANCES = 3;
+/** Past this heading error [rad] going straight makes no headway: aim again. */
+const REAIM_ERROR = Math.PI / 4;
+/** Turn rate per radian of heading error on the spot [1/s], up to turnRate. */
+const TURN_GAIN = 2;
+/** Added to a turn on the spot [rad/s] so it ends at its tolerance instead of creeping towards it. */
+const MIN_TURN_RATE = 0.1;
+/** Turn rate per radian of heading error while driving [1/s]. */
+const HEADING_GAIN = 1.5;
+/** Share of the stopping speed kept towards the goal: it stops short rather than overshoot. */
+const APPROACH_SHARE = 0.8;
+
+/** What a state sees in one step. */
+interface Situation {
+  pose: Pose2;
+  scan: Scan;
+  goalHeading: number;
+  dGoal: number;
+  /** An obstacle ahead closer than minFrontDistance (and than the goal). */
+  blocked: boolean;
+}
+
+/** The twist a state asks for, and its note. */
+interface Motion {
+  v: number;
+  w: number;
+  note: string;
+}
+
 export class BugPlanner implements Planner {
   readonly name = 'bug';
   readonly options: BugOptions;
@@ -108,96 +139,95 @@ export class BugPlanner implements Planner {
     const front = frontDistance(scan, o.robot.bodyRadius + o.frontCorridorMargin);
     // The goal itself is closer than the obstacle ahead: no avoidance needed.
     const blocked = front < o.minFrontDistance && front < dGoal;
+    if (this.state.kind === 'aim' && Math.abs(angleDiff(goalHeading, pose.theta)) <= o.turnTolerance * AIMED_TOLERANCES) this.setState({ kind: 'go' });
+    const m = this.act({ pose, scan, goalHeading, dGoal, blocked });
+    return { kind: 'drive', cmd: twistToWheels(m.v, m.w, o.robot), note: `bug: ${this.state.kind}: ${m.note}` };
+  }
 
-    let v = 0;
-    let w = 0;
-    let note = '';
-    if (this.state.kind === 'aim' && Math.abs(angleDiff(goalHeading, pose.theta)) <= o.turnTolerance * 3) this.setState({ kind: 'go' });
+  /** What the current state does this step (it may move on to the next state). */
+  private act(c: Situation): Motion {
     const s = this.state;
     switch (s.kind) {
-      case 'aim': {
-        const err = angleDiff(goalHeading, pose.theta);
-        w = Math.sign(err) * Math.min(o.turnRate, 2 * Math.abs(err));
-        note = 'aiming at the goal';
-        break;
-      }
-      case 'go': {
-        if (blocked) {
-          this.startTurn(scan, pose.theta, goalHeading);
-          note = 'obstacle ahead: turning parallel';
-          break;
-        }
-        const err = angleDiff(goalHeading, pose.theta);
-        if (Math.abs(err) > Math.PI / 4) {
-          this.setState({ kind: 'aim' });
-          break;
-        }
-        v = Math.min(o.speed, 0.8 * Math.sqrt(2 * o.robot.maxWheelAccel * dGoal));
-        w = 1.5 * err;
-        note = `straight line to the goal (${dGoal.toFixed(2)} m)`;
-        break;
-      }
-      case 'turn': {
-        const err = angleDiff(s.heading, pose.theta);
-        if (Math.abs(err) > o.turnTolerance) {
-          w = Math.sign(err) * Math.min(o.turnRate, 2 * Math.abs(err) + 0.1);
-          note = 'turning parallel to the obstacle';
-          break;
-        }
-        this.setState({ kind: 'follow', heading: s.heading, side: s.side });
-        note = 'following the obstacle';
-        break;
-      }
-      case 'follow': {
-        if (blocked) {
-          this.startTurn(scan, pose.theta, goalHeading);
-          note = 'blocked while following: turning again';
-          break;
-        }
-        const side = sideDistance(scan, s.side, o.sideSector);
-        if (side > o.sideThreshold) {
-          this.setState({ kind: 'leave-run', heading: s.heading, side: s.side, fromX: pose.x, fromY: pose.y, leg: 1 });
-          note = 'side clear: safety run';
-        } else {
-          note = `following (side ${side.toFixed(2)} m)`;
-        }
-        v = o.speed;
-        w = 1.5 * angleDiff(s.heading, pose.theta);
-        break;
-      }
-      case 'leave-run': {
-        if (blocked) {
-          this.startTurn(scan, pose.theta, goalHeading);
-          note = 'blocked while leaving: turning parallel';
-          break;
-        }
-        const run = Math.hypot(pose.x - s.fromX, pose.y - s.fromY);
-        if (run >= o.safetyRun) {
-          if (s.leg === 1) {
-            // 90° opposite to the last turn: towards the side the obstacle was on.
-            this.setState({ kind: 'leave-turn', heading: wrapAngle(s.heading + s.side * (Math.PI / 2)), side: s.side });
-          } else {
-            this.setState({ kind: 'aim' });
-          }
-          break;
-        }
-        v = o.speed;
-        w = 1.5 * angleDiff(s.heading, pose.theta);
-        note = `safety run ${s.leg}/2`;
-        break;
-      }
-      case 'leave-turn': {
-        const err = angleDiff(s.heading, pose.theta);
-        if (Math.abs(err) > o.turnTolerance) {
-          w = Math.sign(err) * Math.min(o.turnRate, 2 * Math.abs(err) + 0.1);
-          note = 'turning 90° around the obstacle';
-          break;
-        }
-        this.setState({ kind: 'leave-run', heading: s.heading, side: s.side, fromX: pose.x, fromY: pose.y, leg: 2 });
-        break;
-      }
+      case 'aim':
+        return { v: 0, w: this.turnRate(angleDiff(c.goalHeading, c.pose.theta), 0), note: 'aiming at the goal' };
+      case 'go':
+        return this.go(c);
+      case 'turn':
+      case 'leave-turn':
+        return this.turn(c, s);
+      case 'follow':
+        return this.follow(c, s);
+      case 'leave-run':
+        return this.leaveRun(c, s);
     }
-    return { kind: 'drive', cmd: twistToWheels(v, w, o.robot), note: `bug: ${this.state.kind}: ${note}` };
+  }
+
+  /** On the spot towards a heading error err [rad], fast far off, slower near, never below `floor` [rad/s]. */
+  private turnRate(err: number, floor: number): number {
+    return Math.sign(err) * Math.min(this.options.turnRate, TURN_GAIN * Math.abs(err) + floor);
+  }
+
+  /** Step 1: along the straight line to the goal, re-aiming as it goes. */
+  private go(c: Situation): Motion {
+    const o = this.options;
+    if (c.blocked) {
+      this.startTurn(c.scan, c.pose.theta, c.goalHeading);
+      return { v: 0, w: 0, note: 'obstacle ahead: turning parallel' };
+    }
+    const err = angleDiff(c.goalHeading, c.pose.theta);
+    if (Math.abs(err) > REAIM_ERROR) {
+      this.setState({ kind: 'aim' });
+      return { v: 0, w: 0, note: '' };
+    }
+    const v = Math.min(o.speed, APPROACH_SHARE * stoppingSpeed(c.dGoal, o.robot));
+    return { v, w: HEADING_GAIN * err, note: `straight line to the goal (${c.dGoal.toFixed(2)} m)` };
+  }
+
+  /** Steps 2 and 4: turn on the spot to the state's heading, then follow (or run on). */
+  private turn(c: Situation, s: Extract<State, { kind: 'turn' | 'leave-turn' }>): Motion {
+    const err = angleDiff(s.heading, c.pose.theta);
+    if (Math.abs(err) > this.options.turnTolerance) {
+      return { v: 0, w: this.turnRate(err, MIN_TURN_RATE), note: s.kind === 'turn' ? 'turning parallel to the obstacle' : 'turning 90° around the obstacle' };
+    }
+    if (s.kind === 'turn') {
+      this.setState({ kind: 'follow', heading: s.heading, side: s.side });
+      return { v: 0, w: 0, note: 'following the obstacle' };
+    }
+    this.setState({ kind: 'leave-run', heading: s.heading, side: s.side, fromX: c.pose.x, fromY: c.pose.y, leg: 2 });
+    return { v: 0, w: 0, note: '' };
+  }
+
+  /** Step 3: straight on along the obstacle until its side opens. */
+  private follow(c: Situation, s: Extract<State, { kind: 'follow' }>): Motion {
+    const o = this.options;
+    if (c.blocked) {
+      this.startTurn(c.scan, c.pose.theta, c.goalHeading);
+      return { v: 0, w: 0, note: 'blocked while following: turning again' };
+    }
+    const side = sideDistance(c.scan, s.side, o.sideSector);
+    let note = `following (side ${side.toFixed(2)} m)`;
+    if (side > o.sideThreshold) {
+      this.setState({ kind: 'leave-run', heading: s.heading, side: s.side, fromX: c.pose.x, fromY: c.pose.y, leg: 1 });
+      note = 'side clear: safety run';
+    }
+    return { v: o.speed, w: HEADING_GAIN * angleDiff(s.heading, c.pose.theta), note };
+  }
+
+  /** Step 4: the safety runs before and after the 90° turn round the obstacle's end. */
+  private leaveRun(c: Situation, s: Extract<State, { kind: 'leave-run' }>): Motion {
+    const o = this.options;
+    if (c.blocked) {
+      this.startTurn(c.scan, c.pose.theta, c.goalHeading);
+      return { v: 0, w: 0, note: 'blocked while leaving: turning parallel' };
+    }
+    const run = Math.hypot(c.pose.x - s.fromX, c.pose.y - s.fromY);
+    if (run >= o.safetyRun) {
+      // 90° opposite to the last turn: towards the side the obstacle was on.
+      if (s.leg === 1) this.setState({ kind: 'leave-turn', heading: wrapAngle(s.heading + s.side * (Math.PI / 2)), side: s.side });
+      else this.setState({ kind: 'aim' });
+      return { v: 0, w: 0, note: '' };
+    }
+    return { v: o.speed, w: HEADING_GAIN * angleDiff(s.heading, c.pose.theta), note: `safety run ${s.leg}/2` };
   }
 
   /**

@@ -70,28 +70,47 @@ export const DEFAULT_GRID_PLANNER: Readonly<GridPlannerOptions> = Object.freeze(
   margin: 0.05,
   // Paths keep 0.25 m more off walls where there is room: clear of pure pursuit's corner cutting.
   costBand: 0.25,
+  // A cell at the edge of the blocked zone costs 2.5× a free one: paths bend away from walls, not round the block.
   proximityWeight: 1.5,
   // Unknown space costs 30 % more: explore when it saves distance, not otherwise.
   unknownPenalty: 0.3,
   grid: DEFAULT_PLANNING_GRID,
   follower: DEFAULT_PURE_PURSUIT,
+  // One planning cell (10 cm): plans do not end any closer than that.
   goalTolerance: 0.1,
   // One replan per second: the map changes every scan, the route rarely does.
   replanPeriod: 1,
   // A grid render of a few ms costs nothing; a 100 ms one (a long mission's map) every 4 s.
   gridBudgetMsPerS: 25,
   maxReplanPeriod: 4,
+  // Pure pursuit's lookahead (0.35 m): farther off than that, following no longer brings it back.
   maxCrossTrack: 0.35,
+  // Four seconds at top speed (20 scans): room for a replan to take effect before the robot gets there.
   blockedLookahead: 1.2,
   // Three seconds of map updates (15 scans at 5 Hz) while turning on the spot to look.
   unreachableConfirm: 3,
   // Shorter than the Pilot's 10 s stuck window, so waiting at a blocked goal ends with this reason.
   goalBlockedConfirm: 8,
+  // Twice the robot's diameter: near enough to see the goal's surroundings at full resolution.
   goalApproachRadius: 0.6,
+  // 0.08 m/s at the wheels: a revolution in 8 s, slow enough for the LDS to see where it turns.
   searchTurnRate: 0.8,
   // Near enough that a few centimetres of heading error misplace a return by less than a cell.
   scanObstacleRange: 3,
 });
+
+/** After a failed plan, plan again at most this often [s] (a pass costs a grid fetch and an A*; the map needs a few scans to change). */
+const RETRY_PERIOD = 0.6;
+/** A blocked path or a stray from it replans at most this often [s] (two scans): one noisy scan must not thrash the plan. */
+const MIN_REPLAN_GAP = 0.4;
+/** The tight retry keeps this share of the margin: a doorway narrowed by map noise, still clear of the half-cell slop. */
+const TIGHT_MARGIN_SHARE = 0.2;
+/** Paths aim to keep the blocked radius plus this share of the cost band from walls where there is room. */
+const PREFERRED_BAND_SHARE = 0.6;
+/** A scan return within the body radius plus this share of the margin of the path ahead blocks it. */
+const BLOCKING_MARGIN_SHARE = 0.5;
+/** The robot counts as next to a blocked goal within goalApproachRadius plus this [m] (pure pursuit stops short). */
+const NEAR_GOAL_SLACK = 0.2;
 
 export class GridPlanner implements Planner {
   readonly name = 'grid';
@@ -102,7 +121,7 @@ export class GridPlanner implements Planner {
   private planTime = -Infinity;
   private noPathSince: number | null = null;
   private noPathReason = '';
-  private noPathConfirm = 3;
+  private noPathConfirm: number;
   /** The current path ends near, not at, a goal the map shows blocked. */
   private approaching = false;
   private lastGoalReason = '';
@@ -115,6 +134,7 @@ export class GridPlanner implements Planner {
 
   constructor(options: Partial<GridPlannerOptions> = {}) {
     this.options = { ...DEFAULT_GRID_PLANNER, ...options };
+    this.noPathConfirm = this.options.unreachableConfirm;
   }
 
   reset(): void {
@@ -134,7 +154,7 @@ export class GridPlanner implements Planner {
 
   query(tight = false): PlanQuery {
     const o = this.options;
-    const blocked = o.robot.bodyRadius + (tight ? o.margin * 0.2 : o.margin);
+    const blocked = o.robot.bodyRadius + (tight ? o.margin * TIGHT_MARGIN_SHARE : o.margin);
     return {
       inflation: {
         blockedRadius: blocked,
@@ -143,7 +163,7 @@ export class GridPlanner implements Planner {
         unknownPenalty: o.unknownPenalty,
       },
       grid: o.grid,
-      preferredClearance: blocked + o.costBand * 0.6,
+      preferredClearance: blocked + o.costBand * PREFERRED_BAND_SHARE,
       goalSlack: o.goalTolerance + o.grid.resolution,
     };
   }
@@ -155,12 +175,12 @@ export class GridPlanner implements Planner {
     if (dGoal <= o.goalTolerance) return { kind: 'done' };
 
     let why = '';
-    if (!this.path) why = this.replans === 0 ? 'first plan' : time - this.planTime >= 0.6 ? 'retry' : '';
+    if (!this.path) why = this.replans === 0 ? 'first plan' : time - this.planTime >= RETRY_PERIOD ? 'retry' : '';
     else if (this.planVersion !== input.map.version && time - this.planTime >= this.replanPeriod()) why = 'map changed';
-    else if (time - this.planTime >= 0.4 && this.pathBlocked(pose, input.scan)) why = 'path blocked';
+    else if (time - this.planTime >= MIN_REPLAN_GAP && this.pathBlocked(pose, input.scan)) why = 'path blocked';
     if (!why && this.path) {
       const pp = purePursuit(pose, this.path, this.segment, o.robot, o.follower);
-      if (pp.crossTrack > o.maxCrossTrack && time - this.planTime >= 0.4) why = 'off the path';
+      if (pp.crossTrack > o.maxCrossTrack && time - this.planTime >= MIN_REPLAN_GAP) why = 'off the path';
     }
     if (why) this.plan(input, why);
 
@@ -221,7 +241,7 @@ export class GridPlanner implements Planner {
     // The wait for a blocked goal to clear only counts once the robot is next to it: from
     // afar the map near the goal is coarse, and it often sharpens as the robot comes closer.
     const o = this.options;
-    const nearGoal = Math.hypot(input.goal.x - input.pose.x, input.goal.y - input.pose.y) <= o.goalApproachRadius + 0.2;
+    const nearGoal = Math.hypot(input.goal.x - input.pose.x, input.goal.y - input.pose.y) <= o.goalApproachRadius + NEAR_GOAL_SLACK;
     if (!r.ok && r.code === 'goal-blocked') {
       this.lastGoalReason = r.reason;
       const near = planPath(grid, input.pose, input.goal, { ...this.query(false), goalSlack: o.goalApproachRadius }, seen);
@@ -260,7 +280,7 @@ export class GridPlanner implements Planner {
     const path = this.path;
     if (!path || path.length < 2) return false;
     const o = this.options;
-    const rad = o.robot.bodyRadius + o.margin * 0.5;
+    const rad = o.robot.bodyRadius + o.margin * BLOCKING_MARGIN_SHARE;
     // The stretch of path ahead, as segments.
     const segs: number[] = [];
     let left = o.blockedLookahead;

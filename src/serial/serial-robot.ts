@@ -51,7 +51,7 @@ export interface SerialRobotOptions {
 
 export const DEFAULT_SERIAL_ROBOT: Readonly<Omit<SerialRobotOptions, 'scheduler'>> = Object.freeze({
   lidar: {},
-  // 50 ms: DRIVE at 10 Hz (the minimum) and a HEARTBEAT in between.
+  // 50 ms: DRIVE at 10 Hz (the link protocol's host rate, docs/link-protocol.md) and a HEARTBEAT in between.
   linkPeriodMs: 50,
   // Ten STATUS periods: a healthy device sends something every 20 ms (ODOM).
   silenceMs: 2000,

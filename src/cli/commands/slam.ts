@@ -1,5 +1,6 @@
 import { existsSync, writeFileSync } from 'node:fs';
 import { parseArgs } from 'node:util';
+import type { SlamEngine } from '../../core/contracts.js';
 import type { Pose2 } from '../../core/pose.js';
 import { CliError } from '../errors.js';
 import { CarmenParseError } from '../../io/carmen/parse.js';
@@ -21,7 +22,18 @@ The laser poses in the log are the odometry; TRUEPOS lines are never read.
 --params     JSON object of engine parameters, e.g. '{"maxIterations":10}'
 Progress goes to stderr.`;
 
-export async function run(args: string[]): Promise<number> {
+interface SlamArgs {
+  log: string;
+  engine: SlamName;
+  maxRange: number;
+  params: Record<string, unknown>;
+  out?: string;
+  map?: string;
+  quiet: boolean;
+}
+
+/** The options, checked: null for --help. */
+function parseSlamArgs(args: string[]): SlamArgs | null {
   const { values } = parseArgs({
     args,
     options: {
@@ -36,14 +48,11 @@ export async function run(args: string[]): Promise<number> {
     },
     strict: true,
   });
-  if (values.help) {
-    process.stdout.write(HELP + '\n');
-    return 0;
-  }
+  if (values.help) return null;
   if (!values.log) throw new CliError('--log <file> is required');
   if (!existsSync(values.log)) throw new CliError(`${values.log}: no such file`);
-  const engineName = values.engine as SlamName;
-  if (!SLAM_NAMES.includes(engineName)) throw new CliError(`--engine: expected one of ${SLAM_NAMES.join(', ')}, got '${values.engine}'`);
+  const engine = values.engine as SlamName;
+  if (!SLAM_NAMES.includes(engine)) throw new CliError(`--engine: expected one of ${SLAM_NAMES.join(', ')}, got '${values.engine}'`);
   const maxRange = values['max-range'] === undefined ? DEFAULT_CARMEN_SCAN.maxRange : Number(values['max-range']);
   if (!(maxRange > 0)) throw new CliError(`--max-range: expected a positive number, got '${values['max-range']}'`);
   let params: Record<string, unknown> = {};
@@ -57,54 +66,69 @@ export async function run(args: string[]): Promise<number> {
     }
   }
   if (values.map !== undefined && !/\.ya?ml$/i.test(values.map)) throw new CliError(`--map: expected a .yaml file name, got '${values.map}'`);
+  return { log: values.log, engine, maxRange, params, quiet: values.quiet ?? false, ...(values.out ? { out: values.out } : {}), ...(values.map ? { map: values.map } : {}) };
+}
 
-  let slam;
-  try {
-    slam = createSlam(engineName, params);
-  } catch (e) {
-    throw new CliError(`--engine ${engineName}: ${(e as Error).message}`);
-  }
+/** Every laser record of the log through the engine: one pose per scan, with its stamp. */
+async function slamOverLog(a: SlamArgs, slam: SlamEngine): Promise<{ stamps: number[]; poses: Pose2[]; corrected: number }> {
   const stamps: number[] = [];
   const poses: Pose2[] = [];
   let corrected = 0;
   const t0 = performance.now();
   let lastReport = t0;
   try {
-    for await (const { line, record } of readCarmenFileEntries(values.log)) {
+    for await (const { line, record } of readCarmenFileEntries(a.log)) {
       if (record.type !== 'FLASER' && record.type !== 'ROBOTLASER1') continue;
-      const { scan, odometry } = laserRecordToScan(record, { maxRange });
+      const { scan, odometry } = laserRecordToScan(record, { maxRange: a.maxRange });
       let u;
       try {
         u = slam.update(scan, odometry);
       } catch (e) {
-        throw new CliError(`${values.log}: line ${line}: ${engineName} SLAM failed on this scan: ${(e as Error).message}`);
+        throw new CliError(`${a.log}: line ${line}: ${a.engine} SLAM failed on this scan: ${(e as Error).message}`);
       }
       stamps.push(scan.stamp);
       poses.push({ ...u.pose });
       if (u.info.corrected) corrected++;
       const now = performance.now();
-      if (!values.quiet && now - lastReport > 1000) {
+      if (!a.quiet && now - lastReport > 1000) {
         lastReport = now;
-        process.stderr.write(`slam ${engineName}: ${poses.length} scans, ${((now - t0) / poses.length).toFixed(2)} ms/scan\n`);
+        process.stderr.write(`slam ${a.engine}: ${poses.length} scans, ${((now - t0) / poses.length).toFixed(2)} ms/scan\n`);
       }
     }
   } catch (e) {
-    if (e instanceof CarmenParseError) throw new CliError(`${values.log}: ${e.message}`);
+    if (e instanceof CarmenParseError) throw new CliError(`${a.log}: ${e.message}`);
     throw e;
   }
+  return { stamps, poses, corrected };
+}
+
+export async function run(args: string[]): Promise<number> {
+  const a = parseSlamArgs(args);
+  if (!a) {
+    process.stdout.write(HELP + '\n');
+    return 0;
+  }
+  let slam;
+  try {
+    slam = createSlam(a.engine, a.params);
+  } catch (e) {
+    throw new CliError(`--engine ${a.engine}: ${(e as Error).message}`);
+  }
+  const t0 = performance.now();
+  const { stamps, poses, corrected } = await slamOverLog(a, slam);
   const traj = slam.trajectory();
   const final = traj.length === poses.length ? traj : poses;
   const text = [POSES_TSV_HEADER, ...final.map((p, i) => formatPoseLine(i, stamps[i]!, p))].join('\n') + '\n';
-  if (values.out) writeFileSync(values.out, text);
+  if (a.out) writeFileSync(a.out, text);
   else process.stdout.write(text);
-  if (values.map) {
-    const pgm = writeMapServerFiles(values.map, slam.map.grid());
-    if (!values.quiet) process.stderr.write(`slam ${engineName}: map → ${values.map}, ${pgm}\n`);
+  if (a.map) {
+    const pgm = writeMapServerFiles(a.map, slam.map.grid());
+    if (!a.quiet) process.stderr.write(`slam ${a.engine}: map → ${a.map}, ${pgm}\n`);
   }
   const ms = performance.now() - t0;
-  if (!values.quiet) {
+  if (!a.quiet) {
     process.stderr.write(
-      `slam ${engineName}: ${poses.length} scans in ${(ms / 1000).toFixed(1)} s (${(ms / Math.max(1, poses.length)).toFixed(2)} ms/scan), corrected ${corrected}/${poses.length}${values.out ? ` → ${values.out}` : ''}\n`,
+      `slam ${a.engine}: ${poses.length} scans in ${(ms / 1000).toFixed(1)} s (${(ms / Math.max(1, poses.length)).toFixed(2)} ms/scan), corrected ${corrected}/${poses.length}${a.out ? ` → ${a.out}` : ''}\n`,
     );
   }
   return 0;
