@@ -6,8 +6,7 @@
  * returns the same best pose an exhaustive search at full resolution would.
  */
 import type { Pose2 } from '../../core/pose.js';
-import type { FrozenGrid } from './submap.js';
-import { BYTE_TO_MATCH_PROB } from './submap.js';
+import { BYTE_TO_MATCH_PROB, type FrozenGrid } from './frozen-grid.js';
 
 export const BNB_DEPTH = 7;
 /** Range [m] used to size the angular step (farther points may move more than a cell). */

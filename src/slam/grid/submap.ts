@@ -9,37 +9,10 @@
  * what was seen, which keeps fr079-sized runs well inside the memory budget.
  */
 import type { Pose2 } from '../../core/pose.js';
-import { matchValue, ProbabilityGrid, UNKNOWN_MATCH_PROB } from './probability-grid.js';
+import type { Precomputation } from './branch-and-bound.js';
+import { BYTE_TO_MATCH_PROB, type FrozenGrid } from './frozen-grid.js';
+import { ProbabilityGrid, UNKNOWN_MATCH_PROB } from './probability-grid.js';
 import type { MatchGrid } from './match-grid.js';
-
-export interface FrozenGrid {
-  resolution: number;
-  originX: number;
-  originY: number;
-  width: number;
-  height: number;
-  /** 0 = unknown, else 1 + round(p · 254). */
-  data: Uint8Array;
-}
-
-/** Byte → matching field value (unknown reads like free space). */
-export const BYTE_TO_MATCH_PROB: Float32Array = (() => {
-  const t = new Float32Array(256);
-  t[0] = UNKNOWN_MATCH_PROB;
-  for (let v = 1; v < 256; v++) t[v] = matchValue((v - 1) / 254);
-  return t;
-})();
-
-/** Byte → log-odds for rendering (NaN = unknown). */
-export const BYTE_TO_LOG_ODDS: Float32Array = (() => {
-  const t = new Float32Array(256);
-  t[0] = NaN;
-  for (let v = 1; v < 256; v++) {
-    const p = Math.min(0.999, Math.max(0.001, (v - 1) / 254));
-    t[v] = Math.log(p / (1 - p));
-  }
-  return t;
-})();
 
 export class Submap {
   readonly index: number;
@@ -62,7 +35,7 @@ export class Submap {
   /** Insertion counter, also the per-scan stamp of the grid. */
   insertions = 0;
   /** Cached matcher data (built lazily for loop closure, evicted LRU by the engine). */
-  cache: { precomp: import('./branch-and-bound.js').Precomputation; field: MatchGrid } | null = null;
+  cache: { precomp: Precomputation; field: MatchGrid } | null = null;
 
   constructor(index: number, resolution: number, segment: number) {
     this.index = index;

@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { MapRenderer, renderSubmaps, type PlacedSubmap } from '../../../src/slam/grid/map-render.js';
-import type { FrozenGrid } from '../../../src/slam/grid/submap.js';
+import type { FrozenGrid } from '../../../src/slam/grid/frozen-grid.js';
 import { Rng } from '../../../src/core/rng.js';
 
 /** A random frozen submap: a few metres of cells, some unknown (0), some probabilities. */
