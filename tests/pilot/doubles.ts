@@ -10,6 +10,7 @@ import { DEFAULT_ROBOT, type RobotParams } from '../../src/core/params.js';
 import { between, type Pose2 } from '../../src/core/pose.js';
 import { raySegmentDistance, pointSegmentDistance, segment } from '../../src/core/segment.js';
 import type { DriveCommand, Scan } from '../../src/core/types.js';
+import { box } from '../../src/scene/walls.js';
 
 export type Wall = [number, number, number, number];
 
@@ -98,11 +99,4 @@ export class OdometryMapper extends OracleSlam {
 }
 
 /** Walls of an axis-aligned rectangle [x0, y0]–[x1, y1]. */
-export function rect(x0: number, y0: number, x1: number, y1: number): Wall[] {
-  return [
-    [x0, y0, x1, y0],
-    [x1, y0, x1, y1],
-    [x1, y1, x0, y1],
-    [x0, y1, x0, y0],
-  ];
-}
+export const rect = box;
