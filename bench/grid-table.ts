@@ -1,6 +1,6 @@
 /**
  * `rumbo bench grid-table [--engines seed,grid] [--datasets aces,intel,freiburg-079]`:
- * the issue-4 table. Each shared dataset is corrupted with `rumbo log corrupt --seed 1`
+ * the table of docs/grid-slam.md. Each shared dataset is corrupted with `rumbo log corrupt --seed 1`
  * (defaults), then odometry, SeedSlam and GridSlam are scored with src/eval (Kümmerle-style
  * local and revisit relative errors, ATE). Prints a markdown table; never passes or fails.
  */

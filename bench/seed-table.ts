@@ -1,7 +1,7 @@
 /**
  * `rumbo bench seed-table [--out-dir DIR] [--datasets DIR] [--seed 1] [--tour-seconds 300]`
  *
- * The table of issue 3: odometry vs SeedSlam on the local and revisit relative-motion errors
+ * The table of docs/seed-slam.md: odometry vs SeedSlam on the local and revisit relative-motion errors
  * (Kümmerle et al. 2009) and ATE, for
  *   - a tour of the seed floor in simulation (rooms 2 → corridor → 1 → 3 → 2, driven by a
  *     waypoint follower on the true pose; recorded as a CARMEN log with the simulator's

@@ -3,7 +3,7 @@
  * runs. Starts Vite and the system Chromium (headless, like the e2e tests), opens a scene,
  * plays it at a speed and counts animation frames; when the mission ends it plays it again,
  * so the window is all running time. Prints one row per case; never fails on a figure.
- * Target (issue 6): ≥ 50 fps on seed-floor at 16×.
+ * Target: ≥ 50 fps on seed-floor at 16× (a display's refresh, with the run at its default speed).
  */
 import { existsSync } from 'node:fs';
 import { dirname, resolve } from 'node:path';
@@ -22,7 +22,7 @@ interface Case {
 }
 
 const CASES: Case[] = [
-  { preset: 'seed-floor', speed: '16×', note: 'the issue target' },
+  { preset: 'seed-floor', speed: '16×', note: 'the target' },
   { preset: 'seed-floor', speed: 'max', note: 'as fast as the worker goes' },
   { preset: 'office', speed: '16×', layers: ['LDS rays', 'Clusters', 'Extracted segments'], note: 'every scan layer on' },
 ];

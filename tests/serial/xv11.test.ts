@@ -13,7 +13,7 @@ import {
   type Revolution,
 } from '../../src/serial/xv11/index.js';
 
-/** The checksum as the issue states it, written out independently of the decoder. */
+/** The checksum as the XV-11 protocol defines it, written out independently of the decoder. */
 function checksumByHand(bytes: number[]): number {
   let c = 0;
   for (let i = 0; i < 10; i++) c = (c << 1) + (bytes[2 * i]! + 256 * bytes[2 * i + 1]!);
