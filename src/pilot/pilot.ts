@@ -1,7 +1,7 @@
 /**
  * The Pilot: the closed loop of DESIGN.md, one step per laser revolution (the robot's scan
- * clock is the loop's fixed clock): scan in → SLAM update → planner step → safety layer →
- * wheel command out. No DOM and no Node APIs, so the same code runs in a Web Worker and
+ * clock is the loop's fixed clock): scan in → SLAM update → planner step → acceleration
+ * limit → safety layer → wheel command out. No DOM and no Node APIs, so the same code runs in a Web Worker and
  * in Node; every step returns a plain-data PilotFrame (frame.ts).
  *
  * Frames: the goal is given in the MAP frame (the start pose's frame; for a scene,
