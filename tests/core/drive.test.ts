@@ -83,8 +83,8 @@ describe('differential drive: exact arc integration', () => {
         const coarse = euler(start, vl, vr, dt, 200);
         const fine = euler(start, vl, vr, dt, 20000);
         const err = (p: Pose2): number => Math.hypot(p.x - exact.x, p.y - exact.y);
-        // First order: 100× the steps, about 100× closer (and never farther).
-        expect(err(fine)).toBeLessThanOrEqual(err(coarse) / 50 + 1e-12);
+        // First order: 100× the steps, about 100× closer, down to rounding (20,000 steps of ~1e-16 m each).
+        expect(err(fine)).toBeLessThanOrEqual(err(coarse) / 50 + 1e-9);
         expect(err(fine)).toBeLessThan(1e-4); // < 0.1 mm after up to 0.6 m and 6 rad
         expect(Math.abs(angleDiff(fine.theta, exact.theta))).toBeLessThan(1e-9);
       }),
