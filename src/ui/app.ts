@@ -5,7 +5,7 @@ import { formatSceneError, type Scene } from '../io/scene/types.js';
 import type { RobotUiHost } from './robot/host.js';
 import { SceneDoc, type DocChange } from './editor/scene-doc.js';
 import { EditorTools, TOOLS, type ToolName } from './editor/tools.js';
-import { ViewTransform } from './editor/view-transform.js';
+import { ViewTransform } from './frames/view-transform.js';
 import { createLayerRegistry } from './layers/index.js';
 import type { DrawContext } from './layers/draw-context.js';
 import { CanvasView } from './canvas-view.js';

@@ -1,4 +1,4 @@
-import type { ViewTransform } from './editor/view-transform.js';
+import type { ViewTransform } from './frames/view-transform.js';
 import type { DrawContext } from './layers/draw-context.js';
 import type { LayerRegistry } from './layers/registry.js';
 import { drawOverlay } from './editor/overlay-draw.js';

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { ViewTransform } from '../../src/ui/editor/view-transform.js';
+import { ViewTransform } from '../../src/ui/frames/view-transform.js';
 
 describe('ViewTransform', () => {
   it('maps world to screen with y up and back', () => {

@@ -53,6 +53,15 @@ function transformMoments(m: Moments, p: Pose2): Moments {
   };
 }
 
+/** The same readings: what feature extraction sees of a scan (a missing return, NaN, equals NaN). */
+function sameReadings(a: Scan, b: Scan): boolean {
+  if (a.stamp !== b.stamp || a.angleMin !== b.angleMin || a.angleIncrement !== b.angleIncrement || a.rangeMin !== b.rangeMin) return false;
+  const ra = a.ranges, rb = b.ranges;
+  if (ra.length !== rb.length) return false;
+  for (let i = 0; i < ra.length; i++) if (ra[i] !== rb[i] && !(Number.isNaN(ra[i]) && Number.isNaN(rb[i]))) return false;
+  return true;
+}
+
 /**
  * The thesis's SLAM (ch. 6): line features per scan, a segment map grown by association, and
  * the pose corrected against the map by Newton–Raphson least squares from the odometry
@@ -74,6 +83,8 @@ export class SeedSlam implements SlamEngine {
   private lastKeyframe: Pose2 | null = null;
   private gridCache: { version: number; grid: OccupancyGrid } | null = null;
   private mapVersion = 0;
+  /** The last scan update() saw (its ranges copied: callers may reuse their buffer) and its features. */
+  private lastScan: { scan: Scan; features: ScanFeatures } | null = null;
   readonly map: SlamMap;
 
   constructor(options: Record<string, unknown> = {}) {
@@ -99,6 +110,16 @@ export class SeedSlam implements SlamEngine {
 
   trajectory(): Pose2[] {
     return this.poses.map((p) => ({ ...p }));
+  }
+
+  /**
+   * The features update() extracted from `scan` (the clusters and segments it matched and
+   * mapped), if `scan` is the last one it was given, else null: views draw what the engine
+   * used instead of extracting again.
+   */
+  featuresOf(scan: Scan): ScanFeatures | null {
+    const last = this.lastScan;
+    return last && sameReadings(last.scan, scan) ? last.features : null;
   }
 
   update(scan: Scan, odometry: Odometry): SlamUpdate {
@@ -178,6 +199,7 @@ export class SeedSlam implements SlamEngine {
       mapSegments: this.lineMap.segments.length,
     };
     if (note !== undefined) info.note = note;
+    this.lastScan = { scan: { ...scan, ranges: scan.ranges.slice() }, features };
     return { pose: { ...pose }, map: this.map, info };
   }
 

@@ -1,4 +1,4 @@
-import { type DrawContext, px, setWorldTransform } from '../layers/draw-context.js';
+import { type DrawContext, px, setScreenTransform, setWorldTransform } from '../layers/draw-context.js';
 import { formatMetres } from '../layers/scale-bar.js';
 
 /** Draws the editor's transient shapes: polyline in progress, snap ring, measurement, selection box. */
@@ -39,8 +39,7 @@ export function drawOverlay(dc: DrawContext): void {
       ctx.stroke();
       const d = Math.hypot(b.x - a.x, b.y - a.y);
       const s = dc.view.toScreen((a.x + b.x) / 2, (a.y + b.y) / 2);
-      const dpr = ctx.canvas.width / Math.max(1, dc.view.width);
-      ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+      setScreenTransform(dc);
       ctx.font = 'bold 13px system-ui, sans-serif';
       const text = d >= 1 ? `${d.toFixed(3)} m` : formatMetres(d);
       const w = ctx.measureText(text).width;

@@ -3,7 +3,7 @@ import type { EditorOverlay } from '../layers/draw-context.js';
 import { pickWall, wallsInBox } from './hit-test.js';
 import type { SceneDoc, Wall } from './scene-doc.js';
 import { snapPoint } from './snap.js';
-import type { ViewTransform } from './view-transform.js';
+import type { ViewTransform } from '../frames/view-transform.js';
 
 export type ToolName = 'select' | 'wall' | 'start' | 'goal' | 'measure';
 

@@ -1,6 +1,6 @@
 import type { Point2, Pose2 } from '../../core/pose.js';
 import type { Scene } from '../../io/scene/types.js';
-import type { ViewTransform } from '../editor/view-transform.js';
+import type { ViewTransform } from '../frames/view-transform.js';
 import type { RunState } from '../run/run-state.js';
 import type { Layer } from './registry.js';
 
@@ -35,24 +35,19 @@ export interface DrawContext {
 
 export type Layer2D = Layer<DrawContext>;
 
+/** Device pixels per CSS pixel of the canvas being drawn (its backing store over its layout size). */
+export function canvasDpr(dc: DrawContext): number {
+  return dc.ctx.canvas.width / Math.max(1, dc.view.width);
+}
+
 /** Sets the canvas transform so that drawing in world metres lands right; `frame` is map→world. */
 export function setWorldTransform(dc: DrawContext, frame?: Pose2): void {
-  const { view, ctx } = dc;
-  const dpr = ctx.canvas.width / Math.max(1, view.width);
-  const s = view.scale * dpr;
-  // screen = T_view · T_frame · p, with y flipped.
-  const c = frame ? Math.cos(frame.theta) : 1;
-  const sn = frame ? Math.sin(frame.theta) : 0;
-  const fx = frame?.x ?? 0;
-  const fy = frame?.y ?? 0;
-  const tx = (view.width / 2 - view.ox * view.scale) * dpr;
-  const ty = (view.height / 2 + view.oy * view.scale) * dpr;
-  ctx.setTransform(s * c, -s * sn, -s * sn, -s * c, tx + s * fx, ty - s * fy);
+  dc.ctx.setTransform(...dc.view.canvasMatrix(canvasDpr(dc), frame));
 }
 
 /** Back to CSS-pixel drawing. */
 export function setScreenTransform(dc: DrawContext): void {
-  const dpr = dc.ctx.canvas.width / Math.max(1, dc.view.width);
+  const dpr = canvasDpr(dc);
   dc.ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
 }
 

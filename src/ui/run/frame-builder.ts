@@ -1,7 +1,8 @@
 import { compose, type Pose2 } from '../../core/pose.js';
 import type { SlamEngine } from '../../core/contracts.js';
 import type { Scan } from '../../core/types.js';
-import { extractFeatures } from '../../slam/features/extract.js';
+import { extractFeatures, type ScanFeatures } from '../../slam/features/extract.js';
+import { SeedSlam } from '../../slam/seed/index.js';
 import type { FeatureData, FrameMsg, Metrics, Outcome } from './protocol.js';
 
 /** The grid is re-sent at most this often [ms]: grid() may build an image of the whole map. */
@@ -9,9 +10,18 @@ export const GRID_PERIOD_MS = 400;
 /** The line map at most this often [ms]. */
 export const LINES_PERIOD_MS = 100;
 
-/** Features of one scan for the clusters/segments layers (robot frame, plain arrays). */
-export function featureData(scan: Scan): FeatureData {
-  const f = extractFeatures(scan);
+/**
+ * The features the clusters and segments layers draw for `scan`: the ones the engine computed
+ * for it when it keeps them (SeedSlam), else extracted here with the default parameters
+ * (GridSlam matches the grid and extracts no features, yet the layers show them for any engine;
+ * a replay seek shows an older scan than the engine's last).
+ */
+export function scanFeatures(scan: Scan, slam: SlamEngine | null): ScanFeatures {
+  return (slam instanceof SeedSlam ? slam.featuresOf(scan) : null) ?? extractFeatures(scan);
+}
+
+/** Features as plain arrays for the page (robot frame); the points are copied, so the engine's stay its own. */
+export function featureData(f: ScanFeatures): FeatureData {
   const clusters = new Int32Array(2 * f.clusters.length);
   f.clusters.forEach((c, i) => {
     clusters[2 * i] = c.start;
@@ -19,7 +29,7 @@ export function featureData(scan: Scan): FeatureData {
   });
   const segments = new Float64Array(4 * f.segments.length);
   f.segments.forEach((s, i) => segments.set([s.x1, s.y1, s.x2, s.y2], 4 * i));
-  return { clusters, points: f.points, segments };
+  return { clusters, points: f.points.slice(), segments };
 }
 
 /**
@@ -97,7 +107,6 @@ export class FrameBuilder {
     metrics: Metrics,
     outcome: Outcome,
     force: boolean,
-    withFeatures: boolean,
   ): { msg: FrameMsg; transfer: Transferable[] } {
     const now = performance.now();
     const transfer: Transferable[] = [];
@@ -131,13 +140,11 @@ export class FrameBuilder {
       const ranges = base.scan.ranges.slice();
       transfer.push(ranges.buffer);
       msg.scan = { angleMin: base.scan.angleMin, angleIncrement: base.scan.angleIncrement, rangeMax: base.scan.rangeMax, ranges };
-      if (withFeatures) {
-        try {
-          msg.features = featureData(base.scan);
-          transfer.push(msg.features.points.buffer, msg.features.clusters.buffer, msg.features.segments.buffer);
-        } catch {
-          // Features are a view only; a scan they cannot handle just shows no features.
-        }
+      try {
+        msg.features = featureData(scanFeatures(base.scan, slam));
+        transfer.push(msg.features.points.buffer, msg.features.clusters.buffer, msg.features.segments.buffer);
+      } catch {
+        // Features are a view only; a scan they cannot handle just shows no features.
       }
     }
     if (base.path && base.path.length > 1) {

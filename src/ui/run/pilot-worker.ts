@@ -119,7 +119,6 @@ class RunSession {
       this.metrics(),
       this.outcome(),
       force,
-      true,
     );
     post(msg, transfer);
     if (this.frames.mapError && !this.mapErrorShown) {

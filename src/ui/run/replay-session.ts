@@ -151,7 +151,6 @@ export class ReplaySession {
       metrics,
       { kind: 'running' },
       force,
-      true,
     );
     this.post(msg, transfer);
   }

@@ -152,3 +152,22 @@ describe('odometry composition used by the prediction', () => {
     expect(Math.hypot(u.pose.x - compose({ x: 5, y: 5, theta: 1 }, d).x, u.pose.y - compose({ x: 5, y: 5, theta: 1 }, d).y)).toBeLessThan(0.02);
   });
 });
+
+describe('SeedSlam.featuresOf: the features it used, for views to draw', () => {
+  it('gives the very features update() used for its last scan, and none for any other', () => {
+    const slam = new SeedSlam();
+    const first = castScan(ROOM, { x: 0, y: 0, theta: 0 });
+    slam.update(first, { stamp: 0, pose: { x: 0, y: 0, theta: 0 } });
+    const second = { ...castScan(ROOM, { x: 0.1, y: 0, theta: 0.02 }), stamp: 0.2 };
+    const u = slam.update(second, { stamp: 0.2, pose: { x: 0.1, y: 0, theta: 0.02 } });
+    const used = (u.info as SeedSlamInfo).features;
+    expect(used.segments.length).toBeGreaterThan(3);
+    expect(slam.featuresOf(second)).toBe(used);
+    // A copy of the scan (the Pilot posts copies) is the same scan.
+    expect(slam.featuresOf({ ...second, ranges: second.ranges.slice() })).toBe(used);
+    expect(slam.featuresOf(first)).toBeNull();
+    // A caller that reuses its buffer for the next revolution gets nothing stale.
+    second.ranges[10] = second.ranges[10]! + 0.5;
+    expect(slam.featuresOf(second)).toBeNull();
+  });
+});

@@ -1,8 +1,12 @@
-import type { Point2 } from '../../core/pose.js';
+import type { Point2, Pose2 } from '../../core/pose.js';
+
+/** The six numbers of a 2D canvas matrix, as `setTransform(a, b, c, d, e, f)` takes them. */
+export type CanvasMatrix = [a: number, b: number, c: number, d: number, e: number, f: number];
 
 /**
  * World [m] ↔ canvas [CSS px]. World is REP-103 (x right, y up on screen); the canvas has y
  * down, so y flips here and nowhere else. `ox, oy` is the world point at the canvas centre.
+ * Pure maths (no DOM): the editor, the layers and the e2e helpers all convert through it.
  */
 export class ViewTransform {
   /** Pixels per metre. */
@@ -52,6 +56,22 @@ export class ViewTransform {
     this.scale = Math.min(MAX_SCALE, Math.max(MIN_SCALE, Math.min(sx, sy)));
     this.ox = (minX + maxX) / 2;
     this.oy = (minY + maxY) / 2;
+  }
+
+  /**
+   * The canvas matrix that draws coordinates of `frame` (a pose in the world; the world when
+   * absent) [m] where toScreen puts them, in device pixels (`dpr` per CSS pixel):
+   * screen = T_view · T_frame · p, with y flipped.
+   */
+  canvasMatrix(dpr: number, frame?: Pose2): CanvasMatrix {
+    const s = this.scale * dpr;
+    const c = frame ? Math.cos(frame.theta) : 1;
+    const sn = frame ? Math.sin(frame.theta) : 0;
+    const fx = frame?.x ?? 0;
+    const fy = frame?.y ?? 0;
+    const tx = (this.width / 2 - this.ox * this.scale) * dpr;
+    const ty = (this.height / 2 + this.oy * this.scale) * dpr;
+    return [s * c, -s * sn, -s * sn, -s * c, tx + s * fx, ty - s * fy];
   }
 
   /** The world box visible on the canvas. */
