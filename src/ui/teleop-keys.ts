@@ -15,3 +15,31 @@ export function teleopCommand(held: ReadonlySet<string>, maxWheelSpeed: number):
   const clamp = (x: number): number => Math.max(-maxWheelSpeed, Math.min(maxWheelSpeed, x));
   return { left: clamp(v - w), right: clamp(v + w) };
 }
+
+/**
+ * The driving keys held down, and the command each change asks for. Key repeat (a key already
+ * held) asks for nothing new; letting go of the last one hands control back to the planner.
+ */
+export class HeldKeys {
+  private readonly held = new Set<string>();
+
+  /** A driving key went down: the new command, or undefined when it was already held. */
+  press(key: string, maxWheelSpeed: number): DriveCommand | undefined {
+    if (this.held.has(key)) return undefined;
+    this.held.add(key);
+    return teleopCommand(this.held, maxWheelSpeed);
+  }
+
+  /** A key went up: the command for the keys still held, null to hand back, undefined if it was not held. */
+  release(key: string, maxWheelSpeed: number): DriveCommand | null | undefined {
+    if (!this.held.delete(key)) return undefined;
+    return this.held.size ? teleopCommand(this.held, maxWheelSpeed) : null;
+  }
+
+  /** Every key let go at once (the page lost focus, so no key-up will come): true if any was held. */
+  releaseAll(): boolean {
+    const any = this.held.size > 0;
+    this.held.clear();
+    return any;
+  }
+}

@@ -19,3 +19,21 @@ export function outcomeText(o: Outcome, running: boolean, started: boolean): { k
       return running ? { kind: 'running', text: 'Running' } : started ? { kind: 'idle', text: 'Paused' } : { kind: 'idle', text: 'Ready' };
   }
 }
+
+/** The badge while a log replays: its name, "running" while it plays back. */
+export function replayText(name: string, playing: boolean): { kind: string; text: string } {
+  return { kind: playing ? 'running' : 'idle', text: `Log replay: ${name}` };
+}
+
+/** The badge at the top right of the view. */
+export class OutcomeBadge {
+  constructor(private readonly el: HTMLElement) {}
+
+  show(o: { kind: string; text: string }): void {
+    if (this.el.textContent !== o.text) {
+      this.el.textContent = o.text;
+      this.el.title = o.text;
+    }
+    this.el.dataset.kind = o.kind;
+  }
+}

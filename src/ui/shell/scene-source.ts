@@ -1,0 +1,141 @@
+/**
+ * Where the edited scene comes from and goes to, without the DOM: the link in the address bar,
+ * the autosave, presets, scene files, and the box the view fits. The app passes in what the
+ * browser holds (location.hash, the stored text) and shows the messages these return.
+ */
+import { IDENTITY_POSE } from '../../core/pose.js';
+import type { OccupancyGrid } from '../../core/types.js';
+import { getPreset, parseScene, PRESET_NAMES, serializeScene } from '../../io/scene/index.js';
+import { formatSceneError, type Scene } from '../../io/scene/types.js';
+import { DEFAULT_RUN_SETTINGS, type RunSettings } from '../run/protocol.js';
+import { decodeRun, encodeRun } from '../share/url-codec.js';
+
+/** The scene the app opens with when neither a link nor an autosave gives one. */
+export const DEFAULT_PRESET = 'seed-floor';
+
+/** A bad scene file lists this many of its errors: the first few say what to fix. */
+export const LISTED_SCENE_ERRORS = 4;
+
+/**
+ * A scene (or log box) narrower than this [m] gets this much room on either side when the
+ * view fits it, so a lone start and goal are not zoomed in to the limit.
+ */
+export const FIT_PAD_M = 2;
+
+/** Settings that are not part of the scene file, kept in the link and in storage. */
+export function readSettings(raw: Record<string, unknown> | undefined): RunSettings {
+  const s = { ...DEFAULT_RUN_SETTINGS };
+  if (raw?.slam === 'seed' || raw?.slam === 'grid') s.slam = raw.slam;
+  if (raw?.planner === 'bug' || raw?.planner === 'grid') s.planner = raw.planner;
+  return s;
+}
+
+export interface InitialScene {
+  scene: Scene;
+  settings: RunSettings;
+  /** Why the link was not used, for the user. */
+  problem?: string;
+}
+
+/** The scene to open: a link in the address bar wins over the autosave, the autosave over the default preset. */
+export function initialScene(hash: string, saved: string | null): InitialScene {
+  let problem: string | undefined;
+  const fromHash = decodeRun(hash);
+  if (fromHash.ok === true) {
+    const r = parseScene(fromHash.run.scene);
+    if (r.ok) return { scene: r.scene, settings: readSettings(fromHash.run.settings) };
+    problem = `The link's scene was not loaded: ${r.errors.map(formatSceneError).join('; ')}`;
+  } else if (fromHash.ok === false) {
+    problem = `The link was not loaded: ${fromHash.error}`;
+  }
+  const withProblem = (s: InitialScene): InitialScene => (problem === undefined ? s : { ...s, problem });
+  if (saved) {
+    try {
+      const obj = JSON.parse(saved) as { scene: unknown; settings?: Record<string, unknown> };
+      const r = parseScene(obj.scene);
+      if (r.ok) return withProblem({ scene: r.scene, settings: readSettings(obj.settings) });
+    } catch {
+      // A damaged autosave is dropped: the preset loads instead.
+    }
+  }
+  return withProblem({ scene: getPreset(DEFAULT_PRESET)!, settings: { ...DEFAULT_RUN_SETTINGS } });
+}
+
+/** What the autosave stores: the scene and the settings beside it. */
+export function autosaveText(scene: Scene, settings: RunSettings): string {
+  return JSON.stringify({ scene, settings });
+}
+
+export type SceneFileResult = { ok: true; scene: Scene; message: string } | { ok: false; message: string };
+
+/** A scene file's text (import or drop) read and checked; `source` names it in the message. */
+export function readSceneFile(text: string, source: string): SceneFileResult {
+  const r = parseScene(text);
+  if (!r.ok) {
+    const first = r.errors.slice(0, LISTED_SCENE_ERRORS).map(formatSceneError).join('; ');
+    const more = r.errors.length > LISTED_SCENE_ERRORS ? ` (and ${r.errors.length - LISTED_SCENE_ERRORS} more)` : '';
+    return { ok: false, message: `${source} was not loaded: ${first}${more}` };
+  }
+  return { ok: true, scene: r.scene, message: `Loaded ${r.scene.name} (${r.scene.walls.length} walls) from ${source}` };
+}
+
+/** The preset picker's entries: id and the preset's own name. */
+export function presetChoices(): { id: string; label: string }[] {
+  return PRESET_NAMES.map((id) => ({ id, label: getPreset(id)?.name ?? id }));
+}
+
+export function presetScene(name: string): Scene | undefined {
+  return getPreset(name);
+}
+
+/** A file for the scene: its name made safe for a file name, and the scene JSON. */
+export function sceneFile(scene: Scene): { name: string; text: string } {
+  const base = (scene.name || 'scene').toLowerCase().replace(/[^a-z0-9]+/g, '-').replace(/^-|-$/g, '') || 'scene';
+  return { name: `${base}.json`, text: serializeScene(scene) };
+}
+
+/** The address-bar hash (without '#') that reloads this scene with its seed and settings. */
+export function shareHash(scene: Scene, settings: RunSettings): string {
+  return encodeRun({ scene: JSON.parse(serializeScene(scene)), settings: { ...settings } });
+}
+
+/** An empty world for log replay: the log's own frame is the map frame. */
+export function replayScene(base: Scene): Scene {
+  return { ...base, name: 'log', walls: [], start: { ...IDENTITY_POSE }, goal: { x: 0, y: 0 } };
+}
+
+export interface Box {
+  minX: number;
+  minY: number;
+  maxX: number;
+  maxY: number;
+}
+
+/** The world box the view fits [m]: the scene's walls, start and goal, or a replayed log's whole map. */
+export function fitBox(scene: Scene, logGrid: OccupancyGrid | null): Box {
+  let minX = Math.min(scene.start.x, scene.goal.x);
+  let maxX = Math.max(scene.start.x, scene.goal.x);
+  let minY = Math.min(scene.start.y, scene.goal.y);
+  let maxY = Math.max(scene.start.y, scene.goal.y);
+  for (const w of scene.walls) {
+    minX = Math.min(minX, w[0], w[2]);
+    maxX = Math.max(maxX, w[0], w[2]);
+    minY = Math.min(minY, w[1], w[3]);
+    maxY = Math.max(maxY, w[1], w[3]);
+  }
+  if (logGrid) {
+    minX = logGrid.originX;
+    minY = logGrid.originY;
+    maxX = logGrid.originX + logGrid.width * logGrid.resolution;
+    maxY = logGrid.originY + logGrid.height * logGrid.resolution;
+  }
+  if (maxX - minX < FIT_PAD_M) {
+    minX -= FIT_PAD_M;
+    maxX += FIT_PAD_M;
+  }
+  if (maxY - minY < FIT_PAD_M) {
+    minY -= FIT_PAD_M;
+    maxY += FIT_PAD_M;
+  }
+  return { minX, minY, maxX, maxY };
+}
