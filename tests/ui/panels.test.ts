@@ -3,7 +3,12 @@ import { metricRows } from '../../src/ui/panels/metrics-panel.js';
 import { outcomeText } from '../../src/ui/panels/outcome-badge.js';
 import { formatMetres, scaleBarLength } from '../../src/ui/layers/scale-bar.js';
 import { gridStep } from '../../src/ui/layers/background-grid.js';
-import { teleopCommand } from '../../src/ui/teleop-keys.js';
+import { HeldKeys, teleopCommand } from '../../src/ui/teleop-keys.js';
+import { parseSeed } from '../../src/ui/panels/run-panel.js';
+import { fileKind } from '../../src/ui/panels/files-panel.js';
+import { exporters } from '../../src/ui/share/exporters.js';
+import { RunState } from '../../src/ui/run/run-state.js';
+import { FrameBuilder } from '../../src/ui/run/frame-builder.js';
 import { gridToRgba, rosMapGrey } from '../../src/ui/layers/occupancy-grid.js';
 
 describe('panels and view helpers', () => {
@@ -61,5 +66,57 @@ describe('panels and view helpers', () => {
     // 2×2 grid: row 0 (bottom) = [free, occupied], row 1 (top) = [unknown, free].
     const rgba = gridToRgba({ resolution: 0.05, originX: 0, originY: 0, width: 2, height: 2, data: Int8Array.from([0, 100, -1, 0]) });
     expect([rgba[0], rgba[4], rgba[8], rgba[12]]).toEqual([205, 254, 254, 0]);
+  });
+
+  it('held driving keys: one command per change, none for key repeat, stop when the page loses focus', () => {
+    const keys = new HeldKeys();
+    expect(keys.press('w', 0.3)).toEqual({ left: 0.3, right: 0.3 });
+    expect(keys.press('w', 0.3)).toBeUndefined();
+    const arc = keys.press('a', 0.3)!;
+    expect(arc.right).toBeGreaterThan(arc.left);
+    expect(keys.release('a', 0.3)).toEqual({ left: 0.3, right: 0.3 });
+    expect(keys.release('q', 0.3)).toBeUndefined();
+    expect(keys.release('w', 0.3)).toBeNull();
+    keys.press('ArrowDown', 0.3);
+    expect(keys.releaseAll()).toBe(true);
+    expect(keys.releaseAll()).toBe(false);
+    expect(keys.release('ArrowDown', 0.3)).toBeUndefined();
+  });
+
+  it('a typed seed is a whole number in the RNG\'s range, or a message saying so', () => {
+    expect(parseSeed('42')).toEqual({ ok: true, seed: 42 });
+    expect(parseSeed('4294967295')).toEqual({ ok: true, seed: 4294967295 });
+    for (const bad of ['-1', '1.5', '4294967296', 'abc']) {
+      const r = parseSeed(bad);
+      expect(r.ok, bad).toBe(false);
+      expect(!r.ok && r.message).toBe(`Seed must be a whole number from 0 to 4294967295, not '${bad}'`);
+    }
+  });
+
+  it('a dropped file is a scene by its .json name, else a log', () => {
+    expect(fileKind('room.JSON')).toBe('scene');
+    expect(fileKind('aces.log.gz')).toBe('log');
+    expect(fileKind('intel.clf')).toBe('log');
+  });
+
+  it('the Export menu says why before there is a map or a trajectory, and names its files after', async () => {
+    const run = new RunState();
+    const menu = exporters({ run, viewPng: async () => null });
+    expect(menu.map((x) => x.label)).toEqual(['Export map (YAML + PGM)', 'Export map (PNG)', 'Export view (PNG)', 'Export trajectory (TSV)']);
+    const byId = (id: string) => menu.find((x) => x.id === id)!;
+    expect(await byId('export-map').files()).toBe('No map yet: run the robot or replay a log first');
+    expect(await byId('export-png').files()).toBe('No map yet: run the robot or replay a log first');
+    expect(await byId('export-traj').files()).toBe('No trajectory yet: run the robot or replay a log first');
+    expect(await byId('export-view').files()).toEqual([]);
+    const fb = new FrameBuilder();
+    fb.add(0, { x: 0, y: 0, theta: 0 }, { x: 0, y: 0, theta: 0 }, undefined, undefined);
+    const base = { mode: 'sim' as const, running: false, estPose: { x: 0, y: 0, theta: 0 }, odomPose: { x: 0, y: 0, theta: 0 } };
+    run.apply(fb.build(base, null, { time: 0, scans: 1, collisions: 0, slamMs: 0, slamMeanMs: 0, pathLengthM: 0 }, { kind: 'running' }, true).msg);
+    run.grid = { resolution: 0.05, originX: 0, originY: 0, width: 2, height: 1, data: Int8Array.from([0, 100]) };
+    const map = (await byId('export-map').files()) as { name: string; type: string }[];
+    expect(map.map((f) => [f.name, f.type])).toEqual([['map.yaml', 'text/yaml'], ['map.pgm', 'image/x-portable-graymap']]);
+    const traj = (await byId('export-traj').files()) as { name: string; data: string }[];
+    expect(traj[0]!.name).toBe('trajectory.tsv');
+    expect(traj[0]!.data.split('\n')[1]!.startsWith('0\t')).toBe(true);
   });
 });

@@ -1,5 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { ViewTransform } from '../../src/ui/frames/view-transform.js';
+import { transformPoint } from '../../src/core/pose.js';
 
 describe('ViewTransform', () => {
   it('maps world to screen with y up and back', () => {
@@ -40,5 +41,20 @@ describe('ViewTransform', () => {
     expect(Math.max(a.x, b.x)).toBeLessThanOrEqual(950.1);
     expect(Math.min(a.y, b.y)).toBeGreaterThanOrEqual(49.9);
     expect(Math.max(a.y, b.y)).toBeLessThanOrEqual(450.1);
+  });
+
+  it('draws a frame\'s coordinates where toScreen puts them, in device pixels', () => {
+    const v = new ViewTransform(900, 700, 73, 1.5, -2);
+    for (const dpr of [1, 2, 1.25]) {
+      for (const frame of [undefined, { x: 2, y: -1, theta: 0.7 }, { x: -3, y: 4, theta: -2.9 }]) {
+        const [a, b, c, d, e, f] = v.canvasMatrix(dpr, frame);
+        for (const p of [{ x: 0, y: 0 }, { x: 1.2, y: -0.4 }, { x: -5, y: 3 }]) {
+          const w = frame ? transformPoint(frame, p) : p;
+          const s = v.toScreen(w.x, w.y);
+          expect(a * p.x + c * p.y + e).toBeCloseTo(s.x * dpr, 9);
+          expect(b * p.x + d * p.y + f).toBeCloseTo(s.y * dpr, 9);
+        }
+      }
+    }
   });
 });

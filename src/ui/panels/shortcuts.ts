@@ -1,4 +1,4 @@
-/** Every keyboard shortcut, for the help dialog and the key handler alike. */
+/** Every keyboard shortcut as the help dialog lists it (shell/keymap.ts obeys them; a test keeps the two in step). */
 export const SHORTCUTS: { keys: string[]; what: string }[] = [
   { keys: ['Space'], what: 'Play / pause' },
   { keys: ['.'], what: 'Step one scan' },

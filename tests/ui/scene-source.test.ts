@@ -1,0 +1,77 @@
+import { describe, expect, it } from 'vitest';
+import { getPreset, parseScene } from '../../src/io/scene/index.js';
+import { encodeRun } from '../../src/ui/share/url-codec.js';
+import { autosaveText, fitBox, initialScene, presetChoices, readSceneFile, readSettings, replayScene, sceneFile, shareHash } from '../../src/ui/shell/scene-source.js';
+
+const office = getPreset('office')!;
+const seedFloor = getPreset('seed-floor')!;
+
+describe('where the edited scene comes from', () => {
+  it('a link wins over the autosave, the autosave over the seed floor', () => {
+    const link = `#${shareHash(office, { slam: 'seed', planner: 'bug' })}`;
+    const saved = autosaveText({ ...seedFloor, seed: 77 }, { slam: 'grid', planner: 'bug' });
+    expect(initialScene(link, saved)).toEqual({ scene: office, settings: { slam: 'seed', planner: 'bug' } });
+    expect(initialScene('', saved)).toEqual({ scene: { ...seedFloor, seed: 77 }, settings: { slam: 'grid', planner: 'bug' } });
+    expect(initialScene('', null)).toEqual({ scene: seedFloor, settings: { slam: 'grid', planner: 'grid' } });
+  });
+
+  it('a bad link says why, and the autosave (or the default) loads instead', () => {
+    const damaged = initialScene('#run=eJzLSM3JyVcozy_KSQEAGgQEXQ', null);
+    expect(damaged.problem).toMatch(/^The link was not loaded: /);
+    expect(damaged.scene).toEqual(seedFloor);
+    const badScene = `#${encodeRun({ scene: { ...office, walls: [[0, 0, 1, 'x']] } })}`;
+    const r = initialScene(badScene, autosaveText(office, { slam: 'seed', planner: 'grid' }));
+    expect(r.problem).toMatch(/^The link's scene was not loaded: walls\[0\]/);
+    expect(r.scene).toEqual(office);
+    expect(r.settings.slam).toBe('seed');
+    // A damaged autosave is dropped quietly.
+    expect(initialScene('', '{"scene": [oops')).toEqual({ scene: seedFloor, settings: { slam: 'grid', planner: 'grid' } });
+  });
+
+  it('settings outside the known choices fall back to the defaults', () => {
+    expect(readSettings({ slam: 'magic', planner: 'bug' })).toEqual({ slam: 'grid', planner: 'bug' });
+    expect(readSettings(undefined)).toEqual({ slam: 'grid', planner: 'grid' });
+  });
+
+  it('a scene file loads with a message naming it, or says what is wrong (the first four problems)', () => {
+    const ok = readSceneFile(sceneFile(office).text, 'office.json');
+    expect(ok).toEqual({ ok: true, scene: office, message: `Loaded Office (${office.walls.length} walls) from office.json` });
+    const bad = readSceneFile(JSON.stringify({ walls: [[0, 0, 1, 'x'], [0, 'a', 1, 1], ['b', 0, 1, 1], [0, 0, 'c', 1], [0, 0, 1, 'd'], [0, 0, 1, 'e']] }), 'broken.json');
+    expect(bad.ok).toBe(false);
+    expect(bad.message).toMatch(/^broken\.json was not loaded: walls\[0\]\[3\]/);
+    expect(bad.message).toMatch(/\(and \d+ more\)$/);
+    expect(readSceneFile('{ walls: oops', 'notjson.json').message).toMatch(/^notjson\.json was not loaded: /);
+  });
+
+  it('a scene saves under its own name made safe for a file, and reads back the same', () => {
+    expect(sceneFile({ ...office, name: 'My flat (v2)!' }).name).toBe('my-flat-v2.json');
+    expect(sceneFile({ ...office, name: '¿?' }).name).toBe('scene.json');
+    const back = parseScene(sceneFile(office).text);
+    expect(back.ok && back.scene).toEqual(office);
+  });
+
+  it('the preset picker offers every preset under its own name', () => {
+    const choices = presetChoices();
+    expect(choices.find((c) => c.id === 'seed-floor')).toEqual({ id: 'seed-floor', label: 'Seed floor' });
+    expect(choices.length).toBeGreaterThan(2);
+  });
+});
+
+describe('the box the view fits', () => {
+  it('holds every wall, the start and the goal', () => {
+    const b = fitBox(office, null);
+    for (const w of office.walls) {
+      expect(Math.min(w[0], w[2])).toBeGreaterThanOrEqual(b.minX);
+      expect(Math.max(w[1], w[3])).toBeLessThanOrEqual(b.maxY);
+    }
+    expect(b.minX).toBeLessThanOrEqual(office.start.x);
+  });
+
+  it('gives a near-empty scene room around it, and a replayed log its whole map', () => {
+    const empty = replayScene(office);
+    expect(empty.walls).toEqual([]);
+    expect(fitBox(empty, null)).toEqual({ minX: -2, minY: -2, maxX: 2, maxY: 2 });
+    const grid = { resolution: 0.1, originX: -10, originY: -5, width: 300, height: 200, data: new Int8Array(60000) };
+    expect(fitBox(empty, grid)).toEqual({ minX: -10, minY: -5, maxX: 20, maxY: 15 });
+  });
+});
