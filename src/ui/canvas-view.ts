@@ -3,6 +3,9 @@ import type { DrawContext } from './layers/draw-context.js';
 import type { LayerRegistry } from './layers/registry.js';
 import { drawOverlay } from './editor/overlay-draw.js';
 
+/** The frame rate is counted over this window [ms]: long enough to read steadily. */
+const FPS_WINDOW_MS = 1000;
+
 /**
  * The 2D canvas: sizes its backing store to the element (device pixels), draws the visible
  * layers when something changed, once per animation frame at most, and measures the page's
@@ -54,7 +57,7 @@ export class CanvasView {
   private tick(): void {
     this.frames++;
     const now = performance.now();
-    if (now - this.fpsT0 >= 1000) {
+    if (now - this.fpsT0 >= FPS_WINDOW_MS) {
       this.fps = (this.frames * 1000) / (now - this.fpsT0);
       this.frames = 0;
       this.fpsT0 = now;

@@ -18,6 +18,14 @@ export const TOOLS: { id: ToolName; label: string; key: string; hint: string }[]
 /** Pixels: end points within this snap; a press that moves less than this is a click. */
 export const SNAP_PX = 10;
 export const CLICK_PX = 5;
+/** Two snapped points closer than this [m] are the same corner (rounding aside). */
+const SAME_POINT_M = 1e-9;
+/**
+ * Wheel zoom: the scale changes by exp(−delta × rate). One mouse-wheel line (deltaMode 1) zooms
+ * by about 5 %, as do ~33 px of a touchpad's pixel deltas, so both feel alike.
+ */
+export const ZOOM_PER_LINE = 0.05;
+export const ZOOM_PER_PX = 0.0015;
 
 type Drag =
   | { kind: 'pan'; lastX: number; lastY: number }
@@ -73,7 +81,7 @@ export class EditorTools {
       'wheel',
       (e) => {
         e.preventDefault();
-        const f = Math.exp(-e.deltaY * (e.deltaMode === 1 ? 0.05 : 0.0015));
+        const f = Math.exp(-e.deltaY * (e.deltaMode === 1 ? ZOOM_PER_LINE : ZOOM_PER_PX));
         this.view.zoomAt(e.offsetX, e.offsetY, f);
         this.cb.redraw();
       },
@@ -230,8 +238,9 @@ export class EditorTools {
           const p = d.moved ? s.point : d.from;
           const first = this.overlay.polyline[0]!;
           this.overlay.polyline.push(p);
-          // A click on the first corner closes the room.
-          if (this.overlay.polyline.length >= 4 && Math.hypot(p.x - first.x, p.y - first.y) < 1e-9) this.finishPolyline();
+          // A click on the first corner (snapped onto it) closes the room: three corners and
+          // the first again make the smallest room.
+          if (this.overlay.polyline.length >= 4 && Math.hypot(p.x - first.x, p.y - first.y) < SAME_POINT_M) this.finishPolyline();
         } else {
           this.overlay.polyline = [d.from];
         }

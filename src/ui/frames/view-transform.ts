@@ -48,9 +48,9 @@ export class ViewTransform {
   }
 
   /** Fits a world box into the canvas with a margin [px]. */
-  fit(minX: number, minY: number, maxX: number, maxY: number, marginPx = 40): void {
-    const w = Math.max(maxX - minX, 0.5);
-    const h = Math.max(maxY - minY, 0.5);
+  fit(minX: number, minY: number, maxX: number, maxY: number, marginPx = FIT_MARGIN_PX): void {
+    const w = Math.max(maxX - minX, MIN_FIT_SIZE_M);
+    const h = Math.max(maxY - minY, MIN_FIT_SIZE_M);
     const sx = (this.width - 2 * marginPx) / w;
     const sy = (this.height - 2 * marginPx) / h;
     this.scale = Math.min(MAX_SCALE, Math.max(MIN_SCALE, Math.min(sx, sy)));
@@ -81,6 +81,11 @@ export class ViewTransform {
     return { minX: a.x, minY: a.y, maxX: b.x, maxY: b.y };
   }
 }
+
+/** Room left around a fitted box [px]: the markers and the scale bar stay clear of the walls. */
+export const FIT_MARGIN_PX = 40;
+/** A fitted box is at least this big [m], so a single point does not zoom to the limit. */
+export const MIN_FIT_SIZE_M = 0.5;
 
 /** Zoom limits: 2 px/m shows a 400 m building, 2000 px/m shows millimetres. */
 export const MIN_SCALE = 2;

@@ -1,13 +1,19 @@
 import { COLORS, type DrawContext, type Layer2D, setScreenTransform } from './draw-context.js';
 
-/** Picks a grid step that keeps lines ≥ 12 px apart: 5 cm … 50 m in 1-2-5 steps. */
+/** Grid lines closer than this [px] would grey the view out. */
+export const MIN_GRID_SPACING_PX = 12;
+/** Grid steps [m] in 1-2-5 order, 5 cm to 100 m. */
+const GRID_STEPS_M = [0.05, 0.1, 0.2, 0.5, 1, 2, 5, 10, 20, 50, 100];
+/** Every 5th line is darker, so distances can be counted in fives at a glance. */
+const MAJOR_EVERY = 5;
+
+/** Picks a grid step that keeps lines ≥ MIN_GRID_SPACING_PX apart (the largest step when zoomed far out). */
 export function gridStep(scalePxPerM: number): number {
-  const steps = [0.05, 0.1, 0.2, 0.5, 1, 2, 5, 10, 20, 50];
-  for (const s of steps) if (s * scalePxPerM >= 12) return s;
-  return 100;
+  for (const s of GRID_STEPS_M) if (s * scalePxPerM >= MIN_GRID_SPACING_PX) return s;
+  return GRID_STEPS_M[GRID_STEPS_M.length - 1]!;
 }
 
-/** The metric grid behind everything, with a major line every 5 steps. */
+/** The metric grid behind everything, with a major line every MAJOR_EVERY steps. */
 export const backgroundGridLayer: Layer2D = {
   id: 'grid-lines',
   label: 'Grid',
@@ -21,7 +27,7 @@ export const backgroundGridLayer: Layer2D = {
     for (const major of [false, true]) {
       ctx.beginPath();
       ctx.strokeStyle = major ? COLORS.gridMajor : COLORS.grid;
-      const st = major ? step * 5 : step;
+      const st = major ? step * MAJOR_EVERY : step;
       for (let x = Math.ceil(v.minX / st) * st; x <= v.maxX; x += st) {
         const sx = Math.round(view.toScreen(x, 0).x) + 0.5;
         ctx.moveTo(sx, 0);

@@ -62,6 +62,7 @@ export const occupancyGridLayer: Layer2D = {
     ctx.translate(g.originX, g.originY + g.height * g.resolution);
     ctx.scale(g.resolution, -g.resolution);
     ctx.imageSmoothingEnabled = false;
+    // A little see-through: the background grid and the true walls stay visible under the map.
     ctx.globalAlpha = 0.85;
     ctx.drawImage(img, 0, 0);
     ctx.restore();

@@ -1,5 +1,14 @@
 import type { Track } from '../run/run-state.js';
 
+/** The error axis spans at least this much [m]: centimetre noise does not fill the chart. */
+export const MIN_ERROR_AXIS_M = 0.05;
+/** The smallest chart drawn [CSS px], however the panel is squeezed. */
+const MIN_WIDTH_PX = 50;
+const MIN_HEIGHT_PX = 40;
+/** Room for the axis labels [CSS px]: left of the error axis, under the time axis. */
+const LABEL_LEFT_PX = 34;
+const LABEL_BOTTOM_PX = 14;
+
 /** The pose error [m] over time [s], redrawn only when new points arrived. */
 export class ErrorChart {
   private drawnLength = -1;
@@ -9,8 +18,8 @@ export class ErrorChart {
 
   draw(times: Track, errors: Track): void {
     const dpr = window.devicePixelRatio || 1;
-    const w = Math.max(50, this.canvas.clientWidth);
-    const h = Math.max(40, this.canvas.clientHeight);
+    const w = Math.max(MIN_WIDTH_PX, this.canvas.clientWidth);
+    const h = Math.max(MIN_HEIGHT_PX, this.canvas.clientHeight);
     if (errors.length === this.drawnLength && w === this.drawnWidth) return;
     this.drawnLength = errors.length;
     this.drawnWidth = w;
@@ -25,15 +34,15 @@ export class ErrorChart {
     ctx.font = '10px system-ui, sans-serif';
     ctx.fillStyle = '#6b7280';
     const n = errors.length;
-    let maxE = 0.05;
+    let maxE = MIN_ERROR_AXIS_M;
     for (let i = 0; i < n; i++) {
       const e = errors.data[i]!;
       if (Number.isFinite(e) && e > maxE) maxE = e;
     }
     const t0 = n > 0 ? times.data[0]! : 0;
     const t1 = n > 0 ? Math.max(times.data[n - 1]!, t0 + 1) : 1;
-    const L = 34;
-    const B = h - 14;
+    const L = LABEL_LEFT_PX;
+    const B = h - LABEL_BOTTOM_PX;
     ctx.strokeStyle = '#d9dde3';
     ctx.beginPath();
     ctx.moveTo(L, 4);

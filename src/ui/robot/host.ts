@@ -2,7 +2,7 @@ import type { RobotParams } from '../../core/params.js';
 import type { Scene } from '../../io/scene/types.js';
 
 /**
- * What the app shell offers the robot-link UI (src/ui/robot/, the serial issue). The shell
+ * What the app shell offers the robot-link UI (src/ui/robot/). The shell
  * owns the Pilot worker; the robot UI owns ports, devices and the telemetry panel.
  * Bytes to and from the robot travel over a MessagePort into the Pilot worker, where a
  * SerialRobot (src/serial/) reads and writes them, so the same Pilot drives sim and robot.

@@ -16,6 +16,9 @@ import { TelemetryPanel, type DeviceView } from './telemetry-panel.js';
 
 type LinkState = 'none' | 'connecting' | 'connected' | 'lost';
 
+/** The telemetry panel refreshes four times a second: readable, and cheap next to the link. */
+const TELEMETRY_PERIOD_MS = 250;
+
 const WD_NAME = { [Watchdog.IDLE]: 'idle', [Watchdog.OK]: 'ok', [Watchdog.TRIPPED]: 'tripped' } as const;
 
 export class RobotUi {
@@ -166,7 +169,7 @@ export class RobotUi {
     this.userClosing = false;
     this.render();
     this.panel.show(label);
-    this.timer = setInterval(() => this.tick(), 250);
+    this.timer = setInterval(() => this.tick(), TELEMETRY_PERIOD_MS);
     this.params = this.host.scene().robot;
     this.warnedMismatch = false;
     this.host.useRobot(port2, this.params, label);

@@ -12,6 +12,14 @@ export interface DeviceView {
   wheels: { left: number; right: number };
 }
 
+/**
+ * When a reading is flagged: the XV-11 LDS spins at 300 rpm (5 scans/s) and its revolutions
+ * come out wrong beyond ±10 %; more than 1 % bad link frames or 2 % bad LDS frames (the LDS
+ * checksum fails now and then by itself) means a cable or power problem; a 100 ms round trip is
+ * half a scan period.
+ */
+export const TELEMETRY_LIMITS = Object.freeze({ ldsRpm: 300, ldsRpmTolerance: 30, linkErrorRate: 0.01, ldsErrorRate: 0.02, latencyMs: 100 });
+
 const pct = (x: number): string => `${(100 * x).toFixed(x < 0.01 ? 2 : 1)} %`;
 
 export class TelemetryPanel {
@@ -56,10 +64,11 @@ export class TelemetryPanel {
 
   update(t: LinkTelemetry, link: string, device: DeviceView | null, mismatch: string | null = null): void {
     this.set('Link', link, link !== 'connected');
-    this.set('LDS speed', Number.isFinite(t.rpm) ? `${t.rpm.toFixed(1)} rpm` : '—', Number.isFinite(t.rpm) && Math.abs(t.rpm - 300) > 30);
-    this.set('Link frame errors', `${pct(t.linkErrorRate)} (${t.linkErrors})`, t.linkErrorRate > 0.01);
-    this.set('LDS frame errors', `${pct(t.ldsErrorRate)} (${t.ldsChecksumErrors})`, t.ldsErrorRate > 0.02);
-    this.set('Latency', Number.isFinite(t.latencyMs) ? `${t.latencyMs.toFixed(1)} ms` : '—', t.latencyMs > 100);
+    const L = TELEMETRY_LIMITS;
+    this.set('LDS speed', Number.isFinite(t.rpm) ? `${t.rpm.toFixed(1)} rpm` : '—', Number.isFinite(t.rpm) && Math.abs(t.rpm - L.ldsRpm) > L.ldsRpmTolerance);
+    this.set('Link frame errors', `${pct(t.linkErrorRate)} (${t.linkErrors})`, t.linkErrorRate > L.linkErrorRate);
+    this.set('LDS frame errors', `${pct(t.ldsErrorRate)} (${t.ldsChecksumErrors})`, t.ldsErrorRate > L.ldsErrorRate);
+    this.set('Latency', Number.isFinite(t.latencyMs) ? `${t.latencyMs.toFixed(1)} ms` : '—', t.latencyMs > L.latencyMs);
     this.set('Watchdog', t.watchdog, t.watchdog === 'tripped');
     this.set('Dropped by device', String(t.txDropped), t.txDropped > 0);
     this.set('Stale drives', String(t.staleDrives));

@@ -11,7 +11,7 @@ import type { PilotFrame } from '../../pilot/frame.js';
 import { SimRobot } from '../../sim/sim-robot.js';
 import { makePlanner, makeSlam } from './factories.js';
 import { FrameBuilder, truthToWorld } from './frame-builder.js';
-import type { FromWorker, Metrics, Outcome, RunSettings, ToWorker } from './protocol.js';
+import { DEFAULT_SPEED, type FromWorker, type Metrics, type Outcome, type RunSettings, type ToWorker } from './protocol.js';
 import { ReplaySession } from './replay-session.js';
 import { makeSerialRobot } from './serial-link.js';
 import { yieldTask } from './yield-task.js';
@@ -143,7 +143,7 @@ let session: RunSession | null = null;
 let replay: ReplaySession | null = null;
 let lastScene: { scene: Scene; settings: RunSettings } | null = null;
 /** Simulated seconds per wall second; 0 = as fast as possible. */
-let speed = 16;
+let speed = DEFAULT_SPEED;
 /** Bumps on every reset so a loop still awaiting a step drops its result. */
 let generation = 0;
 let looping = false;

@@ -20,6 +20,9 @@ export interface RunSettings {
 
 export const DEFAULT_RUN_SETTINGS: Readonly<RunSettings> = Object.freeze({ slam: 'grid', planner: 'grid' });
 
+/** The speed a page opens with (index.html checks its radio): a mission in well under a minute, still easy to follow. */
+export const DEFAULT_SPEED: Speed = 16;
+
 export type ToWorker =
   | { type: 'load'; scene: Scene; settings: RunSettings }
   | { type: 'play' }

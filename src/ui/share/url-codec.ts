@@ -14,6 +14,7 @@ export const HASH_KEY = 'run';
 
 function toBase64Url(bytes: Uint8Array): string {
   let bin = '';
+  // fromCharCode takes its bytes as arguments: a chunk at a time stays under the engines' argument limit.
   const CHUNK = 0x8000;
   for (let i = 0; i < bytes.length; i += CHUNK) bin += String.fromCharCode(...bytes.subarray(i, i + CHUNK));
   return btoa(bin).replace(/\+/g, '-').replace(/\//g, '_').replace(/=+$/, '');
@@ -29,6 +30,7 @@ function fromBase64Url(s: string): Uint8Array {
 
 export function encodeRun(run: SharedRun): string {
   const json = JSON.stringify(run);
+  // Best compression: a link is made once and should stay short enough to paste anywhere.
   return `${HASH_KEY}=${toBase64Url(zlibSync(strToU8(json), { level: 9 }))}`;
 }
 

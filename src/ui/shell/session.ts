@@ -7,7 +7,7 @@
 import type { DriveCommand } from '../../core/types.js';
 import type { RobotParams } from '../../core/params.js';
 import type { Scene } from '../../io/scene/types.js';
-import type { FromWorker, RunSettings, ToWorker } from '../run/protocol.js';
+import { DEFAULT_SPEED, type FromWorker, type RunSettings, type ToWorker } from '../run/protocol.js';
 import type { RunState } from '../run/run-state.js';
 
 /** The Pilot worker as the session uses it (PilotClient; tests record the messages). */
@@ -68,7 +68,7 @@ export function progressText(phase: 'load' | 'slam', fraction: number, detail: s
 export class Session {
   settings: RunSettings;
   /** Simulated seconds per wall second, 0 = as fast as possible. */
-  speed = 16;
+  speed = DEFAULT_SPEED;
   /** What the play button shows: the worker runs (or a replay plays). */
   running = false;
   readonly bar: ReplayBar = { open: false, name: '', progress: 0, phaseText: '', index: 0, max: 0, seekable: false, playing: false, label: '' };

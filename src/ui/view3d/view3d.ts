@@ -17,6 +17,12 @@ const WALL_HEIGHT = 0.5;
 const WALL_THICKNESS = 0.05;
 /** LDS height above the floor [m] (the scan points float at the sensor's height). */
 const LDS_HEIGHT = 0.12;
+/** Trajectory heights [m]: the estimate just above the truth, both above the grid, so all three show. */
+const EST_LINE_Z = 0.03;
+const TRUE_LINE_Z = 0.02;
+/** The follow camera sits this far behind the robot and this high [m]: the robot and what is ahead in view. */
+const FOLLOW_BACK_M = 2.2;
+const FOLLOW_HEIGHT_M = 1.6;
 
 /** Shown instead of the 3D view when WebGL is missing; the 2D view is unaffected. */
 class NoWebGl implements View3D {
@@ -73,6 +79,8 @@ class ThreeView implements View3D {
     this.scene3.add(sun);
     this.scene3.add(this.walls, this.mapGroup, this.robot);
 
+    // A unit-radius body with its nose (x, forward) and LDS turret, scaled in x and y to the
+    // scene's bodyRadius each frame; heights [m] are the real robot's, roughly.
     const body = new THREE.Mesh(new THREE.CylinderGeometry(1, 1, 0.1, 32), new THREE.MeshStandardMaterial({ color: 0x2f9e44 }));
     body.rotation.x = Math.PI / 2;
     body.position.z = 0.05;
@@ -151,6 +159,7 @@ class ThreeView implements View3D {
     }
     box.expandByPoint(new THREE.Vector3(scene.start.x, scene.start.y, 0));
     const c = box.getCenter(new THREE.Vector3());
+    // From the south, a little west, looking down at about 45°; at least a 4 m view for tiny scenes.
     const size = Math.max(4, box.getSize(new THREE.Vector3()).length());
     this.controls.target.copy(c);
     this.camera.position.set(c.x - size * 0.15, c.y - size * 0.75, size * 0.7);
@@ -209,11 +218,11 @@ class ThreeView implements View3D {
       this.robot.rotation.z = pose.theta;
       this.robot.scale.set(r, r, 1);
       this.updatePoints(run, pose);
-      this.updateLine(this.estLine, run.est.view(), 0.03);
-      this.updateLine(this.trueLine, run.truth.view(), 0.02);
+      this.updateLine(this.estLine, run.est.view(), EST_LINE_Z);
+      this.updateLine(this.trueLine, run.truth.view(), TRUE_LINE_Z);
       if (this.follow) {
-        const back = 2.2;
-        this.camera.position.set(pose.x - back * Math.cos(pose.theta), pose.y - back * Math.sin(pose.theta), 1.6);
+        const back = FOLLOW_BACK_M;
+        this.camera.position.set(pose.x - back * Math.cos(pose.theta), pose.y - back * Math.sin(pose.theta), FOLLOW_HEIGHT_M);
         this.controls.target.set(pose.x, pose.y, 0.1);
         this.camera.lookAt(this.controls.target);
       }
