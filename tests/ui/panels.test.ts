@@ -3,7 +3,7 @@ import { metricRows } from '../../src/ui/panels/metrics-panel.js';
 import { outcomeText } from '../../src/ui/panels/outcome-badge.js';
 import { formatMetres, scaleBarLength } from '../../src/ui/layers/scale-bar.js';
 import { gridStep } from '../../src/ui/layers/background-grid.js';
-import { HeldKeys, teleopCommand } from '../../src/ui/teleop-keys.js';
+import { HeldKeys, teleopCommand } from '../../src/ui/shell/teleop-keys.js';
 import { parseSeed } from '../../src/ui/panels/run-panel.js';
 import { fileKind } from '../../src/ui/panels/files-panel.js';
 import { exporters } from '../../src/ui/share/exporters.js';

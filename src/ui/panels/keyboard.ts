@@ -1,6 +1,6 @@
 import type { DriveCommand } from '../../core/types.js';
 import { controlTakesKeys, keyCommand, type AppCommand } from '../shell/keymap.js';
-import { HeldKeys, TELEOP_KEYS } from '../teleop-keys.js';
+import { HeldKeys, TELEOP_KEYS } from '../shell/teleop-keys.js';
 import { byId } from './dom.js';
 import { fillShortcutTable } from './shortcuts.js';
 

@@ -1,4 +1,4 @@
-import type { DriveCommand } from '../core/types.js';
+import type { DriveCommand } from '../../core/types.js';
 
 export const TELEOP_KEYS = new Set(['w', 'a', 's', 'd', 'W', 'A', 'S', 'D', 'ArrowUp', 'ArrowDown', 'ArrowLeft', 'ArrowRight']);
 
