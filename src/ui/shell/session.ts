@@ -71,6 +71,7 @@ export class Session {
   speed = DEFAULT_SPEED;
   /** What the play button shows: the worker runs (or a replay plays). */
   running = false;
+  /** The replay bar under the view (shown while `open`). */
   readonly bar: ReplayBar = { open: false, name: '', progress: 0, phaseText: '', index: 0, max: 0, seekable: false, playing: false, label: '' };
   /** The log being replayed (its scan count is 0 until SLAM has run over it). */
   replay: { name: string; scans: number; duration: number } | null = null;
