@@ -1,9 +1,10 @@
 /**
  * A* on an 8-connected cost grid (Hart, Nilsson & Raphael 1968) with the octile distance
  * as heuristic. Admissible because every cell costs at least 1 per metre, so the path is
- * optimal on the grid. Diagonal moves may not cut a blocked corner. Typed arrays, a binary
- * heap with lazy deletion; no allocation per expansion.
+ * optimal on the grid. Diagonal moves may not cut a blocked corner. Typed arrays, the
+ * project's binary heap with lazy deletion; no allocation per expansion.
  */
+import { MinHeap } from '../core/heap.js';
 
 export interface AStarResult {
   /** Cell indices from start to goal, or null when no path exists. */
@@ -15,6 +16,8 @@ export interface AStarResult {
 }
 
 const SQRT2 = Math.SQRT2;
+/** Heap storage reserved up front [pairs]: one per cell, capped at 4 MB of keys (it doubles if a search needs more). */
+const HEAP_START_CAPACITY = 1 << 19;
 
 /**
  * cost[i]: traversal factor of cell i (≥ 1, Infinity = blocked). Edge cost is the step
@@ -34,7 +37,7 @@ export function aStar(
   const g = new Float64Array(n).fill(Infinity);
   const parent = new Int32Array(n).fill(-1);
   const closed = new Uint8Array(n);
-  const heap = new Heap(Math.min(n * 8, 1 << 22));
+  const heap = new MinHeap(Math.min(n, HEAP_START_CAPACITY));
   const gx = goal % width;
   const gy = (goal - gx) / width;
   const h = (i: number): number => {
@@ -87,60 +90,4 @@ export function aStar(
   for (let i = goal; i !== -1; i = parent[i]!) path.push(i);
   path.reverse();
   return { path, cost: g[goal]! * resolution, expanded };
-}
-
-/** Min-heap of (index, key) with lazy deletion; grows when full. */
-class Heap {
-  private idx: Int32Array;
-  private key: Float64Array;
-  size = 0;
-  constructor(capacity: number) {
-    this.idx = new Int32Array(Math.max(16, capacity >> 3));
-    this.key = new Float64Array(this.idx.length);
-  }
-  push(i: number, k: number): void {
-    if (this.size === this.idx.length) {
-      const ni = new Int32Array(this.idx.length * 2);
-      const nk = new Float64Array(this.idx.length * 2);
-      ni.set(this.idx);
-      nk.set(this.key);
-      this.idx = ni;
-      this.key = nk;
-    }
-    let pos = this.size++;
-    const idx = this.idx;
-    const key = this.key;
-    while (pos > 0) {
-      const up = (pos - 1) >> 1;
-      if (key[up]! <= k) break;
-      idx[pos] = idx[up]!;
-      key[pos] = key[up]!;
-      pos = up;
-    }
-    idx[pos] = i;
-    key[pos] = k;
-  }
-  pop(): number {
-    const idx = this.idx;
-    const key = this.key;
-    const top = idx[0]!;
-    const last = --this.size;
-    if (last > 0) {
-      const li = idx[last]!;
-      const lk = key[last]!;
-      let pos = 0;
-      for (;;) {
-        let c = 2 * pos + 1;
-        if (c >= last) break;
-        if (c + 1 < last && key[c + 1]! < key[c]!) c++;
-        if (key[c]! >= lk) break;
-        idx[pos] = idx[c]!;
-        key[pos] = key[c]!;
-        pos = c;
-      }
-      idx[pos] = li;
-      key[pos] = lk;
-    }
-    return top;
-  }
 }

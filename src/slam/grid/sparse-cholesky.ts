@@ -4,6 +4,7 @@
  * the fill stays small on SLAM graphs: a chain with loop closures factors in near-linear time.
  * Pure TypeScript on typed arrays; no native dependency.
  */
+import { MinHeap } from '../../core/heap.js';
 
 export class BlockSparseSystem {
   readonly n: number;
@@ -59,52 +60,18 @@ export function minimumDegreeOrder(n: number, edges: Iterable<[number, number]>)
     adj[a]!.add(b);
     adj[b]!.add(a);
   }
-  // Binary heap of (degree, node) with lazy deletion.
-  const heapD: number[] = [];
-  const heapV: number[] = [];
-  const push = (d: number, v: number): void => {
-    let i = heapD.length;
-    heapD.push(d);
-    heapV.push(v);
-    while (i > 0) {
-      const p = (i - 1) >> 1;
-      if (heapD[p]! < d || (heapD[p] === d && heapV[p]! < v)) break;
-      heapD[i] = heapD[p]!;
-      heapV[i] = heapV[p]!;
-      i = p;
-    }
-    heapD[i] = d;
-    heapV[i] = v;
-  };
-  const pop = (): [number, number] => {
-    const d0 = heapD[0]!;
-    const v0 = heapV[0]!;
-    const d = heapD.pop()!;
-    const v = heapV.pop()!;
-    const len = heapD.length;
-    if (len > 0) {
-      let i = 0;
-      for (;;) {
-        const l = 2 * i + 1;
-        if (l >= len) break;
-        let m = l;
-        if (l + 1 < len && (heapD[l + 1]! < heapD[l]! || (heapD[l + 1] === heapD[l] && heapV[l + 1]! < heapV[l]!))) m = l + 1;
-        if (heapD[m]! > d || (heapD[m] === d && heapV[m]! > v)) break;
-        heapD[i] = heapD[m]!;
-        heapV[i] = heapV[m]!;
-        i = m;
-      }
-      heapD[i] = d;
-      heapV[i] = v;
-    }
-    return [d0, v0];
-  };
+  // Min-heap on (degree, node), lexicographic, as the single key degree·n + node (exact: < n²).
+  // Lazy deletion: a node is pushed again whenever its degree changes; stale copies are skipped.
+  const heap = new MinHeap(n);
+  const push = (d: number, v: number): void => heap.push(v, d * n + v);
   for (let i = 0; i < n; i++) push(adj[i]!.size, i);
   const done = new Uint8Array(n);
   const order = new Int32Array(n);
   let k = 0;
   while (k < n) {
-    const [d, v] = pop();
+    const key = heap.topKey();
+    const v = heap.pop();
+    const d = (key - v) / n;
     if (done[v] || d !== adj[v]!.size) continue;
     done[v] = 1;
     order[k++] = v;
