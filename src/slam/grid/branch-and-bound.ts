@@ -6,8 +6,8 @@
  * returns the same best pose an exhaustive search at full resolution would.
  */
 import type { Pose2 } from '../../core/pose.js';
-import type { FrozenGrid } from './submap.js';
-import { BYTE_TO_MATCH_PROB } from './submap.js';
+import { BYTE_TO_MATCH_PROB, type FrozenGrid } from './frozen-grid.js';
+import type { SearchWindow } from './match-grid.js';
 
 export const BNB_DEPTH = 7;
 /** Range [m] used to size the angular step (farther points may move more than a cell). */
@@ -87,20 +87,22 @@ interface Candidate {
   score: number;
 }
 
+export interface BranchAndBoundOptions {
+  /** Search half-widths around the centre. */
+  window: SearchWindow;
+  /** Only a pose scoring above this (mean probability, unknown = 0) is returned. */
+  minScore: number;
+  /** Skips leaf poses (x, y, θ) for which it returns true: how a second peak is looked for. */
+  exclude?: (x: number, y: number, theta: number) => boolean;
+}
+
 /**
- * Finds the pose in [center ± linearWindow] × [θ ± angularWindow] that maximises the mean
+ * Finds the pose in [center ± window.linear] × [θ ± window.angular] that maximises the mean
  * probability under the points (robot frame, packed). Returns null unless some candidate
- * beats minScore. `exclude(x, y, θ)` skips leaf poses (used to look for a second peak).
+ * beats minScore.
  */
-export function branchAndBound(
-  pc: Precomputation,
-  pts: Float64Array,
-  center: Pose2,
-  linearWindow: number,
-  angularWindow: number,
-  minScore: number,
-  exclude?: (x: number, y: number, theta: number) => boolean,
-): BnbResult | null {
+export function branchAndBound(pc: Precomputation, pts: Float64Array, center: Pose2, o: BranchAndBoundOptions): BnbResult | null {
+  const { window: { linear: linearWindow, angular: angularWindow }, minScore, exclude } = o;
   const n = pts.length >> 1;
   if (n === 0 || pc.width === 0) return null;
   let maxR = 0;

@@ -5,7 +5,7 @@
  * prediction is off by more than Gauss-Newton could recover; Gauss-Newton then refines.
  */
 import type { Pose2 } from '../../core/pose.js';
-import type { MatchGrid } from './match-grid.js';
+import type { MatchGrid, SearchWindow } from './match-grid.js';
 
 export interface CorrelativeResult {
   pose: Pose2;
@@ -14,21 +14,22 @@ export interface CorrelativeResult {
   candidates: number;
 }
 
-/**
- * center: predicted pose; linearWindow / angularWindow: half-widths [m], [rad];
- * linearStep / angularStep: candidate spacing [m], [rad].
- * A small penalty (tieBreak · normalised offset) prefers the prediction among equals.
- */
-export function correlativeSearch(
-  g: MatchGrid,
-  pts: Float64Array,
-  center: Pose2,
-  linearWindow: number,
-  angularWindow: number,
-  linearStep: number,
-  angularStep: number,
-  tieBreak = 0.01,
-): CorrelativeResult {
+export interface CorrelativeOptions {
+  /** Search half-widths around the centre. */
+  window: SearchWindow;
+  /** Candidate spacing [m], [rad]. */
+  linearStep: number;
+  angularStep: number;
+  /** Score handicap per window-width of offset from the centre: prefers the prediction among equals. */
+  tieBreak?: number;
+}
+
+/** Without a tie-break given: a handicap well below any real score difference. */
+const DEFAULT_TIE_BREAK = 0.01;
+
+/** center: the predicted pose; points: robot frame, packed. */
+export function correlativeSearch(g: MatchGrid, pts: Float64Array, center: Pose2, o: CorrelativeOptions): CorrelativeResult {
+  const { window: { linear: linearWindow, angular: angularWindow }, linearStep, angularStep, tieBreak = DEFAULT_TIE_BREAK } = o;
   const n = pts.length >> 1;
   const inv = 1 / g.resolution;
   const w = g.width;

@@ -46,19 +46,24 @@ function cost(g: MatchGrid, pts: Float64Array, x: number, y: number, th: number,
   return sum / Math.max(1, n) + wT * (dx * dx + dy * dy) + wR * dth * dth;
 }
 
-/**
- * Refines `init` so the points (robot frame, packed [x, y, …]) land on occupied cells.
- * `prior` is where the priors pull (usually the correlative result); wT [1/m²], wR [1/rad²].
- */
-export function gaussNewtonMatch(
-  g: MatchGrid,
-  pts: Float64Array,
-  init: Pose2,
-  prior: Pose2,
-  wT: number,
-  wR: number,
-  maxIterations: number,
-): GaussNewtonResult {
+export interface GaussNewtonOptions {
+  /** Where the priors pull (usually the prediction). */
+  prior: Pose2;
+  /** Prior weights wT [1/m²], wR [1/rad²], in units of the mean squared map residual. */
+  translationWeight: number;
+  rotationWeight: number;
+  /** Iteration cap (each iteration is one linearisation and a short line search). */
+  iterations: number;
+}
+
+/** Step halvings tried per iteration before giving up on a descent direction. */
+const LINE_SEARCH_TRIES = 4;
+/** Converged once a step moves less than this [m] (summed x + y) and [rad]: far below a cell. */
+const CONVERGED_STEP = 1e-5;
+
+/** Refines `init` so the points (robot frame, packed [x, y, …]) land on occupied cells. */
+export function gaussNewtonMatch(g: MatchGrid, pts: Float64Array, init: Pose2, o: GaussNewtonOptions): GaussNewtonResult {
+  const { prior, translationWeight: wT, rotationWeight: wR, iterations: maxIterations } = o;
   const n = pts.length >> 1;
   let x = init.x;
   let y = init.y;
@@ -105,7 +110,7 @@ export function gaussNewtonMatch(
     if (!d) break;
     let step = 1;
     let accepted = false;
-    for (let tries = 0; tries < 4; tries++) {
+    for (let tries = 0; tries < LINE_SEARCH_TRIES; tries++) {
       const nx = x + step * d[0]!;
       const ny = y + step * d[1]!;
       const nth = th + step * d[2]!;
@@ -121,7 +126,7 @@ export function gaussNewtonMatch(
       step *= 0.5;
     }
     if (!accepted) break;
-    if (Math.abs(step * d[0]!) + Math.abs(step * d[1]!) < 1e-5 && Math.abs(step * d[2]!) < 1e-5) {
+    if (Math.abs(step * d[0]!) + Math.abs(step * d[1]!) < CONVERGED_STEP && Math.abs(step * d[2]!) < CONVERGED_STEP) {
       it++;
       break;
     }
@@ -130,15 +135,15 @@ export function gaussNewtonMatch(
   return { pose: { x, y, theta: wrapPi(th) }, score: q.score, knownScore: q.knownScore, overlap: q.overlap, information: info, iterations: it };
 }
 
-/**
- * Match quality of the points at a pose: mean value, the share of points on observed cells
- * (overlap), and among those the share that touch an occupied cell (p > 0.5 in the 2×2
- * interpolation neighbourhood): the knownScore. A scan that matches puts nearly all its
- * points on walls; a wrong pose puts them in space the map knows is free.
- */
 /** Field value of a cell counted as wall by the match quality (p > 0.5). */
 const WALL_VALUE = 0.5;
 
+/**
+ * Match quality of the points at a pose: mean value, the share of points on observed cells
+ * (overlap), and among those the share that touch an occupied cell (p > WALL_VALUE in the
+ * 2×2 interpolation neighbourhood): the knownScore. A scan that matches puts nearly all its
+ * points on walls; a wrong pose puts them in space the map knows is free.
+ */
 export function qualityAt(g: MatchGrid, pts: Float64Array, x: number, y: number, th: number): { score: number; knownScore: number; overlap: number } {
   const n = pts.length >> 1;
   const c = Math.cos(th);

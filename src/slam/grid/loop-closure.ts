@@ -9,9 +9,10 @@
  *     periodic doors: rejected as ambiguous).
  */
 import type { Pose2 } from '../../core/pose.js';
-import { branchAndBound, type Precomputation } from './branch-and-bound.js';
-import { gaussNewtonMatch, minTranslationEigen } from './gauss-newton-matcher.js';
-import type { MatchGrid } from './match-grid.js';
+import { branchAndBound } from './branch-and-bound.js';
+import { gaussNewtonMatch, minTranslationEigen, type GaussNewtonOptions } from './gauss-newton-matcher.js';
+import type { SearchWindow } from './match-grid.js';
+import type { SubmapMatcher } from './submap.js';
 
 export interface ClosureCheckParams {
   closureMinScore: number;
@@ -35,31 +36,37 @@ export type ClosureVerdict =
  */
 const BNB_BOUND_SHARE = 0.95;
 
+/** Gauss-Newton refinement of a closure candidate: the weak default priors, pulling toward `prior`. */
+function refineOptions(prior: Pose2, P: ClosureCheckParams): GaussNewtonOptions {
+  return { prior, translationWeight: P.priorTranslationWeight, rotationWeight: P.priorRotationWeight, iterations: P.gaussNewtonIterations };
+}
+
 /**
- * points: robot frame; predicted: where the graph believes the scan is, in the submap frame;
- * window / angularWindow: search half-widths [m], [rad] sized by the uncertainty.
+ * matcher: the submap's; points: robot frame; predicted: where the graph believes the scan is,
+ * in the submap frame; window: search half-widths sized by the uncertainty.
  */
 export function verifyClosure(
-  precomp: Precomputation,
-  field: MatchGrid,
+  matcher: SubmapMatcher,
   points: Float64Array,
   predicted: Pose2,
-  window: number,
-  angularWindow: number,
+  window: SearchWindow,
   P: ClosureCheckParams,
 ): ClosureVerdict {
+  const { precomp, field } = matcher;
   // Refining the prediction first gives branch and bound a good bound to prune with.
-  const g0 = gaussNewtonMatch(field, points, predicted, predicted, P.priorTranslationWeight, P.priorRotationWeight, P.gaussNewtonIterations);
+  const g0 = gaussNewtonMatch(field, points, predicted, refineOptions(predicted, P));
   const bound = Math.max(P.closureMinScore, g0.score * BNB_BOUND_SHARE);
-  const hit = branchAndBound(precomp, points, predicted, window, angularWindow, bound) ?? (g0.score >= P.closureMinScore ? { pose: g0.pose, score: g0.score } : null);
+  const hit = branchAndBound(precomp, points, predicted, { window, minScore: bound }) ?? (g0.score >= P.closureMinScore ? { pose: g0.pose, score: g0.score } : null);
   if (!hit) return { accepted: false, reason: 'no-match', score: g0.score };
-  const gn = gaussNewtonMatch(field, points, hit.pose, hit.pose, P.priorTranslationWeight, P.priorRotationWeight, P.gaussNewtonIterations);
+  const gn = gaussNewtonMatch(field, points, hit.pose, refineOptions(hit.pose, P));
   if (gn.knownScore < P.closureMinHitShare || gn.overlap < P.closureMinOverlap) return { accepted: false, reason: 'low-score', score: gn.knownScore };
   if (minTranslationEigen(gn.information) < P.closureMinConstraint) return { accepted: false, reason: 'degenerate', score: gn.knownScore };
   const ex = P.closureExclusion;
-  const second = branchAndBound(precomp, points, predicted, window, angularWindow, hit.score * P.closureAmbiguityRatio, (x, y) =>
-    Math.hypot(x - gn.pose.x, y - gn.pose.y) < ex,
-  );
+  const second = branchAndBound(precomp, points, predicted, {
+    window,
+    minScore: hit.score * P.closureAmbiguityRatio,
+    exclude: (x, y) => Math.hypot(x - gn.pose.x, y - gn.pose.y) < ex,
+  });
   if (second) return { accepted: false, reason: 'ambiguous', score: gn.knownScore };
   return { accepted: true, pose: gn.pose, score: gn.knownScore };
 }

@@ -12,7 +12,7 @@
  */
 import type { Pose2 } from '../../core/pose.js';
 import type { OccupancyGrid } from '../../core/types.js';
-import { BYTE_TO_LOG_ODDS, type FrozenGrid } from './submap.js';
+import { BYTE_TO_LOG_ODDS, type FrozenGrid } from './frozen-grid.js';
 
 export interface PlacedSubmap {
   grid: FrozenGrid;

@@ -3,6 +3,12 @@
  * or an upper bound of it) on a regular grid. Cell (ix, iy) covers world
  * [originX + ix·res, …); its value is taken at the cell centre for interpolation.
  */
+/** Half-widths of a pose search window around a prediction: translation [m], rotation [rad]. */
+export interface SearchWindow {
+  linear: number;
+  angular: number;
+}
+
 export interface MatchGrid {
   resolution: number;
   originX: number;

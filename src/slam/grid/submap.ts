@@ -4,42 +4,26 @@
  * 2D LIDAR SLAM", the Cartographer design). The pose graph moves whole submaps; their
  * insides never change after they are finished, so the global map is the submaps drawn
  * at their optimised poses.
- *
- * A finished submap keeps one byte per cell (0 = unknown, 1..255 = probability) cropped to
- * what was seen, which keeps fr079-sized runs well inside the memory budget.
+ * A finished submap keeps its grid as bytes (frozen-grid.ts).
  */
 import type { Pose2 } from '../../core/pose.js';
-import { matchValue, ProbabilityGrid, UNKNOWN_MATCH_PROB } from './probability-grid.js';
+import type { Precomputation } from './branch-and-bound.js';
+import { cropToBytes, type FrozenGrid } from './frozen-grid.js';
 import type { MatchGrid } from './match-grid.js';
+import { ProbabilityGrid } from './probability-grid.js';
 
-export interface FrozenGrid {
-  resolution: number;
-  originX: number;
-  originY: number;
-  width: number;
-  height: number;
-  /** 0 = unknown, else 1 + round(p · 254). */
-  data: Uint8Array;
+export { frozenField, type FrozenGrid } from './frozen-grid.js';
+
+/** What loop closure and relocalisation match a finished submap with (built lazily, kept LRU). */
+export interface SubmapMatcher {
+  /** Branch-and-bound max grids. */
+  precomp: Precomputation;
+  /** Float field for Gauss-Newton refinement. */
+  field: MatchGrid;
 }
 
-/** Byte → matching field value (unknown reads like free space). */
-export const BYTE_TO_MATCH_PROB: Float32Array = (() => {
-  const t = new Float32Array(256);
-  t[0] = UNKNOWN_MATCH_PROB;
-  for (let v = 1; v < 256; v++) t[v] = matchValue((v - 1) / 254);
-  return t;
-})();
-
-/** Byte → log-odds for rendering (NaN = unknown). */
-export const BYTE_TO_LOG_ODDS: Float32Array = (() => {
-  const t = new Float32Array(256);
-  t[0] = NaN;
-  for (let v = 1; v < 256; v++) {
-    const p = Math.min(0.999, Math.max(0.001, (v - 1) / 254));
-    t[v] = Math.log(p / (1 - p));
-  }
-  return t;
-})();
+/** Bytes per live-grid cell: log-odds, matching field and insertion stamp (4 each). */
+const LIVE_CELL_BYTES = 12;
 
 export class Submap {
   readonly index: number;
@@ -62,7 +46,7 @@ export class Submap {
   /** Insertion counter, also the per-scan stamp of the grid. */
   insertions = 0;
   /** Cached matcher data (built lazily for loop closure, evicted LRU by the engine). */
-  cache: { precomp: import('./branch-and-bound.js').Precomputation; field: MatchGrid } | null = null;
+  cache: SubmapMatcher | null = null;
 
   constructor(index: number, resolution: number, segment: number) {
     this.index = index;
@@ -101,42 +85,8 @@ export class Submap {
   /** Approximate bytes held. */
   memoryBytes(): number {
     let b = this.frozen ? this.frozen.data.byteLength : 0;
-    if (this.grid) b += this.grid.width * this.grid.height * 12 + this.grid.coarse.byteLength;
+    if (this.grid) b += this.grid.width * this.grid.height * LIVE_CELL_BYTES + this.grid.coarse.byteLength;
     if (this.cache) b += this.cache.precomp.memoryBytes() + this.cache.field.values.byteLength;
     return b;
   }
-}
-
-/** Float field of a frozen grid for Gauss-Newton refinement. */
-export function frozenField(f: FrozenGrid): MatchGrid {
-  const values = new Float32Array(f.width * f.height);
-  const seen = new Float32Array(f.width * f.height);
-  for (let i = 0; i < values.length; i++) {
-    const v = f.data[i]!;
-    values[i] = BYTE_TO_MATCH_PROB[v]!;
-    if (v === 0) seen[i] = NaN;
-  }
-  return { resolution: f.resolution, originX: f.originX, originY: f.originY, width: f.width, height: f.height, values, outside: UNKNOWN_MATCH_PROB, seen };
-}
-
-function cropToBytes(g: ProbabilityGrid): FrozenGrid {
-  if (g.empty) return { resolution: g.resolution, originX: g.originX, originY: g.originY, width: 0, height: 0, data: new Uint8Array(0) };
-  const w = g.maxIx - g.minIx + 1;
-  const h = g.maxIy - g.minIy + 1;
-  const data = new Uint8Array(w * h);
-  for (let y = 0; y < h; y++) {
-    const row = (y + g.minIy) * g.width + g.minIx;
-    for (let x = 0; x < w; x++) {
-      const l = g.logOdds[row + x]!;
-      if (l === l) data[y * w + x] = 1 + Math.round(254 / (1 + Math.exp(-l)));
-    }
-  }
-  return {
-    resolution: g.resolution,
-    originX: g.originX + g.minIx * g.resolution,
-    originY: g.originY + g.minIy * g.resolution,
-    width: w,
-    height: h,
-    data,
-  };
 }

@@ -24,7 +24,8 @@ function submapOf(walls: Wall[], poses: Pose2[], rng: Rng): Submap {
 function verify(s: Submap, walls: Wall[], truth: Pose2, guess: Pose2, rng: Rng, window = 2) {
   const prep = prepareScan(castScan(walls, truth, { sigma: 0.005, rng, rangeMax: 8 }), P.maxRange, P.clearDistance, P.matchPoints);
   const pts = subsample(prep.match, 80);
-  return verifyClosure(new Precomputation(s.frozen!), frozenField(s.frozen!), pts, guess, window, (20 * Math.PI) / 180, P);
+  const matcher = { precomp: new Precomputation(s.frozen!), field: frozenField(s.frozen!) };
+  return verifyClosure(matcher, pts, guess, { linear: window, angular: (20 * Math.PI) / 180 }, P);
 }
 
 describe('loop closure verification', () => {

@@ -15,9 +15,10 @@ import { angleErr, coarseField, fineField, gridFrom } from './helpers.js';
 
 /** The engine's per-scan matcher: coarse correlative search, then Gauss-Newton coarse and fine. */
 function match(g: ReturnType<typeof gridFrom>, pts: Float64Array, guess: Pose2): Pose2 {
-  const cs = correlativeSearch(coarseField(g), pts, guess, 0.3, (25 * Math.PI) / 180, 0.1, Math.PI / 180);
-  const gc = gaussNewtonMatch(coarseField(g), pts, cs.pose, guess, 0.5, 0.5, 8);
-  return gaussNewtonMatch(fineField(g), pts, gc.pose, guess, 0.5, 0.5, 8).pose;
+  const cs = correlativeSearch(coarseField(g), pts, guess, { window: { linear: 0.3, angular: (25 * Math.PI) / 180 }, linearStep: 0.1, angularStep: Math.PI / 180 });
+  const prior = { prior: guess, translationWeight: 0.5, rotationWeight: 0.5, iterations: 8 };
+  const gc = gaussNewtonMatch(coarseField(g), pts, cs.pose, prior);
+  return gaussNewtonMatch(fineField(g), pts, gc.pose, prior).pose;
 }
 
 describe('scan matcher', () => {
@@ -51,12 +52,12 @@ describe('scan matcher', () => {
   it('Gauss-Newton alone converges from a few centimetres and degrees, and scores the match', () => {
     const truth = { x: 0.9, y: -0.2, theta: -0.2 };
     const pts = prepareScan(castScan(walls, truth, { sigma: 0.005, rng }), P.maxRange, P.clearDistance, P.matchPoints).match;
-    const r = gaussNewtonMatch(fineField(grid), pts, { x: truth.x + 0.03, y: truth.y - 0.03, theta: truth.theta + 0.03 }, truth, 0, 0, 20);
+    const r = gaussNewtonMatch(fineField(grid), pts, { x: truth.x + 0.03, y: truth.y - 0.03, theta: truth.theta + 0.03 }, { prior: truth, translationWeight: 0, rotationWeight: 0, iterations: 20 });
     expect(Math.hypot(r.pose.x - truth.x, r.pose.y - truth.y)).toBeLessThan(0.01);
     expect(angleErr(r.pose.theta, truth.theta)).toBeLessThan((0.3 * Math.PI) / 180);
     expect(r.knownScore).toBeGreaterThan(0.9);
     // The same scan 0.5 m off lands in free space: the score says the match failed.
-    const bad = gaussNewtonMatch(fineField(grid), pts, { x: truth.x + 0.5, y: truth.y, theta: truth.theta + 0.6 }, truth, 0, 0, 0);
+    const bad = gaussNewtonMatch(fineField(grid), pts, { x: truth.x + 0.5, y: truth.y, theta: truth.theta + 0.6 }, { prior: truth, translationWeight: 0, rotationWeight: 0, iterations: 0 });
     expect(bad.knownScore).toBeLessThan(P.minMatchScore);
     expect(r.knownScore).toBeGreaterThan(P.minMatchScore);
   });

@@ -1,0 +1,181 @@
+/**
+ * GridSlam's loop-closure stage, run every few nodes within a budget: the newest node is
+ * matched against finished submaps near it (nearest first, the others in rotation), each
+ * within a window sized by the graph distance between them, and every candidate must pass
+ * verifyClosure. Accepted closures become loop edges waiting for the optimiser.
+ */
+import { between, compose, type Pose2 } from '../../core/pose.js';
+import { GraphDistances } from './graph-distance.js';
+import { verifyClosure } from './loop-closure.js';
+import type { SearchWindow } from './match-grid.js';
+import type { GridSlamParams } from './params.js';
+import type { Submap } from './submap.js';
+import type { SubmapManager } from './submaps.js';
+import type { Trajectory, TrajectoryNode } from './trajectory.js';
+
+export interface ClosureCandidate {
+  submap: Submap;
+  /** Distance [m] from the node to the submap's centre in the map frame. */
+  distance: number;
+}
+
+/** Why closure candidates failed (searches without a match count as no-match), and how many were tried. */
+export interface ClosureStats {
+  'no-match': number;
+  'low-score': number;
+  degenerate: number;
+  ambiguous: number;
+  residual: number;
+  tried: number;
+}
+
+/** A node with fewer closure points than this (x, y pairs) is not searched: too little to verify. */
+const MIN_CLOSURE_POINTS = 10;
+/** Stands in for a zero window growth rate: the windows then never reach their caps by graph distance. */
+const MIN_GROWTH_RATE = 1e-9;
+
+/**
+ * Finished submaps worth searching for `node` (at `nodePose` in the map frame), nearest first:
+ * not one it was inserted into, not one it was just tied to (closureCooldown), and within
+ * closureMaxDistance of their centre.
+ */
+export function closureCandidates(
+  node: TrajectoryNode,
+  nodePose: Pose2,
+  submaps: readonly Submap[],
+  toMap: (s: Submap) => Pose2,
+  P: Pick<GridSlamParams, 'closureCooldown' | 'closureMaxDistance'>,
+): ClosureCandidate[] {
+  const out: ClosureCandidate[] = [];
+  for (const s of submaps) {
+    if (!s.finished || s.frozen!.width === 0) continue;
+    if (node.submaps.includes(s.index)) continue;
+    // Just tied to this submap: another closure a few nodes on adds little and costs a search.
+    if (node.path - s.lastClosurePath < P.closureCooldown) continue;
+    const T = toMap(s);
+    const c = s.center();
+    const cx = T.x + Math.cos(T.theta) * c.x - Math.sin(T.theta) * c.y;
+    const cy = T.y + Math.sin(T.theta) * c.x + Math.cos(T.theta) * c.y;
+    const distance = Math.hypot(cx - nodePose.x, cy - nodePose.y);
+    if (distance <= P.closureMaxDistance) out.push({ submap: s, distance });
+  }
+  return out.sort((a, b) => a.distance - b.distance);
+}
+
+/**
+ * Search half-windows for a node `graphDistance` metres (through the graph) from the submap:
+ * small right after a closure, wide after a long loop, capped; at the caps across segments
+ * (no graph path joins them).
+ */
+export function closureWindow(graphDistance: number, sameSegment: boolean, P: GridSlamParams): SearchWindow {
+  const known = sameSegment && Number.isFinite(graphDistance);
+  return {
+    linear: known ? Math.min(P.closureWindowMax, P.closureWindowBase + P.closureWindowPerMetre * graphDistance) : P.closureWindowMax,
+    angular: known ? Math.min(P.closureAngularWindow, P.closureAngularBase + P.closureAngularPerMetre * graphDistance) : P.closureAngularWindow,
+  };
+}
+
+/** Graph distance [m] beyond which both windows are at their caps (no need to search farther). */
+export function closureHorizon(P: GridSlamParams): number {
+  return Math.max(
+    (P.closureWindowMax - P.closureWindowBase) / Math.max(MIN_GROWTH_RATE, P.closureWindowPerMetre),
+    (P.closureAngularWindow - P.closureAngularBase) / Math.max(MIN_GROWTH_RATE, P.closureAngularPerMetre),
+  );
+}
+
+/** When to search (about once per closureEveryMetres, or every closureEveryNodes nodes) and which candidates. */
+export class ClosureScheduler {
+  private nodesSinceSearch = 0;
+  private pathAtSearch = 0;
+  private cursor = 0;
+
+  constructor(private readonly P: Pick<GridSlamParams, 'closureEveryNodes' | 'closureEveryMetres' | 'closureSubmapsPerSearch'>) {}
+
+  /** A node was added after `pathLength` metres: true when a search is due now (the budget restarts). */
+  nodeAdded(pathLength: number): boolean {
+    this.nodesSinceSearch++;
+    const due = this.nodesSinceSearch >= this.P.closureEveryNodes || (this.nodesSinceSearch > 0 && pathLength - this.pathAtSearch >= this.P.closureEveryMetres);
+    if (due) {
+      this.nodesSinceSearch = 0;
+      this.pathAtSearch = pathLength;
+    }
+    return due;
+  }
+
+  /** The nearest candidate, then the next ones in rotation, so every nearby submap gets tried over time. */
+  pick<T>(candidates: readonly T[]): T[] {
+    if (candidates.length === 0) return [];
+    const tries: T[] = [candidates[0]!];
+    for (let k = 1; k < this.P.closureSubmapsPerSearch && k < candidates.length; k++) {
+      this.cursor = (this.cursor + 1) % (candidates.length - 1);
+      const c = candidates[1 + this.cursor]!;
+      if (!tries.includes(c)) tries.push(c);
+    }
+    return tries;
+  }
+}
+
+/** The stage's state: schedule, statistics and the closures found since the last optimisation. */
+export class LoopCloser {
+  readonly stats: ClosureStats = { 'no-match': 0, 'low-score': 0, degenerate: 0, ambiguous: 0, residual: 0, tried: 0 };
+  /** Loop edges acting now (accepted, not dropped by the optimiser). */
+  accepted = 0;
+  /** Candidates that failed verification, plus loop edges the optimiser dropped. */
+  rejected = 0;
+  /** Closures added since the last optimisation. */
+  pending = 0;
+  readonly schedule: ClosureScheduler;
+  private readonly distances = new GraphDistances();
+
+  constructor(private readonly P: GridSlamParams) {
+    this.schedule = new ClosureScheduler(P);
+  }
+
+  /** Searches closures for node `id` against the finished submaps near it, adding loop edges for those verified. */
+  search(id: number, trajectory: Trajectory, submaps: SubmapManager): void {
+    const node = trajectory.nodes[id]!;
+    if (node.points.length < 2 * MIN_CLOSURE_POINTS) return;
+    const candidates = closureCandidates(node, trajectory.graph.poses[id]!, submaps.all, (s) => trajectory.submapToMap(s), this.P);
+    const tries = this.schedule.pick(candidates).map((c) => c.submap);
+    if (tries.length === 0) return;
+    const dist = this.distances.compute(trajectory.adjacency, trajectory.nodes.length, id, closureHorizon(this.P), tries);
+    for (const s of tries) this.tryClosure(id, s, dist.get(s.index) ?? Infinity, trajectory, submaps);
+  }
+
+  /** The optimiser dropped `n` loop edges that still disagreed, and has taken the pending ones into account. */
+  optimized(dropped: number): void {
+    this.accepted -= dropped;
+    this.rejected += dropped;
+    this.stats.residual += dropped;
+    this.pending = 0;
+  }
+
+  private tryClosure(id: number, s: Submap, graphDistance: number, trajectory: Trajectory, submaps: SubmapManager): void {
+    const P = this.P;
+    const node = trajectory.nodes[id]!;
+    const anchor = trajectory.nodes[s.anchorNode]!;
+    const poses = trajectory.graph.poses;
+    // Where the graph believes the node is, in the submap's frame.
+    const predicted = compose(anchor.local, between(poses[s.anchorNode]!, poses[id]!));
+    const window = closureWindow(graphDistance, anchor.segment === node.segment, P);
+    const matcher = submaps.matcher(s);
+    this.stats.tried++;
+    const verdict = verifyClosure(matcher, node.points, predicted, window, P);
+    if (!verdict.accepted) {
+      if (verdict.reason !== 'no-match') this.rejected++;
+      this.stats[verdict.reason]++;
+      return;
+    }
+    trajectory.addLoopEdge({
+      from: s.anchorNode,
+      to: id,
+      z: between(anchor.local, verdict.pose),
+      infoXY: 1 / (P.loopSigmaXY * P.loopSigmaXY),
+      infoTheta: 1 / (P.loopSigmaTheta * P.loopSigmaTheta),
+      huber: P.huberDelta,
+    });
+    s.lastClosurePath = node.path;
+    this.pending++;
+    this.accepted++;
+  }
+}
