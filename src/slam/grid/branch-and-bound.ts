@@ -9,10 +9,14 @@ import type { Pose2 } from '../../core/pose.js';
 import { BYTE_TO_MATCH_PROB, type FrozenGrid } from './frozen-grid.js';
 import type { SearchWindow } from './match-grid.js';
 
+/** Levels P_0..P_6: a top candidate stands for 64 × 64 cells (3.2 m at 5 cm), most of a closure window. */
 export const BNB_DEPTH = 7;
 /** Range [m] used to size the angular step (farther points may move more than a cell). */
 const MAX_STEP_RANGE = 8;
+/** Levels are padded left and below by this many cells, so blocks starting off the grid still have a bound. */
 const PAD = (1 << (BNB_DEPTH - 1)) - 1;
+/** The precomputed levels hold match probabilities scaled to a byte, 0..LEVEL_SCALE. */
+const LEVEL_SCALE = 255;
 
 export class Precomputation {
   readonly width: number;
@@ -38,7 +42,7 @@ export class Precomputation {
       for (let x = 0; x < f.width; x++) {
         const v = f.data[y * f.width + x]!;
         // Unknown cells score 0: a closure must land on seen structure.
-        base[(y + PAD) * stride + x + PAD] = v === 0 ? 0 : Math.round(BYTE_TO_MATCH_PROB[v]! * 255);
+        base[(y + PAD) * stride + x + PAD] = v === 0 ? 0 : Math.round(BYTE_TO_MATCH_PROB[v]! * LEVEL_SCALE);
       }
     }
     this.levels = [base];
@@ -96,26 +100,31 @@ export interface BranchAndBoundOptions {
   exclude?: (x: number, y: number, theta: number) => boolean;
 }
 
-/**
- * Finds the pose in [center ± window.linear] × [θ ± window.angular] that maximises the mean
- * probability under the points (robot frame, packed). Returns null unless some candidate
- * beats minScore.
- */
-export function branchAndBound(pc: Precomputation, pts: Float64Array, center: Pose2, o: BranchAndBoundOptions): BnbResult | null {
-  const { window: { linear: linearWindow, angular: angularWindow }, minScore, exclude } = o;
+/** A search's candidate lattice: every point's cell for every angle, at zero offset. */
+interface Lattice {
+  /** Points. */
+  n: number;
+  /** Angular step [rad] and steps either side of the centre. */
+  dTheta: number;
+  nAng: number;
+  /** Translation half-window [cells]. */
+  wCells: number;
+  /** cells[(a·n + k)·2 + {0, 1}]: cell of point k at angle index a. */
+  cells: Int32Array;
+}
+
+function lattice(pc: Precomputation, pts: Float64Array, center: Pose2, window: SearchWindow): Lattice {
   const n = pts.length >> 1;
-  if (n === 0 || pc.width === 0) return null;
   let maxR = 0;
   for (let k = 0; k < n; k++) maxR = Math.max(maxR, Math.hypot(pts[2 * k]!, pts[2 * k + 1]!));
   // Few far points should not force a tiny angular step: Gauss-Newton refines the angle anyway.
   maxR = Math.min(maxR, MAX_STEP_RANGE);
   const res = pc.resolution;
   // Angular step so the farthest point moves at most one cell (Cartographer).
-  const dTheta = maxR > res ? Math.acos(Math.max(-1, 1 - (res * res) / (2 * maxR * maxR))) : angularWindow;
-  const nAng = Math.max(0, Math.ceil(angularWindow / dTheta));
-  const wCells = Math.max(0, Math.ceil(linearWindow / res));
+  const dTheta = maxR > res ? Math.acos(Math.max(-1, 1 - (res * res) / (2 * maxR * maxR))) : window.angular;
+  const nAng = Math.max(0, Math.ceil(window.angular / dTheta));
+  const wCells = Math.max(0, Math.ceil(window.linear / res));
   const numA = 2 * nAng + 1;
-  // Discretised point cells for every angle at zero offset.
   const cells = new Int32Array(numA * n * 2);
   const inv = 1 / res;
   for (let a = 0; a < numA; a++) {
@@ -129,41 +138,61 @@ export function branchAndBound(pc: Precomputation, pts: Float64Array, center: Po
       cells[(a * n + k) * 2 + 1] = Math.floor((center.y + s * px + c * py - pc.originY) * inv);
     }
   }
+  return { n, dTheta, nAng, wCells, cells };
+}
+
+/** Upper bound (exact at level 0) of the mean probability of a candidate at angle index a, offset (ox, oy) cells. */
+function candidateScore(pc: Precomputation, lat: Lattice, level: number, a: number, ox: number, oy: number): number {
+  const L = pc.levels[level]!;
+  const { n, cells } = lat;
   const stride = pc.stride;
   const w = pc.width;
   const h = pc.height;
-  const scoreOf = (level: number, a: number, ox: number, oy: number): number => {
-    const L = pc.levels[level]!;
-    let sum = 0;
-    const base = a * n * 2;
-    for (let k = 0; k < n; k++) {
-      const x = cells[base + 2 * k]! + ox;
-      const y = cells[base + 2 * k + 1]! + oy;
-      if (x < -PAD || y < -PAD || x >= w || y >= h) continue;
-      sum += L[(y + PAD) * stride + x + PAD]!;
-    }
-    return sum / (255 * n);
-  };
+  let sum = 0;
+  const base = a * n * 2;
+  for (let k = 0; k < n; k++) {
+    const x = cells[base + 2 * k]! + ox;
+    const y = cells[base + 2 * k + 1]! + oy;
+    if (x < -PAD || y < -PAD || x >= w || y >= h) continue;
+    sum += L[(y + PAD) * stride + x + PAD]!;
+  }
+  return sum / (LEVEL_SCALE * n);
+}
 
-  const top = BNB_DEPTH - 1;
+/** Top-level candidates (2^top × 2^top translations each) for every angle, best first. */
+function topCandidates(pc: Precomputation, lat: Lattice, top: number): Candidate[] {
   const topSize = 1 << top;
-  const initial: Candidate[] = [];
-  for (let a = 0; a < numA; a++) {
+  const { wCells } = lat;
+  const out: Candidate[] = [];
+  for (let a = 0; a <= 2 * lat.nAng; a++) {
     for (let oy = -wCells; oy <= wCells; oy += topSize) {
       for (let ox = -wCells; ox <= wCells; ox += topSize) {
-        initial.push({ a, ox, oy, score: scoreOf(top, a, ox, oy) });
+        out.push({ a, ox, oy, score: candidateScore(pc, lat, top, a, ox, oy) });
       }
     }
   }
-  initial.sort((p, q) => q.score - p.score);
+  return out.sort((p, q) => q.score - p.score);
+}
 
-  let best: Candidate | null = null;
-  let bestScore = minScore;
+/**
+ * Finds the pose in [center ± window.linear] × [θ ± window.angular] that maximises the mean
+ * probability under the points (robot frame, packed). Returns null unless some candidate
+ * beats minScore.
+ */
+export function branchAndBound(pc: Precomputation, pts: Float64Array, center: Pose2, o: BranchAndBoundOptions): BnbResult | null {
+  const { minScore, exclude } = o;
+  if (pts.length >> 1 === 0 || pc.width === 0) return null;
+  const lat = lattice(pc, pts, center, o.window);
+  const { wCells } = lat;
+  const res = pc.resolution;
   const leafPose = (cd: Candidate): Pose2 => ({
     x: center.x + cd.ox * res,
     y: center.y + cd.oy * res,
-    theta: center.theta + (cd.a - nAng) * dTheta,
+    theta: center.theta + (cd.a - lat.nAng) * lat.dTheta,
   });
+  let best: Candidate | null = null;
+  let bestScore = minScore;
+  // Depth first, best child first; a subtree is pruned once its bound cannot beat the best leaf.
   const recurse = (list: Candidate[], level: number): void => {
     for (const cd of list) {
       if (cd.score <= bestScore) break;
@@ -184,14 +213,15 @@ export function branchAndBound(pc: Precomputation, pts: Float64Array, center: Po
         for (const dx of [0, half]) {
           const ox = cd.ox + dx;
           if (ox > wCells) continue;
-          kids.push({ a: cd.a, ox, oy, score: scoreOf(level - 1, cd.a, ox, oy) });
+          kids.push({ a: cd.a, ox, oy, score: candidateScore(pc, lat, level - 1, cd.a, ox, oy) });
         }
       }
       kids.sort((p, q) => q.score - p.score);
       recurse(kids, level - 1);
     }
   };
-  recurse(initial, top);
+  const top = BNB_DEPTH - 1;
+  recurse(topCandidates(pc, lat, top), top);
   if (!best) return null;
   return { pose: leafPose(best), score: bestScore };
 }

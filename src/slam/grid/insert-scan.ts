@@ -55,18 +55,23 @@ export function insertScan(
   // Two cells of margin: DDA rounding may step one cell past the box of its end points.
   const m = 2 * grid.resolution;
   grid.ensureContains(x0 - m, y0 - m, x1 + m, y1 + m);
+  // Hits first, so a cell that is both hit and crossed in one scan counts as hit.
+  splatHits(grid, pose, hits, id, p);
+  traceBeams(grid, pose, hits, false, id, p);
+  traceBeams(grid, pose, clears, true, id, p);
+}
 
+/**
+ * A hit is not dropped into the one cell it falls in: every cell within HIT_RADIUS gets a share
+ * exp(−d²/2σ²) of it by the distance d from its centre to the beam's end (the largest share
+ * over the scan's hits). Sampled back bilinearly, a wall is then a continuous ridge centred on
+ * where the beams ended, not a dotted line of cell centres up to half a cell off, a bias and
+ * aliasing the matcher would otherwise inherit.
+ */
+function splatHits(grid: ProbabilityGrid, pose: Pose2, hits: Float64Array, id: number, p: InsertParams): void {
+  const c = Math.cos(pose.theta);
+  const s = Math.sin(pose.theta);
   const inv = 1 / grid.resolution;
-  const sx = (pose.x - grid.originX) * inv;
-  const sy = (pose.y - grid.originY) * inv;
-  const { minLogOdds: minL, maxLogOdds: maxL, hitLogOdds, missLogOdds } = p;
-
-  // Hits first, so a cell that is both hit and crossed in one scan counts as hit. A hit is not
-  // dropped into the one cell it falls in: every cell within HIT_RADIUS gets a share
-  // exp(−d²/2σ²) of it by the distance d from its centre to the beam's end (the largest share
-  // over the scan's hits). Sampled back bilinearly, a wall is then a continuous ridge centred on
-  // where the beams ended, not a dotted line of cell centres up to half a cell off, a bias and
-  // aliasing the matcher would otherwise inherit.
   const w = grid.width;
   splat.clear();
   for (let i = 0; i + 1 < hits.length; i += 2) {
@@ -91,38 +96,44 @@ export function insertScan(
   }
   for (const [k, share] of splat) {
     const ix = k % w;
-    grid.update(ix, (k - ix) / w, hitLogOdds * share, id, minL, maxL);
+    grid.update(ix, (k - ix) / w, p.hitLogOdds * share, id, p.minLogOdds, p.maxLogOdds);
   }
-  const trace = (pts: Float64Array, includeEnd: boolean): void => {
-    for (let i = 0; i + 1 < pts.length; i += 2) {
-      const ex = (pose.x + c * pts[i]! - s * pts[i + 1]! - grid.originX) * inv;
-      const ey = (pose.y + s * pts[i]! + c * pts[i + 1]! - grid.originY) * inv;
-      let ix = Math.floor(sx);
-      let iy = Math.floor(sy);
-      const endX = Math.floor(ex);
-      const endY = Math.floor(ey);
-      const dx = ex - sx;
-      const dy = ey - sy;
-      const stepX = dx > 0 ? 1 : -1;
-      const stepY = dy > 0 ? 1 : -1;
-      const tDeltaX = dx !== 0 ? Math.abs(1 / dx) : Infinity;
-      const tDeltaY = dy !== 0 ? Math.abs(1 / dy) : Infinity;
-      let tMaxX = dx !== 0 ? (dx > 0 ? ix + 1 - sx : sx - ix) * tDeltaX : Infinity;
-      let tMaxY = dy !== 0 ? (dy > 0 ? iy + 1 - sy : sy - iy) * tDeltaY : Infinity;
-      let n = Math.abs(endX - ix) + Math.abs(endY - iy);
-      for (; n > 0; n--) {
-        grid.update(ix, iy, missLogOdds, id, minL, maxL);
-        if (tMaxX < tMaxY) {
-          ix += stepX;
-          tMaxX += tDeltaX;
-        } else {
-          iy += stepY;
-          tMaxY += tDeltaY;
-        }
+}
+
+/** Misses along every beam from the sensor to its end (the end cell too when `includeEnd`), by DDA. */
+function traceBeams(grid: ProbabilityGrid, pose: Pose2, pts: Float64Array, includeEnd: boolean, id: number, p: InsertParams): void {
+  const c = Math.cos(pose.theta);
+  const s = Math.sin(pose.theta);
+  const inv = 1 / grid.resolution;
+  const sx = (pose.x - grid.originX) * inv;
+  const sy = (pose.y - grid.originY) * inv;
+  const { minLogOdds: minL, maxLogOdds: maxL, missLogOdds } = p;
+  for (let i = 0; i + 1 < pts.length; i += 2) {
+    const ex = (pose.x + c * pts[i]! - s * pts[i + 1]! - grid.originX) * inv;
+    const ey = (pose.y + s * pts[i]! + c * pts[i + 1]! - grid.originY) * inv;
+    let ix = Math.floor(sx);
+    let iy = Math.floor(sy);
+    const endX = Math.floor(ex);
+    const endY = Math.floor(ey);
+    const dx = ex - sx;
+    const dy = ey - sy;
+    const stepX = dx > 0 ? 1 : -1;
+    const stepY = dy > 0 ? 1 : -1;
+    const tDeltaX = dx !== 0 ? Math.abs(1 / dx) : Infinity;
+    const tDeltaY = dy !== 0 ? Math.abs(1 / dy) : Infinity;
+    let tMaxX = dx !== 0 ? (dx > 0 ? ix + 1 - sx : sx - ix) * tDeltaX : Infinity;
+    let tMaxY = dy !== 0 ? (dy > 0 ? iy + 1 - sy : sy - iy) * tDeltaY : Infinity;
+    let n = Math.abs(endX - ix) + Math.abs(endY - iy);
+    for (; n > 0; n--) {
+      grid.update(ix, iy, missLogOdds, id, minL, maxL);
+      if (tMaxX < tMaxY) {
+        ix += stepX;
+        tMaxX += tDeltaX;
+      } else {
+        iy += stepY;
+        tMaxY += tDeltaY;
       }
-      if (includeEnd) grid.update(ix, iy, missLogOdds, id, minL, maxL);
     }
-  };
-  trace(hits, false);
-  trace(clears, true);
+    if (includeEnd) grid.update(ix, iy, missLogOdds, id, minL, maxL);
+  }
 }

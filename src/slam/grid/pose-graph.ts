@@ -28,6 +28,20 @@ export interface OptimizeResult {
   finalCost: number;
 }
 
+/** Levenberg–Marquardt damping: start nearly Gauss-Newton, ×/÷ 10 on a failed / successful step, within these bounds. */
+const LM_INITIAL_LAMBDA = 1e-4;
+const LM_LAMBDA_FACTOR = 10;
+const LM_MIN_LAMBDA = 1e-9;
+/** Damping this large means no step lowers the cost any more: give up. */
+const LM_MAX_LAMBDA = 1e6;
+/** Converged below this step [m], [rad] (0.1 mm / 0.006°) or this relative cost decrease. */
+const CONVERGED_STEP = 1e-4;
+const CONVERGED_GAIN = 1e-4;
+/** The relative cost decrease is measured against at least this cost (a graph at zero cost has converged). */
+const COST_FLOOR = 1e-12;
+/** Information added to a fixed node's diagonal: it pins the gauge without a separate constraint. */
+const GAUGE_INFO = 1e12;
+
 function wrap(a: number): number {
   return a - 2 * Math.PI * Math.floor((a + Math.PI) / (2 * Math.PI));
 }
@@ -97,112 +111,131 @@ export class PoseGraph {
     const initialCost = this.cost();
     if (n < 2) return { iterations: 0, initialCost, finalCost: initialCost };
     if (this.fixed.size === 0) this.fixed.add(0);
-    let lambda = 1e-4;
+    let lambda = LM_INITIAL_LAMBDA;
     let current = initialCost;
     let it = 0;
-    const err = new Float64Array(3);
-    const A = new Float64Array(9);
-    const B = new Float64Array(9);
-    const blk = new Float64Array(9);
     for (; it < maxIterations; it++) {
-      const sys = new BlockSparseSystem(n);
-      for (const e of this.edges) {
-        if (!e.enabled) continue;
-        const a = this.poses[e.from]!;
-        const b = this.poses[e.to]!;
-        this.edgeError(e, err);
-        const { weight } = this.robust(e, err);
-        const ca = Math.cos(a.theta);
-        const sa = Math.sin(a.theta);
-        const cz = Math.cos(e.z.theta);
-        const sz = Math.sin(e.z.theta);
-        // M = R_zᵀ R_aᵀ (2×2), and dR_aᵀ/dθ_a · (t_b − t_a).
-        const m00 = cz * ca - sz * sa; // (R_z^T R_a^T) = R(−θz−θa)
-        const m01 = cz * sa + sz * ca;
-        const m10 = -m01;
-        const m11 = m00;
-        const dx = b.x - a.x;
-        const dy = b.y - a.y;
-        const gx = -sa * dx + ca * dy; // d(rx)/dθa
-        const gy = -ca * dx - sa * dy; // d(ry)/dθa
-        const jt0 = cz * gx + sz * gy;
-        const jt1 = -sz * gx + cz * gy;
-        // A = ∂e/∂x_a, B = ∂e/∂x_b (row-major 3×3).
-        A[0] = -m00; A[1] = -m01; A[2] = jt0;
-        A[3] = -m10; A[4] = -m11; A[5] = jt1;
-        A[6] = 0; A[7] = 0; A[8] = -1;
-        B[0] = m00; B[1] = m01; B[2] = 0;
-        B[3] = m10; B[4] = m11; B[5] = 0;
-        B[6] = 0; B[7] = 0; B[8] = 1;
-        const w0 = e.infoXY * weight;
-        const w2 = e.infoTheta * weight;
-        const om = [w0, w0, w2];
-        // Hessian blocks JᵀΩJ and gradient JᵀΩe.
-        const addJtJ = (P: Float64Array, Q: Float64Array): void => {
-          for (let r = 0; r < 3; r++)
-            for (let c = 0; c < 3; c++) {
-              let s = 0;
-              for (let k = 0; k < 3; k++) s += P[3 * k + r]! * om[k]! * Q[3 * k + c]!;
-              blk[3 * r + c] = s;
-            }
-        };
-        addJtJ(A, A);
-        sys.addBlock(e.from, e.from, blk);
-        addJtJ(B, B);
-        sys.addBlock(e.to, e.to, blk);
-        addJtJ(A, B);
-        sys.addBlock(e.from, e.to, blk);
-        for (const [node, J] of [[e.from, A], [e.to, B]] as const) {
-          let g0 = 0, g1 = 0, g2 = 0;
-          for (let k = 0; k < 3; k++) {
-            const we = om[k]! * err[k]!;
-            g0 += J[3 * k]! * we;
-            g1 += J[3 * k + 1]! * we;
-            g2 += J[3 * k + 2]! * we;
-          }
-          sys.addRhs(node, -g0, -g1, -g2);
-        }
-      }
-      // Gauge and damping.
-      for (let i = 0; i < n; i++) {
-        const d = sys.diag;
-        if (this.fixed.has(i)) {
-          d[9 * i]! += 1e12;
-          d[9 * i + 4]! += 1e12;
-          d[9 * i + 8]! += 1e12;
-        }
-        for (const k of [0, 4, 8]) d[9 * i + k]! += lambda * (1 + d[9 * i + k]!);
-      }
+      const sys = this.linearize();
+      this.gaugeAndDamp(sys, lambda);
       const saved = this.poses.map((p) => ({ ...p }));
       const dx = solveBlockSparse(sys);
       if (!dx) {
-        lambda *= 10;
+        lambda *= LM_LAMBDA_FACTOR;
         continue;
       }
-      let maxStep = 0;
-      for (let i = 0; i < n; i++) {
-        const p = this.poses[i]!;
-        p.x += dx[3 * i]!;
-        p.y += dx[3 * i + 1]!;
-        p.theta = wrap(p.theta + dx[3 * i + 2]!);
-        maxStep = Math.max(maxStep, Math.abs(dx[3 * i]!), Math.abs(dx[3 * i + 1]!), Math.abs(dx[3 * i + 2]!));
-      }
+      const maxStep = this.applyStep(dx);
       const next = this.cost();
       if (next <= current) {
-        const gain = (current - next) / Math.max(1e-12, current);
+        const gain = (current - next) / Math.max(COST_FLOOR, current);
         current = next;
-        lambda = Math.max(1e-9, lambda / 10);
-        // Converged: steps below 0.1 mm / 0.01° or the cost no longer moves.
-        if (maxStep < 1e-4 || gain < 1e-4) {
+        lambda = Math.max(LM_MIN_LAMBDA, lambda / LM_LAMBDA_FACTOR);
+        if (maxStep < CONVERGED_STEP || gain < CONVERGED_GAIN) {
           it++;
           break;
         }
       } else {
         for (let i = 0; i < n; i++) Object.assign(this.poses[i]!, saved[i]!);
-        lambda *= 10;
-        if (lambda > 1e6) break;
+        lambda *= LM_LAMBDA_FACTOR;
+        if (lambda > LM_MAX_LAMBDA) break;
       }
     }
     return { iterations: it, initialCost, finalCost: current };
   }
+
+  /** The Gauss-Newton system JᵀΩJ Δ = −JᵀΩe of all acting edges at the current poses (IRLS weights). */
+  private linearize(): BlockSparseSystem {
+    const sys = new BlockSparseSystem(this.poses.length);
+    const err = new Float64Array(3);
+    const A = new Float64Array(9);
+    const B = new Float64Array(9);
+    const blk = new Float64Array(9);
+    for (const e of this.edges) {
+      if (!e.enabled) continue;
+      const a = this.poses[e.from]!;
+      const b = this.poses[e.to]!;
+      this.edgeError(e, err);
+      const { weight } = this.robust(e, err);
+      edgeJacobians(a, b, e.z, A, B);
+      const w0 = e.infoXY * weight;
+      const w2 = e.infoTheta * weight;
+      const om = [w0, w0, w2];
+      // Hessian blocks JᵀΩJ and gradient JᵀΩe.
+      const addJtJ = (P: Float64Array, Q: Float64Array): void => {
+        for (let r = 0; r < 3; r++)
+          for (let c = 0; c < 3; c++) {
+            let s = 0;
+            for (let k = 0; k < 3; k++) s += P[3 * k + r]! * om[k]! * Q[3 * k + c]!;
+            blk[3 * r + c] = s;
+          }
+      };
+      addJtJ(A, A);
+      sys.addBlock(e.from, e.from, blk);
+      addJtJ(B, B);
+      sys.addBlock(e.to, e.to, blk);
+      addJtJ(A, B);
+      sys.addBlock(e.from, e.to, blk);
+      for (const [node, J] of [[e.from, A], [e.to, B]] as const) {
+        let g0 = 0, g1 = 0, g2 = 0;
+        for (let k = 0; k < 3; k++) {
+          const we = om[k]! * err[k]!;
+          g0 += J[3 * k]! * we;
+          g1 += J[3 * k + 1]! * we;
+          g2 += J[3 * k + 2]! * we;
+        }
+        sys.addRhs(node, -g0, -g1, -g2);
+      }
+    }
+    return sys;
+  }
+
+  /** Pins the fixed nodes (gauge) and adds the Levenberg–Marquardt damping λ(1 + diag). */
+  private gaugeAndDamp(sys: BlockSparseSystem, lambda: number): void {
+    const d = sys.diag;
+    for (let i = 0; i < this.poses.length; i++) {
+      if (this.fixed.has(i)) {
+        d[9 * i]! += GAUGE_INFO;
+        d[9 * i + 4]! += GAUGE_INFO;
+        d[9 * i + 8]! += GAUGE_INFO;
+      }
+      for (const k of [0, 4, 8]) d[9 * i + k]! += lambda * (1 + d[9 * i + k]!);
+    }
+  }
+
+  /** Adds the step to every pose; returns its largest component. */
+  private applyStep(dx: Float64Array): number {
+    let maxStep = 0;
+    for (let i = 0; i < this.poses.length; i++) {
+      const p = this.poses[i]!;
+      p.x += dx[3 * i]!;
+      p.y += dx[3 * i + 1]!;
+      p.theta = wrap(p.theta + dx[3 * i + 2]!);
+      maxStep = Math.max(maxStep, Math.abs(dx[3 * i]!), Math.abs(dx[3 * i + 1]!), Math.abs(dx[3 * i + 2]!));
+    }
+    return maxStep;
+  }
+}
+
+/** A = ∂e/∂x_a, B = ∂e/∂x_b (row-major 3×3) of the error of measurement z between poses a and b. */
+function edgeJacobians(a: Pose2, b: Pose2, z: Pose2, A: Float64Array, B: Float64Array): void {
+  const ca = Math.cos(a.theta);
+  const sa = Math.sin(a.theta);
+  const cz = Math.cos(z.theta);
+  const sz = Math.sin(z.theta);
+  // M = R_zᵀ R_aᵀ (2×2), and dR_aᵀ/dθ_a · (t_b − t_a).
+  const m00 = cz * ca - sz * sa; // (R_z^T R_a^T) = R(−θz−θa)
+  const m01 = cz * sa + sz * ca;
+  const m10 = -m01;
+  const m11 = m00;
+  const dx = b.x - a.x;
+  const dy = b.y - a.y;
+  const gx = -sa * dx + ca * dy; // d(rx)/dθa
+  const gy = -ca * dx - sa * dy; // d(ry)/dθa
+  const jt0 = cz * gx + sz * gy;
+  const jt1 = -sz * gx + cz * gy;
+  A[0] = -m00; A[1] = -m01; A[2] = jt0;
+  A[3] = -m10; A[4] = -m11; A[5] = jt1;
+  A[6] = 0; A[7] = 0; A[8] = -1;
+  B[0] = m00; B[1] = m01; B[2] = 0;
+  B[3] = m10; B[4] = m11; B[5] = 0;
+  B[6] = 0; B[7] = 0; B[8] = 1;
 }

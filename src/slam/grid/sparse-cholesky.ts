@@ -102,7 +102,31 @@ export function solveBlockSparse(sys: BlockSparseSystem): Float64Array | null {
   const order = minimumDegreeOrder(n, edges);
   const pos = new Int32Array(n);
   for (let k = 0; k < n; k++) pos[order[k]!] = k;
+  const f = factorize(sys, pos);
+  if (!f) return null;
+  const y = new Float64Array(3 * n);
+  for (let i = 0; i < n; i++) y.set(sys.rhs.subarray(3 * i, 3 * i + 3), 3 * pos[i]!);
+  forwardSubstitute(f, y);
+  backSubstitute(f, y);
+  const out = new Float64Array(3 * n);
+  for (let i = 0; i < n; i++) out.set(y.subarray(3 * pos[i]!, 3 * pos[i]! + 3), 3 * i);
+  return out;
+}
 
+/** The block Cholesky factor L, in elimination positions. */
+interface Factor {
+  n: number;
+  /** Off-diagonal blocks L[r][c] (r > c), keyed r·n + c. */
+  A: Map<number, Float64Array>;
+  /** Lower Cholesky factor of each pivot block, 9 per position. */
+  Lcc: Float64Array;
+  /** Rows r > c with a block L[r][c], per column c. */
+  rowsOf: Int32Array[];
+}
+
+/** Block Cholesky of the system permuted to elimination positions `pos`; null if not positive definite. */
+function factorize(sys: BlockSparseSystem, pos: Int32Array): Factor | null {
+  const n = sys.n;
   // Working blocks in elimination positions: A[r][c] for r > c keyed r·n + c, plus per-column row sets.
   const A = new Map<number, Float64Array>();
   const colRows: Set<number>[] = [];
@@ -123,7 +147,7 @@ export function solveBlockSparse(sys: BlockSparseSystem): Float64Array | null {
   const D = new Float64Array(9 * n);
   for (let i = 0; i < n; i++) D.set(sys.diag.subarray(9 * i, 9 * i + 9), 9 * pos[i]!);
 
-  const Lcc = new Float64Array(9 * n); // lower Cholesky factor of each pivot block
+  const Lcc = new Float64Array(9 * n);
   const rowsOf: Int32Array[] = new Array<Int32Array>(n);
   const tmp = new Float64Array(9);
   for (let c = 0; c < n; c++) {
@@ -159,9 +183,11 @@ export function solveBlockSparse(sys: BlockSparseSystem): Float64Array | null {
       }
     }
   }
-  // Forward: L y = b (in elimination positions).
-  const y = new Float64Array(3 * n);
-  for (let i = 0; i < n; i++) y.set(sys.rhs.subarray(3 * i, 3 * i + 3), 3 * pos[i]!);
+  return { n, A, Lcc, rowsOf };
+}
+
+/** L y = b in place (b in elimination positions). */
+function forwardSubstitute({ n, A, Lcc, rowsOf }: Factor, y: Float64Array): void {
   for (let c = 0; c < n; c++) {
     const L = Lcc.subarray(9 * c, 9 * c + 9);
     const b0 = y[3 * c]!;
@@ -178,7 +204,10 @@ export function solveBlockSparse(sys: BlockSparseSystem): Float64Array | null {
       y[3 * r + 2]! -= B[6]! * y0 + B[7]! * y1 + B[8]! * y2;
     }
   }
-  // Backward: Lᵀ x = y.
+}
+
+/** Lᵀ x = y in place. */
+function backSubstitute({ n, A, Lcc, rowsOf }: Factor, y: Float64Array): void {
   for (let c = n - 1; c >= 0; c--) {
     let v0 = y[3 * c]!;
     let v1 = y[3 * c + 1]!;
@@ -200,9 +229,6 @@ export function solveBlockSparse(sys: BlockSparseSystem): Float64Array | null {
     y[3 * c + 1] = x1;
     y[3 * c + 2] = x2;
   }
-  const out = new Float64Array(3 * n);
-  for (let i = 0; i < n; i++) out.set(y.subarray(3 * pos[i]!, 3 * pos[i]! + 3), 3 * i);
-  return out;
 }
 
 function transpose3(b: Float64Array): Float64Array {

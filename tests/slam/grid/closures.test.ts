@@ -1,0 +1,111 @@
+import { describe, expect, it } from 'vitest';
+import { Rng } from '../../../src/core/rng.js';
+import { ClosureScheduler, closureCandidates, closureHorizon, closureWindow } from '../../../src/slam/grid/closures.js';
+import { GraphDistances } from '../../../src/slam/grid/graph-distance.js';
+import { DEFAULT_GRID_SLAM_PARAMS as P } from '../../../src/slam/grid/params.js';
+import { prepareScan } from '../../../src/slam/grid/scan-points.js';
+import { insertScan } from '../../../src/slam/grid/insert-scan.js';
+import { Submap } from '../../../src/slam/grid/submap.js';
+import type { TrajectoryNode } from '../../../src/slam/grid/trajectory.js';
+import { box, castScan } from './synthetic.js';
+
+/** All-pairs shortest paths by Floyd–Warshall: the brute-force reference. */
+function floyd(n: number, edges: [number, number, number][]): number[][] {
+  const d = Array.from({ length: n }, (_, i) => Array.from({ length: n }, (_, j) => (i === j ? 0 : Infinity)));
+  for (const [a, b, w] of edges) {
+    d[a]![b] = Math.min(d[a]![b]!, w);
+    d[b]![a] = Math.min(d[b]![a]!, w);
+  }
+  for (let k = 0; k < n; k++) for (let i = 0; i < n; i++) for (let j = 0; j < n; j++) if (d[i]![k]! + d[k]![j]! < d[i]![j]!) d[i]![j] = d[i]![k]! + d[k]![j]!;
+  return d;
+}
+
+describe('GridSlam graph distances', () => {
+  it('match a brute-force shortest path on random graphs (chains with shortcuts, gaps, cut-offs)', () => {
+    const rng = new Rng(9);
+    const gd = new GraphDistances(); // reused: scratch must not leak between searches
+    for (let t = 0; t < 60; t++) {
+      const n = 5 + rng.int(0, 60);
+      const edges: [number, number, number][] = [];
+      // A chain (odometry edges), broken here and there (separate segments), plus loop shortcuts.
+      for (let i = 1; i < n; i++) if (!rng.chance(0.05)) edges.push([i - 1, i, rng.uniform(0.05, 1)]);
+      for (let k = rng.int(0, n); k > 0; k--) edges.push([rng.int(0, n - 1), rng.int(0, n - 1), rng.uniform(0.05, 3)]);
+      const adjacency: [number, number][][] = [];
+      for (const [a, b, w] of edges) {
+        (adjacency[a] ??= []).push([b, w]);
+        (adjacency[b] ??= []).push([a, w]);
+      }
+      const targets = Array.from({ length: rng.int(1, 4) }, (_, index) => ({ index, nodes: Array.from({ length: rng.int(1, 5) }, () => rng.int(0, n - 1)) }));
+      const source = rng.int(0, n - 1);
+      const maxDist = rng.chance(0.5) ? Infinity : rng.uniform(0.5, 6);
+      const ref = floyd(n, edges)[source]!;
+      const got = gd.compute(adjacency, n, source, maxDist, targets);
+      for (const tg of targets) {
+        const want = Math.min(...tg.nodes.map((m) => ref[m]!));
+        if (want <= maxDist && want < Infinity) expect(got.get(tg.index)).toBeCloseTo(want, 9);
+        else expect(got.has(tg.index)).toBe(false);
+      }
+    }
+  });
+});
+
+describe('GridSlam closure scheduling', () => {
+  it('searches about once per closureEveryMetres, or every closureEveryNodes nodes when turning in place', () => {
+    const s = new ClosureScheduler(P);
+    const due: number[] = [];
+    for (let k = 1; k <= 20; k++) if (s.nodeAdded(k * 0.1)) due.push(k);
+    expect(due).toEqual([8, 16]); // 0.8 m ≥ 0.75 m, then 0.8 m later
+    const spin = new ClosureScheduler(P);
+    const dueSpin: number[] = [];
+    for (let k = 1; k <= 30; k++) if (spin.nodeAdded(0)) dueSpin.push(k);
+    expect(dueSpin).toEqual([P.closureEveryNodes, 2 * P.closureEveryNodes]);
+  });
+
+  it('tries the nearest candidate every time and rotates through the others', () => {
+    const s = new ClosureScheduler({ ...P, closureSubmapsPerSearch: 2 });
+    const picks = Array.from({ length: 6 }, () => s.pick(['near', 'b', 'c', 'd']));
+    for (const p of picks) expect(p[0]).toBe('near');
+    // Every other candidate once per three searches, in turn.
+    expect(picks.map((p) => p[1])).toEqual(['c', 'd', 'b', 'c', 'd', 'b']);
+    expect(s.pick(['only'])).toEqual(['only']);
+    expect(s.pick([])).toEqual([]);
+    const three = new ClosureScheduler({ ...P, closureSubmapsPerSearch: 3 });
+    const all = new Set(Array.from({ length: 3 }, () => three.pick(['near', 'b', 'c', 'd', 'e'])).flat());
+    expect(all).toEqual(new Set(['near', 'b', 'c', 'd', 'e']));
+  });
+
+  it('picks finished submaps near the node, nearest first, skipping its own and just-closed ones', () => {
+    const room = box(-2, -2, 2, 2);
+    const submapAt = (index: number, x: number): Submap => {
+      const s = new Submap(index, P.resolution, 0);
+      const pose = { x, y: 0, theta: 0 };
+      const prep = prepareScan(castScan(room, pose, { rangeMax: 1 }), P.maxRange, 0.5, P.matchPoints);
+      insertScan(s.grid!, pose, prep.hits, prep.clears, ++s.insertions, P);
+      s.finish();
+      return s;
+    };
+    // Submap frames are the map frame here; centres near x = 0, 1, 3 and 20 m (frozen boxes of the 0.5 m clears).
+    const subs = [submapAt(0, 3), submapAt(1, 0), submapAt(2, 1), submapAt(3, 20), new Submap(4, P.resolution, 0)];
+    const node: TrajectoryNode = { local: { x: 0, y: 0, theta: 0 }, stamp: 0, path: 10, segment: 0, points: new Float64Array(0), submaps: [1] };
+    const ids = (list: ReturnType<typeof closureCandidates>) => list.map((c) => c.submap.index);
+    const identity = () => ({ x: 0, y: 0, theta: 0 });
+    expect(ids(closureCandidates(node, { x: 0, y: 0, theta: 0 }, subs, identity, P))).toEqual([2, 0]);
+    subs[2]!.lastClosurePath = 9.5; // closed into 0.5 m ago (cooldown 1 m)
+    expect(ids(closureCandidates(node, { x: 0, y: 0, theta: 0 }, subs, identity, P))).toEqual([0]);
+    expect(ids(closureCandidates(node, { x: 19, y: 0, theta: 0 }, subs, identity, P))).toEqual([3]);
+  });
+
+  it('sizes the search window by the graph distance, capped, and at the caps across segments', () => {
+    const near = closureWindow(0, true, P);
+    expect(near).toEqual({ linear: P.closureWindowBase, angular: P.closureAngularBase });
+    const mid = closureWindow(10, true, P);
+    expect(mid.linear).toBeCloseTo(P.closureWindowBase + 10 * P.closureWindowPerMetre, 12);
+    const caps = { linear: P.closureWindowMax, angular: P.closureAngularWindow };
+    expect(closureWindow(1000, true, P)).toEqual(caps);
+    expect(closureWindow(Infinity, true, P)).toEqual(caps);
+    expect(closureWindow(1, false, P)).toEqual(caps);
+    // Beyond the horizon both windows are at their caps: no need to search the graph farther.
+    expect(closureWindow(closureHorizon(P), true, P)).toEqual(caps);
+    expect(closureWindow(closureHorizon(P) * 0.9, true, P)).not.toEqual(caps);
+  });
+});

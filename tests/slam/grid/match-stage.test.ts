@@ -1,0 +1,124 @@
+import { describe, expect, it } from 'vitest';
+import { compose, type Pose2 } from '../../../src/core/pose.js';
+import { Rng } from '../../../src/core/rng.js';
+import { insertScan } from '../../../src/slam/grid/insert-scan.js';
+import { judgeMatch, LostDetector, matchLocal, matchScan, priorWeights, type MatchResult } from '../../../src/slam/grid/match.js';
+import { DEFAULT_GRID_SLAM_PARAMS as P } from '../../../src/slam/grid/params.js';
+import type { OdometryStep } from '../../../src/slam/grid/predict.js';
+import { prepareScan } from '../../../src/slam/grid/scan-points.js';
+import { Submap } from '../../../src/slam/grid/submap.js';
+import { castScan, clutteredRoom, type Wall } from './synthetic.js';
+import { angleErr } from './helpers.js';
+
+const walls = clutteredRoom();
+
+/** A live (active) submap built from scans of `walls` at `poses`. */
+function liveSubmap(w: Wall[], poses: Pose2[], rng: Rng): Submap {
+  const s = new Submap(0, P.resolution, 0);
+  for (const p of poses) {
+    const prep = prepareScan(castScan(w, p, { sigma: 0.005, rng }), P.maxRange, P.clearDistance, P.matchPoints);
+    insertScan(s.grid!, p, prep.hits, prep.clears, ++s.insertions, P);
+  }
+  return s;
+}
+
+function scanPoints(truth: Pose2, rng: Rng): Float64Array {
+  return prepareScan(castScan(walls, truth, { sigma: 0.005, rng }), P.maxRange, P.clearDistance, P.matchPoints).match;
+}
+
+function expectNear(p: Pose2, q: Pose2, metres: number, radians: number): void {
+  expect(Math.hypot(p.x - q.x, p.y - q.y)).toBeLessThan(metres);
+  expect(angleErr(p.theta, q.theta)).toBeLessThan(radians);
+}
+
+const odomStep = (delta: Pose2 | null, jumped = false): OdometryStep => ({ useOdom: delta !== null, delta, jumped, dt: 0.2 });
+
+describe('GridSlam match stage', () => {
+  const rng = new Rng(21);
+  const submap = liveSubmap(walls, [{ x: 0, y: 0, theta: 0 }, { x: 0.5, y: 0.4, theta: 0.5 }, { x: 1.2, y: 0, theta: -0.3 }], rng);
+  const truth = { x: 0.8, y: 0.3, theta: 0.2 };
+  const pts = scanPoints(truth, rng);
+  const weak = { translation: P.priorTranslationWeightNoOdom, rotation: P.priorRotationWeightNoOdom };
+  const window = { linear: P.searchLinear, angular: P.searchAngular };
+
+  it('recovers a known 18 cm / 6° offset on a synthetic submap (correlative search, then Gauss-Newton)', () => {
+    const predicted = { x: truth.x + 0.15, y: truth.y - 0.1, theta: truth.theta + 0.1 };
+    const r = matchLocal(submap.grid!, pts, { predicted, window, prior: weak, tryQuick: true }, P)!;
+    expect(r.quick).toBe(false); // too far off for the quick path
+    expectNear(r.pose, truth, 0.01, (0.5 * Math.PI) / 180);
+    expect(r.score).toBeGreaterThan(P.quickMatchScore);
+    expect(r.overlap).toBeGreaterThan(0.9);
+  });
+
+  it('takes the quick path when the prediction is already in the basin', () => {
+    const predicted = { x: truth.x + 0.01, y: truth.y, theta: truth.theta - 0.005 };
+    const r = matchLocal(submap.grid!, pts, { predicted, window, prior: weak, tryQuick: true }, P)!;
+    expect(r.quick).toBe(true);
+    expectNear(r.pose, truth, 0.01, (0.5 * Math.PI) / 180);
+    // Asked not to, it searches anyway and lands on the same pose.
+    const full = matchLocal(submap.grid!, pts, { predicted, window, prior: weak, tryQuick: false }, P)!;
+    expect(full.quick).toBe(false);
+    expectNear(full.pose, r.pose, 0.01, 0.01);
+  });
+
+  it('relocalises after an odometry jump: around where odometry says, then where the robot was', () => {
+    const local = { x: truth.x - 0.9, y: truth.y + 0.7, theta: truth.theta + 1.5 }; // far outside any tracking window
+    const delta = { x: 5, y: 0, theta: 0 }; // the jump itself says nothing useful
+    const out = matchScan(submap, pts, { predicted: local, local, step: odomStep(delta, true), lost: false }, P);
+    expect(out.result).not.toBeNull();
+    expect(out.quick).toBe(false);
+    expect(out.note).toMatch(/re-localised in the map/);
+    expectNear(out.result!.pose, truth, 0.02, 0.02);
+  });
+
+  it('tracks with the odometry window when not lost, and relocalises when lost', () => {
+    const predicted = compose(truth, { x: 0.05, y: 0.05, theta: 0.05 });
+    // After a long step (1 m, 0.5 rad) the odometry prior is weak: the map decides.
+    const long = odomStep({ x: 1, y: 0, theta: 0.5 });
+    const tracked = matchScan(submap, pts, { predicted, local: truth, step: long, lost: false }, P);
+    expect(tracked.note).toBeUndefined();
+    expectNear(tracked.result!.pose, truth, 0.01, 0.01);
+    const lost = matchScan(submap, pts, { predicted, local: truth, step: long, lost: true }, P);
+    expect(lost.note).toMatch(/re-localised/);
+    expectNear(lost.result!.pose, truth, 0.02, 0.02);
+  });
+
+  it('retries over a wider window, trusting odometry less, when the prediction is off by more than the window', () => {
+    // 54 cm off: outside the 30 cm tracking window.
+    const predicted = { x: truth.x + 0.45, y: truth.y + 0.3, theta: truth.theta };
+    const long = odomStep({ x: 1, y: 0, theta: 0.5 });
+    const first = matchLocal(submap.grid!, pts, { predicted, window, prior: priorWeights(long, P), tryQuick: true }, P)!;
+    expect(judgeMatch(first, P).accepted).toBe(false);
+    const out = matchScan(submap, pts, { predicted, local: truth, step: long, lost: false }, P);
+    expect(out.note).toMatch(/wider search/);
+    expect(judgeMatch(out.result, P).accepted).toBe(true);
+    expectNear(out.result!.pose, truth, 0.03, 0.02);
+  });
+
+  it('weights the odometry prior by the step: strong after a standstill, weak after a long step, fixed without', () => {
+    const still = priorWeights(odomStep({ x: 0, y: 0, theta: 0 }), P);
+    const long = priorWeights(odomStep({ x: 1, y: 0, theta: 0.5 }), P);
+    expect(still.translation).toBe(P.odomPriorMaxWeight);
+    expect(long.translation).toBeLessThan(still.translation);
+    expect(long.translation).toBeGreaterThanOrEqual(P.priorTranslationWeight);
+    expect(priorWeights(odomStep(null), P)).toEqual({ translation: P.priorTranslationWeightNoOdom, rotation: P.priorRotationWeightNoOdom });
+  });
+
+  it('judges matches: a bad score is rejected unless the scan barely overlaps the map', () => {
+    const m = (score: number, overlap: number): MatchResult => ({ pose: truth, score, overlap, quick: false });
+    expect(judgeMatch(null, P)).toEqual({ accepted: false, littleOverlap: false });
+    expect(judgeMatch(m(0.9, 0.9), P)).toEqual({ accepted: true, littleOverlap: false });
+    expect(judgeMatch(m(0.3, 0.9), P)).toEqual({ accepted: false, littleOverlap: false });
+    expect(judgeMatch(m(0.3, 0.1), P)).toEqual({ accepted: true, littleOverlap: true });
+  });
+
+  it('gets lost after lostAfter rejections (at once after a jump), and gives up after as many again', () => {
+    const h = new LostDetector();
+    const states = Array.from({ length: 2 * P.lostAfter }, () => h.rejected(false, P.lostAfter));
+    expect(states).toEqual([null, null, 'lost', null, null, 'new-segment']);
+    h.matched();
+    expect(h.lost).toBe(false);
+    expect(h.rejected(true, P.lostAfter)).toBe('lost');
+    expect(h.failures).toBe(1);
+  });
+});

@@ -1,0 +1,104 @@
+import { describe, expect, it } from 'vitest';
+import { compose, type Pose2 } from '../../../src/core/pose.js';
+import { DEFAULT_GRID_SLAM_PARAMS, type GridSlamParams } from '../../../src/slam/grid/params.js';
+import { MotionPredictor, OdometryCalibration } from '../../../src/slam/grid/predict.js';
+
+const P = DEFAULT_GRID_SLAM_PARAMS;
+const odom = (stamp: number, x: number, y = 0, theta = 0) => ({ stamp, pose: { x, y, theta } });
+
+/** Feeds (stamp, odometry) pairs, closing every scan; returns the last step. */
+function feed(pred: MotionPredictor, steps: { stamp: number; pose: Pose2 }[]) {
+  let last = pred.observe(steps[0]!, steps[0]!.stamp);
+  pred.endScan(steps[0]!.stamp);
+  for (const s of steps.slice(1)) {
+    last = pred.observe(s, s.stamp);
+    pred.endScan(s.stamp);
+  }
+  return last;
+}
+
+function expectPose(p: Pose2, q: Pose2): void {
+  expect(p.x).toBeCloseTo(q.x, 12);
+  expect(p.y).toBeCloseTo(q.y, 12);
+  expect(p.theta).toBeCloseTo(q.theta, 12);
+}
+
+describe('GridSlam predict stage', () => {
+  it('with odometry: the prediction is the odometry increment applied to the last pose', () => {
+    const pred = new MotionPredictor(P);
+    const step = feed(pred, [odom(0, 1, 2, 0.5), odom(0.2, 1.1, 2.05, 0.55)]);
+    expect(step.useOdom).toBe(true);
+    expect(step.jumped).toBe(false);
+    expect(step.dt).toBeCloseTo(0.2, 12);
+    const local = { x: -3, y: 4, theta: 1 };
+    const p = pred.predict(local, step);
+    expectPose(p.pose, compose(local, step.delta!));
+    expect(p.scale).toBe(1);
+  });
+
+  it('an odometry jump (too far, or too fast for any wheel) is flagged and not used', () => {
+    const far = new MotionPredictor(P);
+    const stepFar = feed(far, [odom(0, 0), odom(5, P.jumpDistance + 0.5)]);
+    expect(stepFar.jumped).toBe(true);
+    expect(stepFar.warning).toMatch(/odometry jump detected \(2\.50 m/);
+    const local = { x: 1, y: 1, theta: 0.3 };
+    // A jump predicts no motion: relocalisation searches around the odometry and the last pose.
+    expectPose(far.predict(local, stepFar).pose, local);
+
+    // 0.8 m in 0.1 s: speed is judged over at least 0.2 s, 4 m/s > jumpSpeed.
+    const fast = new MotionPredictor(P);
+    expect(feed(fast, [odom(0, 0), odom(0.1, 0.8)]).jumped).toBe(true);
+    // A 180° turn in 0.2 s is 15.7 rad/s > jumpAngularSpeed.
+    const spin = new MotionPredictor(P);
+    expect(feed(spin, [odom(0, 0), odom(0.2, 0, 0, Math.PI - 0.01)]).jumped).toBe(true);
+    // 0.5 m in 0.2 s (2.5 m/s) is fast but a wheel can do it.
+    const ok = new MotionPredictor(P);
+    const stepOk = feed(ok, [odom(0, 0), odom(0.2, 0.5)]);
+    expect(stepOk.jumped).toBe(false);
+    expect(stepOk.warning).toBeUndefined();
+  });
+
+  it('without odometry: constant velocity from the last trusted step, none after an untrusted one', () => {
+    const pred = new MotionPredictor(P);
+    // 'auto' ignores odometry that never moved (an LDS without wheels reports the origin).
+    const step = feed(pred, [odom(0, 0), odom(0.2, 0)]);
+    expect(step.useOdom).toBe(false);
+    expect(step.delta).toBeNull();
+    const local = { x: 2, y: 0, theta: Math.PI / 2 };
+    // No motion seen yet: stays put.
+    expectPose(pred.predict(local, step).pose, local);
+    // A matched step of 6 cm and 0.02 rad over 0.2 s: 0.3 m/s, 0.1 rad/s.
+    pred.moved({ x: 0.06, y: 0, theta: 0.02 }, 0.2, true);
+    const next = feed(pred, [odom(0.5, 0)]);
+    expect(next.dt).toBeCloseTo(0.3, 12);
+    expectPose(pred.predict(local, next).pose, compose(local, { x: 0.09, y: 0, theta: 0.03 }));
+    // A kept prediction (untrusted) stops the constant-velocity guess.
+    pred.moved({ x: 0.05, y: 0, theta: 0 }, 0.2, false);
+    expectPose(pred.predict(local, next).pose, local);
+  });
+
+  it("'ignore' never uses odometry, 'use' trusts it even before it moves; broken poses count as none", () => {
+    const ignore = new MotionPredictor({ ...P, odometry: 'ignore' } as GridSlamParams);
+    expect(feed(ignore, [odom(0, 0), odom(0.2, 0.1)]).useOdom).toBe(false);
+    const use = new MotionPredictor({ ...P, odometry: 'use' } as GridSlamParams);
+    expect(feed(use, [odom(0, 0), odom(0.2, 0)]).useOdom).toBe(true);
+    const auto = new MotionPredictor(P);
+    const step = feed(auto, [odom(0, 0.1), { stamp: 0.2, pose: { x: NaN, y: 0, theta: 0 } }]);
+    expect(step.useOdom).toBe(false);
+  });
+
+  it('the calibration learns distance and turn factors once it has enough information, clamped', () => {
+    const cal = new OdometryCalibration();
+    // Odometry reports 2 % too far and turns 3 % too much: matched = odometry / 1.02, / 1.03.
+    const odomStep = { x: 0.1, y: 0.01, theta: 0.05 };
+    const matched = { x: 0.1 / 1.02, y: 0.01 / 1.02, theta: 0.05 / 1.03 };
+    cal.learn(matched, odomStep, 0.999);
+    expect(cal.scales(0.1)).toEqual({ scale: 1, turnScale: 1 }); // too little information yet
+    for (let k = 0; k < 2000; k++) cal.learn(matched, odomStep, 0.999);
+    const s = cal.scales(0.1);
+    expect(s.scale).toBeCloseTo(1 / 1.02, 9);
+    expect(s.turnScale).toBeCloseTo(1 / 1.03, 9);
+    expect(cal.scales(0.01)).toEqual({ scale: 0.99, turnScale: 0.99 }); // clamped to 1 ± max
+    expect(cal.scales(0)).toEqual({ scale: 1, turnScale: 1 }); // max 0 = off
+  });
+});
