@@ -31,6 +31,9 @@ export interface FeatureParams {
   maxRmsM: number;
 }
 
+/** A scan whose beams span 2π within this [rad] is a full circle: its first and last beams are neighbours. */
+const FULL_CIRCLE_TOLERANCE = 1e-6;
+
 export const DEFAULT_FEATURES: Readonly<FeatureParams> = Object.freeze({
   clustering: DEFAULT_CLUSTERING,
   splitThresholdM: 0.05, // a few range-noise σ: walls stay whole, corners split
@@ -101,7 +104,7 @@ export function scanPoints(scan: Scan, maxRange = Infinity): { xy: Float64Array;
     const r = scan.ranges[i]!;
     if (r === r && r <= maxRange && r >= scan.rangeMin) beams[k++] = i;
   }
-  const fullCircle = Math.abs(n * scan.angleIncrement) >= 2 * Math.PI - 1e-6;
+  const fullCircle = Math.abs(n * scan.angleIncrement) >= 2 * Math.PI - FULL_CIRCLE_TOLERANCE;
   let shift = 0;
   if (fullCircle && count > 1) {
     let best = -1;

@@ -195,6 +195,9 @@ function wrapPi(a: number): number {
   return a - 2 * Math.PI * Math.floor((a + Math.PI) / (2 * Math.PI));
 }
 
+/** Determinants below this are singular (a Hessian that small has no direction the points pin). */
+const SINGULAR_DET = 1e-300;
+
 /** Solves the symmetric 3×3 system; null when singular. */
 export function solve3(
   a00: number, a01: number, a02: number, a11: number, a12: number, a22: number,
@@ -204,7 +207,7 @@ export function solve3(
   const c01 = a02 * a12 - a01 * a22;
   const c02 = a01 * a12 - a02 * a11;
   const det = a00 * c00 + a01 * c01 + a02 * c02;
-  if (!(Math.abs(det) > 1e-300)) return null;
+  if (!(Math.abs(det) > SINGULAR_DET)) return null;
   const c11 = a00 * a22 - a02 * a02;
   const c12 = a01 * a02 - a00 * a12;
   const c22 = a00 * a11 - a01 * a01;

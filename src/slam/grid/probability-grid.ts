@@ -13,9 +13,9 @@
 
 /**
  * Probability the matcher reads for never-seen cells: between known free (≤ 0.45) and
- * occupied, so scans are neither pulled into the unknown nor pushed out of it.
- * (A field with free = unknown = 0 was tried: symmetric ridges, but on the shared logs it
- * lost track where walls are seen once; the free-space evidence matters for matching.)
+ * occupied, so scans are neither pulled into the unknown nor pushed out of it. Unknown read
+ * as free (both 0) would give symmetric ridges, but loses track on the shared logs where walls
+ * are seen once: the free-space evidence matters for matching.
  */
 export const UNKNOWN_MATCH_PROB = 0.4;
 

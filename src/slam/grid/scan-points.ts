@@ -62,6 +62,12 @@ function neighbourRange(ranges: Float32Array, i: number, rMin: number, rMax: num
   return best;
 }
 
+/** Thinning starts at this spacing [m] (under half a 5 cm cell) and grows by THIN_GROWTH per try. */
+const THIN_START_SPACING = 0.02;
+const THIN_GROWTH = 1.3;
+/** After this many tries (spacing ≈ 2.9 m) a uniform stride takes over. */
+const THIN_TRIES = 20;
+
 /**
  * Keeps a point only if it is at least `spacing` from the last kept one, growing the spacing
  * until at most maxPoints remain (an along-scan version of Cartographer's adaptive voxel
@@ -70,11 +76,11 @@ function neighbourRange(ranges: Float32Array, i: number, rMin: number, rMax: num
 export function thinPoints(pts: Float64Array, maxPoints: number): Float64Array {
   const n = pts.length >> 1;
   if (n <= maxPoints) return pts.slice();
-  let spacing = 0.02;
-  for (let iter = 0; iter < 20; iter++) {
+  let spacing = THIN_START_SPACING;
+  for (let iter = 0; iter < THIN_TRIES; iter++) {
     const out = thinOnce(pts, spacing);
     if (out.length >> 1 <= maxPoints) return out;
-    spacing *= 1.3;
+    spacing *= THIN_GROWTH;
   }
   // Fall back to a uniform stride.
   const stride = Math.ceil(n / maxPoints);

@@ -31,8 +31,16 @@ function lineAngleDiff(a: number, b: number): number {
   return d;
 }
 
+/** Correspondences reserved up front (a 360-beam scan's segment points fit; grows if not). */
+const INITIAL_CORRESPONDENCES = 512;
+/** Newton step halvings tried before giving up on a direction. */
+const STEP_HALVINGS = 6;
+/** A Newton step below this [m + rad] has converged; an association round that moved less is the last. */
+const CONVERGED_STEP = 1e-6;
+const CONVERGED_ROUND = 1e-5;
+
 export class PoseCorrector {
-  private corr: Correspondences = allocCorrespondences(512);
+  private corr: Correspondences = allocCorrespondences(INITIAL_CORRESPONDENCES);
 
   constructor(private readonly p: SeedSlamParams) {}
 
@@ -147,7 +155,7 @@ export class PoseCorrector {
         // Newton's step, halved until the objective goes down (the Hessian can be indefinite far away).
         let [sa, sb, st] = step;
         let accepted = false;
-        for (let h = 0; h < 6; h++) {
+        for (let h = 0; h < STEP_HALVINGS; h++) {
           const v = evaluateObjective(p.residual, this.corr, A + sa, B + sb, T + st, prior).value;
           if (v <= value) {
             accepted = true;
@@ -160,9 +168,9 @@ export class PoseCorrector {
         A += sa; B += sb; T += st;
         const size = Math.hypot(sa, sb) + Math.abs(st);
         moved += size;
-        if (size < 1e-6) break;
+        if (size < CONVERGED_STEP) break;
       }
-      if (outer > 0 && moved < 1e-5) break;
+      if (outer > 0 && moved < CONVERGED_ROUND) break;
     }
     const pose = { x: A, y: B, theta: wrapAngle(T) };
     const dxy = Math.hypot(A - predicted.x, B - predicted.y);

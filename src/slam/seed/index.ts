@@ -12,6 +12,9 @@ import { resolveSeedParams, type SeedSlamParams } from './params.js';
 import { LineMapRaster } from './rasterize.js';
 import { SegmentIndex } from './segment-index.js';
 
+/** Below this motion [m] the direction of travel is undefined: the heading of a turn in place is the robot's. */
+const STILL_M = 1e-6;
+
 export { DEFAULT_SEED_SLAM, resolveSeedParams, type SeedSlamParams } from './params.js';
 export { LineMap, DEFAULT_LINE_MAP, type MapSegment, type LineMapParams, type AssociationKind } from './line-map.js';
 
@@ -117,7 +120,7 @@ export class SeedSlam implements SlamEngine {
       motion = Math.hypot(d.x, d.y);
       turn = d.theta;
       predicted = compose(this.current, d);
-      heading = this.current.theta + (motion > 1e-6 ? Math.atan2(d.y, d.x) : 0);
+      heading = this.current.theta + (motion > STILL_M ? Math.atan2(d.y, d.x) : 0);
     }
     this.lastOdom = { ...odometry.pose };
 

@@ -124,12 +124,17 @@ export function evaluateObjective(kind: ResidualKind, c: Correspondences, A: num
   return { value: F, grad: [gA, gB, gT], hess: [hAA, hAB, hAT, hAB, hBB, hBT, hAT, hBT, hTT] };
 }
 
+/** A determinant below this share of the diagonal product counts as singular (float64 precision). */
+const SINGULAR_SHARE = 1e-12;
+/** Keeps the singularity scale positive when the diagonal product is zero. */
+const TINY = 1e-300;
+
 /** Solves the 3×3 system H x = b (Cramer); null when H is singular. */
 export function solve3(h: number[], b: [number, number, number]): [number, number, number] | null {
   const [a, bb, c, d, e, f, g, hh, i] = h as [number, number, number, number, number, number, number, number, number];
   const det = a * (e * i - f * hh) - bb * (d * i - f * g) + c * (d * hh - e * g);
-  const scale = Math.abs(a * e * i) + 1e-300;
-  if (!Number.isFinite(det) || Math.abs(det) < 1e-12 * scale) return null;
+  const scale = Math.abs(a * e * i) + TINY;
+  if (!Number.isFinite(det) || Math.abs(det) < SINGULAR_SHARE * scale) return null;
   const x = (b[0] * (e * i - f * hh) - bb * (b[1] * i - f * b[2]) + c * (b[1] * hh - e * b[2])) / det;
   const y = (a * (b[1] * i - f * b[2]) - b[0] * (d * i - f * g) + c * (d * b[2] - b[1] * g)) / det;
   const z = (a * (e * b[2] - b[1] * hh) - bb * (d * b[2] - b[1] * g) + b[0] * (d * hh - e * g)) / det;

@@ -20,6 +20,12 @@ export interface Keyframe {
 
 /** Extra room [m] added around the explored area when the free layer grows (fewer regrows). */
 const GROW_MARGIN_M = 4;
+/** Free-space tracing samples a beam every this many cells: under one, so no crossed cell is skipped. */
+const FREE_STEP_CELLS = 0.7;
+/** Walls are drawn by sampling each segment every half cell (no gaps in a diagonal line). */
+const WALL_STEP_CELLS = 0.5;
+/** ROS OccupancyGrid value of an occupied cell. */
+const OCCUPIED = 100;
 /** Grids larger than this many cells are coarsened so a building-size map stays a few MB. */
 const MAX_CELLS = 16_000_000;
 
@@ -85,7 +91,7 @@ export class LineMapRaster {
       const a = k.angleMin + i * k.angleIncrement;
       const dx = c * Math.cos(a) - s * Math.sin(a), dy = s * Math.cos(a) + c * Math.sin(a);
       const stop = r - res;
-      for (let t = 0; t < stop; t += res * 0.7) {
+      for (let t = 0; t < stop; t += res * FREE_STEP_CELLS) {
         const ix = Math.floor((k.pose.x + dx * t - this.originX) / res), iy = Math.floor((k.pose.y + dy * t - this.originY) / res);
         this.free[iy * w + ix] = 1;
       }
@@ -108,11 +114,11 @@ export class LineMapRaster {
     for (let i = 0; i < data.length; i++) data[i] = this.free[i] ? 0 : -1;
     for (const sg of segments) {
       const len = Math.hypot(sg.x2 - sg.x1, sg.y2 - sg.y1);
-      const n = Math.max(1, Math.ceil(len / (res * 0.5)));
+      const n = Math.max(1, Math.ceil(len / (res * WALL_STEP_CELLS)));
       for (let i = 0; i <= n; i++) {
         const ix = Math.floor((sg.x1 + ((sg.x2 - sg.x1) * i) / n - originX) / res);
         const iy = Math.floor((sg.y1 + ((sg.y2 - sg.y1) * i) / n - originY) / res);
-        if (ix >= 0 && iy >= 0 && ix < width && iy < height) data[iy * width + ix] = 100;
+        if (ix >= 0 && iy >= 0 && ix < width && iy < height) data[iy * width + ix] = OCCUPIED;
       }
     }
     return { resolution: res, originX, originY, width, height, data };

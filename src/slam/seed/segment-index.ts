@@ -6,6 +6,14 @@ import type { MapSegment } from './line-map.js';
  * `reachM` of it; a query then reads one cell. Rebuilt when the map changes (cheap: a few
  * thousand cells for a building).
  */
+/** Bucket key packing: cell indices shifted by KEY_OFFSET into [0, KEY_SPAN). */
+const KEY_OFFSET = 32768;
+const KEY_SPAN = 65536;
+/** The per-segment mark array grows to twice the segments plus this, so a growing map rarely reallocates. */
+const MARK_SLACK = 16;
+/** Rays walk the buckets in half-bucket steps, so no bucket they cross is skipped. */
+const RAY_STEP_CELLS = 0.5;
+
 export class SegmentIndex {
   private cells = new Map<number, number[]>();
   private segs: MapSegment[] = [];
@@ -17,14 +25,15 @@ export class SegmentIndex {
     readonly reachM: number,
   ) {}
 
+  /** One number per bucket: indices within ±KEY_OFFSET buckets of the origin (±33 km at the default 1 m). */
   private key(ix: number, iy: number): number {
-    return (ix + 32768) * 65536 + (iy + 32768);
+    return (ix + KEY_OFFSET) * KEY_SPAN + (iy + KEY_OFFSET);
   }
 
   rebuild(segments: readonly MapSegment[]): void {
     this.cells.clear();
     this.segs = segments.slice();
-    if (this.mark.length < segments.length) this.mark = new Uint32Array(segments.length * 2 + 16);
+    if (this.mark.length < segments.length) this.mark = new Uint32Array(segments.length * 2 + MARK_SLACK);
     const c = this.cellM;
     const reach = this.reachM + c * Math.SQRT1_2;
     for (let k = 0; k < segments.length; k++) {
@@ -64,7 +73,7 @@ export class SegmentIndex {
     }
     let bestT = Infinity;
     let bestK = -1;
-    const step = this.cellM * 0.5;
+    const step = this.cellM * RAY_STEP_CELLS;
     for (let d = 0; d <= maxRange + step; d += step) {
       if (d > bestT + this.cellM) break;
       const list = this.near(ox + dx * d, oy + dy * d);
