@@ -4,7 +4,8 @@ import type { Scan } from '../../../src/core/types.js';
 import { insertScan } from '../../../src/slam/grid/insert-scan.js';
 import type { MatchGrid } from '../../../src/slam/grid/match-grid.js';
 import { DEFAULT_GRID_SLAM_PARAMS as P } from '../../../src/slam/grid/params.js';
-import { COARSE, ProbabilityGrid, UNKNOWN_MATCH_PROB } from '../../../src/slam/grid/probability-grid.js';
+import { matchFields } from '../../../src/slam/grid/match.js';
+import { ProbabilityGrid } from '../../../src/slam/grid/probability-grid.js';
 import { prepareScan } from '../../../src/slam/grid/scan-points.js';
 
 export function gridFrom(scans: { scan: Scan; pose: Pose2 }[], resolution = P.resolution): ProbabilityGrid {
@@ -18,19 +19,11 @@ export function gridFrom(scans: { scan: Scan; pose: Pose2 }[], resolution = P.re
 }
 
 export function fineField(g: ProbabilityGrid): MatchGrid {
-  return { resolution: g.resolution, originX: g.originX, originY: g.originY, width: g.width, height: g.height, values: g.prob, outside: UNKNOWN_MATCH_PROB, seen: g.logOdds };
+  return matchFields(g).fine;
 }
 
 export function coarseField(g: ProbabilityGrid): MatchGrid {
-  return {
-    resolution: g.resolution * COARSE,
-    originX: g.originX,
-    originY: g.originY,
-    width: g.coarseWidth,
-    height: g.coarseHeight,
-    values: g.coarse,
-    outside: UNKNOWN_MATCH_PROB,
-  };
+  return matchFields(g).coarse;
 }
 
 export function angleErr(a: number, b: number): number {
