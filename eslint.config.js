@@ -18,4 +18,12 @@ export default tseslint.config(
       '@typescript-eslint/no-non-null-assertion': 'off',
     },
   },
+  {
+    // A file or a function should fit in the head: at most 400 lines a file, 80 a function.
+    files: ['src/slam/**/*.ts', 'src/core/heap.ts', 'src/planner/a-star.ts'],
+    rules: {
+      'max-lines': ['error', { max: 400, skipBlankLines: false, skipComments: false }],
+      'max-lines-per-function': ['error', { max: 80, skipBlankLines: false, skipComments: false }],
+    },
+  },
 );
