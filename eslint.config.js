@@ -19,11 +19,11 @@ export default tseslint.config(
     },
   },
   {
-    // The UI's size rules: a file one reads in a sitting, a function one holds in the head.
-    files: ['src/ui/**/*.ts'],
+    // A file one reads in a sitting, a function one holds in the head: at most 400 lines a file, 80 a function.
+    files: ['src/ui/**/*.ts', 'src/slam/**/*.ts', 'src/core/heap.ts', 'src/planner/a-star.ts'],
     rules: {
-      'max-lines': ['error', { max: 400 }],
-      'max-lines-per-function': ['error', { max: 80 }],
+      'max-lines': ['error', { max: 400, skipBlankLines: false, skipComments: false }],
+      'max-lines-per-function': ['error', { max: 80, skipBlankLines: false, skipComments: false }],
     },
   },
 );

@@ -4,6 +4,7 @@
  * the fill stays small on SLAM graphs: a chain with loop closures factors in near-linear time.
  * Pure TypeScript on typed arrays; no native dependency.
  */
+import { MinHeap } from '../../core/heap.js';
 
 export class BlockSparseSystem {
   readonly n: number;
@@ -59,52 +60,18 @@ export function minimumDegreeOrder(n: number, edges: Iterable<[number, number]>)
     adj[a]!.add(b);
     adj[b]!.add(a);
   }
-  // Binary heap of (degree, node) with lazy deletion.
-  const heapD: number[] = [];
-  const heapV: number[] = [];
-  const push = (d: number, v: number): void => {
-    let i = heapD.length;
-    heapD.push(d);
-    heapV.push(v);
-    while (i > 0) {
-      const p = (i - 1) >> 1;
-      if (heapD[p]! < d || (heapD[p] === d && heapV[p]! < v)) break;
-      heapD[i] = heapD[p]!;
-      heapV[i] = heapV[p]!;
-      i = p;
-    }
-    heapD[i] = d;
-    heapV[i] = v;
-  };
-  const pop = (): [number, number] => {
-    const d0 = heapD[0]!;
-    const v0 = heapV[0]!;
-    const d = heapD.pop()!;
-    const v = heapV.pop()!;
-    const len = heapD.length;
-    if (len > 0) {
-      let i = 0;
-      for (;;) {
-        const l = 2 * i + 1;
-        if (l >= len) break;
-        let m = l;
-        if (l + 1 < len && (heapD[l + 1]! < heapD[l]! || (heapD[l + 1] === heapD[l] && heapV[l + 1]! < heapV[l]!))) m = l + 1;
-        if (heapD[m]! > d || (heapD[m] === d && heapV[m]! > v)) break;
-        heapD[i] = heapD[m]!;
-        heapV[i] = heapV[m]!;
-        i = m;
-      }
-      heapD[i] = d;
-      heapV[i] = v;
-    }
-    return [d0, v0];
-  };
+  // Min-heap on (degree, node), lexicographic, as the single key degree·n + node (exact: < n²).
+  // Lazy deletion: a node is pushed again whenever its degree changes; stale copies are skipped.
+  const heap = new MinHeap(n);
+  const push = (d: number, v: number): void => heap.push(v, d * n + v);
   for (let i = 0; i < n; i++) push(adj[i]!.size, i);
   const done = new Uint8Array(n);
   const order = new Int32Array(n);
   let k = 0;
   while (k < n) {
-    const [d, v] = pop();
+    const key = heap.topKey();
+    const v = heap.pop();
+    const d = (key - v) / n;
     if (done[v] || d !== adj[v]!.size) continue;
     done[v] = 1;
     order[k++] = v;
@@ -135,7 +102,31 @@ export function solveBlockSparse(sys: BlockSparseSystem): Float64Array | null {
   const order = minimumDegreeOrder(n, edges);
   const pos = new Int32Array(n);
   for (let k = 0; k < n; k++) pos[order[k]!] = k;
+  const f = factorize(sys, pos);
+  if (!f) return null;
+  const y = new Float64Array(3 * n);
+  for (let i = 0; i < n; i++) y.set(sys.rhs.subarray(3 * i, 3 * i + 3), 3 * pos[i]!);
+  forwardSubstitute(f, y);
+  backSubstitute(f, y);
+  const out = new Float64Array(3 * n);
+  for (let i = 0; i < n; i++) out.set(y.subarray(3 * pos[i]!, 3 * pos[i]! + 3), 3 * i);
+  return out;
+}
 
+/** The block Cholesky factor L, in elimination positions. */
+interface Factor {
+  n: number;
+  /** Off-diagonal blocks L[r][c] (r > c), keyed r·n + c. */
+  A: Map<number, Float64Array>;
+  /** Lower Cholesky factor of each pivot block, 9 per position. */
+  Lcc: Float64Array;
+  /** Rows r > c with a block L[r][c], per column c. */
+  rowsOf: Int32Array[];
+}
+
+/** Block Cholesky of the system permuted to elimination positions `pos`; null if not positive definite. */
+function factorize(sys: BlockSparseSystem, pos: Int32Array): Factor | null {
+  const n = sys.n;
   // Working blocks in elimination positions: A[r][c] for r > c keyed r·n + c, plus per-column row sets.
   const A = new Map<number, Float64Array>();
   const colRows: Set<number>[] = [];
@@ -156,7 +147,7 @@ export function solveBlockSparse(sys: BlockSparseSystem): Float64Array | null {
   const D = new Float64Array(9 * n);
   for (let i = 0; i < n; i++) D.set(sys.diag.subarray(9 * i, 9 * i + 9), 9 * pos[i]!);
 
-  const Lcc = new Float64Array(9 * n); // lower Cholesky factor of each pivot block
+  const Lcc = new Float64Array(9 * n);
   const rowsOf: Int32Array[] = new Array<Int32Array>(n);
   const tmp = new Float64Array(9);
   for (let c = 0; c < n; c++) {
@@ -192,9 +183,11 @@ export function solveBlockSparse(sys: BlockSparseSystem): Float64Array | null {
       }
     }
   }
-  // Forward: L y = b (in elimination positions).
-  const y = new Float64Array(3 * n);
-  for (let i = 0; i < n; i++) y.set(sys.rhs.subarray(3 * i, 3 * i + 3), 3 * pos[i]!);
+  return { n, A, Lcc, rowsOf };
+}
+
+/** L y = b in place (b in elimination positions). */
+function forwardSubstitute({ n, A, Lcc, rowsOf }: Factor, y: Float64Array): void {
   for (let c = 0; c < n; c++) {
     const L = Lcc.subarray(9 * c, 9 * c + 9);
     const b0 = y[3 * c]!;
@@ -211,7 +204,10 @@ export function solveBlockSparse(sys: BlockSparseSystem): Float64Array | null {
       y[3 * r + 2]! -= B[6]! * y0 + B[7]! * y1 + B[8]! * y2;
     }
   }
-  // Backward: Lᵀ x = y.
+}
+
+/** Lᵀ x = y in place. */
+function backSubstitute({ n, A, Lcc, rowsOf }: Factor, y: Float64Array): void {
   for (let c = n - 1; c >= 0; c--) {
     let v0 = y[3 * c]!;
     let v1 = y[3 * c + 1]!;
@@ -233,9 +229,6 @@ export function solveBlockSparse(sys: BlockSparseSystem): Float64Array | null {
     y[3 * c + 1] = x1;
     y[3 * c + 2] = x2;
   }
-  const out = new Float64Array(3 * n);
-  for (let i = 0; i < n; i++) out.set(y.subarray(3 * pos[i]!, 3 * pos[i]! + 3), 3 * i);
-  return out;
 }
 
 function transpose3(b: Float64Array): Float64Array {
