@@ -1,83 +1,70 @@
 /**
- * `rumbo sim --scene S [--planner bug|grid] [--slam seed|grid|oracle] [--seed N]
- *  [--max-seconds T] [--out result.json] [--log run.clf]`
+ * `rumbo sim --scene S [--planner bug|grid] [--slam seed|grid|oracle] [--seed N] …`
  *
  * Closed loop: the Pilot drives a simulated robot from the scene's start to its goal with
  * a SLAM engine and a planner (src/pilot/mission.ts). Prints the result JSON (or writes it
- * to --out); --log writes the run as a CARMEN log with TRUEPOS. S is a preset
- * (seed-floor, office, maze), a generated scenario (rooms-doors, u-trap, maze-6x6,
- * long-corridor, enclosed-goal; see src/sim/scenarios) or a rumbo-scene JSON file.
+ * to --out); --log writes the run as a CARMEN log with TRUEPOS, --mcap as MCAP for Foxglove.
+ * The exit code says the outcome (SIM_EXIT_CODES), so scripts can test for `reached`.
  */
 import { writeFileSync } from 'node:fs';
-import { parseArgs } from 'node:util';
+import type { SlamMap } from '../core/contracts.js';
+import { HELP } from './commands/sim.js';
 import { CliError } from './errors.js';
-import { loadSceneArg, SceneLoadError } from '../io/scene/load-node.js';
-import { isPresetName } from '../io/scene/presets.js';
-import type { Scene } from '../io/scene/types.js';
+import { choiceListOption, choiceOption, numberOption, parseOptions, pointOption, poseOption, QUIET_OPTION } from './options.js';
+import { Progress } from './progress.js';
+import { openMcapOutput } from './run-mcap.js';
+import { loadSceneOption } from './scene-arg.js';
 import { createCarmenFileWriter } from '../io/carmen/node.js';
 import type { CarmenRecord } from '../io/carmen/types.js';
+import type { OutcomeKind } from '../pilot/frame.js';
 import { runMission, type MissionResult } from '../pilot/mission.js';
 import { PLANNER_NAMES, type PlannerName } from '../planner/index.js';
-import { getScenario, isScenarioName, SCENARIO_NAMES } from '../sim/scenarios/index.js';
 
 const SLAMS = ['seed', 'grid', 'oracle'] as const;
-type SlamChoice = (typeof SLAMS)[number];
 
-const USAGE = `usage: rumbo sim --scene <file|preset|scenario> [--planner bug|grid] [--slam seed|grid|oracle]
-                 [--seed N] [--max-seconds T] [--out result.json] [--log run.clf]
-  closed loop from the scene's start to its goal (default planner grid, slam grid, 600 s)
-  scenarios: ${SCENARIO_NAMES.join(', ')}; oracle = true pose, map from scans (planner test double)`;
+/** Exit code of each outcome: 0 only for `reached` (2 is taken by usage errors, 1 by internal ones). */
+export const SIM_EXIT_CODES: Record<OutcomeKind, number> = {
+  reached: 0,
+  unreachable: 3,
+  timeout: 4,
+  collision: 5,
+  stopped: 6,
+  disconnected: 7,
+};
+const OUTCOMES = Object.keys(SIM_EXIT_CODES) as OutcomeKind[];
+
 
 export type ClosedLoopResult = Omit<MissionResult, 'trueTrajectory'>;
 
-/** A preset, a generated scenario, or a scene file. */
-export function loadClosedLoopScene(arg: string): { scene: Scene; source: string } {
-  if (!isPresetName(arg) && isScenarioName(arg)) return { scene: getScenario(arg).scene, source: arg };
-  try {
-    return loadSceneArg(arg);
-  } catch (e) {
-    if (e instanceof SceneLoadError) throw new CliError(e.message);
-    throw e;
-  }
-}
-
 export async function runClosedLoop(args: string[]): Promise<number> {
-  const { values } = parseArgs({
-    args,
-    options: {
-      scene: { type: 'string' },
-      planner: { type: 'string', default: 'grid' },
-      slam: { type: 'string', default: 'grid' },
-      seed: { type: 'string' },
-      'max-seconds': { type: 'string' },
-      out: { type: 'string' },
-      log: { type: 'string' },
-      help: { type: 'boolean', short: 'h' },
-    },
-    strict: true,
+  const { values } = parseOptions(args, {
+    scene: { type: 'string' },
+    planner: { type: 'string' },
+    slam: { type: 'string' },
+    seed: { type: 'string' },
+    'max-seconds': { type: 'string' },
+    start: { type: 'string' },
+    goal: { type: 'string' },
+    out: { type: 'string' },
+    log: { type: 'string' },
+    mcap: { type: 'string' },
+    allow: { type: 'string' },
+    ...QUIET_OPTION,
   });
   if (values.help) {
-    process.stdout.write(USAGE + '\n');
+    process.stdout.write(HELP + '\n');
     return 0;
   }
-  if (!values.scene) throw new CliError('--scene <file|preset|scenario> is required');
-  const planner = values.planner!;
-  if (!(PLANNER_NAMES as readonly string[]).includes(planner)) throw new CliError(`--planner: expected one of ${PLANNER_NAMES.join(', ')}, got '${planner}'`);
-  const slam = values.slam!;
-  if (!(SLAMS as readonly string[]).includes(slam)) throw new CliError(`--slam: expected one of ${SLAMS.join(', ')}, got '${slam}'`);
-  const loaded = loadClosedLoopScene(values.scene);
-  let seed = loaded.scene.seed;
-  if (values.seed !== undefined) {
-    const s = Number(values.seed);
-    if (!Number.isInteger(s) || s < 0 || s > 0xffffffff) throw new CliError(`--seed: expected an integer in 0..4294967295, got '${values.seed}'`);
-    seed = s;
-  }
-  let maxSeconds = 600;
-  if (values['max-seconds'] !== undefined) {
-    const m = Number(values['max-seconds']);
-    if (!Number.isFinite(m) || m <= 0) throw new CliError(`--max-seconds: expected a positive number, got '${values['max-seconds']}'`);
-    maxSeconds = m;
-  }
+  if (!values.scene) throw new CliError('--scene <file|preset|scenario|map.yaml> is required');
+  const planner = choiceOption(values.planner, 'planner', PLANNER_NAMES, 'grid');
+  const slam = choiceOption(values.slam, 'slam', SLAMS, 'grid');
+  const allowed = new Set<OutcomeKind>(['reached', ...choiceListOption(values.allow, 'allow', OUTCOMES)]);
+  const start = poseOption(values.start, 'start');
+  const goal = pointOption(values.goal, 'goal');
+  const loaded = loadSceneOption(values.scene, { scenarios: true, ...(start ? { start } : {}), ...(goal ? { goal } : {}) });
+  const seed = numberOption(values.seed, 'seed', loaded.scene.seed, { integer: true, min: 0, max: 0xffffffff });
+  const maxSeconds = numberOption(values['max-seconds'], 'max-seconds', 600, { above: 0 });
+  const quiet = values.quiet ?? false;
 
   const writer = values.log ? createCarmenFileWriter(values.log) : null;
   // The recorder's sink is synchronous; chain the writes so they keep their order.
@@ -91,14 +78,29 @@ export async function runClosedLoop(args: string[]): Promise<number> {
     log({ type: 'COMMENT', text: `rumbo sim closed loop: scene ${loaded.source} (${loaded.scene.name}), planner ${planner}, slam ${slam}, seed ${seed}` });
     log({ type: 'COMMENT', text: 'ODOM = noisy odometry (odom frame = start pose), TRUEPOS = true pose (scene world frame)' });
   }
-  process.stderr.write(`rumbo sim: ${loaded.scene.name}, planner ${planner}, slam ${slam}, seed ${seed}, up to ${maxSeconds} s\n`);
+  const mcap = values.mcap
+    ? await openMcapOutput(values.mcap, { metadata: { scene: loaded.source, sceneName: loaded.scene.name, planner, slam, seed: String(seed) } })
+    : null;
+  if (!quiet) {
+    for (const note of loaded.notes) process.stderr.write(`rumbo sim: ${note}\n`);
+    process.stderr.write(`rumbo sim: ${loaded.scene.name}, planner ${planner}, slam ${slam}, seed ${seed}, up to ${maxSeconds} s\n`);
+  }
+  const progress = new Progress({ label: 'rumbo sim', unit: 's simulated', total: maxSeconds, quiet, rate: (x) => `${x.toFixed(1)}× real time` });
+  let lastMap: SlamMap | null = null;
   const r = await runMission(loaded.scene, {
     planner: planner as PlannerName,
-    slam: slam as SlamChoice,
+    slam,
     seed,
     maxSeconds,
     ...(log ? { log } : {}),
+    onStep: (f, map) => {
+      progress.update(f.time, `goal ${f.metrics.goalDistanceM.toFixed(1)} m away`);
+      if (!mcap) return;
+      lastMap = map;
+      mcap.step({ stamp: f.scan.stamp, scan: f.scan, odometry: f.odometry, pose: f.pose, ...(f.truth ? { truth: f.truth } : {}), ...(f.path ? { path: f.path } : {}), goal: f.goal }, map);
+    },
   });
+  progress.finish();
   if (writer) {
     try {
       await pending;
@@ -107,6 +109,10 @@ export async function runClosedLoop(args: string[]): Promise<number> {
       const err = e as NodeJS.ErrnoException;
       throw new CliError(`${values.log}: cannot write the log (${err.code ?? err.message})`);
     }
+  }
+  if (mcap) {
+    const counts = await mcap.close(lastMap ?? undefined);
+    if (!quiet) process.stderr.write(`rumbo sim: MCAP → ${values.mcap} (${counts.scan} scans, ${counts.map} maps, ${counts.plan} paths)\n`);
   }
   const { trueTrajectory: _t, ...rest } = r;
   const result: ClosedLoopResult = { ...rest, scene: loaded.source };
@@ -117,7 +123,12 @@ export async function runClosedLoop(args: string[]): Promise<number> {
     } catch (e) {
       throw new CliError(`${values.out}: cannot write the result (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`);
     }
-    process.stderr.write(`rumbo sim: ${result.outcome} (${result.reason}), ${result.simSeconds.toFixed(1)} s simulated, result in ${values.out}\n`);
   } else process.stdout.write(text);
-  return 0;
+  const code = allowed.has(result.outcome) ? 0 : SIM_EXIT_CODES[result.outcome];
+  if (!quiet || code !== 0) {
+    process.stderr.write(
+      `rumbo sim: ${result.outcome} (${result.reason}), ${result.simSeconds.toFixed(1)} s simulated${values.out ? `, result in ${values.out}` : ''}${code !== 0 ? `; exit ${code} (--allow ${result.outcome} to accept it)` : ''}\n`,
+    );
+  }
+  return code;
 }

@@ -9,9 +9,11 @@
  * scene's world frame), one of each per LDS revolution, so a simulated run is a dataset.
  */
 import { readFileSync, writeFileSync } from 'node:fs';
-import { parseArgs } from 'node:util';
+import { HELP } from './commands/sim.js';
 import { CliError } from './errors.js';
-import { loadSceneArg, SceneLoadError } from '../io/scene/load-node.js';
+import { choiceListOption, numberOption, parseOptions, poseOption, QUIET_OPTION } from './options.js';
+import { Progress } from './progress.js';
+import { loadSceneOption } from './scene-arg.js';
 import { parseJsonText } from '../io/scene/parse.js';
 import { Simulator } from '../sim/simulator.js';
 import type { DriveCommand, Scan } from '../core/types.js';
@@ -25,9 +27,6 @@ export interface TimedCommand extends DriveCommand {
   t: number;
 }
 
-const USAGE = `usage: rumbo sim --scene <file|preset> --commands <file.json> [--seed N] [--max-seconds T]
-                 [--out result.json] [--log run.clf] [--motion-distortion]
-  commands: [{"t": s, "left": m/s, "right": m/s}, ...], each held until the next`;
 
 /** Validates a commands file's text; errors say file, entry and field. */
 export function parseCommands(text: string, file: string): TimedCommand[] {
@@ -86,34 +85,30 @@ export function revolutionRecords(sim: Simulator, scan: Scan): CarmenRecord[] {
 }
 
 export async function runOpenLoop(args: string[]): Promise<number> {
-  const { values } = parseArgs({
-    args,
-    options: {
-      scene: { type: 'string' },
-      commands: { type: 'string' },
-      seed: { type: 'string' },
-      'max-seconds': { type: 'string' },
-      out: { type: 'string' },
-      log: { type: 'string' },
-      'motion-distortion': { type: 'boolean' },
-      help: { type: 'boolean', short: 'h' },
-    },
-    strict: true,
+  const { values } = parseOptions(args, {
+    scene: { type: 'string' },
+    commands: { type: 'string' },
+    seed: { type: 'string' },
+    'max-seconds': { type: 'string' },
+    start: { type: 'string' },
+    out: { type: 'string' },
+    log: { type: 'string' },
+    'motion-distortion': { type: 'boolean' },
+    allow: { type: 'string' },
+    ...QUIET_OPTION,
   });
   if (values.help) {
-    process.stdout.write(USAGE + '\n');
+    process.stdout.write(HELP + '\n');
     return 0;
   }
   if (!values.scene) throw new CliError('--scene <file|preset> is required');
   if (!values.commands) throw new CliError('--commands <file.json> is required');
 
-  let loaded;
-  try {
-    loaded = loadSceneArg(values.scene);
-  } catch (e) {
-    if (e instanceof SceneLoadError) throw new CliError(e.message);
-    throw e;
-  }
+  const allowCollision = choiceListOption(values.allow, 'allow', ['collision'] as const).length > 0;
+  const start = poseOption(values.start, 'start');
+  const loaded = loadSceneOption(values.scene, start ? { start } : {});
+  const quiet = values.quiet ?? false;
+  if (!quiet) for (const note of loaded.notes) process.stderr.write(`rumbo sim: ${note}\n`);
   let cmdText: string;
   try {
     cmdText = readFileSync(values.commands, 'utf8');
@@ -123,18 +118,8 @@ export async function runOpenLoop(args: string[]): Promise<number> {
   }
   const commands = parseCommands(cmdText, values.commands);
 
-  let seed = loaded.scene.seed;
-  if (values.seed !== undefined) {
-    const s = Number(values.seed);
-    if (!Number.isInteger(s) || s < 0 || s > 0xffffffff) throw new CliError(`--seed: expected an integer in 0..4294967295, got '${values.seed}'`);
-    seed = s;
-  }
-  let maxSeconds = commands[commands.length - 1]!.t;
-  if (values['max-seconds'] !== undefined) {
-    const m = Number(values['max-seconds']);
-    if (!Number.isFinite(m) || m < 0) throw new CliError(`--max-seconds: expected a non-negative number, got '${values['max-seconds']}'`);
-    maxSeconds = m;
-  }
+  const seed = numberOption(values.seed, 'seed', loaded.scene.seed, { integer: true, min: 0, max: 0xffffffff });
+  const maxSeconds = numberOption(values['max-seconds'], 'max-seconds', commands[commands.length - 1]!.t, { min: 0 });
 
   let log: CarmenFileWriter | null = null;
   if (values.log) {
@@ -147,6 +132,7 @@ export async function runOpenLoop(args: string[]): Promise<number> {
   let nextCmd = 0;
   let revs = 0;
   const scanBuf = new Float32Array(sim.lidar.beams);
+  const progress = new Progress({ label: 'rumbo sim', unit: 's simulated', total: maxSeconds, quiet, rate: (x) => `${x.toFixed(1)}× real time` });
   try {
     if (log) {
       await log.write({ type: 'COMMENT', text: `rumbo sim open loop: scene ${loaded.source} (${loaded.scene.name}), seed ${seed}` });
@@ -162,6 +148,7 @@ export async function runOpenLoop(args: string[]): Promise<number> {
         revs++;
         const scan = sim.scan(scanBuf);
         if (log) for (const rec of revolutionRecords(sim, scan)) await log.write(rec);
+        progress.update(sim.time, `${revs} scans`);
       }
     }
     if (log) await log.close();
@@ -170,6 +157,7 @@ export async function runOpenLoop(args: string[]): Promise<number> {
     if (err.code && values.log) throw new CliError(`${values.log}: cannot write the log (${err.code})`);
     throw e;
   }
+  progress.finish();
   const wallSeconds = (performance.now() - t0) / 1000;
   const result: OpenLoopResult = {
     scene: loaded.source,
@@ -193,7 +181,12 @@ export async function runOpenLoop(args: string[]): Promise<number> {
     } catch (e) {
       throw new CliError(`${values.out}: cannot write the result (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`);
     }
-    process.stderr.write(`rumbo sim: ${result.outcome}, ${result.simSeconds.toFixed(1)} s simulated, result in ${values.out}\n`);
   } else process.stdout.write(text);
-  return 0;
+  const code = result.outcome === 'collision' && !allowCollision ? 5 : 0;
+  if (!quiet || code !== 0) {
+    process.stderr.write(
+      `rumbo sim: ${result.outcome}, ${result.simSeconds.toFixed(1)} s simulated${values.out ? `, result in ${values.out}` : ''}${code !== 0 ? `; exit ${code} (--allow collision to accept it)` : ''}\n`,
+    );
+  }
+  return code;
 }

@@ -4,7 +4,7 @@
  * and the web app (it has no Node or DOM dependency). The goal is the scene's (WORLD
  * frame), converted to the map frame (the start pose's) for the Pilot.
  */
-import type { Planner, SlamEngine } from '../core/contracts.js';
+import type { Planner, SlamEngine, SlamMap } from '../core/contracts.js';
 import type { Point2, Pose2 } from '../core/pose.js';
 import type { CarmenRecord } from '../io/carmen/types.js';
 import type { Scene } from '../io/scene/types.js';
@@ -31,8 +31,13 @@ export interface MissionOptions {
   slamOptions?: Record<string, unknown>;
   /** Receives the run as CARMEN records (ODOM, ROBOTLASER1, TRUEPOS). */
   log?: (rec: CarmenRecord) => void;
-  /** Every frame; return true to end the mission (outcome `stopped`). */
+  /** Every frame before an outcome; return true to end the mission (outcome `stopped`). */
   onFrame?: (f: PilotFrame) => boolean | void;
+  /**
+   * Every frame, the last one (with its outcome) included, with the SLAM's map as it is at
+   * this step (exporters such as the MCAP writer read it; call map.grid() only when needed).
+   */
+  onStep?: (f: PilotFrame, map: SlamMap) => void;
   stopOnCollision?: boolean;
   /** Skip the shortest-path reference (saves a few ms). */
   skipShortest?: boolean;
@@ -87,7 +92,14 @@ export async function runMission(scene: Scene, o: MissionOptions): Promise<Missi
     goal: worldToMap(start, scene.goal),
     worldFromMap: start,
     stopOnCollision: o.stopOnCollision ?? true,
-    ...(recorder ? { onFrame: (f: PilotFrame, raw: { odometryRaw: Pose2; truthWorld?: Pose2 }) => recorder.frame(f, raw) } : {}),
+    ...(recorder || o.onStep
+      ? {
+          onFrame: (f: PilotFrame, raw: { odometryRaw: Pose2; truthWorld?: Pose2 }) => {
+            recorder?.frame(f, raw);
+            o.onStep?.(f, slam.map);
+          },
+        }
+      : {}),
   });
   const maxSeconds = o.maxSeconds ?? 600;
   const last = await pilot.run(o.onFrame ? (f) => o.onFrame!(f) === true : undefined, { maxSeconds });

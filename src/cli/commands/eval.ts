@@ -1,33 +1,30 @@
 import { existsSync, readFileSync } from 'node:fs';
-import { parseArgs } from 'node:util';
 import type { Pose2 } from '../../core/pose.js';
 import { CliError } from '../errors.js';
 import { readCarmenFileEntries } from '../../io/carmen/node.js';
 import { collectLogTrajectories } from '../../io/carmen/trajectory.js';
 import { scoreTrajectory } from '../../eval/index.js';
 import { parsePosesTsv } from '../../eval/poses-tsv.js';
+import { detectTrajectoryFormat, parseTum } from '../../io/tum/index.js';
+import { numberOption, parseOptions } from '../options.js';
 
-const HELP = `usage: rumbo eval --log <log with TRUEPOS> --est <poses.tsv | odometry> [--min-gap 100] [--max-dist 2]
+export const HELP = `usage: rumbo eval --log <log with TRUEPOS> --est <poses | odometry> [--min-gap 100] [--max-dist 2]
 
 Scores a trajectory against the TRUEPOS lines of a log (write them with 'rumbo log corrupt').
---est poses.tsv   one line per scan in log order: index stamp x y theta ('#' lines ignored),
-                  as 'rumbo slam --out' writes it
+--est poses       one pose per scan in log order, as 'rumbo slam --out' writes it, in either format
+                  (told apart by the field count of the first data line; '#' lines ignored):
+                  rumbo TSV 'index stamp x y theta' or TUM 'timestamp tx ty tz qx qy qz qw'
 --est odometry    score the log's own laser poses (the odometry SLAM starts from)
 Prints JSON: local (consecutive scans) and revisit (scans ≥ --min-gap apart whose true poses are
 within --max-dist m) relative-motion errors after Kümmerle et al. 2009, translation [m] and
 rotation [deg], mean and std; ate: RMSE [m] of positions after the best rigid alignment.`;
 
 export async function run(args: string[]): Promise<number> {
-  const { values } = parseArgs({
-    args,
-    options: {
-      log: { type: 'string' },
-      est: { type: 'string' },
-      'min-gap': { type: 'string' },
-      'max-dist': { type: 'string' },
-      help: { type: 'boolean', short: 'h' },
-    },
-    strict: true,
+  const { values } = parseOptions(args, {
+    log: { type: 'string' },
+    est: { type: 'string' },
+    'min-gap': { type: 'string' },
+    'max-dist': { type: 'string' },
   });
   if (values.help) {
     process.stdout.write(HELP + '\n');
@@ -36,10 +33,8 @@ export async function run(args: string[]): Promise<number> {
   if (!values.log) throw new CliError('--log <log with TRUEPOS> is required');
   if (!values.est) throw new CliError("--est <poses.tsv> (or 'odometry') is required");
   if (!existsSync(values.log)) throw new CliError(`${values.log}: no such file`);
-  const minIndexGap = values['min-gap'] === undefined ? 100 : Number(values['min-gap']);
-  const maxDistanceM = values['max-dist'] === undefined ? 2 : Number(values['max-dist']);
-  if (!Number.isInteger(minIndexGap) || minIndexGap < 1) throw new CliError(`--min-gap: expected a positive integer, got '${values['min-gap']}'`);
-  if (!(maxDistanceM > 0)) throw new CliError(`--max-dist: expected a positive number, got '${values['max-dist']}'`);
+  const minIndexGap = numberOption(values['min-gap'], 'min-gap', 100, { integer: true, above: 0 });
+  const maxDistanceM = numberOption(values['max-dist'], 'max-dist', 2, { above: 0 });
 
   let log;
   try {
@@ -54,9 +49,10 @@ export async function run(args: string[]): Promise<number> {
     est = log.odometry;
   } else {
     if (!existsSync(values.est)) throw new CliError(`${values.est}: no such file`);
-    let rows;
+    let rows: { stamp: number; pose: Pose2 }[];
     try {
-      rows = parsePosesTsv(readFileSync(values.est, 'utf8'));
+      const text = readFileSync(values.est, 'utf8');
+      rows = detectTrajectoryFormat(text) === 'tum' ? parseTum(text) : parsePosesTsv(text);
     } catch (e) {
       throw new CliError(`${values.est}: ${(e as Error).message}`);
     }

@@ -1,10 +1,10 @@
 import { readFileSync, writeFileSync } from 'node:fs';
-import { parseArgs } from 'node:util';
 import { CliError } from '../errors.js';
+import { parseOptions } from '../options.js';
 import { decodeCapture } from '../../serial/xv11/capture.js';
 import type { Revolution } from '../../serial/xv11/revolution.js';
 
-const USAGE = `usage: rumbo lds decode <capture> [--scans out.jsonl] [--direction cw|ccw] [--mount-yaw DEG]
+export const HELP = `usage: rumbo lds decode <capture> [--scans out.jsonl] [--direction cw|ccw] [--mount-yaw DEG]
 
 Decodes a raw LDS byte capture (XV-11 frames as the sensor's UART sends them at 115200 8N1,
 garbage allowed) and prints a summary; its last line is JSON with packets, checksumErrors,
@@ -14,22 +14,21 @@ skippedBytes, revolutions, rpmMedian, readings, invalidReadings.
   --mount-yaw DEG   yaw of the sensor's degree 0 in the robot frame [deg], default 0`;
 
 export async function run(args: string[]): Promise<number> {
-  const { values, positionals } = parseArgs({
+  const { values, positionals } = parseOptions(
     args,
-    allowPositionals: true,
-    options: {
+    {
       scans: { type: 'string' },
       direction: { type: 'string', default: 'cw' },
       'mount-yaw': { type: 'string', default: '0' },
-      help: { type: 'boolean', short: 'h' },
     },
-  });
+    true,
+  );
   if (values.help) {
-    process.stdout.write(USAGE + '\n');
+    process.stdout.write(HELP + '\n');
     return 0;
   }
   const [sub, file, ...extra] = positionals;
-  if (sub !== 'decode') throw new CliError(sub ? `unknown subcommand '${sub}' (expected: decode)\n${USAGE}` : USAGE);
+  if (sub !== 'decode') throw new CliError(sub ? `unknown subcommand '${sub}' (expected: decode)\n${HELP}` : HELP);
   if (!file) throw new CliError('decode: missing <capture> file');
   if (extra.length > 0) throw new CliError(`decode: unexpected argument '${extra[0]}'`);
   const direction = values.direction;

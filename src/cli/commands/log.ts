@@ -1,12 +1,17 @@
-import { existsSync } from 'node:fs';
-import { parseArgs } from 'node:util';
+import { existsSync, statSync, writeFileSync } from 'node:fs';
 import { Rng } from '../../core/rng.js';
 import { CliError } from '../errors.js';
 import { CarmenParseError } from '../../io/carmen/parse.js';
 import { DEFAULT_CORRUPT, OdometryCorrupter } from '../../io/carmen/corrupt.js';
-import { createCarmenFileWriter, readCarmenFileEntries } from '../../io/carmen/node.js';
+import { createCarmenFileWriter, openCarmenFile, readCarmenFileEntries } from '../../io/carmen/node.js';
+import { readCarmenEntries } from '../../io/carmen/reader.js';
+import { collectLogTrajectories } from '../../io/carmen/trajectory.js';
+import { formatTum } from '../../io/tum/index.js';
+import { formatPosesTsv } from '../../eval/poses-tsv.js';
+import { choiceOption, numberOption, parseOptions, QUIET_OPTION } from '../options.js';
+import { Progress } from '../progress.js';
 
-const HELP = `usage: rumbo log corrupt --in <log[.gz]> --out <log[.gz]> [--seed N] [noise options]
+const CORRUPT_HELP = `usage: rumbo log corrupt --in <log[.gz]> --out <log[.gz]> [--seed N] [noise options] [--quiet]
 
 Turns a corrected CARMEN log (laser poses = reference trajectory) into one whose laser poses
 drift like a real robot's odometry. The reference poses are kept as TRUEPOS lines (one after
@@ -17,39 +22,47 @@ Each motion between scans (distance d [m], turn Δθ [rad]) gets Gaussian noise,
   --bias-radius B  every translation scaled by 1+B (wheel radius error)           (default ${DEFAULT_CORRUPT.biasRadius})
   --bias-base B    every rotation scaled by 1+B (wheel base error)                (default ${DEFAULT_CORRUPT.biasBase})
   --seed N         random seed; the same log and seed give the same output       (default 1)
+  --quiet, -q      no progress line on stderr
 The output is gzipped when its name ends in .gz.`;
 
+const POSES_HELP = `usage: rumbo log poses --in <log[.gz]> [--which truth|odometry] [--format tum|tsv] [--out file]
+
+Writes one of the log's trajectories, one pose per front-laser scan in log order:
+  --which truth     the TRUEPOS lines ('rumbo log corrupt' and 'rumbo sim --log' write them; default)
+  --which odometry  the scans' own laser poses (what SLAM starts from)
+  --format tum      'timestamp tx ty tz qx qy qz qw', the reference file evo wants (default)
+  --format tsv      rumbo's 'index stamp x y theta'
+stdout when --out is absent.`;
+
+export const HELP = `usage: rumbo log <corrupt|poses> [options]
+
+${CORRUPT_HELP}
+
+${POSES_HELP}`;
+
 function num(v: string | undefined, name: string, fallback: number): number {
-  if (v === undefined) return fallback;
-  const x = Number(v);
-  if (!Number.isFinite(x)) throw new CliError(`--${name}: expected a number, got '${v}'`);
-  return x;
+  return numberOption(v, name, fallback);
 }
 
 async function corrupt(args: string[]): Promise<number> {
-  const { values } = parseArgs({
-    args,
-    options: {
-      in: { type: 'string' },
-      out: { type: 'string' },
-      seed: { type: 'string' },
-      trans: { type: 'string' },
-      rot: { type: 'string' },
-      'bias-radius': { type: 'string' },
-      'bias-base': { type: 'string' },
-      help: { type: 'boolean', short: 'h' },
-    },
-    strict: true,
+  const { values } = parseOptions(args, {
+    in: { type: 'string' },
+    out: { type: 'string' },
+    seed: { type: 'string' },
+    trans: { type: 'string' },
+    rot: { type: 'string' },
+    'bias-radius': { type: 'string' },
+    'bias-base': { type: 'string' },
+    ...QUIET_OPTION,
   });
   if (values.help) {
-    process.stdout.write(HELP + '\n');
+    process.stdout.write(CORRUPT_HELP + '\n');
     return 0;
   }
   if (!values.in) throw new CliError('--in <log> is required');
   if (!values.out) throw new CliError('--out <log> is required');
   if (!existsSync(values.in)) throw new CliError(`${values.in}: no such file`);
-  const seed = num(values.seed, 'seed', 1);
-  if (!Number.isInteger(seed)) throw new CliError(`--seed: expected an integer, got '${values.seed}'`);
+  const seed = numberOption(values.seed, 'seed', 1, { integer: true });
   const options = {
     trans: num(values.trans, 'trans', DEFAULT_CORRUPT.trans),
     rot: num(values.rot, 'rot', DEFAULT_CORRUPT.rot),
@@ -59,8 +72,18 @@ async function corrupt(args: string[]): Promise<number> {
   const corrupter = new OdometryCorrupter(new Rng(seed), options);
   const writer = createCarmenFileWriter(values.out);
   let wroteHeader = false;
+  const progress = new Progress({ label: 'log corrupt', unit: 'bytes', total: statSync(values.in).size, quiet: values.quiet ?? false });
+  let bytes = 0;
+  const inPath = values.in;
+  async function* counted(): AsyncGenerator<Uint8Array> {
+    for await (const chunk of openCarmenFile(inPath)) {
+      bytes += chunk.length;
+      yield chunk;
+    }
+  }
   try {
-    for await (const { line, record } of readCarmenFileEntries(values.in)) {
+    for await (const { line, record } of readCarmenEntries(counted())) {
+      progress.update(bytes, `${corrupter.scans} scans`);
       if (!wroteHeader && record.type !== 'COMMENT') {
         await writer.write({
           type: 'COMMENT',
@@ -83,16 +106,53 @@ async function corrupt(args: string[]): Promise<number> {
     throw e;
   }
   await writer.close();
-  process.stderr.write(`log corrupt: ${corrupter.scans} scans, seed ${seed} → ${values.out}\n`);
+  progress.finish(`log corrupt: ${corrupter.scans} scans, seed ${seed} → ${values.out}`);
+  return 0;
+}
+
+async function poses(args: string[]): Promise<number> {
+  const { values } = parseOptions(args, {
+    in: { type: 'string' },
+    out: { type: 'string' },
+    which: { type: 'string' },
+    format: { type: 'string' },
+  });
+  if (values.help) {
+    process.stdout.write(POSES_HELP + '\n');
+    return 0;
+  }
+  if (!values.in) throw new CliError('--in <log> is required');
+  if (!existsSync(values.in)) throw new CliError(`${values.in}: no such file`);
+  const which = choiceOption(values.which, 'which', ['truth', 'odometry'] as const, 'truth');
+  const format = choiceOption(values.format, 'format', ['tum', 'tsv'] as const, 'tum');
+  let log;
+  try {
+    log = await collectLogTrajectories(readCarmenFileEntries(values.in));
+  } catch (e) {
+    throw new CliError(`${values.in}: ${(e as Error).message}`);
+  }
+  const traj = which === 'truth' ? log.truth : log.odometry;
+  if (!traj) throw new CliError(`${values.in}: no TRUEPOS lines (logs from 'rumbo log corrupt' and 'rumbo sim --log' have them)`);
+  const text =
+    format === 'tum'
+      ? formatTum(
+          traj.map((pose, i) => ({ stamp: log.stamps[i]!, pose })),
+          [`rumbo log poses --which ${which} from ${values.in}`],
+        )
+      : formatPosesTsv(traj.map((pose, i) => ({ index: i, stamp: log.stamps[i]!, pose })));
+  if (values.out) writeFileSync(values.out, text);
+  else process.stdout.write(text);
   return 0;
 }
 
 export async function run(args: string[]): Promise<number> {
   const [sub, ...rest] = args;
   if (sub === 'corrupt') return corrupt(rest);
-  if (!sub || sub === '--help' || sub === '-h') {
+  if (sub === 'poses') return poses(rest);
+  if (sub === '--help' || sub === '-h') {
     process.stdout.write(HELP + '\n');
-    return sub ? 0 : 2;
+    return 0;
   }
-  throw new CliError(`unknown subcommand '${sub}' (have: corrupt)`);
+  if (!sub) throw new CliError(`missing subcommand (corrupt or poses)\n${HELP}`);
+  throw new CliError(`unknown subcommand '${sub}' (have: corrupt, poses)`);
 }

@@ -2,7 +2,42 @@
  * `rumbo sim`: with --commands, an open-loop run of wheel commands (src/cli/sim-open.ts);
  * without, a closed-loop mission with SLAM and a planner (src/cli/sim-closed.ts).
  */
+import { SCENARIO_NAMES } from '../../sim/scenarios/index.js';
+
+/** Both usages; kept here so `rumbo help sim` needs neither implementation loaded. */
+export const HELP = `usage: rumbo sim --scene <file|preset|scenario|map.yaml> [options]     (closed loop: SLAM + planner to the goal)
+       rumbo sim --scene <file|preset|map.yaml> --commands cmds.json [options]  (open loop: wheel commands)
+
+closed loop:
+  --planner bug|grid (grid)  --slam seed|grid|oracle (grid)  --seed N (the scene's)  --max-seconds T (600)
+  --scene      a preset (seed-floor, office, maze), a scenario (${SCENARIO_NAMES.join(', ')}),
+               a rumbo-scene .json, or a ROS map_server .yaml + its PGM: occupied cells become walls;
+               start and goal come from --start/--goal, else they are picked in free space (the
+               roomiest free spot of the largest open region, and the roomiest spot at least half
+               its longest path away) and printed as the flags that reproduce them
+  --start x,y,theta  --goal x,y   override the scene's (world frame: m, m, rad)
+  --out result.json  the result (stdout if absent)
+  --log run.clf      the run as a CARMEN log (ODOM, ROBOTLASER1, TRUEPOS)
+  --mcap run.mcap    the run as MCAP for Foxglove (ROS 2 messages): /scan, /odom, /tf, /tf_static,
+                     /map (at most once per simulated second), /plan, /slam/pose, /ground_truth/pose, /goal
+  --allow LIST       outcomes that also exit 0, e.g. --allow unreachable,timeout
+  --quiet, -q        no progress line on stderr
+  exit code: 0 reached, 3 unreachable, 4 timeout, 5 collision, 6 stopped, 7 disconnected,
+             2 bad input or usage, 1 internal error
+
+open loop:
+  --commands cmds.json  [{"t": s, "left": m/s, "right": m/s}, ...], each held until the next
+  --seed N  --max-seconds T (the last command's t)  --start x,y,theta  --out  --log  --motion-distortion
+  --allow collision  --quiet, -q
+  exit code: 0 ran to the end, 5 collision (0 with --allow collision), 2 bad input
+
+Progress (simulated seconds of --max-seconds, rate, time left) goes to stderr.`;
+
 export async function run(args: string[]): Promise<number> {
+  if (args.includes('--help') || args.includes('-h')) {
+    process.stdout.write(HELP + '\n');
+    return 0;
+  }
   if (args.includes('--commands') || args.some((a) => a.startsWith('--commands='))) {
     const { runOpenLoop } = await import('../sim-open.js');
     return runOpenLoop(args);

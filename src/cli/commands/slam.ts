@@ -1,40 +1,65 @@
-import { existsSync, writeFileSync } from 'node:fs';
-import { parseArgs } from 'node:util';
+import { existsSync, statSync, writeFileSync } from 'node:fs';
 import type { Pose2 } from '../../core/pose.js';
+import { compose, inverse } from '../../core/pose.js';
+import type { Scan } from '../../core/types.js';
 import { CliError } from '../errors.js';
+import { choiceOption, numberOption, parseOptions, QUIET_OPTION } from '../options.js';
+import { Progress } from '../progress.js';
+import { openMcapOutput, type McapOutput } from '../run-mcap.js';
 import { CarmenParseError } from '../../io/carmen/parse.js';
-import { readCarmenFileEntries } from '../../io/carmen/node.js';
+import { openCarmenFile } from '../../io/carmen/node.js';
+import { readCarmenEntries } from '../../io/carmen/reader.js';
 import { DEFAULT_CARMEN_SCAN, laserRecordToScan } from '../../io/carmen/scan.js';
+import { MAX_TRUEPOS_GAP_S } from '../../io/carmen/trajectory.js';
 import { writeMapServerFiles } from '../../io/map/node.js';
+import { formatTum } from '../../io/tum/index.js';
 import { formatPoseLine, POSES_TSV_HEADER } from '../../eval/poses-tsv.js';
 import { createSlam, SLAM_NAMES, type SlamName } from '../../slam/index.js';
 
-const HELP = `usage: rumbo slam --log <log[.gz]> [--engine seed|grid] [--out poses.tsv] [--map out.yaml] [--max-range M]
+const FORMATS = ['tsv', 'tum'] as const;
+
+export const HELP = `usage: rumbo slam --log <log[.gz]> [--engine seed|grid] [--out poses] [--format tsv|tum]
+                  [--map out.yaml] [--mcap out.mcap] [--max-range M] [--params JSON] [--quiet]
 
 Runs SLAM over the front-laser scans (FLASER / ROBOTLASER1) of a CARMEN log, in log order.
-The laser poses in the log are the odometry; TRUEPOS lines are never read.
+The laser poses in the log are the odometry; TRUEPOS lines never reach the SLAM.
 --engine     seed (line map, thesis ch. 6; default) or grid
---out        poses file: one line per scan 'index stamp x y theta' (m, rad); stdout if absent.
-             These are the engine's final optimised trajectory when it has one pose per scan.
+--out        poses file, one line per scan (stdout if absent). These are the engine's final
+             optimised trajectory when it has one pose per scan.
+--format     tsv (default): 'index stamp x y theta' (m, rad), tab separated — rumbo's own format,
+                  with the scan index 'rumbo eval' checks and θ readable as is; kept the default so
+                  existing scripts and files keep working
+             tum: 'timestamp tx ty tz qx qy qz qw', space separated — what evo reads
+                  (evo_ape tum truth.tum poses.tum); 'rumbo eval' reads both
 --map        also write a ROS map_server map: out.yaml + out.pgm (trinary, free 254 / occupied 0 / unknown 205)
+--mcap       also write the run as MCAP for Foxglove (ROS 2 messages): /scan, /odom, /tf, /tf_static,
+             /map (at most once per second of log time), /slam/pose, and /ground_truth/pose when the
+             log has TRUEPOS lines (anchored at the first estimate)
 --max-range  ranges at or beyond this [m] are no return (default ${DEFAULT_CARMEN_SCAN.maxRange}; ACES logs use 50)
 --params     JSON object of engine parameters, e.g. '{"maxIterations":10}'
-Progress goes to stderr.`;
+--quiet, -q  no progress line on stderr (errors still print)
+Progress (bytes of the log read, rate, time left) goes to stderr.`;
+
+/** A scan step waiting for the TRUEPOS that follows it in the log (MCAP output only). */
+interface PendingStep {
+  stamp: number;
+  scan: Scan;
+  odometry: Pose2;
+  pose: Pose2;
+  truth?: Pose2;
+}
 
 export async function run(args: string[]): Promise<number> {
-  const { values } = parseArgs({
-    args,
-    options: {
-      log: { type: 'string' },
-      engine: { type: 'string', default: 'seed' },
-      out: { type: 'string' },
-      map: { type: 'string' },
-      'max-range': { type: 'string' },
-      params: { type: 'string' },
-      quiet: { type: 'boolean', short: 'q' },
-      help: { type: 'boolean', short: 'h' },
-    },
-    strict: true,
+  const { values } = parseOptions(args, {
+    log: { type: 'string' },
+    engine: { type: 'string', default: 'seed' },
+    out: { type: 'string' },
+    format: { type: 'string' },
+    map: { type: 'string' },
+    mcap: { type: 'string' },
+    'max-range': { type: 'string' },
+    params: { type: 'string' },
+    ...QUIET_OPTION,
   });
   if (values.help) {
     process.stdout.write(HELP + '\n');
@@ -42,10 +67,9 @@ export async function run(args: string[]): Promise<number> {
   }
   if (!values.log) throw new CliError('--log <file> is required');
   if (!existsSync(values.log)) throw new CliError(`${values.log}: no such file`);
-  const engineName = values.engine as SlamName;
-  if (!SLAM_NAMES.includes(engineName)) throw new CliError(`--engine: expected one of ${SLAM_NAMES.join(', ')}, got '${values.engine}'`);
-  const maxRange = values['max-range'] === undefined ? DEFAULT_CARMEN_SCAN.maxRange : Number(values['max-range']);
-  if (!(maxRange > 0)) throw new CliError(`--max-range: expected a positive number, got '${values['max-range']}'`);
+  const engineName = choiceOption(values.engine, 'engine', SLAM_NAMES, 'seed') as SlamName;
+  const format = choiceOption(values.format, 'format', FORMATS, 'tsv');
+  const maxRange = numberOption(values['max-range'], 'max-range', DEFAULT_CARMEN_SCAN.maxRange, { above: 0 });
   let params: Record<string, unknown> = {};
   if (values.params !== undefined) {
     try {
@@ -57,6 +81,7 @@ export async function run(args: string[]): Promise<number> {
     }
   }
   if (values.map !== undefined && !/\.ya?ml$/i.test(values.map)) throw new CliError(`--map: expected a .yaml file name, got '${values.map}'`);
+  const quiet = values.quiet ?? false;
 
   let slam;
   try {
@@ -64,14 +89,38 @@ export async function run(args: string[]): Promise<number> {
   } catch (e) {
     throw new CliError(`--engine ${engineName}: ${(e as Error).message}`);
   }
+  const mcap: McapOutput | null = values.mcap ? await openMcapOutput(values.mcap, { metadata: { source: values.log, engine: engineName } }) : null;
   const stamps: number[] = [];
   const poses: Pose2[] = [];
   let corrected = 0;
   const t0 = performance.now();
-  let lastReport = t0;
+  const progress = new Progress({ label: `slam ${engineName}`, unit: 'bytes', total: statSync(values.log).size, quiet });
+  let bytes = 0;
+  async function* counted(): AsyncGenerator<Uint8Array> {
+    for await (const chunk of openCarmenFile(values.log!)) {
+      bytes += chunk.length;
+      yield chunk;
+    }
+  }
+  // MCAP truth: TRUEPOS follows its scan, so a step waits for the next record.
+  let pending: PendingStep | null = null;
+  let truthAnchor: Pose2 | null = null;
+  const flush = (): void => {
+    if (pending && mcap) mcap.step(pending, slam.map);
+    pending = null;
+  };
   try {
-    for await (const { line, record } of readCarmenFileEntries(values.log)) {
+    for await (const { line, record } of readCarmenEntries(counted())) {
+      if (record.type === 'TRUEPOS') {
+        if (mcap && pending && Math.abs(record.stamp - pending.stamp) <= MAX_TRUEPOS_GAP_S) {
+          // Anchored so the first true pose is the first estimate (as the Pilot does with worldFromMap).
+          truthAnchor ??= compose(poses[0]!, inverse(record.truePose));
+          pending.truth = compose(truthAnchor, record.truePose);
+        }
+        continue;
+      }
       if (record.type !== 'FLASER' && record.type !== 'ROBOTLASER1') continue;
+      flush();
       const { scan, odometry } = laserRecordToScan(record, { maxRange });
       let u;
       try {
@@ -82,27 +131,36 @@ export async function run(args: string[]): Promise<number> {
       stamps.push(scan.stamp);
       poses.push({ ...u.pose });
       if (u.info.corrected) corrected++;
-      const now = performance.now();
-      if (!values.quiet && now - lastReport > 1000) {
-        lastReport = now;
-        process.stderr.write(`slam ${engineName}: ${poses.length} scans, ${((now - t0) / poses.length).toFixed(2)} ms/scan\n`);
-      }
+      if (mcap) pending = { stamp: scan.stamp, scan, odometry: { ...odometry.pose }, pose: { ...u.pose } };
+      progress.update(bytes, `${poses.length} scans`);
     }
+    flush();
   } catch (e) {
     if (e instanceof CarmenParseError) throw new CliError(`${values.log}: ${e.message}`);
     throw e;
   }
+  progress.finish();
   const traj = slam.trajectory();
   const final = traj.length === poses.length ? traj : poses;
-  const text = [POSES_TSV_HEADER, ...final.map((p, i) => formatPoseLine(i, stamps[i]!, p))].join('\n') + '\n';
+  const text =
+    format === 'tum'
+      ? formatTum(
+          final.map((p, i) => ({ stamp: stamps[i]!, pose: p })),
+          [`rumbo slam --engine ${engineName} over ${values.log}`],
+        )
+      : [POSES_TSV_HEADER, ...final.map((p, i) => formatPoseLine(i, stamps[i]!, p))].join('\n') + '\n';
   if (values.out) writeFileSync(values.out, text);
   else process.stdout.write(text);
   if (values.map) {
     const pgm = writeMapServerFiles(values.map, slam.map.grid());
-    if (!values.quiet) process.stderr.write(`slam ${engineName}: map → ${values.map}, ${pgm}\n`);
+    if (!quiet) process.stderr.write(`slam ${engineName}: map → ${values.map}, ${pgm}\n`);
+  }
+  if (mcap) {
+    const counts = await mcap.close(slam.map);
+    if (!quiet) process.stderr.write(`slam ${engineName}: MCAP → ${values.mcap} (${counts.scan} scans, ${counts.map} maps${counts.truth ? `, ${counts.truth} true poses` : ''})\n`);
   }
   const ms = performance.now() - t0;
-  if (!values.quiet) {
+  if (!quiet) {
     process.stderr.write(
       `slam ${engineName}: ${poses.length} scans in ${(ms / 1000).toFixed(1)} s (${(ms / Math.max(1, poses.length)).toFixed(2)} ms/scan), corrected ${corrected}/${poses.length}${values.out ? ` → ${values.out}` : ''}\n`,
     );
