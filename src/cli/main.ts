@@ -77,7 +77,7 @@ export async function main(argv: string[]): Promise<number> {
     }
     const err = e as NodeJS.ErrnoException;
     if (typeof err.code === 'string' && err.code.startsWith('ERR_PARSE_ARGS')) {
-      process.stderr.write(`rumbo ${name}: ${err.message} (see 'rumbo help ${name}')\n`);
+      process.stderr.write(`rumbo ${name}: ${err.message.replace(/\s*\n\s*/g, ' ')} (see 'rumbo help ${name}')\n`);
       return 2;
     }
     if (err.code === 'ENOENT' && err.path) {

@@ -13,10 +13,29 @@ type OptionSpec = { type: 'string' | 'boolean'; short?: string; multiple?: boole
 
 export const QUIET_OPTION = { quiet: { type: 'boolean', short: 'q' } } as const;
 
+/**
+ * `--start -1,2,0`: parseArgs takes a value that starts with '-' for an option, so a
+ * negative number needs `--start=-1,2,0`. Joined here for string options when the value
+ * is a number, which is what a user means.
+ */
+function joinNegativeValues(args: string[], options: Record<string, OptionSpec>): string[] {
+  const out: string[] = [];
+  for (let i = 0; i < args.length; i++) {
+    const a = args[i]!;
+    const name = a.startsWith('--') ? a.slice(2) : null;
+    const next = args[i + 1];
+    if (name && options[name]?.type === 'string' && next !== undefined && /^-(\d|\.\d)/.test(next)) {
+      out.push(`${a}=${next}`);
+      i++;
+    } else out.push(a);
+  }
+  return out;
+}
+
 /** parseArgs with `--help` added; unknown options and missing values throw (main maps them to exit 2). */
 export function parseOptions<T extends Record<string, OptionSpec>>(args: string[], options: T, allowPositionals = false) {
   return parseArgs({
-    args,
+    args: joinNegativeValues(args, options),
     options: { ...options, help: { type: 'boolean', short: 'h' } },
     strict: true,
     allowPositionals,
