@@ -183,7 +183,8 @@ export async function runOpenLoop(args: string[]): Promise<number> {
     }
   } else process.stdout.write(text);
   const code = result.outcome === 'collision' && !allowCollision ? 5 : 0;
-  if (!quiet || code !== 0) {
+  // With the result on stdout, stderr stays empty unless something went wrong.
+  if ((!quiet && values.out) || code !== 0) {
     process.stderr.write(
       `rumbo sim: ${result.outcome}, ${result.simSeconds.toFixed(1)} s simulated${values.out ? `, result in ${values.out}` : ''}${code !== 0 ? `; exit ${code} (--allow collision to accept it)` : ''}\n`,
     );

@@ -8,6 +8,7 @@ import type { CarmenRecord } from '../../src/io/carmen/types.js';
 import { compose, type Pose2 } from '../../src/core/pose.js';
 import { Rng } from '../../src/core/rng.js';
 import { castScan, ROOM } from '../slam/seed/room.js';
+import { readMcap } from '../io/mcap/mcap-reader.js';
 
 const root = join(import.meta.dirname, '..', '..');
 
@@ -100,4 +101,61 @@ describe('rumbo log corrupt → slam → eval', () => {
     expect(c.code).toBe(2);
     expect(c.stderr.trim()).toBe("rumbo log: --trans: expected a number, got 'lots'");
   }, 60_000);
+
+  it('writes TUM for evo (--format tum), eval reads it like the TSV, log poses writes the reference', () => {
+    const log = join(dir, 'room-t.log');
+    expect(rumbo('log', 'corrupt', '--in', join(dir, 'room.log'), '--out', log, '--seed', '2', '--quiet').code).toBe(0);
+    const s = rumbo('slam', '--log', log, '--engine', 'grid', '--format', 'tum', '--out', join(dir, 'p.tum'), '--quiet');
+    expect(s.code, s.stderr).toBe(0);
+    expect(s.stderr).toBe('');
+    const lines = readFileSync(join(dir, 'p.tum'), 'utf8').trimEnd().split('\n');
+    expect(lines[0]).toBe('# timestamp tx ty tz qx qy qz qw');
+    const data = lines.filter((l) => !l.startsWith('#'));
+    expect(data).toHaveLength(scans);
+    for (const l of data) {
+      expect(l).toMatch(/^\S+( \S+){7}$/);
+      expect(l.split(' ').slice(3, 6)).toEqual(['0', '0', '0']);
+    }
+    expect(rumbo('slam', '--log', log, '--engine', 'grid', '--out', join(dir, 'p.tsv'), '--quiet').code).toBe(0);
+    const et = rumbo('eval', '--log', log, '--est', join(dir, 'p.tum'));
+    const ev = rumbo('eval', '--log', log, '--est', join(dir, 'p.tsv'));
+    expect(et.code, et.stderr).toBe(0);
+    const jt = JSON.parse(et.stdout), jv = JSON.parse(ev.stdout);
+    expect(jt.ate).toEqual(jv.ate);
+    expect(jt.local).toEqual(jv.local);
+    writeFileSync(join(dir, 'six.txt'), '1 2 3 4 5 6\n');
+    const bad = rumbo('eval', '--log', log, '--est', join(dir, 'six.txt'));
+    expect(bad.code).toBe(2);
+    expect(bad.stderr.trim()).toMatch(/six\.txt: line 1: 6 fields: neither rumbo's TSV \(5: index stamp x y theta\) nor TUM \(8: timestamp tx ty tz qx qy qz qw\)$/);
+    const ref = rumbo('log', 'poses', '--in', log, '--out', join(dir, 'truth.tum'));
+    expect(ref.code, ref.stderr).toBe(0);
+    const truth = readFileSync(join(dir, 'truth.tum'), 'utf8').split('\n').filter((l) => l && !l.startsWith('#'));
+    expect(truth).toHaveLength(scans);
+    expect(truth[5]!.split(' ')).toHaveLength(8);
+  }, 120_000);
+
+  it('--mcap writes the replayed log for Foxglove, with the TRUEPOS as ground truth', () => {
+    const log = join(dir, 'room-m.log');
+    expect(rumbo('log', 'corrupt', '--in', join(dir, 'room.log'), '--out', log, '--seed', '3', '--quiet').code).toBe(0);
+    const out = join(dir, 'replay.mcap');
+    const s = rumbo('slam', '--log', log, '--engine', 'grid', '--out', join(dir, 'm.tsv'), '--mcap', out);
+    expect(s.code, s.stderr).toBe(0);
+    expect(s.stderr).toMatch(/MCAP → .*replay\.mcap \(80 scans, \d+ maps, 80 true poses\)/);
+    const f = readMcap(new Uint8Array(readFileSync(out)));
+    expect(f.complete).toBe(true);
+    const count = (t: string) => f.messages.filter((m) => m.topic === t).length;
+    expect([count('/scan'), count('/odom'), count('/tf'), count('/slam/pose'), count('/ground_truth/pose'), count('/tf_static')]).toEqual([80, 80, 80, 80, 80, 1]);
+    // 80 scans 0.2 s apart: 16 s of log, a map at most once a second (+ the final one).
+    expect(count('/map')).toBeGreaterThanOrEqual(8);
+    expect(count('/map')).toBeLessThanOrEqual(18);
+    expect(count('/plan')).toBe(0);
+    for (let i = 1; i < f.messages.length; i++) expect(f.messages[i]!.logTime >= f.messages[i - 1]!.logTime).toBe(true);
+    // The estimate on /slam/pose is the online SLAM pose; the first true pose is anchored on it.
+    const est = f.messages.filter((m) => m.topic === '/slam/pose')[0]!.msg as { pose: { position: { x: number } } };
+    const tru = f.messages.filter((m) => m.topic === '/ground_truth/pose')[0]!.msg as { pose: { position: { x: number } } };
+    expect(tru.pose.position.x).toBeCloseTo(est.pose.position.x, 9);
+    const bad = rumbo('slam', '--log', log, '--mcap', join(dir, 'x.bag'));
+    expect(bad.code).toBe(2);
+    expect(bad.stderr.trim()).toBe("rumbo slam: --mcap: expected a .mcap file name, got '" + join(dir, 'x.bag') + "'");
+  }, 120_000);
 });

@@ -10,8 +10,9 @@ describe('rumbo sim (closed loop)', () => {
   it('writes the result JSON with every field, and a CARMEN log', async () => {
     const out = join(dir, 'r.json');
     const log = join(dir, 'r.clf');
-    const code = await runClosedLoop(['--scene', 'enclosed-goal', '--planner', 'grid', '--slam', 'oracle', '--seed', '4', '--out', out, '--log', log]);
-    expect(code).toBe(0);
+    const code = await runClosedLoop(['--scene', 'enclosed-goal', '--planner', 'grid', '--slam', 'oracle', '--seed', '4', '--out', out, '--log', log, '--quiet']);
+    expect(code).toBe(3); // unreachable
+    expect(await runClosedLoop(['--scene', 'enclosed-goal', '--slam', 'oracle', '--seed', '4', '--out', out, '--allow', 'timeout,unreachable', '--quiet'])).toBe(0);
     const r = JSON.parse(readFileSync(out, 'utf8')) as Record<string, unknown>;
     for (const k of ['scene', 'seed', 'planner', 'slam', 'outcome', 'reason', 'simSeconds', 'wallSeconds', 'collisions', 'pathLengthM', 'shortestPathM', 'finalGoalDistanceM', 'ateRmseM', 'odometryAteRmseM'])
       expect(r, k).toHaveProperty(k);

@@ -59,8 +59,10 @@ describe('rumbo sim --commands (open loop)', () => {
     const out = join(dir, 'res.json');
     const fwd = file('fwd.json', JSON.stringify([{ t: 0, left: 0.3, right: 0.3 }]));
     const r = rumbo('sim', '--scene', 'seed-floor', '--commands', fwd, '--max-seconds', '20', '--out', out);
-    expect(r.code).toBe(0);
+    expect(r.code).toBe(5);
+    expect(r.stderr).toMatch(/collision.*exit 5 \(--allow collision to accept it\)/);
     expect(r.stdout).toBe('');
+    expect(rumbo('sim', '--scene', 'seed-floor', '--commands', fwd, '--max-seconds', '20', '--out', out, '--allow', 'collision').code).toBe(0);
     const res = JSON.parse(readFileSync(out, 'utf8'));
     expect(res.outcome).toBe('collision');
     expect(res.collisions).toBe(1);
