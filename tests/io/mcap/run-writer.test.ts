@@ -35,7 +35,7 @@ describe('MCAP export of a simulated mission', async () => {
   await writer.close(lastMap ?? undefined);
   lastGrid = lastMap!.grid();
   const file = readMcap(sink.get());
-  const on = (topic: string) => file.messages.filter((m) => m.topic === topic);
+  const on = (topic: string) => file.messages.filter((m) => m.topic === topic).map((m) => ({ ...m, msg: m.msg as Msg }));
 
   it('is a complete, indexed ROS 2 MCAP file with the standard schemas', () => {
     expect(file.complete).toBe(true);
