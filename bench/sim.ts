@@ -3,6 +3,8 @@
  * - Ray casting: full 360-beam LDS scans per second (ideal ranges, World.castScan) from
  *   random free poses on seed-floor and on generated room grids of 40 and 2,000 walls
  *   (same wall density), to show the cost does not grow with the number of walls.
+ * - The same on two scenes imported from ROS maps (rasterised at 5 cm, traced back into
+ *   walls): the import must keep this speed.
  * - Real time factor: an open-loop run (Simulator: 100 Hz physics, 360 beams at 5 Hz,
  *   realistic LDS and motion odometry noise) on the 2,000-wall scene.
  * Prints figures; never passes or fails.
@@ -16,10 +18,18 @@ import { World } from '../src/sim/world.js';
 import { Simulator } from '../src/sim/simulator.js';
 import { generateRoomGrid } from '../src/sim/generate.js';
 import { Rng } from '../src/core/rng.js';
+import { rasterizeWalls } from '../src/planner/rasterize.js';
+import { sceneFromMap } from '../src/io/map/scene-from-map.js';
 import type { Pose2 } from '../src/core/pose.js';
 
 /** Timed repetitions per figure; the best is reported. */
 const REPEATS = 3;
+
+/** The scene as a ROS map would bring it in: rasterised at 5 cm, then traced back into walls. */
+function asRosMap(scene: Scene): Scene {
+  const grid = rasterizeWalls(scene.walls, 0.05);
+  return sceneFromMap(grid, { start: scene.start, goal: scene.goal }).scene;
+}
 
 function freePoses(scene: Scene, world: World, n: number, seed: number): Pose2[] {
   const rng = new Rng(seed);
@@ -134,6 +144,8 @@ export async function run(args: string[]): Promise<void> {
     benchCasting('office', getPreset('office')!, scans),
     benchCasting('generated 40 walls', small, scans),
     benchCasting('generated 2000 walls', big, scans),
+    benchCasting('office as ROS map', asRosMap(getPreset('office')!), scans),
+    benchCasting('2000 walls as ROS map', asRosMap(big), scans),
   ];
   const out: string[] = [];
   out.push(`rumbo bench sim: ray casting, 360-beam scans (rangeMax 6 m), uniform grid + DDA, best of ${REPEATS} × ${scans} scans`);
