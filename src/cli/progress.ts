@@ -105,3 +105,20 @@ export class Progress {
     if (summary) this.stream.write(summary + '\n');
   }
 }
+
+/** Progress steps of a file read: the reader reads 1 MiB ahead, a gzipped log is a few of those. */
+const COUNT_STEP = 64 * 1024;
+
+/**
+ * Passes a byte stream through, calling `onBytes` as each piece is consumed (pieces of at
+ * most 64 kB, so a progress line over a few-MB gzipped log still moves smoothly).
+ */
+export async function* countBytes(source: AsyncIterable<Uint8Array>, onBytes: (n: number) => void): AsyncGenerator<Uint8Array> {
+  for await (const chunk of source) {
+    for (let off = 0; off < chunk.length; off += COUNT_STEP) {
+      const piece = chunk.subarray(off, Math.min(chunk.length, off + COUNT_STEP));
+      onBytes(piece.length);
+      yield piece;
+    }
+  }
+}

@@ -13,6 +13,7 @@ import { CliError } from './errors.js';
 import { choiceListOption, choiceOption, numberOption, parseOptions, pointOption, poseOption, QUIET_OPTION } from './options.js';
 import { Progress } from './progress.js';
 import { openMcapOutput } from './run-mcap.js';
+import { stepOfFrame } from '../io/mcap/run-writer.js';
 import { loadSceneOption } from './scene-arg.js';
 import { createCarmenFileWriter } from '../io/carmen/node.js';
 import type { CarmenRecord } from '../io/carmen/types.js';
@@ -97,7 +98,7 @@ export async function runClosedLoop(args: string[]): Promise<number> {
       progress.update(f.time, `goal ${f.metrics.goalDistanceM.toFixed(1)} m away`);
       if (!mcap) return;
       lastMap = map;
-      mcap.step({ stamp: f.scan.stamp, scan: f.scan, odometry: f.odometry, pose: f.pose, ...(f.truth ? { truth: f.truth } : {}), ...(f.path ? { path: f.path } : {}), goal: f.goal }, map);
+      mcap.step(stepOfFrame(f), map);
     },
   });
   progress.finish();

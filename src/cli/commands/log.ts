@@ -9,7 +9,7 @@ import { collectLogTrajectories } from '../../io/carmen/trajectory.js';
 import { formatTum } from '../../io/tum/index.js';
 import { formatPosesTsv } from '../../eval/poses-tsv.js';
 import { choiceOption, numberOption, parseOptions, QUIET_OPTION } from '../options.js';
-import { Progress } from '../progress.js';
+import { countBytes, Progress } from '../progress.js';
 
 const CORRUPT_HELP = `usage: rumbo log corrupt --in <log[.gz]> --out <log[.gz]> [--seed N] [noise options] [--quiet]
 
@@ -75,12 +75,7 @@ async function corrupt(args: string[]): Promise<number> {
   const progress = new Progress({ label: 'log corrupt', unit: 'bytes', total: statSync(values.in).size, quiet: values.quiet ?? false });
   let bytes = 0;
   const inPath = values.in;
-  async function* counted(): AsyncGenerator<Uint8Array> {
-    for await (const chunk of openCarmenFile(inPath)) {
-      bytes += chunk.length;
-      yield chunk;
-    }
-  }
+  const counted = () => countBytes(openCarmenFile(inPath), (n) => (bytes += n));
   try {
     for await (const { line, record } of readCarmenEntries(counted())) {
       progress.update(bytes, `${corrupter.scans} scans`);

@@ -19,7 +19,7 @@ closed loop:
   --out result.json  the result (stdout if absent)
   --log run.clf      the run as a CARMEN log (ODOM, ROBOTLASER1, TRUEPOS)
   --mcap run.mcap    the run as MCAP for Foxglove (ROS 2 messages): /scan, /odom, /tf, /tf_static,
-                     /map (at most once per simulated second), /plan, /slam/pose, /ground_truth/pose, /goal
+                     /map (at most once per simulated second, less often for a big map), /plan, /slam/pose, /ground_truth/pose, /goal
   --allow LIST       outcomes that also exit 0, e.g. --allow unreachable,timeout
   --quiet, -q        no progress line on stderr
   exit code: 0 reached, 3 unreachable, 4 timeout, 5 collision, 6 stopped, 7 disconnected,

@@ -4,7 +4,7 @@ import { compose, inverse } from '../../core/pose.js';
 import type { Scan } from '../../core/types.js';
 import { CliError } from '../errors.js';
 import { choiceOption, numberOption, parseOptions, QUIET_OPTION } from '../options.js';
-import { Progress } from '../progress.js';
+import { countBytes, Progress } from '../progress.js';
 import { openMcapOutput, type McapOutput } from '../run-mcap.js';
 import { CarmenParseError } from '../../io/carmen/parse.js';
 import { openCarmenFile } from '../../io/carmen/node.js';
@@ -33,7 +33,7 @@ The laser poses in the log are the odometry; TRUEPOS lines never reach the SLAM.
                   (evo_ape tum truth.tum poses.tum); 'rumbo eval' reads both
 --map        also write a ROS map_server map: out.yaml + out.pgm (trinary, free 254 / occupied 0 / unknown 205)
 --mcap       also write the run as MCAP for Foxglove (ROS 2 messages): /scan, /odom, /tf, /tf_static,
-             /map (at most once per second of log time), /slam/pose, and /ground_truth/pose when the
+             /map (at most once per second of log time, less often for a big map), /slam/pose, and /ground_truth/pose when the
              log has TRUEPOS lines (anchored at the first estimate)
 --max-range  ranges at or beyond this [m] are no return (default ${DEFAULT_CARMEN_SCAN.maxRange}; ACES logs use 50)
 --params     JSON object of engine parameters, e.g. '{"maxIterations":10}'
@@ -96,12 +96,7 @@ export async function run(args: string[]): Promise<number> {
   const t0 = performance.now();
   const progress = new Progress({ label: `slam ${engineName}`, unit: 'bytes', total: statSync(values.log).size, quiet });
   let bytes = 0;
-  async function* counted(): AsyncGenerator<Uint8Array> {
-    for await (const chunk of openCarmenFile(values.log!)) {
-      bytes += chunk.length;
-      yield chunk;
-    }
-  }
+  const counted = () => countBytes(openCarmenFile(values.log!), (n) => (bytes += n));
   // MCAP truth: TRUEPOS follows its scan, so a step waits for the next record.
   let pending: PendingStep | null = null;
   let truthAnchor: Pose2 | null = null;

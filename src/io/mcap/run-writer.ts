@@ -9,7 +9,8 @@
  *   /odom               nav_msgs/Odometry       odom → base_link, twist from consecutive odometry poses
  *   /tf                 tf2_msgs/TFMessage      map → odom (SLAM correction), odom → base_link
  *   /tf_static          tf2_msgs/TFMessage      base_link → laser, once
- *   /map                nav_msgs/OccupancyGrid  the SLAM map as it grows, at most every gridPeriodS
+ *   /map                nav_msgs/OccupancyGrid  the SLAM map as it grows: at most once a second, and
+ *                       less often for a big map (gridBytesPerS)
  *   /plan               nav_msgs/Path           the planned path (map frame), when there is one
  *   /slam/pose          geometry_msgs/PoseStamped  the SLAM estimate (map frame)
  *   /ground_truth/pose  geometry_msgs/PoseStamped  the true pose (map frame), when known
@@ -55,6 +56,22 @@ export interface RunStep {
   goal?: Point2 | null;
 }
 
+/**
+ * The RunStep of a Pilot frame (src/pilot/frame.ts: map-frame pose, odometry, truth, path,
+ * goal), typed structurally so this module needs nothing from the Pilot.
+ */
+export function stepOfFrame(f: { scan: Scan; odometry: Pose2; pose: Pose2; truth?: Pose2; path?: readonly Point2[]; goal: Point2 | null }): RunStep {
+  return {
+    stamp: f.scan.stamp,
+    scan: f.scan,
+    odometry: f.odometry,
+    pose: f.pose,
+    ...(f.truth ? { truth: f.truth } : {}),
+    ...(f.path ? { path: f.path } : {}),
+    goal: f.goal,
+  };
+}
+
 /** What a SlamMap offers; grid() is only called when a /map message is due. */
 export interface GridSource {
   readonly version: number;
@@ -64,6 +81,11 @@ export interface GridSource {
 export interface RunMcapOptions {
   /** Minimum time between two /map messages [s] (default 1: the map changes slowly, grids are big). */
   gridPeriodS?: number;
+  /**
+   * Map bytes per second of run time at most (default 64 kB/s): a large map is sent less
+   * often, so an hour-long log of a big building stays a file of tens of MB, not gigabytes.
+   */
+  gridBytesPerS?: number;
   /** Free text stored in the file's `rumbo` metadata record (scene, seed, engine…). */
   metadata?: Record<string, string>;
   /** Chunk size [bytes] before the writer starts a new chunk (default 1 MiB). */
@@ -131,18 +153,21 @@ export class RunMcapWriter {
   private lastLog = 0n;
   private lastGridStamp = -Infinity;
   private lastGridVersion = -1;
+  private lastGridBytes = 0;
   private lastOdom: { stamp: number; pose: Pose2 } | null = null;
   private lastGoal: string | null = null;
   private started = false;
   private closed = false;
   private queue: Promise<void> = Promise.resolve();
   private readonly gridPeriodS: number;
+  private readonly gridBytesPerS: number;
 
   private constructor(
     private readonly mcap: McapWriter,
     private readonly o: RunMcapOptions,
   ) {
     this.gridPeriodS = o.gridPeriodS ?? 1;
+    this.gridBytesPerS = o.gridBytesPerS ?? 64_000;
   }
 
   /** Starts the file on `sink` (any IWritable: a TempBuffer in memory, a file in Node). */
@@ -259,7 +284,8 @@ export class RunMcapWriter {
       this.emit('goal', stamp, { header: { stamp, frame_id: FRAMES.map }, pose: rosPose({ x: s.goal.x, y: s.goal.y, theta: 0 }) });
     }
     this.lastGoal = goalKey;
-    if (map && s.stamp - this.lastGridStamp >= this.gridPeriodS && map.version !== this.lastGridVersion) this.emitGrid(s.stamp, map);
+    const period = Math.max(this.gridPeriodS, this.lastGridBytes / this.gridBytesPerS);
+    if (map && s.stamp - this.lastGridStamp >= period && map.version !== this.lastGridVersion) this.emitGrid(s.stamp, map);
     return this.queue;
   }
 
@@ -267,6 +293,7 @@ export class RunMcapWriter {
     const g = map.grid();
     this.lastGridStamp = stampS;
     this.lastGridVersion = map.version;
+    this.lastGridBytes = g.data.length;
     const stamp = rosTime(stampS);
     this.emit('map', stamp, {
       header: { stamp, frame_id: FRAMES.map },

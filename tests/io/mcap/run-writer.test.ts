@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { TempBuffer } from '@mcap/core';
-import { RunMcapWriter } from '../../../src/io/mcap/run-writer.js';
+import { RunMcapWriter, stepOfFrame } from '../../../src/io/mcap/run-writer.js';
 import { runMission } from '../../../src/pilot/mission.js';
 import type { PilotFrame } from '../../../src/pilot/frame.js';
 import type { OccupancyGrid } from '../../../src/core/types.js';
@@ -29,7 +29,7 @@ describe('MCAP export of a simulated mission', async () => {
     onStep: (f, map) => {
       frames.push(f);
       lastMap = map;
-      void writer.step({ stamp: f.scan.stamp, scan: f.scan, odometry: f.odometry, pose: f.pose, truth: f.truth, path: f.path, goal: f.goal }, map);
+      void writer.step(stepOfFrame(f), map);
     },
   });
   await writer.close(lastMap ?? undefined);
@@ -124,5 +124,27 @@ describe('MCAP export of a simulated mission', async () => {
     const plan = on('/plan').find(() => true)!.msg;
     expect(plan.header.frame_id).toBe('map');
     expect(plan.poses.length).toBeGreaterThan(1);
+  });
+});
+
+describe('MCAP map rate', () => {
+  it('sends a big map less often: at most 64 kB of map per second of run time', async () => {
+    const sink = new TempBuffer();
+    const w = await RunMcapWriter.create(sink);
+    let version = 0;
+    let reads = 0;
+    const big = { resolution: 0.05, originX: 0, originY: 0, width: 800, height: 800, data: new Int8Array(800 * 800) };
+    const map = { get version() { return version; }, grid: () => (reads++, big) };
+    const scan = { stamp: 0, angleMin: 0, angleIncrement: 0.1, rangeMin: 0.1, rangeMax: 6, ranges: new Float32Array(4) };
+    // 60 s at 5 Hz, the map changing every scan.
+    for (let k = 0; k < 300; k++) {
+      version++;
+      void w.step({ stamp: k * 0.2, scan: { ...scan, stamp: k * 0.2 }, odometry: { x: 0, y: 0, theta: 0 }, pose: { x: 0, y: 0, theta: 0 } }, map);
+    }
+    await w.close(map);
+    const maps = readMcap(sink.get()).messages.filter((m) => m.topic === '/map');
+    // 640 kB a map at 64 kB/s: one every 10 s → t = 0, 10, …, 50, plus the final map.
+    expect(maps.map((m) => Number(m.logTime) / 1e9)).toEqual([0, 10, 20, 30, 40, 50, 59.8]);
+    expect(reads).toBe(7); // grid() is read only when a map is written
   });
 });
