@@ -13,7 +13,7 @@ import { parseArgs } from 'node:util';
 import { CliError } from '../src/cli/errors.js';
 import { getPreset } from '../src/io/scene/presets.js';
 import type { Scene } from '../src/io/scene/types.js';
-import { sceneBounds } from '../src/io/scene/walls.js';
+import { box, sceneBounds } from '../src/io/scene/walls.js';
 import { World } from '../src/sim/world.js';
 import { Simulator } from '../src/sim/simulator.js';
 import { generateRoomGrid } from '../src/sim/generate.js';
@@ -24,6 +24,22 @@ import type { Pose2 } from '../src/core/pose.js';
 
 /** Timed repetitions per figure; the best is reported. */
 const REPEATS = 3;
+
+/** A 20 m square room with 60 slanted walls 1–4 m long: what staircases cost an imported map. */
+function slantedWalls(): Scene {
+  const rng = new Rng(3);
+  const walls: [number, number, number, number][] = box(0, 0, 20, 20);
+  const clamp = (v: number): number => Math.min(19.9, Math.max(0.1, v));
+  for (let i = 0; i < 60; i++) {
+    const x = rng.uniform(1, 19);
+    const y = rng.uniform(1, 19);
+    const a = rng.uniform(0, Math.PI);
+    const l = rng.uniform(1, 4);
+    walls.push([x, y, clamp(x + l * Math.cos(a)), clamp(y + l * Math.sin(a))]);
+  }
+  const base = getPreset('seed-floor')!;
+  return { ...base, name: 'slanted walls', walls, start: { x: 0.5, y: 0.5, theta: 0 }, goal: { x: 19.5, y: 19.5 } };
+}
 
 /** The scene as a ROS map would bring it in: rasterised at 5 cm, then traced back into walls. */
 function asRosMap(scene: Scene): Scene {
@@ -146,6 +162,8 @@ export async function run(args: string[]): Promise<void> {
     benchCasting('generated 2000 walls', big, scans),
     benchCasting('office as ROS map', asRosMap(getPreset('office')!), scans),
     benchCasting('2000 walls as ROS map', asRosMap(big), scans),
+    benchCasting('60 slanted walls', slantedWalls(), scans),
+    benchCasting('slanted as ROS map', asRosMap(slantedWalls()), scans),
   ];
   const out: string[] = [];
   out.push(`rumbo bench sim: ray casting, 360-beam scans (rangeMax 6 m), uniform grid + DDA, best of ${REPEATS} × ${scans} scans`);

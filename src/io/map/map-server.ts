@@ -35,6 +35,10 @@ export const PGM_UNKNOWN = 205;
 export const MAX_PGM_PIXELS = 25_000_000;
 /** Largest width or height [pixels]. */
 export const MAX_PGM_SIDE = 50_000;
+/** A map description is a few hundred bytes; a megabyte is not a map YAML. */
+export const MAX_MAP_YAML_BYTES = 1 << 20;
+/** Largest PGM file: a 16-bit ASCII PGM spends up to 6 bytes per pixel. */
+export const MAX_PGM_BYTES = MAX_PGM_PIXELS * 6 + 4096;
 
 /** A bad map file: the message names the line or field; the caller adds the file name. */
 export class MapFormatError extends Error {

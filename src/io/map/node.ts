@@ -3,7 +3,7 @@ import { readFileSync, statSync, writeFileSync } from 'node:fs';
 import { basename, dirname, isAbsolute, join } from 'node:path';
 import type { OccupancyGrid } from '../../core/types.js';
 import { sceneFromMap, type MapScene, type MapSceneOptions } from './scene-from-map.js';
-import { MapFormatError, mapServerToGrid, mapYaml, MAX_PGM_PIXELS, occupancyToPgm, parseMapYaml, parsePgm, type MapServerMeta, type Pgm } from './map-server.js';
+import { MapFormatError, mapServerToGrid, mapYaml, MAX_MAP_YAML_BYTES, MAX_PGM_BYTES, occupancyToPgm, parseMapYaml, parsePgm, type MapServerMeta, type Pgm } from './map-server.js';
 
 /** Writes `yamlPath` and the PGM next to it (same name, .pgm); returns the PGM path. */
 export function writeMapServerFiles(yamlPath: string, grid: OccupancyGrid): string {
@@ -14,10 +14,6 @@ export function writeMapServerFiles(yamlPath: string, grid: OccupancyGrid): stri
   return pgmPath;
 }
 
-/** A map description is a few hundred bytes; a megabyte is not a map YAML. */
-const MAX_YAML_BYTES = 1 << 20;
-/** A 16-bit ASCII PGM spends up to 6 bytes per pixel. */
-const MAX_PGM_BYTES = MAX_PGM_PIXELS * 6 + 4096;
 
 function readBounded(path: string, max: number, what: string): Buffer {
   let size: number;
@@ -33,7 +29,7 @@ function readBounded(path: string, max: number, what: string): Buffer {
 
 /** Reads the YAML and its image; errors are MapFormatError `file: line N: …`. */
 export function readMapServer(yamlPath: string): { meta: MapServerMeta; pgm: Pgm; imagePath: string } {
-  const text = readBounded(yamlPath, MAX_YAML_BYTES, 'map YAML').toString('utf8');
+  const text = readBounded(yamlPath, MAX_MAP_YAML_BYTES, 'map YAML').toString('utf8');
   let meta: MapServerMeta;
   try {
     meta = parseMapYaml(text);

@@ -2,11 +2,11 @@
  * A ROS map_server map as a rumbo scene: the occupied cells become the simulator's walls,
  * the free cells are where the start and goal may be.
  *
- * Walls: the outline of the occupied cells, traced as axis-aligned segments along the cell
- * edges between an occupied and a not-occupied cell, consecutive edges merged into one
- * segment per run (a 5 m wall 3 cells thick is 4 segments, not 600 edges). Rays and the
- * robot's body meet the same outline the map draws, and the simulator's spatial index keeps
- * ray casting as fast as on a drawn scene. Unknown cells are neither walls nor free: rays
+ * Walls: the outline of the occupied cells (./outline.ts): closed loops along the cell edges
+ * between occupied and not-occupied cells, straight runs merged into one segment (a 5 m wall
+ * 3 cells thick is 4 segments, not 600 edges) and staircases simplified to within a cell.
+ * Rays and the robot's body meet the outline the map draws, and the simulator's spatial
+ * index keeps ray casting about as fast as on a drawn scene (`rumbo bench sim`). Unknown cells are neither walls nor free: rays
  * pass through them, and start/goal may not be on them. The origin's yaw rotates the map
  * about its lower-left corner (map_server's convention).
  *
@@ -23,6 +23,9 @@ import { parseScene } from '../scene/parse.js';
 import type { Scene } from '../scene/types.js';
 import { formatSceneError } from '../scene/types.js';
 import { MapFormatError, type MapServerMeta } from './map-server.js';
+import { traceOutline } from './outline.js';
+
+export { traceOutline };
 
 /** Clearance beyond the robot's radius for picked start/goal cells [m]. */
 const PICK_MARGIN_M = 0.1;
@@ -37,37 +40,6 @@ export function classifier(meta: Pick<MapServerMeta, 'mode' | 'occupiedThresh' |
     return (v) => (v < 0 ? 'unknown' : v > occ ? 'occupied' : v < free ? 'free' : 'unknown');
   }
   return (v) => (v === 100 ? 'occupied' : v === 0 ? 'free' : 'unknown');
-}
-
-/** Outline of the cells where `occupied[row * width + col]` is set, in grid units (cells). */
-export function traceOutline(occupied: Uint8Array, width: number, height: number): [number, number, number, number][] {
-  const at = (c: number, r: number): boolean => c >= 0 && r >= 0 && c < width && r < height && occupied[r * width + c] === 1;
-  const out: [number, number, number, number][] = [];
-  // Horizontal edges on the line y = r, between rows r − 1 and r.
-  for (let r = 0; r <= height; r++) {
-    let runStart = -1;
-    for (let c = 0; c <= width; c++) {
-      const edge = c < width && at(c, r - 1) !== at(c, r);
-      if (edge && runStart < 0) runStart = c;
-      else if (!edge && runStart >= 0) {
-        out.push([runStart, r, c, r]);
-        runStart = -1;
-      }
-    }
-  }
-  // Vertical edges on the line x = c, between columns c − 1 and c.
-  for (let c = 0; c <= width; c++) {
-    let runStart = -1;
-    for (let r = 0; r <= height; r++) {
-      const edge = r < height && at(c - 1, r) !== at(c, r);
-      if (edge && runStart < 0) runStart = r;
-      else if (!edge && runStart >= 0) {
-        out.push([c, runStart, c, r]);
-        runStart = -1;
-      }
-    }
-  }
-  return out;
 }
 
 export interface MapSceneOptions {

@@ -51,6 +51,33 @@ describe('ROS map → scene', () => {
     expect(segs).toContainEqual([110, 8, 111, 8]);
   });
 
+  it('a slanted wall comes back as a few slanted segments, still closed to rays from either side', () => {
+    const wall: [number, number, number, number] = [0.2, 0.3, 4.1, 2.2];
+    const grid = rasterizeWalls([wall], RES);
+    const occ = Uint8Array.from(grid.data, (v) => (v === 100 ? 1 : 0));
+    const exact = traceOutline(occ, grid.width, grid.height, 0);
+    const simple = traceOutline(occ, grid.width, grid.height);
+    expect(exact.length).toBeGreaterThan(60); // a staircase: two segments per step
+    expect(simple.length).toBeLessThan(16);
+    const toWorld = (s: number[]) => [grid.originX + s[0]! * RES, grid.originY + s[1]! * RES, grid.originX + s[2]! * RES, grid.originY + s[3]! * RES] as [number, number, number, number];
+    const world = new World(simple.map(toWorld));
+    // Rays across the wall from both sides, all along it, hit within a cell or two of the line.
+    const nx = -(wall[3] - wall[1]);
+    const ny = wall[2] - wall[0];
+    const nl = Math.hypot(nx, ny);
+    for (let t = 0.05; t <= 0.95; t += 0.01) {
+      const px = wall[0] + t * (wall[2] - wall[0]);
+      const py = wall[1] + t * (wall[3] - wall[1]);
+      for (const side of [1, -1]) {
+        const ox = px + (side * nx) / nl;
+        const oy = py + (side * ny) / nl;
+        const r = world.castRay(ox, oy, Math.atan2(-side * ny, -side * nx), 3);
+        expect(r, `t=${t.toFixed(2)} side ${side}`).toBeGreaterThan(1 - 3 * RES);
+        expect(r).toBeLessThan(1);
+      }
+    }
+  });
+
   it("round trip: a preset rasterised to a map_server map and imported again casts the preset's rays within a cell", () => {
     const preset = getPreset('seed-floor')!;
     const grid = rasterizeWalls(preset.walls, RES);
