@@ -33,8 +33,9 @@ The laser poses in the log are the odometry; TRUEPOS lines never reach the SLAM.
                   (evo_ape tum truth.tum poses.tum); 'rumbo eval' reads both
 --map        also write a ROS map_server map: out.yaml + out.pgm (trinary, free 254 / occupied 0 / unknown 205)
 --mcap       also write the run as MCAP for Foxglove (ROS 2 messages): /scan, /odom, /tf, /tf_static,
-             /map (at most once per second of log time, less often for a big map), /slam/pose, and /ground_truth/pose when the
-             log has TRUEPOS lines (anchored at the first estimate)
+             /map (at most once per second of log time, less often for a big map), /slam/pose,
+             and /ground_truth/pose when the log has TRUEPOS lines (in the map frame: the first
+             true pose is put on its scan's estimate)
 --max-range  ranges at or beyond this [m] are no return (default ${DEFAULT_CARMEN_SCAN.maxRange}; ACES logs use 50)
 --params     JSON object of engine parameters, e.g. '{"maxIterations":10}'
 --quiet, -q  no progress line on stderr (errors still print)
@@ -109,7 +110,7 @@ export async function run(args: string[]): Promise<number> {
       if (record.type === 'TRUEPOS') {
         if (mcap && pending && Math.abs(record.stamp - pending.stamp) <= MAX_TRUEPOS_GAP_S) {
           // Anchored so the first true pose is the first estimate (as the Pilot does with worldFromMap).
-          truthAnchor ??= compose(poses[0]!, inverse(record.truePose));
+          truthAnchor ??= compose(pending.pose, inverse(record.truePose));
           pending.truth = compose(truthAnchor, record.truePose);
         }
         continue;
