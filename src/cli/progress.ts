@@ -90,7 +90,8 @@ export class Progress {
     this.last = t;
     const text = this.line(done, extra);
     if (this.tty) {
-      const width = Math.max(20, (this.stream.columns ?? 80) - 1);
+      // A terminal that reports no width (0) gets 80 columns.
+      const width = Math.max(20, (this.stream.columns || 80) - 1);
       // \x1b[K clears what a longer previous line left behind.
       this.stream.write(`\r${text.slice(0, width)}\x1b[K`);
       this.drawn = true;

@@ -56,5 +56,16 @@ describe('progress line', () => {
     t = 65_000;
     p.update(650);
     expect(out[0]).toBe('\rx: 650 scans, 10 scans/s, 01:05 elapsed\x1b[K');
+    // A terminal that reports no width gets 80 columns, a narrow one a cut line.
+    const noWidth = { out: [] as string[] };
+    const q = new Progress({ label: 'x', unit: 'scans', stream: { isTTY: true, columns: 0, write: (x: string) => noWidth.out.push(x) }, now: () => t });
+    t += 1000;
+    q.update(650);
+    expect(noWidth.out[0]).toMatch(/elapsed\x1b\[K$/);
+    const narrow: string[] = [];
+    const r = new Progress({ label: 'x', unit: 'scans', stream: { isTTY: true, columns: 21, write: (x: string) => narrow.push(x) }, now: () => t });
+    t += 1000;
+    r.update(650);
+    expect(narrow[0]).toBe('\rx: 650 scans, 650 sc\x1b[K');
   });
 });
