@@ -61,7 +61,7 @@ describe('progress line', () => {
     const q = new Progress({ label: 'x', unit: 'scans', stream: { isTTY: true, columns: 0, write: (x: string) => noWidth.out.push(x) }, now: () => t });
     t += 1000;
     q.update(650);
-    expect(noWidth.out[0]).toMatch(/elapsed\x1b\[K$/);
+    expect(noWidth.out[0]!.endsWith('elapsed\x1b[K')).toBe(true);
     const narrow: string[] = [];
     const r = new Progress({ label: 'x', unit: 'scans', stream: { isTTY: true, columns: 21, write: (x: string) => narrow.push(x) }, now: () => t });
     t += 1000;
