@@ -89,7 +89,7 @@ export async function run(_args: string[]): Promise<void> {
   const [host, dev] = memoryTransportPair();
   let bytesToHost = 0;
   let bytesToDev = 0;
-  const due = new VirtualDue(scene, (b) => {
+  const due = await VirtualDue.create(scene, (b) => {
     bytesToHost += b.length;
     dev.write(b);
   });

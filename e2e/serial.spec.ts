@@ -17,6 +17,8 @@ type RobotWindow = Window & {
         lastHostAt: number;
         deviceTime: number;
         sim: { truePose: { x: number; y: number }; collisions: number; scene: { goal: { x: number; y: number } } };
+        /** The firmware in WebAssembly on its virtual board (src/serial/firmware). */
+        board: { pulseViolations: number; motorPositions: { left: number; right: number }; stepCounts: { left: number; right: number } };
       };
     } | null;
   };
@@ -54,11 +56,25 @@ test('the app maps seed-floor and reaches the goal driving the virtual Due throu
   // watchdog doing its job, and the next DRIVE resumes.)
   const dev = await page.evaluate(() => {
     const d = (window as unknown as RobotWindow).__rumboRobotUi.virtualPort!.device;
-    return { pose: d.sim.truePose, goal: d.sim.scene.goal, collisions: d.sim.collisions, opened: (window as unknown as RobotWindow).__rumboRobotUi.virtualPort!.openedAt };
+    const b = d.board;
+    return {
+      pose: d.sim.truePose,
+      goal: d.sim.scene.goal,
+      collisions: d.sim.collisions,
+      opened: (window as unknown as RobotWindow).__rumboRobotUi.virtualPort!.openedAt,
+      violations: b.pulseViolations,
+      motors: b.motorPositions,
+      counted: b.stepCounts,
+    };
   });
   expect(Math.hypot(dev.pose.x - dev.goal.x, dev.pose.y - dev.goal.y)).toBeLessThan(0.35);
   expect(dev.collisions).toBe(0);
   expect(dev.opened).toEqual([115200]);
+  // The wheels turned by the firmware's step pulses: what the emulated DRV8825s counted on
+  // the STEP/DIR pins is what the firmware reported in ODOM, with no timing breach.
+  expect(Math.abs(dev.motors.left) + Math.abs(dev.motors.right)).toBeGreaterThan(10_000);
+  expect(dev.motors).toEqual(dev.counted);
+  expect(dev.violations).toBe(0);
 });
 
 test('unplugging mid-run pauses the Pilot with a message and the device watchdog stops the wheels', async ({ page }) => {

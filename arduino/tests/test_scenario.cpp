@@ -1,9 +1,10 @@
-// The firmware core against the shared device scenario (tests/vectors/device-scenario.json),
-// which the VirtualDue (TypeScript) must follow too: same stale-DRIVE drops, same watchdog.
+// The firmware on the virtual board against the shared device scenarios
+// (tests/vectors/device-scenario.json). The WebAssembly build of the same board runs the
+// same file in tests/serial/device-scenario.test.ts: both must pass every line.
 #include <cstdlib>
 #include <sstream>
 
-#include "../rumbo_due/src/rumbo/device.h"
+#include "../virtual/virtual_board.h"
 #include "check.h"
 #include "json_field.h"
 
@@ -11,80 +12,103 @@ using namespace rumbo;
 
 namespace {
 
-struct NullPins : PinOut {
-  void write(uint8_t, bool) override {}
+struct Run {
+  VirtualBoard board;
+  uint32_t nowMs = 0;
+  uint16_t seq = 0;
+  std::vector<double> trips;
+  WatchdogState last = WD_IDLE;
+  std::string name;
+
+  void boot() {
+    DeviceConfig cfg;
+    board.boot(cfg, 0);
+    nowMs = 0;
+    seq = 0;
+    trips.clear();
+    last = board.device().watchdog();
+  }
+  void advance(long ms) {
+    while (nowMs < static_cast<uint32_t>(ms)) {
+      board.run(1000);
+      nowMs++;
+      WatchdogState w = board.device().watchdog();
+      if (w != last && w == WD_TRIPPED) trips.push_back(nowMs);
+      last = w;
+    }
+  }
+  void send(Message m) {
+    m.seq = seq++;
+    uint8_t buf[kMaxEncodedFrame + 1];
+    size_t n = encodeFrame(m, buf);
+    board.hostBytes(buf, n);
+  }
 };
-struct NullHal : DeviceHal {
-  size_t availableForWrite() override { return 1 << 20; }
-  size_t write(const uint8_t*, size_t n) override { return n; }
-  void setLdsPwm(uint8_t) override {}
-};
+
+long num(const std::string& line, const char* key) { return std::stol(field(line, key)); }
 
 }  // namespace
 
-TEST(firmware_follows_the_shared_device_scenario) {
-  NullPins pins;
-  NullHal hal;
-  DeviceConfig cfg;
-  const DevicePins p = {2, 5, 3, 6, false, true};
-  Device dev(cfg, p, pins, hal);
-  dev.begin(0);
-  uint32_t nowUs = 0;
-  uint16_t seq = 0;
-  std::vector<double> trips;
-  WatchdogState last = dev.watchdog();
-  auto advance = [&](long ms) {
-    while (nowUs < static_cast<uint32_t>(ms) * 1000) {
-      nowUs += 1000;
-      dev.poll(nowUs);
-      if (dev.watchdog() != last && dev.watchdog() == WD_TRIPPED) trips.push_back(nowUs / 1000.0);
-      last = dev.watchdog();
-    }
-  };
+TEST(firmware_follows_the_shared_device_scenarios) {
   std::stringstream ss(readFile("../tests/vectors/device-scenario.json"));
   std::string line;
-  int checked = 0;
+  int checked = 0, scenarios = 0;
+  Run r;
   while (std::getline(ss, line)) {
+    std::string sc = field(line, "scenario");
+    if (!sc.empty()) {
+      r.boot();
+      r.name = sc;
+      scenarios++;
+      continue;
+    }
     std::string t = field(line, "t");
     if (t.empty()) continue;
-    advance(std::stol(t));
+    r.advance(std::stol(t));
     std::string msg = field(line, "msg"), probe = field(line, "probe"), exp = field(line, "expect");
+    int before = g_failures;
     if (!msg.empty()) {
       Message m;
-      m.seq = seq++;
       if (msg == "drive") {
         m.type = MSG_DRIVE;
-        m.f[DRIVE_SEQ] = std::stol(field(line, "seq"));
-        m.f[DRIVE_LEFT_UM_S] = std::stol(field(line, "left"));
-        m.f[DRIVE_RIGHT_UM_S] = std::stol(field(line, "right"));
+        m.f[DRIVE_SEQ] = num(line, "seq");
+        m.f[DRIVE_LEFT_UM_S] = num(line, "left");
+        m.f[DRIVE_RIGHT_UM_S] = num(line, "right");
       } else if (msg == "heartbeat") {
         m.type = MSG_HEARTBEAT;
-        m.f[HEARTBEAT_TOKEN] = m.seq;
-      } else {
+        m.f[HEARTBEAT_TOKEN] = r.seq;
+      } else if (msg == "stop") {
         m.type = MSG_STOP;
+      } else {
+        std::fprintf(stderr, "  unknown msg %s\n", msg.c_str());
+        CHECK(false);
+        continue;
       }
-      uint8_t buf[kMaxEncodedFrame + 1];
-      size_t n = encodeFrame(m, buf);
-      dev.onHostBytes(buf, n, nowUs);
+      r.send(m);
     } else if (probe == "target") {
-      CHECK_EQ(dev.left().targetQ(), dev.speedQ(std::stol(field(line, "left"))));
-      CHECK_EQ(dev.right().targetQ(), dev.speedQ(std::stol(field(line, "right"))));
+      CHECK_EQ(r.board.device().left().targetQ(), r.board.device().speedQ(num(line, "left")));
+      CHECK_EQ(r.board.device().right().targetQ(), r.board.device().speedQ(num(line, "right")));
       checked++;
     } else if (probe == "watchdog") {
-      CHECK_EQ(static_cast<int>(dev.watchdog()), std::stoi(field(line, "value")));
+      CHECK_EQ(static_cast<int>(r.board.device().watchdog()), std::stoi(field(line, "value")));
       checked++;
     } else if (exp == "staleDrives") {
-      CHECK_EQ(static_cast<long>(dev.counters().staleDrives), std::stol(field(line, "value")));
+      CHECK_EQ(static_cast<long>(r.board.device().counters().staleDrives), num(line, "value"));
       checked++;
     } else if (exp == "watchdogTrips") {
-      CHECK_EQ(static_cast<long>(dev.counters().watchdogTrips), std::stol(field(line, "value")));
+      CHECK_EQ(static_cast<long>(r.board.device().counters().watchdogTrips), num(line, "value"));
       checked++;
     } else if (exp == "tripMs") {
-      size_t i = static_cast<size_t>(std::stoi(field(line, "index")));
-      CHECK(i < trips.size());
-      if (i < trips.size()) CHECK(std::abs(trips[i] - std::stod(field(line, "value"))) <= std::stod(field(line, "tol")));
+      size_t i = static_cast<size_t>(num(line, "index"));
+      CHECK(i < r.trips.size());
+      if (i < r.trips.size()) CHECK(std::abs(r.trips[i] - std::stod(field(line, "value"))) <= std::stod(field(line, "tol")));
       checked++;
+    } else {
+      std::fprintf(stderr, "  unknown step: %s\n", line.c_str());
+      CHECK(false);
     }
+    if (g_failures != before) std::fprintf(stderr, "  in scenario \"%s\" at %s\n", r.name.c_str(), line.c_str());
   }
+  CHECK(scenarios >= 1);
   CHECK(checked >= 12);
 }

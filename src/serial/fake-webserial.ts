@@ -1,13 +1,14 @@
 /**
- * A fake navigator.serial whose one port is a VirtualDue: the whole serial path
- * (WebSerialTransport → pump → worker → SerialRobot) runs against the firmware's behaviour
- * in the browser, without hardware. Offered in the UI as "virtual robot", enabled for the
- * "Connect Due (USB)" button too with the URL flag `?fakeserial=1` (or installFakeSerial()
- * from a Playwright init script).
+ * A fake navigator.serial whose one port is a VirtualDue (the firmware in WebAssembly over
+ * the simulator): the whole serial path (WebSerialTransport → pump → worker → SerialRobot)
+ * runs against the firmware in the browser, without hardware. Offered in the UI as "virtual
+ * robot", enabled for the "Connect Due (USB)" button too with the URL flag `?fakeserial=1`
+ * (or installFakeSerial() from a Playwright init script).
  *
- * The device runs in real time (a 10 ms timer) from the moment the port is created, like a
- * powered robot; `unplug()` cuts the USB cable: the page sees a read error and a
- * 'disconnect' event, the device keeps running and its watchdog stops the wheels.
+ * The device runs in real time (a 10 ms timer paces the simulator's clock, which is the
+ * device's) from the moment the port is created, like a powered robot; `unplug()` cuts the
+ * USB cable: the page sees a read error and a 'disconnect' event, the device keeps running
+ * and its watchdog stops the wheels.
  */
 import type { Scene } from '../io/scene/types.js';
 import { VirtualDue, type VirtualDueOptions } from './virtual-due.js';
@@ -27,9 +28,19 @@ export class FakeSerialPort extends EventTarget implements SerialPortLike {
   /** Longest pause of the main thread between two device ticks [ms] (a stall > 200 ms starves the watchdog). */
   maxTickGapMs = 0;
 
-  constructor(scene: Scene, opts: Partial<VirtualDueOptions> = {}) {
+  /** A virtual Due, powered on (the firmware loads asynchronously). */
+  static async create(scene: Scene, opts: Partial<VirtualDueOptions> = {}): Promise<FakeSerialPort> {
+    let port: FakeSerialPort | null = null;
+    const device = await VirtualDue.create(scene, (b) => port?.fromDevice(b), opts);
+    port = new FakeSerialPort(device);
+    return port;
+  }
+
+  private constructor(device: VirtualDue) {
     super();
-    this.device = new VirtualDue(scene, (b) => this.fromDevice(b), opts);
+    this.device = device;
+    // Until a page opens the port, nobody has it open.
+    device.close();
     let last = performance.now();
     this.timer = setInterval(() => {
       const now = performance.now();
@@ -83,8 +94,8 @@ export class FakeSerialPort extends EventTarget implements SerialPortLike {
     this.ctrl = null;
     this._readable = null;
     this._writable = null;
-    // Nobody reads the USB port now: the device drops what it writes.
-    this.device.unplug();
+    // Nobody has the USB port open now: the device's writes go nowhere.
+    this.device.close();
     return Promise.resolve();
   }
 
@@ -132,21 +143,20 @@ export class FakeSerial extends EventTarget implements SerialLike {
     const ok = !f || f.length === 0 || f.some((x) => (x.usbVendorId ?? DUE_NATIVE_USB.usbVendorId) === DUE_NATIVE_USB.usbVendorId && (x.usbProductId ?? DUE_NATIVE_USB.usbProductId) === DUE_NATIVE_USB.usbProductId);
     if (!ok) return Promise.reject(new DOMException('No port selected by the user.', 'NotFoundError'));
     this.granted = true;
-    return Promise.resolve(this.current());
+    return this.current();
   }
 
-  getPorts(): Promise<SerialPortLike[]> {
-    return Promise.resolve(this.granted ? [this.current()] : []);
+  async getPorts(): Promise<SerialPortLike[]> {
+    return this.granted ? [await this.current()] : [];
   }
 
   /** The plugged-in virtual Due (a new one after an unplug: a fresh boot). */
-  current(): FakeSerialPort {
-    let p = this.ports.at(-1);
-    if (!p || !p.plugged) {
-      p = new FakeSerialPort(this.scene(), this.opts);
-      this.ports.push(p);
-    }
-    return p;
+  async current(): Promise<FakeSerialPort> {
+    const p = this.ports.at(-1);
+    if (p && p.plugged) return p;
+    const fresh = await FakeSerialPort.create(this.scene(), this.opts);
+    this.ports.push(fresh);
+    return fresh;
   }
 }
 

@@ -22,5 +22,6 @@ export { MessagePortTransport, SerialPump, type PortControl, type MessagePortLik
 export { memoryTransportPair, type ByteTransport } from './transport.js';
 export { LinkMonitor, type LinkTelemetry } from './link-monitor.js';
 export { VirtualDue, DEFAULT_VIRTUAL_DUE, type VirtualDueOptions } from './virtual-due.js';
+export { FirmwareBoard, firmwareModule, Usb, type BoardConfig, type BoardCounters, type UsbState } from './firmware/index.js';
 export * as link from './link/index.js';
 export * as xv11 from './xv11/index.js';

@@ -1,304 +1,183 @@
 /**
- * VirtualDue: the firmware's link behaviour (arduino/rumbo_due/src/rumbo/device.cpp) in
- * TypeScript, over the simulator (src/sim). It speaks the real byte stream: HELLO, LDS
- * messages carrying XV-11 frames encoded from simulated revolutions, ODOM with cumulative
- * microsteps, STATUS, ECHO; it follows DRIVE/STOP/SET, drops stale DRIVEs, ramps the
- * wheels at the acceleration limit and its watchdog stops them when the host goes quiet.
- * Behind a fake navigator.serial (fake-webserial.ts) it is the "virtual robot".
+ * VirtualDue: the Due firmware itself (src/serial/firmware: the C++ core compiled to
+ * WebAssembly on a virtual board) wired to the simulator (src/sim). Nothing here decides
+ * what the device does: the firmware does, exactly as on the robot. This file is the rest
+ * of the robot:
+ * - the wheels: the firmware's step pulses, as two emulated DRV8825s counted them, turn the
+ *   simulated wheels (Simulator.stepDistances), so the body moves by what the steppers did;
+ * - the LDS: its motor follows the firmware's PWM duty (first order), and each completed
+ *   turn is measured by the simulator and sent to the firmware's UART as the real sensor's
+ *   90 XV-11 frames, reporting the motor's speed; the firmware's PI loop closes on it;
+ * - the USB cable: host bytes in, device bytes out through `emit`, or not (unplugged,
+ *   closed).
  *
- * Time is the device's own: call advanceTo(t) (seconds since power-on) from a real-time
- * loop in the browser, or step it by hand in tests.
+ * Time is the simulator's: advanceTo(t) (seconds since power-on) runs both in lockstep,
+ * from a real-time loop in the browser or by hand in tests.
+ *
+ * There is no TypeScript model of the device's behaviour any more: the shared vectors
+ * (tests/vectors/) run against this build and the host build of the same C++.
  */
 import type { Scan } from '../core/types.js';
 import type { Scene } from '../io/scene/types.js';
 import { Simulator } from '../sim/simulator.js';
-import { encodeFrame, LinkDecoder } from './link/frame.js';
-import { MAX_LDS_FRAMES_PER_MESSAGE, MsgType, PROTOCOL_VERSION, Watchdog, type LinkMessage, type WatchdogState } from './link/messages.js';
+import type { WatchdogState } from './link/messages.js';
+import { FirmwareBoard, Usb, type BoardCounters } from './firmware/index.js';
 import { encodeRevolution } from './xv11/encoder.js';
 import type { Xv11Direction } from './xv11/revolution.js';
 
 export interface VirtualDueOptions {
   seed?: number;
-  /** LDS speed [rpm]; the real LDS wobbles a little around its set point. */
+  /** The LDS speed set point the firmware boots with [rpm]. */
   ldsRpm: number;
   /** Which way the virtual LDS numbers its degrees (as the real one, clockwise). */
   direction: Xv11Direction;
-  /** The firmware's timing, as DeviceConfig in device.h. */
-  watchdogS: number;
-  emergencyDecel: number;
-  controlPeriodS: number;
-  odomPeriodS: number;
-  statusPeriodS: number;
-  helloPeriodS: number;
-  ldsBatch: number;
+  /** The LDS motor: steady speed per PWM count [rpm] and time constant [s] (a first-order motor). */
+  ldsMotorRpmPerCount: number;
+  ldsMotorTauS: number;
 }
 
 export const DEFAULT_VIRTUAL_DUE: Readonly<VirtualDueOptions> = Object.freeze({
   ldsRpm: 300,
   direction: 'cw',
-  // Same numbers as the firmware (device.h DeviceConfig): 200 ms watchdog, 4 m/s² stop.
-  watchdogS: 0.2,
-  emergencyDecel: 4,
-  // The firmware's loop runs far faster; 10 ms is the sim's own tick.
-  controlPeriodS: 0.01,
-  odomPeriodS: 0.02,
-  statusPeriodS: 0.2,
-  helloPeriodS: 1,
-  ldsBatch: 3,
+  // ~400 rpm at full duty, τ 0.4 s: the motor the PI gains were tuned on (motor_pi.h).
+  ldsMotorRpmPerCount: 1.6,
+  ldsMotorTauS: 0.4,
 });
-
-export interface VirtualDueCounters {
-  staleDrives: number;
-  watchdogTrips: number;
-  drives: number;
-  heartbeats: number;
-  rxErrors: number;
-  txDropped: number;
-}
 
 export class VirtualDue {
   readonly sim: Simulator;
   readonly opts: VirtualDueOptions;
-  private readonly rx: LinkDecoder;
-  private time = 0;
-  private seq = 0;
-  private wd: WatchdogState = Watchdog.IDLE;
-  private lastHost = 0;
-  private haveDriveSeq = false;
-  private lastDriveSeq = 0;
-  private cmdTarget = { left: 0, right: 0 };
-  private speed = { left: 0, right: 0 };
-  private accel: number;
-  private emergency = false;
-  private ldsTargetRpm: number;
-  private nextOdom = 0;
-  private nextStatus = 0;
-  private nextHello = 0;
-  private nextTurnT = 0;
-  private rpm: number;
-  private batch: Uint8Array[] = [];
-  private connected = true;
-  readonly counters: VirtualDueCounters = { staleDrives: 0, watchdogTrips: 0, drives: 0, heartbeats: 0, rxErrors: 0, txDropped: 0 };
+  readonly board: FirmwareBoard;
+  private readonly stepLength: number;
+  private lastPos: { left: number; right: number };
+  private rpm = 0;
+  private turn = 0;
   /** The scan the last LDS turn was encoded from (ground truth for tests). */
   lastScan: Scan | null = null;
-  /** Set when the watchdog last fired [device s], for the UI and e2e. */
-  lastTripAt: number | null = null;
-  /** When the wheels came to rest after the last trip [device s]. */
-  wheelsStoppedAt: number | null = null;
 
-  /** @param emit receives every byte the device writes to USB */
-  constructor(
-    scene: Scene,
+  private constructor(
+    board: FirmwareBoard,
+    sim: Simulator,
+    opts: VirtualDueOptions,
     private readonly emit: (bytes: Uint8Array) => void,
-    opts: Partial<VirtualDueOptions> = {},
   ) {
-    this.opts = { ...DEFAULT_VIRTUAL_DUE, ...opts };
-    // The firmware ramps the wheels itself; the simulator must follow its ramp, including
-    // the watchdog's emergency stop, so its own limit is set to the emergency deceleration.
-    const robot = { ...scene.robot, maxWheelAccel: Math.max(scene.robot.maxWheelAccel, this.opts.emergencyDecel) };
-    this.sim = new Simulator({ ...scene, robot }, opts.seed === undefined ? {} : { seed: opts.seed });
-    this.accel = scene.robot.maxWheelAccel;
-    this.ldsTargetRpm = this.opts.ldsRpm;
-    this.rpm = this.opts.ldsRpm;
-    this.rx = new LinkDecoder(({ msg }) => this.handle(msg));
-    this.send(this.hello());
+    this.board = board;
+    this.sim = sim;
+    this.opts = opts;
+    const r = sim.robot;
+    this.stepLength = (2 * Math.PI * r.wheelRadius) / (r.stepsPerRev * r.microsteps);
+    this.lastPos = board.motorPositions;
+    // The boot HELLO.
+    this.flush();
   }
 
+  /** A powered-on virtual Due over `scene`; `emit` receives every byte it writes to USB. */
+  static async create(scene: Scene, emit: (bytes: Uint8Array) => void, opts: Partial<VirtualDueOptions> = {}): Promise<VirtualDue> {
+    const o: VirtualDueOptions = { ...DEFAULT_VIRTUAL_DUE, ...opts };
+    const r = scene.robot;
+    const board = await FirmwareBoard.create({
+      wheelRadiusUm: r.wheelRadius * 1e6,
+      wheelBaseUm: r.wheelBase * 1e6,
+      stepsPerRev: r.stepsPerRev,
+      microsteps: r.microsteps,
+      maxWheelSpeedMmS: r.maxWheelSpeed * 1000,
+      maxWheelAccelMmS2: r.maxWheelAccel * 1000,
+      ldsTargetRpm: o.ldsRpm,
+    });
+    const sim = new Simulator(scene, o.seed === undefined ? {} : { seed: o.seed });
+    return new VirtualDue(board, sim, o, emit);
+  }
+
+  /** Seconds since power-on (the simulator's clock, which the device's follows). */
   get deviceTime(): number {
-    return this.time;
+    return this.sim.time;
   }
   get watchdog(): WatchdogState {
-    return this.wd;
+    return this.board.watchdog as WatchdogState;
   }
   /** Device time of the last DRIVE or HEARTBEAT [s]. */
   get lastHostAt(): number {
-    return this.lastHost;
+    return this.board.lastHostUs / 1e6;
   }
-  /** The wheel speeds commanded (after clamping), which the ramp is heading for [m/s]. */
+  /** Set when the watchdog last fired [device s], for the UI and e2e. */
+  get lastTripAt(): number | null {
+    const t = this.board.lastTripUs;
+    return t === null ? null : t / 1e6;
+  }
+  /** When the wheels came to rest after the last trip [device s]. */
+  get wheelsStoppedAt(): number | null {
+    const t = this.board.wheelsStoppedUs;
+    return t === null ? null : t / 1e6;
+  }
+  /** The wheel speeds the step generators are heading for [m/s]. */
   get target(): { left: number; right: number } {
-    return { ...this.cmdTarget };
+    return this.toSpeeds(this.board.targetQ);
   }
   /** The wheel speeds the steppers turn now [m/s]. */
   get wheelSpeeds(): { left: number; right: number } {
-    return { ...this.speed };
+    return this.toSpeeds(this.board.speedQ);
+  }
+  get counters(): BoardCounters {
+    return this.board.counters;
+  }
+  /** The virtual LDS motor's speed [rpm] and the duty the firmware drives it with. */
+  get ldsRpm(): number {
+    return this.rpm;
+  }
+  get ldsPwm(): number {
+    return this.board.ldsPwm;
+  }
+
+  private toSpeeds(q: { left: number; right: number }): { left: number; right: number } {
+    return { left: (q.left / 16) * this.stepLength, right: (q.right / 16) * this.stepLength };
   }
 
   /** Bytes from the host (what SerialUSB.read returns on the device). */
   receive(bytes: Uint8Array): void {
-    this.rx.push(bytes);
-    this.counters.rxErrors = this.rx.errors;
+    this.board.hostBytes(bytes);
   }
 
-  /** USB unplugged: the device keeps running (and its watchdog stops the wheels) but nobody hears it. */
+  /** USB unplugged (or the host stopped reading): the device runs on, its output queue fills. */
   unplug(): void {
-    this.connected = false;
+    this.board.usb = Usb.NOT_READING;
   }
+  /** The host has the port open and reads. */
   replug(): void {
-    this.connected = true;
+    this.board.usb = Usb.READING;
+  }
+  /** The host closed the port: the device's writes go nowhere. */
+  close(): void {
+    this.board.usb = Usb.CLOSED;
   }
 
-  /** Runs the device up to `t` [s since power-on]. */
+  /** Runs the device and the world up to `t` [s since power-on], one physics tick at a time. */
   advanceTo(t: number): void {
-    const dt = this.opts.controlPeriodS;
-    while (this.time + dt <= t + 1e-9) {
-      this.time += dt;
-      this.control(dt);
-    }
+    const dt = this.sim.dt;
+    while (this.sim.time + dt <= t + 1e-9) this.tick(dt);
   }
 
-  private control(dt: number): void {
-    const t = this.time;
-    if (this.wd === Watchdog.OK && t - this.lastHost > this.opts.watchdogS) {
-      this.wd = Watchdog.TRIPPED;
-      this.counters.watchdogTrips++;
-      this.lastTripAt = t;
-      this.wheelsStoppedAt = null;
-      this.cmdTarget = { left: 0, right: 0 };
-      this.emergency = true;
-      this.send(this.status());
+  private tick(dt: number): void {
+    const o = this.opts;
+    this.rpm += ((o.ldsMotorRpmPerCount * this.board.ldsPwm - this.rpm) / o.ldsMotorTauS) * dt;
+    this.turn += (this.rpm / 60) * dt;
+    this.board.run(dt * 1e6);
+    const p = this.board.motorPositions;
+    // int32 microstep counters: their difference is exact modulo 2^32.
+    this.sim.stepDistances(((p.left - this.lastPos.left) | 0) * this.stepLength, ((p.right - this.lastPos.right) | 0) * this.stepLength);
+    this.lastPos = p;
+    if (this.turn >= 1) {
+      // A turn done: measured now, at the simulator's pose (the virtual sensor takes the
+      // whole turn at its end, so a scan and the ODOM beside it agree; the real one sweeps
+      // over the turn, see docs/link-protocol.md), its 90 frames into the UART at once.
+      this.turn = this.turn >= 2 ? 0 : this.turn - 1;
+      this.lastScan = this.sim.scan();
+      this.board.ldsBytes(encodeRevolution(this.lastScan, this.rpm, { direction: o.direction }));
     }
-    const a = (this.emergency ? this.opts.emergencyDecel : this.accel) * dt;
-    const ramp = (v: number, w: number): number => (Math.abs(w - v) <= a ? w : v + Math.sign(w - v) * a);
-    this.speed = { left: ramp(this.speed.left, this.cmdTarget.left), right: ramp(this.speed.right, this.cmdTarget.right) };
-    if (this.emergency && this.wheelsStoppedAt === null && this.speed.left === 0 && this.speed.right === 0) this.wheelsStoppedAt = t;
-    this.sim.setWheels(this.speed);
-    this.sim.advanceTo(t);
-    if (t >= this.nextOdom - 1e-9) {
-      this.nextOdom = t + this.opts.odomPeriodS;
-      const s = this.sim.wheelSteps;
-      this.send({ type: MsgType.ODOM, deviceTimeUs: this.us(t), leftSteps: s.left | 0, rightSteps: s.right | 0 });
-    }
-    this.lds(t);
-    if (t >= this.nextStatus) {
-      this.nextStatus = t + this.opts.statusPeriodS;
-      this.send(this.status());
-    }
-    if (this.wd !== Watchdog.OK && t >= this.nextHello) {
-      this.nextHello = t + this.opts.helloPeriodS;
-      this.send(this.hello());
-    }
+    this.flush();
   }
 
-  /**
-   * The LDS: one turn every 60/rpm s. The virtual sensor measures the whole turn at its end
-   * (the simulator's pose now, no motion distortion) and relays its 90 frames at once in
-   * messages of `ldsBatch` frames, so a scan and the ODOM just before it agree, as with
-   * SimRobot. (The real LDS sweeps over the turn; see docs/link-protocol.md.)
-   */
-  private lds(t: number): void {
-    if (t + 1e-9 < this.nextTurnT) return;
-    this.nextTurnT += 60 / this.rpm;
-    if (this.nextTurnT < t) this.nextTurnT = t + 60 / this.rpm;
-    this.lastScan = this.sim.scan();
-    const bytes = encodeRevolution(this.lastScan, this.rpm, { direction: this.opts.direction });
-    for (let f = 0; f < 90; f++) {
-      this.batch.push(bytes.subarray(f * 22, f * 22 + 22));
-      if (this.batch.length >= Math.min(this.opts.ldsBatch, MAX_LDS_FRAMES_PER_MESSAGE)) this.flushLds(t);
-    }
-    if (this.batch.length > 0) this.flushLds(t);
-    // The next turn's speed wobbles ±1 rpm around the set point, as the PI loop holds it.
-    this.rpm = this.ldsTargetRpm + Math.sin(t * 1.3);
-  }
-
-  private flushLds(t: number): void {
-    const frames = new Uint8Array(this.batch.length * 22);
-    this.batch.forEach((f, i) => frames.set(f, i * 22));
-    this.batch = [];
-    this.send({ type: MsgType.LDS, deviceTimeUs: this.us(t), frames });
-  }
-
-  private hostAlive(): void {
-    if (this.wd !== Watchdog.OK) {
-      // A new session: its first DRIVE sets the sequence reference, and the host hears HELLO.
-      this.haveDriveSeq = false;
-      this.send(this.hello());
-    }
-    this.wd = Watchdog.OK;
-    this.lastHost = this.time;
-  }
-
-  private handle(msg: LinkMessage): void {
-    switch (msg.type) {
-      case MsgType.DRIVE: {
-        if (this.wd === Watchdog.OK && this.haveDriveSeq && ((msg.driveSeq - this.lastDriveSeq) << 16) >> 16 <= 0) {
-          this.counters.staleDrives++;
-          return;
-        }
-        this.hostAlive();
-        this.haveDriveSeq = true;
-        this.lastDriveSeq = msg.driveSeq;
-        this.counters.drives++;
-        const m = this.sim.robot.maxWheelSpeed;
-        const clamp = (v: number): number => Math.max(-m, Math.min(m, v / 1e6));
-        this.cmdTarget = { left: clamp(msg.leftUmS), right: clamp(msg.rightUmS) };
-        this.emergency = false;
-        break;
-      }
-      case MsgType.STOP:
-        this.cmdTarget = { left: 0, right: 0 };
-        this.emergency = false;
-        break;
-      case MsgType.HEARTBEAT:
-        this.hostAlive();
-        this.counters.heartbeats++;
-        this.send({ type: MsgType.ECHO, token: msg.token, deviceTimeUs: this.us(this.time) });
-        break;
-      case MsgType.SET:
-        this.ldsTargetRpm = msg.ldsTargetRpm;
-        this.accel = msg.maxWheelAccelMmS2 / 1000;
-        break;
-      default:
-        break;
-    }
-  }
-
-  private us(t: number): number {
-    return Math.round(t * 1e6) >>> 0;
-  }
-
-  private hello(): LinkMessage {
-    const r = this.sim.scene.robot;
-    return {
-      type: MsgType.HELLO,
-      fwMajor: 1,
-      fwMinor: 0,
-      fwPatch: 0,
-      protocol: PROTOCOL_VERSION,
-      wheelRadiusUm: Math.round(r.wheelRadius * 1e6),
-      wheelBaseUm: Math.round(r.wheelBase * 1e6),
-      stepsPerRev: r.stepsPerRev,
-      microsteps: r.microsteps,
-      maxWheelSpeedMmS: Math.round(r.maxWheelSpeed * 1000),
-      maxWheelAccelMmS2: Math.round(this.accel * 1000),
-      ldsTargetRpm: this.ldsTargetRpm,
-    };
-  }
-
-  private status(): LinkMessage {
-    return {
-      type: MsgType.STATUS,
-      deviceTimeUs: this.us(this.time),
-      ldsRpm64: Math.round(this.rpm * 64),
-      ldsPwm: Math.round(Math.min(255, this.rpm * 0.62)),
-      watchdog: this.wd,
-      ldsTargetRpm: this.ldsTargetRpm,
-      txDropped: this.counters.txDropped,
-      ldsChecksumErrors: 0,
-      ldsSkippedBytes: 0,
-      rxErrors: this.rx.errors,
-      staleDrives: this.counters.staleDrives,
-      watchdogTrips: this.counters.watchdogTrips & 0xffff,
-    };
-  }
-
-  private send(msg: LinkMessage): void {
-    const bytes = encodeFrame(msg, this.seq);
-    this.seq = (this.seq + 1) & 0xffff;
-    // Like the firmware's queue when nobody reads: dropped and counted.
-    if (!this.connected) {
-      this.counters.txDropped++;
-      return;
-    }
-    this.emit(bytes);
+  private flush(): void {
+    const out = this.board.takeOutput();
+    if (out.length > 0) this.emit(out);
   }
 }

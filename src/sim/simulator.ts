@@ -205,8 +205,22 @@ export class Simulator {
     this.speed.left = rampWheel(vl0, this.cmd.left, r.maxWheelSpeed, r.maxWheelAccel, dt);
     this.speed.right = rampWheel(vr0, this.cmd.right, r.maxWheelSpeed, r.maxWheelAccel, dt);
     // Speeds change linearly within the tick, so each wheel covers the mean speed · dt.
-    const dl = ((vl0 + this.speed.left) / 2) * dt;
-    const dr = ((vr0 + this.speed.right) / 2) * dt;
+    this.move(((vl0 + this.speed.left) / 2) * dt, ((vr0 + this.speed.right) / 2) * dt);
+  }
+
+  /**
+   * Advances one physics tick in which the wheels turn dl, dr [m] (signed surface
+   * distances), ignoring setWheels: for a drive that decides the wheel motion itself, like
+   * the firmware's step generator in the virtual Due (src/serial/virtual-due.ts).
+   */
+  stepDistances(dl: number, dr: number): void {
+    this.speed.left = dl / this.dt;
+    this.speed.right = dr / this.dt;
+    this.move(dl, dr);
+  }
+
+  private move(dl: number, dr: number): void {
+    const r = this.robot;
     this.wheelDist.left += dl;
     this.wheelDist.right += dr;
     this.odo.add(dl, dr);

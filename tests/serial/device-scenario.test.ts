@@ -1,11 +1,11 @@
 import { describe, expect, it } from 'vitest';
 import { readFileSync } from 'node:fs';
-import { getPreset } from '../../src/io/scene/presets.js';
+import { FirmwareBoard, type BoardConfig } from '../../src/serial/firmware/index.js';
 import { encodeFrame } from '../../src/serial/link/frame.js';
 import { MsgType, type LinkMessage } from '../../src/serial/link/messages.js';
-import { VirtualDue } from '../../src/serial/virtual-due.js';
 
 interface Step {
+  scenario?: string;
   t?: number;
   msg?: 'drive' | 'heartbeat' | 'stop';
   seq?: number;
@@ -18,43 +18,61 @@ interface Step {
   tol?: number;
 }
 
-const steps = (JSON.parse(readFileSync(new URL('../vectors/device-scenario.json', import.meta.url), 'utf8')) as Step[]).filter((s) => s.t !== undefined);
+/** The firmware's own defaults (DeviceConfig in device.h), as the host scenario test boots it. */
+const DEVICE_DEFAULTS: BoardConfig = { wheelRadiusUm: 35000, wheelBaseUm: 200000, stepsPerRev: 200, microsteps: 16, maxWheelSpeedMmS: 300, maxWheelAccelMmS2: 500, ldsTargetRpm: 300 };
 
-describe('VirtualDue follows the shared device scenario (same file as the firmware host tests)', () => {
-  it('drops stale DRIVEs, trips its watchdog on time, starts a new session after a trip', () => {
-    const due = new VirtualDue(getPreset('seed-floor')!, () => {});
-    const trips: number[] = [];
-    let lastWd = due.watchdog;
-    let seq = 0;
-    const advance = (ms: number): void => {
-      // 10 ms control ticks: watch the state at each.
-      while (due.deviceTime * 1000 < ms - 1e-6) {
-        due.advanceTo(due.deviceTime + 0.01);
-        if (due.watchdog !== lastWd && due.watchdog === 2) trips.push(due.deviceTime * 1000);
-        lastWd = due.watchdog;
-      }
-    };
-    for (const s of steps) {
-      advance(s.t!);
-      if (s.msg) {
-        const m: LinkMessage =
-          s.msg === 'drive'
-            ? { type: MsgType.DRIVE, driveSeq: s.seq!, leftUmS: s.left!, rightUmS: s.right! }
-            : s.msg === 'heartbeat'
-              ? { type: MsgType.HEARTBEAT, token: seq }
-              : { type: MsgType.STOP };
-        due.receive(encodeFrame(m, seq++));
-      } else if (s.probe === 'target') {
-        expect(due.target, `target at ${s.t} ms`).toEqual({ left: s.left! / 1e6, right: s.right! / 1e6 });
-      } else if (s.probe === 'watchdog') {
-        expect(due.watchdog, `watchdog at ${s.t} ms`).toBe(s.value);
-      } else if (s.expect === 'staleDrives') {
-        expect(due.counters.staleDrives).toBe(s.value);
-      } else if (s.expect === 'watchdogTrips') {
-        expect(due.counters.watchdogTrips).toBe(s.value);
-      } else if (s.expect === 'tripMs') {
-        expect(Math.abs(trips[s.index!]! - s.value!), `trip ${s.index} at ${trips[s.index!]} ms`).toBeLessThanOrEqual(s.tol!);
-      }
-    }
+const lines = JSON.parse(readFileSync(new URL('../vectors/device-scenario.json', import.meta.url), 'utf8')) as Step[];
+const scenarios: { name: string; steps: Step[] }[] = [];
+for (const s of lines) {
+  if (s.scenario !== undefined) scenarios.push({ name: s.scenario, steps: [] });
+  else if (s.t !== undefined) scenarios.at(-1)!.steps.push(s);
+}
+
+describe('the firmware in WebAssembly follows the shared device scenarios (same file as the host build)', () => {
+  it('has scenarios', () => {
+    expect(scenarios.length).toBeGreaterThanOrEqual(1);
   });
+  for (const sc of scenarios) {
+    it(sc.name, async () => {
+      const board = await FirmwareBoard.create(DEVICE_DEFAULTS);
+      const trips: number[] = [];
+      let lastWd = board.watchdog;
+      let nowMs = 0;
+      let seq = 0;
+      const advance = (ms: number): void => {
+        while (nowMs < ms) {
+          board.run(1000);
+          nowMs++;
+          if (board.watchdog !== lastWd && board.watchdog === 2) trips.push(nowMs);
+          lastWd = board.watchdog;
+        }
+      };
+      for (const s of sc.steps) {
+        advance(s.t!);
+        const at = `at ${s.t} ms: ${JSON.stringify(s)}`;
+        if (s.msg) {
+          const m: LinkMessage =
+            s.msg === 'drive'
+              ? { type: MsgType.DRIVE, driveSeq: s.seq!, leftUmS: s.left!, rightUmS: s.right! }
+              : s.msg === 'heartbeat'
+                ? { type: MsgType.HEARTBEAT, token: seq }
+                : { type: MsgType.STOP };
+          board.hostBytes(encodeFrame(m, seq++));
+        } else if (s.probe === 'target') {
+          expect(board.targetQ, at).toEqual({ left: board.speedQOf(s.left!), right: board.speedQOf(s.right!) });
+        } else if (s.probe === 'watchdog') {
+          expect(board.watchdog, at).toBe(s.value);
+        } else if (s.expect === 'staleDrives') {
+          expect(board.counters.staleDrives, at).toBe(s.value);
+        } else if (s.expect === 'watchdogTrips') {
+          expect(board.counters.watchdogTrips, at).toBe(s.value);
+        } else if (s.expect === 'tripMs') {
+          expect(trips.length, at).toBeGreaterThan(s.index!);
+          expect(Math.abs(trips[s.index!]! - s.value!), `${at}: tripped at ${trips[s.index!]} ms`).toBeLessThanOrEqual(s.tol!);
+        } else {
+          throw new Error(`unknown scenario step ${at}`);
+        }
+      }
+    });
+  }
 });

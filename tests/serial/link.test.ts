@@ -5,6 +5,7 @@ import { cobsDecode, cobsEncode } from '../../src/serial/link/cobs.js';
 import { crc16, CRC16_CHECK } from '../../src/serial/link/crc16.js';
 import { encodeFrame, LinkDecoder, MAX_ENCODED_FRAME, type DecodedFrame } from '../../src/serial/link/frame.js';
 import { decodePayload, encodePayload, messageFields, MsgType } from '../../src/serial/link/messages.js';
+import { FirmwareBoard } from '../../src/serial/firmware/index.js';
 
 interface Vector {
   name: string;
@@ -76,6 +77,58 @@ describe('shared link vectors (also read by arduino/tests)', () => {
       expect(dec.lastError).not.toBe('');
     });
   }
+});
+
+describe('shared link vectors against the firmware in WebAssembly (its C++ codec, not the TypeScript one)', () => {
+  const board = (): Promise<FirmwareBoard> =>
+    FirmwareBoard.create({ wheelRadiusUm: 35000, wheelBaseUm: 200000, stepsPerRev: 200, microsteps: 16, maxWheelSpeedMmS: 300, maxWheelAccelMmS2: 500, ldsTargetRpm: 300 });
+
+  it('CRC and COBS vectors', async () => {
+    const fw = await board();
+    const crc = vectors.filter((v) => v.kind === 'crc');
+    expect(crc.length).toBe(1);
+    for (const v of crc) expect(fw.crc16(bytes(v.raw!))).toBe(v.value);
+    const cobs = vectors.filter((v) => v.kind === 'cobs');
+    expect(cobs.length).toBeGreaterThanOrEqual(5);
+    for (const v of cobs) {
+      expect(hex(fw.cobsEncode(bytes(v.raw!))), v.name).toBe(v.frame);
+      expect(hex(fw.cobsDecode(bytes(v.frame!))!), v.name).toBe(v.raw);
+    }
+  });
+
+  it('message vectors decode to their fields and re-encode byte for byte', async () => {
+    const fw = await board();
+    const msgs = vectors.filter((v) => v.kind === 'msg');
+    expect(msgs.length).toBeGreaterThanOrEqual(9);
+    for (const v of msgs) {
+      const d = fw.linkDecode(bytes(v.frame!));
+      expect(d.decoded, v.name).toBe(1);
+      expect(d.type, v.name).toBe(v.type);
+      expect(d.seq, v.name).toBe(v.seq);
+      expect(d.fields.slice(0, v.fields!.length), v.name).toEqual(v.fields);
+      const lds = d.lds.length > 0 ? d.lds : undefined;
+      expect(hex(fw.linkEncode(v.type!, v.seq!, v.fields!, lds)!), v.name).toBe(v.frame);
+    }
+  });
+
+  it('reject vectors are counted by kind and the next frame still decodes', async () => {
+    const fw = await board();
+    const rejects = vectors.filter((v) => v.kind === 'reject');
+    expect(rejects.length).toBeGreaterThanOrEqual(5);
+    for (const v of rejects) {
+      const d = fw.linkDecode(bytes(v.frame!));
+      expect(d.decoded, v.name).toBe(1);
+      expect(d.type, v.name).toBe(MsgType.STOP);
+      const kind = v.reason === 'crc' ? 'crc' : v.reason === 'message' ? 'message' : v.reason === 'cobs' ? 'cobs' : 'oversize';
+      expect(d.errors[kind], v.name).toBe(1);
+      expect(d.errors.cobs + d.errors.crc + d.errors.oversize + d.errors.message, v.name).toBe(1);
+    }
+  });
+
+  it('refuses fields that do not fit', async () => {
+    const fw = await board();
+    expect(fw.linkEncode(MsgType.DRIVE, 0, [70000, 0, 0])).toBeNull();
+  });
 });
 
 describe('link codec', () => {

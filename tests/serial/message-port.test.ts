@@ -8,10 +8,10 @@ import { VirtualDue } from '../../src/serial/virtual-due.js';
 const sleep = (ms: number): Promise<void> => new Promise((r) => setTimeout(r, ms));
 
 /** Device ⇄ pump ⇄ MessageChannel ⇄ worker-side transport ⇄ SerialRobot, in real time. */
-function chain() {
+async function chain() {
   const scene = getPreset('seed-floor')!;
   const [hostEnd, devEnd] = memoryTransportPair();
-  const due = new VirtualDue(scene, (b) => devEnd.write(b), { seed: 2 });
+  const due = await VirtualDue.create(scene, (b) => devEnd.write(b), { seed: 2 });
   devEnd.onData((b) => due.receive(b));
   const t0 = performance.now();
   const clock = setInterval(() => due.advanceTo((performance.now() - t0) / 1000), 10);
@@ -23,14 +23,16 @@ function chain() {
 
 describe('MessagePort pump and transport (the worker path)', () => {
   it('carries scans to the worker side and commands back; the pump sees the telemetry', async () => {
-    const { due, pump, robot, stop } = chain();
+    const { due, pump, robot, stop } = await chain();
     try {
       const s = await robot.next();
       expect(s.kind).toBe('scan');
       robot.drive({ left: 0.1, right: 0.1 });
       // Real time on a shared machine: poll rather than trust one sleep.
-      for (let i = 0; i < 60 && Math.abs(due.wheelSpeeds.left - 0.1) > 1e-6; i++) await sleep(50);
-      expect(due.wheelSpeeds.left).toBeCloseTo(0.1, 6);
+      for (let i = 0; i < 60 && Math.abs(due.wheelSpeeds.left - 0.1) > 1e-5; i++) await sleep(50);
+      // The LDS motor spun up from rest at power-on; the firmware's PI loop settles it within ~3 s.
+      for (let i = 0; i < 120 && Math.abs(pump.telemetry().rpm - 300) > 5; i++) await sleep(50);
+      expect(due.wheelSpeeds.left).toBeCloseTo(0.1, 5);
       const t = pump.telemetry();
       expect(t.rpm).toBeGreaterThan(295);
       expect(t.rpm).toBeLessThan(305);
@@ -45,7 +47,7 @@ describe('MessagePort pump and transport (the worker path)', () => {
   });
 
   it('an unplug on the main thread reaches the worker as a disconnect', async () => {
-    const { due, robot, hostEnd, stop } = chain();
+    const { due, robot, hostEnd, stop } = await chain();
     try {
       await robot.next();
       robot.drive({ left: 0.2, right: 0.2 });
@@ -65,7 +67,7 @@ describe('MessagePort pump and transport (the worker path)', () => {
   });
 
   it('closing the robot in the worker releases the device on the main thread', async () => {
-    const { pump, robot, stop } = chain();
+    const { pump, robot, stop } = await chain();
     try {
       await robot.next();
       const closed = new Promise<string>((r) => pump.onClose(r));

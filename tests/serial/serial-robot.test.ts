@@ -47,12 +47,12 @@ function quietScene(): Scene {
   };
 }
 
-function rig(scene = quietScene()) {
+async function rig(scene = quietScene()) {
   const sch = new ManualScheduler();
   const [host, dev] = memoryTransportPair();
   const hostSent: LinkMessage[] = [];
   const spy = new LinkDecoder(({ msg }) => hostSent.push(msg));
-  const due = new VirtualDue(scene, (b) => dev.write(b), { seed: 1 });
+  const due = await VirtualDue.create(scene, (b) => dev.write(b), { seed: 1 });
   dev.onData((b) => {
     spy.push(b);
     due.receive(b);
@@ -83,7 +83,7 @@ async function nextScan(robot: SerialRobot, run: (s: number) => void): Promise<R
 
 describe('SerialRobot over the VirtualDue', () => {
   it('delivers 360-beam scans matching what the device measured, and its HELLO', async () => {
-    const { robot, run, due } = rig();
+    const { robot, run, due } = await rig();
     run(0.5);
     const s = await nextScan(robot, run);
     expect(s.kind).toBe('scan');
@@ -107,7 +107,7 @@ describe('SerialRobot over the VirtualDue', () => {
   });
 
   it('turns step counts into odometry that follows the simulated robot', async () => {
-    const { robot, run, due } = rig();
+    const { robot, run, due } = await rig();
     run(0.3);
     robot.drive({ left: 0.2, right: 0.25 });
     run(3);
@@ -126,8 +126,8 @@ describe('SerialRobot over the VirtualDue', () => {
     expect(Math.abs(s.odometry.stamp - s.scan.stamp)).toBeLessThan(0.021);
   });
 
-  it('sends DRIVE at 10 Hz or more plus HEARTBEATs, and the device follows without tripping', () => {
-    const { robot, run, hostSent, due } = rig();
+  it('sends DRIVE at 10 Hz or more plus HEARTBEATs, and the device follows without tripping', async () => {
+    const { robot, run, hostSent, due } = await rig();
     robot.drive({ left: 0.1, right: 0.1 });
     run(2);
     const drives = hostSent.filter((m) => m.type === MsgType.DRIVE).length;
@@ -136,7 +136,7 @@ describe('SerialRobot over the VirtualDue', () => {
     expect(beats).toBeGreaterThanOrEqual(19);
     expect(due.watchdog).toBe(Watchdog.OK);
     expect(due.counters.watchdogTrips).toBe(0);
-    expect(due.wheelSpeeds.left).toBeCloseTo(0.1, 6);
+    expect(due.wheelSpeeds.left).toBeCloseTo(0.1, 5);
     const tm = robot.telemetry();
     expect(tm.rpm).toBeGreaterThan(295);
     expect(tm.latencyMs).toBeLessThan(50);
@@ -145,10 +145,11 @@ describe('SerialRobot over the VirtualDue', () => {
   });
 
   it('unplugged: next() reports the disconnect and the device watchdog stops the wheels within 300 ms', async () => {
-    const { robot, run, due, host } = rig();
+    const { robot, run, due, host } = await rig();
     robot.drive({ left: 0.3, right: 0.3 });
     run(1.5);
-    expect(due.wheelSpeeds.left).toBeCloseTo(0.3, 6);
+    // The step generator runs in 1/16 microstep/s units: 0.3 m/s is 0.2999988 m/s.
+    expect(due.wheelSpeeds.left).toBeCloseTo(0.3, 5);
     host.end('unplugged');
     due.unplug();
     const gone = await robot.next();
@@ -173,7 +174,7 @@ describe('SerialRobot over the VirtualDue', () => {
   });
 
   it('close() stops the wheels and releases the transport', async () => {
-    const { robot, run, due, hostSent } = rig();
+    const { robot, run, due, hostSent } = await rig();
     robot.drive({ left: 0.2, right: 0.2 });
     run(1);
     await robot.close();
@@ -185,10 +186,10 @@ describe('SerialRobot over the VirtualDue', () => {
 });
 
 describe('VirtualDue', () => {
-  it('drops stale DRIVEs and clamps speeds', () => {
+  it('drops stale DRIVEs and clamps speeds', async () => {
     const frames: LinkMessage[] = [];
     const spy = new LinkDecoder(({ msg }) => frames.push(msg));
-    const due = new VirtualDue(quietScene(), (b) => spy.push(b));
+    const due = await VirtualDue.create(quietScene(), (b) => spy.push(b));
     const drive = (seq: number, v: number): void =>
       due.receive(encodeFrame({ type: MsgType.DRIVE, driveSeq: seq, leftUmS: v, rightUmS: v }, seq));
     const beat = (t: number): void => {
@@ -200,7 +201,7 @@ describe('VirtualDue', () => {
     drive(10, -100000);
     for (let t = 0.1; t <= 1; t += 0.1) beat(t);
     expect(due.counters.staleDrives).toBe(2);
-    expect(due.wheelSpeeds.left).toBeCloseTo(0.1, 6);
+    expect(due.wheelSpeeds.left).toBeCloseTo(0.1, 5);
     drive(11, 5_000_000);
     for (let t = 1.1; t <= 2; t += 0.1) beat(t);
     expect(due.wheelSpeeds.left).toBeLessThanOrEqual(due.sim.robot.maxWheelSpeed);
@@ -208,14 +209,56 @@ describe('VirtualDue', () => {
     expect(status && status.type === MsgType.STATUS && status.staleDrives).toBe(2);
   });
 
-  it('never starts the wheels without a host and reports its watchdog', () => {
+  it('never starts the wheels without a host and reports its watchdog', async () => {
     const frames: LinkMessage[] = [];
     const spy = new LinkDecoder(({ msg }) => frames.push(msg));
-    const due = new VirtualDue(quietScene(), (b) => spy.push(b));
+    const due = await VirtualDue.create(quietScene(), (b) => spy.push(b));
     due.advanceTo(2);
     expect(due.watchdog).toBe(Watchdog.IDLE);
     expect(frames.filter((m) => m.type === MsgType.HELLO).length).toBeGreaterThanOrEqual(2);
     expect(frames.filter((m) => m.type === MsgType.LDS).length).toBeGreaterThan(50);
+  });
+});
+
+describe('VirtualDue: the firmware (WebAssembly) on the simulated robot', () => {
+  it('turns the simulated wheels by its step pulses: the drivers count what ODOM reports, within DRV8825 timing', async () => {
+    const { robot, run, due } = await rig();
+    robot.drive({ left: 0.25, right: -0.1 });
+    run(2);
+    robot.drive({ left: -0.3, right: 0.3 });
+    run(2);
+    const b = due.board;
+    expect(Math.abs(b.motorPositions.left)).toBeGreaterThan(1000);
+    expect(b.motorPositions).toEqual(b.stepCounts);
+    expect(b.pulseViolations).toBe(0);
+    // The body moved by exactly those microsteps.
+    const r = due.sim.robot;
+    const perStep = (2 * Math.PI * r.wheelRadius) / (r.stepsPerRev * r.microsteps);
+    expect(due.sim.wheelDistances.left).toBeCloseTo(b.motorPositions.left * perStep, 9);
+    expect(due.sim.wheelDistances.right).toBeCloseTo(b.motorPositions.right * perStep, 9);
+    await robot.close();
+  });
+
+  it("spins the LDS up from rest with the firmware's PI loop and holds it near 300 rpm", async () => {
+    const { robot, run, due } = await rig();
+    run(1);
+    // The first turn only completes once the motor is up to speed.
+    expect(due.lastScan).not.toBeNull();
+    let lo = Infinity;
+    let hi = -Infinity;
+    run(4);
+    for (let i = 0; i < 150; i++) {
+      run(0.1);
+      lo = Math.min(lo, due.ldsRpm);
+      hi = Math.max(hi, due.ldsRpm);
+    }
+    // The virtual sensor delivers each turn at once, so when a turn takes a little over
+    // 200 ms the firmware sees "no frame for 200 ms" (a stalled motor) and kicks the duty:
+    // a few rpm of wobble the real, frame-by-frame sensor does not cause.
+    expect(lo).toBeGreaterThan(290);
+    expect(hi).toBeLessThan(315);
+    expect(robot.telemetry().rpm).toBeGreaterThan(290);
+    await robot.close();
   });
 });
 

@@ -30,28 +30,29 @@ describe('WebSerial transport (against the fake navigator.serial)', () => {
   });
 
   it('never opens at 1200 baud (the erase touch)', async () => {
-    const port = new FakeSerialPort(scene);
+    const port = await FakeSerialPort.create(scene);
     await expect(WebSerialTransport.open(port, null, 1200)).rejects.toThrow(/1200 baud/);
     expect(port.openedAt).toEqual([]);
     port.dispose();
   });
 
   it('reads the device stream, reports an unplug, and closes cleanly', async () => {
-    const port = new FakeSerialPort(scene);
+    const port = await FakeSerialPort.create(scene);
     const t = await WebSerialTransport.open(port, null);
     expect(port.openedAt).toEqual([115200]);
     const got: LinkMessage[] = [];
     const dec = new LinkDecoder(({ msg }) => got.push(msg));
     t.onData((b) => dec.push(b));
     const closed = new Promise<string>((r) => t.onClose(r));
-    await sleep(300);
+    // The LDS motor starts from rest at power-on: its first turn takes about half a second.
+    for (let i = 0; i < 60 && !got.some((m) => m.type === MsgType.LDS); i++) await sleep(50);
     expect(got.some((m) => m.type === MsgType.LDS)).toBe(true);
     expect(dec.errors).toBe(0);
     port.unplug();
     expect(await closed).toBe('unplugged');
     port.dispose();
 
-    const port2 = new FakeSerialPort(scene);
+    const port2 = await FakeSerialPort.create(scene);
     const t2 = await WebSerialTransport.open(port2, null);
     const closed2 = new Promise<string>((r) => t2.onClose(r));
     await t2.close();

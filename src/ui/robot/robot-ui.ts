@@ -53,7 +53,7 @@ export class RobotUi {
     h.textContent = 'Robot';
     const intro = document.createElement('p');
     intro.className = 'robot-note';
-    intro.textContent = 'Drive the Arduino Due robot over its native USB port, or a virtual Due that runs the firmware’s link over the simulator.';
+    intro.textContent = 'Drive the Arduino Due robot over its native USB port, or a virtual Due that runs the firmware itself (WebAssembly) over the simulator.';
     this.stateLine = document.createElement('p');
     this.stateLine.className = 'robot-state';
     this.stateLine.setAttribute('role', 'status');
@@ -138,7 +138,13 @@ export class RobotUi {
   }
 
   private async connectVirtual(): Promise<void> {
-    const fake = new FakeSerialPort(this.host.scene());
+    let fake: FakeSerialPort;
+    try {
+      fake = await FakeSerialPort.create(this.host.scene());
+    } catch (e) {
+      this.host.notify(`Could not start the virtual robot: ${(e as Error).message}`, 'error');
+      return;
+    }
     await this.start(fake, 'Virtual robot', fake);
   }
 

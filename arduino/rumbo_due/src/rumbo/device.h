@@ -1,7 +1,7 @@
 // The firmware's behaviour, free of Arduino headers: the link, the LDS relay, the wheel
 // steppers, the LDS motor loop, the watchdog, the output queue. The sketch feeds it bytes
-// and time and calls stepTick() from a timer interrupt; the host tests do the same.
-// src/serial/virtual-due.ts is its TypeScript twin for the browser and e2e tests.
+// and time and calls stepTick() from a timer interrupt; the host tests and the virtual board
+// (arduino/virtual/, the browser's Virtual robot in WebAssembly) do the same.
 #pragma once
 #include <stddef.h>
 #include <stdint.h>
@@ -82,6 +82,8 @@ class Device {
   const LinkStats& rx() const { return rx_.stats; }
   const DeviceCounters& counters() const { return counters_; }
   uint8_t ldsPwm() const { return pwm_; }
+  // Device time of the last DRIVE or HEARTBEAT [µs].
+  uint32_t lastHostUs() const { return lastHostUs_; }
   float ldsRpm() const { return rpm_; }
   // Wheel speed [µm/s] → steps/s × 16.
   int32_t speedQ(int64_t umPerS) const;
