@@ -149,9 +149,10 @@ $(SK)/rumbo_due.elf: $(SKETCH_OBJ) $(SK)/core.a
 	  -Wl,--entry=Reset_Handler -Wl,--unresolved-symbols=report-all -Wl,--warn-common -Wl,--warn-section-align \
 	  -Wl,--start-group -u _sbrk -u link -u _close -u _fstat -u _isatty -u _lseek -u _read -u _write -u _exit -u kill -u _getpid \
 	  $(SKETCH_OBJ) $(SAM_VARIANT)/libsam_sam3x8e_gcc_rel.a $(SK)/core.a -Wl,--end-group -lm -lgcc
-	@# The handlers the sketch must own: a C++-mangled or missing one leaves the core's weak
-	@# __halt in the vector table, and the board hangs at the first interrupt.
-	@for s in TC3_Handler setup loop; do $(ARM_NM) $@ | grep -Eq " T ($$s|_Z[0-9]+$${s}v)$$" || { echo "rumbo_due.elf: $$s is not the sketch's (still the core's weak default)" >&2; exit 1; }; done
+	@# What the sketch must own: a C++-mangled or missing TC3_Handler leaves the core's weak
+	@# __halt in the vector table (the board hangs at the first interrupt); a missing
+	@# watchdogSetup leaves the core's, which disables the hardware watchdog for good.
+	@for s in TC3_Handler setup loop watchdogSetup; do $(ARM_NM) $@ | grep -Eq " T ($$s|_Z[0-9]+$${s}v)$$" || { echo "rumbo_due.elf: $$s is not the sketch's (still the core's weak default)" >&2; exit 1; }; done
 
 $(SK)/rumbo_due.bin: $(SK)/rumbo_due.elf
 	$(ARM_OBJCOPY) -O binary $< $@

@@ -103,6 +103,8 @@ export async function run(_args: string[]): Promise<void> {
   const t0 = performance.now();
   for (let t = 0.01; t <= simSeconds + 1e-9; t += 0.01) {
     now = t * 1000;
+    // Like a live Pilot: a command at every scan (5 Hz), or the host's watchdog stops the wheels.
+    if (Math.round(t * 100) % 20 === 0) robot.drive({ left: 0.2, right: 0.22 });
     for (const h of timers)
       while (h.next <= now) {
         h.next += h.ms;

@@ -78,6 +78,12 @@ void startStepTimer() {
 
 }  // namespace
 
+// main() calls this before init(). The core's default disables the SAM3X watchdog, and its
+// mode register can be written only once after a reset, so this is the only place to turn
+// it on: loop() must then kick it every kHardwareWatchdogMs, or the board resets (the step
+// interrupt will have stopped the wheels kLoopStallUs into the stall).
+void watchdogSetup() { watchdogEnable(rumbo::kHardwareWatchdogMs); }
+
 // The vector table's weak TC3_Handler (cortex_handlers.c) is replaced by this one; sam3x8e.h
 // declares it extern "C" too, but without that declaration a C++ definition would not link
 // to the vector and the first interrupt would halt the board (__halt).
@@ -98,11 +104,14 @@ void begin() {
   analogWrite(PIN_LDS_PWM, 0);        // PWM controller channel 6 (PWML6), 1 kHz, 8 bits
   Serial1.begin(115200);              // LDS, 8N1
   SerialUSB.begin(115200);            // baud ignored on USB CDC; never 1200
-  device.begin(micros());
+  // Why this start (RSTC_SR.RSTTYP: power-on, backup, watchdog, software, user): the host
+  // hears it in HELLO, so a watchdog reset does not go unnoticed.
+  device.begin(micros(), static_cast<uint8_t>((RSTC->RSTC_SR & RSTC_SR_RSTTYP_Msk) >> RSTC_SR_RSTTYP_Pos));
   startStepTimer();
 }
 
 void loop() {
+  watchdogReset();
   uint8_t buf[64];
   int n = 0;
   while (n < static_cast<int>(sizeof buf) && SerialUSB.available() > 0) buf[n++] = static_cast<uint8_t>(SerialUSB.read());

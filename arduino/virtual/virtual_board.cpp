@@ -27,21 +27,30 @@ void Drv8825::write(bool isStep, bool level, uint32_t tick) {
 }
 
 void VirtualBoard::boot(const DeviceConfig& cfg, uint32_t nowUs) {
-  if (dev_) dev_->~Device();
+  cfg_ = cfg;
   motors_[0] = Drv8825();
   motors_[1] = Drv8825();
   // The right motor faces the other way: the firmware inverts its DIR (pins.h), the driver
   // turns it back; a wrong invert flag drives this wheel backwards.
   motors_[1].mirrored = true;
-  now_ = nowUs;
+  resets_ = 0;
+  outLen_ = 0;
+  start(nowUs, RESET_POWER_ON);
+}
+
+// A reset: the MCU starts again (buffers, step counts, clock); the motors stay where they are.
+void VirtualBoard::start(uint32_t nowUs, uint8_t resetCause) {
+  if (dev_) dev_->~Device();
+  now_ = lastLoopUs_ = nowUs;
+  stalled_ = false;
   sinceLoop_ = 0;
-  hostRxLen_ = ldsRxLen_ = outLen_ = 0;
+  hostRxLen_ = ldsRxLen_ = 0;
   lastTripUs_ = wheelsStoppedUs_ = 0xFFFFFFFF;
   trips_ = 0;
   pwm_ = 0;
   const DevicePins pins = {kLeftStep, kLeftDir, kRightStep, kRightDir, false, true};
-  dev_ = new (storage_) Device(cfg, pins, *this, *this);
-  dev_->begin(nowUs);
+  dev_ = new (storage_) Device(cfg_, pins, *this, *this);
+  dev_->begin(nowUs, resetCause);
 }
 
 bool VirtualBoard::hostBytes(const uint8_t* d, size_t n) {
@@ -109,9 +118,16 @@ void VirtualBoard::run(uint32_t us) {
     tick_++;
     dev_->stepTick();
     sinceLoop_ += kTickUs;
-    if (sinceLoop_ >= kLoopUs) {
+    if (stalled_ && static_cast<int32_t>(now_ - stallUntil_) >= 0) stalled_ = false;
+    if (sinceLoop_ >= kLoopUs && !stalled_) {
       sinceLoop_ = 0;
+      lastLoopUs_ = now_;
       loopPass();
+    }
+    if (now_ - lastLoopUs_ >= kHardwareWatchdogMs * 1000) {
+      resets_++;
+      start(0, RESET_WATCHDOG);
+      continue;
     }
     if (dev_->counters().watchdogTrips != trips_) {
       trips_ = dev_->counters().watchdogTrips;

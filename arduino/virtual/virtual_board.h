@@ -50,8 +50,14 @@ class VirtualBoard : public PinOut, public DeviceHal {
   // The step and direction pins the board wires (any distinct numbers: the core only passes them back).
   static constexpr uint8_t kLeftStep = 22, kLeftDir = 23, kRightStep = 24, kRightDir = 25;
 
-  // Power-on (again): a fresh Device at device time nowUs, its output queue empty.
+  // Power-on: a fresh Device at device time nowUs, its output queue empty, wheels at 0.
   void boot(const DeviceConfig& cfg, uint32_t nowUs);
+  // loop() stops running for us (a bug, a blocking call); the step interrupt runs on. After
+  // kHardwareWatchdogMs without a pass the hardware watchdog resets the board: a new boot
+  // (resetCause RESET_WATCHDOG), its clock from 0, the wheels where they stopped. (The
+  // virtual USB link survives the reset; a real Due's native port re-enumerates.)
+  void stallLoop(uint32_t us) { stallUntil_ = now_ + us; stalled_ = true; }
+  uint32_t watchdogResets() const { return resets_; }
   // Bytes the host writes / the LDS sends; false when the receive buffer is full (counted).
   bool hostBytes(const uint8_t* d, size_t n);
   bool ldsBytes(const uint8_t* d, size_t n);
@@ -84,6 +90,10 @@ class VirtualBoard : public PinOut, public DeviceHal {
 
  private:
   void loopPass();
+  void start(uint32_t nowUs, uint8_t resetCause);
+  DeviceConfig cfg_;
+  uint32_t lastLoopUs_ = 0, stallUntil_ = 0, resets_ = 0;
+  bool stalled_ = false;
   alignas(Device) uint8_t storage_[sizeof(Device)] = {};
   Device* dev_ = nullptr;
   Drv8825 motors_[2];

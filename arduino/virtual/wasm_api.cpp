@@ -75,6 +75,13 @@ EXPORT uint32_t rumbo_last_host_us() { return board.device().lastHostUs(); }
 EXPORT uint32_t rumbo_last_trip_us() { return board.lastTripUs(); }
 EXPORT uint32_t rumbo_wheels_stopped_us() { return board.wheelsStoppedUs(); }
 EXPORT uint32_t rumbo_lds_checksum_errors() { return board.device().lds().checksumErrors; }
+EXPORT uint32_t rumbo_set_refusals() { return board.device().counters().setRefusals; }
+EXPORT uint32_t rumbo_last_refusal() { return board.device().counters().lastRefusal; }
+EXPORT uint32_t rumbo_loop_stalls() { return board.device().counters().loopStalls; }
+EXPORT uint32_t rumbo_stale_commands() { return board.device().counters().staleCommands; }
+EXPORT uint32_t rumbo_watchdog_resets() { return board.watchdogResets(); }
+// loop() stops running for us; the step interrupt and the hardware watchdog carry on.
+EXPORT void rumbo_stall_loop(uint32_t us) { board.stallLoop(us); }
 
 // The link codec alone --------------------------------------------------------------------
 
@@ -94,6 +101,7 @@ void onDecoded(void*, const Message& m) {
 }  // namespace
 
 EXPORT double* rumbo_fields() { return fields; }
+EXPORT uint32_t rumbo_max_fields() { return kMaxFields; }
 EXPORT uint8_t* rumbo_scratch() { return scratch; }
 EXPORT uint32_t rumbo_crc16(uint32_t n) { return crc16(inBuf, n); }
 EXPORT uint32_t rumbo_cobs_encode(uint32_t n) { return n <= 600 ? static_cast<uint32_t>(cobsEncode(inBuf, n, scratch)) : 0; }

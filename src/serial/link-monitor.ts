@@ -5,7 +5,7 @@
  * bytes, so the panel needs nothing from the worker.
  */
 import { LinkDecoder } from './link/frame.js';
-import { MsgType, type HelloMsg, type StatusMsg, type WatchdogState } from './link/messages.js';
+import { MsgType, Refusal, ResetCause, SET_LIMITS, type HelloMsg, type StatusMsg, type WatchdogState } from './link/messages.js';
 
 export interface LinkTelemetry {
   /** Bytes seen from the device. */
@@ -31,8 +31,14 @@ export interface LinkTelemetry {
   watchdogTrips: number;
   txDropped: number;
   staleDrives: number;
-  /** Messages lost in transit (gaps in the device's sequence numbers). */
+  /** Messages lost in transit (gaps in the device's sequence numbers) since its last boot. */
   lost: number;
+  /** New boots of the device seen while connected (a HELLO whose uptime went back). */
+  reboots: number;
+  /** SETs the device refused as out of range. */
+  setRefusals: number;
+  /** Times the device's step interrupt found its loop stalled and stopped the wheels. */
+  loopStalls: number;
   hello: HelloMsg | null;
   /** The last problem seen, for the user. */
   lastError: string;
@@ -48,11 +54,19 @@ export class LinkMonitor {
   private hello: HelloMsg | null = null;
   private latency = NaN;
   private ldsFrames = 0;
+  /** The device's last complaint (a refused SET, a restart), for lastError. */
+  private deviceNote = '';
 
   constructor(private readonly now: () => number = () => performance.now()) {
-    this.fromDev = new LinkDecoder(({ msg }) => {
-      if (msg.type === MsgType.STATUS) this.status = msg;
-      else if (msg.type === MsgType.HELLO) this.hello = msg;
+    this.fromDev = new LinkDecoder((f) => {
+      const msg = f.msg;
+      if (msg.type === MsgType.STATUS) {
+        if (msg.setRefusals !== (this.status?.setRefusals ?? 0)) this.deviceNote = refusalText(msg.lastRefusal);
+        this.status = msg;
+      } else if (msg.type === MsgType.HELLO) {
+        this.hello = msg;
+        if (f.newBoot) this.deviceNote = msg.resetCause === ResetCause.WATCHDOG ? 'the device restarted: its hardware watchdog reset it (its loop stalled)' : 'the device restarted';
+      }
       else if (msg.type === MsgType.LDS) {
         this.ldsFrames += msg.frames.length / 22;
       } else if (msg.type === MsgType.ECHO) {
@@ -102,8 +116,17 @@ export class LinkMonitor {
       txDropped: st ? st.txDropped : 0,
       staleDrives: st ? st.staleDrives : 0,
       lost: s.lost,
+      reboots: s.reboots,
+      setRefusals: st ? st.setRefusals : 0,
+      loopStalls: st ? st.loopStalls : 0,
       hello: this.hello,
-      lastError: this.fromDev.lastError,
+      lastError: this.deviceNote || this.fromDev.lastError,
     };
   }
+}
+
+function refusalText(r: number): string {
+  if (r === Refusal.LDS_RPM) return `the device refused a SET: LDS speed must be 0 or ${SET_LIMITS.ldsRpm[0]}–${SET_LIMITS.ldsRpm[1]} rpm`;
+  if (r === Refusal.ACCEL) return `the device refused a SET: acceleration must be ${SET_LIMITS.accelMmS2[0]}–${SET_LIMITS.accelMmS2[1]} mm/s²`;
+  return 'the device refused a SET';
 }

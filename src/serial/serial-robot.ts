@@ -10,6 +10,13 @@
  * - DRIVE is re-sent at 10 Hz with a fresh sequence number and a HEARTBEAT goes out between
  *   them, so the device's 200 ms watchdog sees the host every 50 ms and stops the wheels
  *   within 300 ms of the host going away.
+ * - The host's own watchdog is on the Pilot: each DRIVE carries the age of the Pilot's
+ *   latest command, and when the Pilot has produced nothing for `commandTimeoutMs` (a
+ *   stalled worker, a hung SLAM step) the host sends STOP and drives zero until the next
+ *   command, so a live event loop re-sending a dead Pilot's last command cannot keep the
+ *   robot driving. (The device also stops on a DRIVE whose command is that old.)
+ * - A HELLO from a new boot of the device restarts the loss count, the odometry baseline
+ *   and the device clock's offset (its counters and clock started again).
  * - Unplug, close or a silent device: next() resolves { kind: 'disconnected', reason }.
  */
 import type { Robot, RobotGone, RobotSample } from '../core/contracts.js';
@@ -17,7 +24,7 @@ import type { RobotParams } from '../core/params.js';
 import type { Pose2 } from '../core/pose.js';
 import type { DriveCommand, Odometry, Scan } from '../core/types.js';
 import { encodeFrame, LinkDecoder } from './link/frame.js';
-import { MsgType, type HelloMsg, type LinkMessage } from './link/messages.js';
+import { MAX_COMMAND_AGE_MS, MsgType, type HelloMsg, type LinkMessage } from './link/messages.js';
 import { LinkMonitor, type LinkTelemetry } from './link-monitor.js';
 import type { ByteTransport } from './transport.js';
 import { Xv11Decoder } from './xv11/decoder.js';
@@ -45,6 +52,8 @@ export interface SerialRobotOptions {
   silenceMs: number;
   /** Scans kept when the Pilot reads slower than the LDS turns (oldest dropped). */
   maxQueued: number;
+  /** No drive()/stop() from the Pilot for this long: the host sends STOP [ms]. */
+  commandTimeoutMs: number;
   scheduler: Scheduler;
 }
 
@@ -56,6 +65,8 @@ export const DEFAULT_SERIAL_ROBOT: Readonly<Omit<SerialRobotOptions, 'scheduler'
   silenceMs: 2000,
   // Two scans (0.4 s): SLAM must see fresh data, not a backlog.
   maxQueued: 2,
+  // The Pilot commands once per scan (5 Hz): a command 300 ms old means it missed one and more.
+  commandTimeoutMs: MAX_COMMAND_AGE_MS,
 });
 
 export interface SerialRobotTelemetry extends LinkTelemetry {
@@ -68,6 +79,8 @@ export interface SerialRobotTelemetry extends LinkTelemetry {
   disconnectReason: string | null;
   /** Where the device's HELLO disagrees with the parameters the host drives with, or null. */
   paramsMismatch: string | null;
+  /** Times the Pilot went quiet for commandTimeoutMs while the wheels were commanded to move (the host sent STOP). */
+  pilotTimeouts: number;
 }
 
 /** Compares a device's HELLO with the host's robot parameters (1 % tolerance on lengths). */
@@ -81,14 +94,27 @@ export function helloMismatch(h: HelloMsg, p: RobotParams): string | null {
   return diffs.length ? `the device says ${diffs.join(', ')} (host value second)` : null;
 }
 
-/** Unwraps a u32 microsecond clock into seconds. */
+/** Unwraps a u32 microsecond clock into seconds; monotonic across the device's reboots. */
 class DeviceClock {
   private last = -1;
   private high = 0;
+  private offset = 0;
+  private lastSeconds = 0;
+  private rebasing = false;
   seconds(us: number): number {
-    if (this.last >= 0 && us < this.last && this.last - us > 0x80000000) this.high += 0x100000000;
+    if (this.rebasing) {
+      // The first time of a new boot continues from the last one of the old.
+      this.rebasing = false;
+      this.high = 0;
+      this.offset = this.lastSeconds - us / 1e6;
+    } else if (this.last >= 0 && us < this.last && this.last - us > 0x80000000) this.high += 0x100000000;
     this.last = us;
-    return (this.high + us) / 1e6;
+    this.lastSeconds = this.offset + (this.high + us) / 1e6;
+    return this.lastSeconds;
+  }
+  /** The device restarted its clock (a new boot). */
+  rebase(): void {
+    this.rebasing = this.last >= 0;
   }
 }
 
@@ -105,6 +131,10 @@ export class SerialRobot implements Robot {
   private gone: RobotGone | null = null;
   private timer: unknown = null;
   private cmd: DriveCommand = { left: 0, right: 0 };
+  /** When the Pilot last called drive() or stop() [scheduler ms], and whether the host gave up on it. */
+  private cmdAt: number;
+  private pilotSilent = false;
+  private pilotTimeouts = 0;
   private seq = 0;
   private driveSeq = 0;
   private token = 0;
@@ -133,9 +163,10 @@ export class SerialRobot implements Robot {
     const sch = this.opts.scheduler;
     this.monitor = new LinkMonitor(() => sch.now());
     this.lastRx = sch.now();
+    this.cmdAt = sch.now();
     this.revs = new RevolutionAssembler((rev) => this.onScan(rev.scan, rev.firstStamp), this.opts.lidar);
     this.xv11 = new Xv11Decoder((f) => this.revs.push(f, this.ldsStamp));
-    this.link = new LinkDecoder(({ msg }) => this.onMessage(msg));
+    this.link = new LinkDecoder(({ msg, newBoot }) => this.onMessage(msg, newBoot === true));
     transport.onData((b) => {
       this.lastRx = sch.now();
       this.monitor.deviceBytes(b);
@@ -157,6 +188,7 @@ export class SerialRobot implements Robot {
       connected: this.gone === null,
       disconnectReason: this.gone?.reason ?? null,
       paramsMismatch: this.hello ? helloMismatch(this.hello, this.params) : null,
+      pilotTimeouts: this.pilotTimeouts,
     };
   }
 
@@ -177,11 +209,13 @@ export class SerialRobot implements Robot {
     const m = this.params.maxWheelSpeed;
     const clamp = (v: number): number => (Number.isFinite(v) ? Math.max(-m, Math.min(m, v)) : 0);
     this.cmd = { left: clamp(cmd.left), right: clamp(cmd.right) };
+    this.pilotCommanded();
     this.sendDrive();
   }
 
   stop(): void {
     this.cmd = { left: 0, right: 0 };
+    this.pilotCommanded();
     if (this.gone) return;
     this.send({ type: MsgType.STOP });
     this.sendDrive();
@@ -198,11 +232,26 @@ export class SerialRobot implements Robot {
     this.send({ type: MsgType.SET, ldsTargetRpm: Math.round(ldsTargetRpm), maxWheelAccelMmS2: Math.round(maxWheelAccel * 1000) });
   }
 
+  private pilotCommanded(): void {
+    this.cmdAt = this.opts.scheduler.now();
+    this.pilotSilent = false;
+  }
+
   private tick(): void {
     if (this.gone) return;
-    if (this.opts.scheduler.now() - this.lastRx > this.opts.silenceMs) {
+    const now = this.opts.scheduler.now();
+    if (now - this.lastRx > this.opts.silenceMs) {
       this.finish(`no data from the robot for ${(this.opts.silenceMs / 1000).toFixed(1)} s`);
       return;
+    }
+    if (!this.pilotSilent && now - this.cmdAt > this.opts.commandTimeoutMs) {
+      // The Pilot has gone quiet: do not keep its last command alive for it.
+      this.pilotSilent = true;
+      if (this.cmd.left !== 0 || this.cmd.right !== 0) {
+        this.pilotTimeouts++;
+        this.cmd = { left: 0, right: 0 };
+        this.send({ type: MsgType.STOP });
+      }
     }
     if (this.tickCount++ % 2 === 0) this.sendDrive();
     else this.send({ type: MsgType.HEARTBEAT, token: this.token++ >>> 0 });
@@ -215,6 +264,7 @@ export class SerialRobot implements Robot {
       driveSeq: this.driveSeq,
       leftUmS: Math.round(this.cmd.left * 1e6),
       rightUmS: Math.round(this.cmd.right * 1e6),
+      cmdAgeMs: Math.min(0xffff, Math.max(0, Math.round(this.opts.scheduler.now() - this.cmdAt))),
     });
   }
 
@@ -226,10 +276,16 @@ export class SerialRobot implements Robot {
     this.transport.write(bytes);
   }
 
-  private onMessage(msg: LinkMessage): void {
+  private onMessage(msg: LinkMessage, newBoot: boolean): void {
     switch (msg.type) {
       case MsgType.HELLO:
         this.hello = msg;
+        if (newBoot) {
+          // Its step counters restarted at 0 (the next ODOM is a new baseline, not a jump
+          // back) and so did its clock (stamps carry on from the last one).
+          this.lastSteps = null;
+          this.clock.rebase();
+        }
         break;
       case MsgType.LDS:
         this.ldsStamp = this.clock.seconds(msg.deviceTimeUs);

@@ -52,6 +52,9 @@ export class VirtualDue {
   private lastPos: { left: number; right: number };
   private rpm = 0;
   private turn = 0;
+  /** Simulator time at which the firmware's clock read 0 (moves when its watchdog resets it). */
+  private bootAt = 0;
+  private resets = 0;
   /** The scan the last LDS turn was encoded from (ground truth for tests). */
   lastScan: Scan | null = null;
 
@@ -88,7 +91,7 @@ export class VirtualDue {
     return new VirtualDue(board, sim, o, emit);
   }
 
-  /** Seconds since power-on (the simulator's clock, which the device's follows). */
+  /** Seconds since power-on (the simulator's clock, which the device's follows; the times below are on it too). */
   get deviceTime(): number {
     return this.sim.time;
   }
@@ -97,17 +100,17 @@ export class VirtualDue {
   }
   /** Device time of the last DRIVE or HEARTBEAT [s]. */
   get lastHostAt(): number {
-    return this.board.lastHostUs / 1e6;
+    return this.bootAt + this.board.lastHostUs / 1e6;
   }
   /** Set when the watchdog last fired [device s], for the UI and e2e. */
   get lastTripAt(): number | null {
     const t = this.board.lastTripUs;
-    return t === null ? null : t / 1e6;
+    return t === null ? null : this.bootAt + t / 1e6;
   }
   /** When the wheels came to rest after the last trip [device s]. */
   get wheelsStoppedAt(): number | null {
     const t = this.board.wheelsStoppedUs;
-    return t === null ? null : t / 1e6;
+    return t === null ? null : this.bootAt + t / 1e6;
   }
   /** The wheel speeds the step generators are heading for [m/s]. */
   get target(): { left: number; right: number } {
@@ -165,6 +168,11 @@ export class VirtualDue {
     // int32 microstep counters: their difference is exact modulo 2^32.
     this.sim.stepDistances(((p.left - this.lastPos.left) | 0) * this.stepLength, ((p.right - this.lastPos.right) | 0) * this.stepLength);
     this.lastPos = p;
+    const resets = this.board.counters.watchdogResets;
+    if (resets !== this.resets) {
+      this.resets = resets;
+      this.bootAt = this.sim.time - this.board.nowUs / 1e6;
+    }
     if (this.turn >= 1) {
       // A turn done: measured now, at the simulator's pose (the virtual sensor takes the
       // whole turn at its end, so a scan and the ODOM beside it agree; the real one sweeps

@@ -4,7 +4,7 @@ import { readFileSync } from 'node:fs';
 import { cobsDecode, cobsEncode } from '../../src/serial/link/cobs.js';
 import { crc16, CRC16_CHECK } from '../../src/serial/link/crc16.js';
 import { encodeFrame, LinkDecoder, MAX_ENCODED_FRAME, type DecodedFrame } from '../../src/serial/link/frame.js';
-import { decodePayload, encodePayload, messageFields, MsgType } from '../../src/serial/link/messages.js';
+import { decodePayload, encodePayload, messageFields, MsgType, type LinkMessage } from '../../src/serial/link/messages.js';
 import { FirmwareBoard } from '../../src/serial/firmware/index.js';
 
 interface Vector {
@@ -127,15 +127,51 @@ describe('shared link vectors against the firmware in WebAssembly (its C++ codec
 
   it('refuses fields that do not fit', async () => {
     const fw = await board();
-    expect(fw.linkEncode(MsgType.DRIVE, 0, [70000, 0, 0])).toBeNull();
+    expect(fw.linkEncode(MsgType.DRIVE, 0, [70000, 0, 0, 0])).toBeNull();
+    expect(fw.linkEncode(MsgType.DRIVE, 0, [1, 0, 0, 70000])).toBeNull();
   });
 });
 
 describe('link codec', () => {
   it('refuses fields that do not fit instead of wrapping them', () => {
-    expect(() => encodePayload({ type: MsgType.DRIVE, driveSeq: 70000, leftUmS: 0, rightUmS: 0 })).toThrow(/driveSeq/);
+    expect(() => encodePayload({ type: MsgType.DRIVE, driveSeq: 70000, leftUmS: 0, rightUmS: 0, cmdAgeMs: 0 })).toThrow(/driveSeq/);
     expect(() => encodePayload({ type: MsgType.LDS, deviceTimeUs: 0, frames: new Uint8Array(23) })).toThrow(/XV-11/);
     expect(decodePayload(0x55, new Uint8Array(0))).toMatch(/unknown message type 0x55/);
+  });
+
+  it('a device reboot is not a loss: 40000, then the new boot HELLO (seq 0) restarts the count', () => {
+    const got: boolean[] = [];
+    const dec = new LinkDecoder((f) => got.push(f.newBoot === true));
+    const hello = (uptimeMs: number): LinkMessage => ({ type: MsgType.HELLO, fwMajor: 1, fwMinor: 0, fwPatch: 0, protocol: 2, wheelRadiusUm: 35000, wheelBaseUm: 200000, stepsPerRev: 200, microsteps: 16, maxWheelSpeedMmS: 300, maxWheelAccelMmS2: 500, ldsTargetRpm: 300, stopDecelMmS2: 4000, uptimeMs, resetCause: 2 });
+    const odom: LinkMessage = { type: MsgType.ODOM, deviceTimeUs: 0, leftSteps: 0, rightSteps: 0 };
+    dec.push(encodeFrame(hello(100_000), 39_990));
+    dec.push(encodeFrame(odom, 39_995)); // 4 lost
+    dec.push(encodeFrame(odom, 40_000)); // 4 more
+    expect(dec.stats.lost).toBe(8);
+    dec.push(encodeFrame(hello(0), 0)); // the boot HELLO of the reset device
+    dec.push(encodeFrame(odom, 1));
+    dec.push(encodeFrame(odom, 3)); // 1 lost in the new boot
+    expect(dec.stats.lost).toBe(1);
+    expect(dec.stats.reboots).toBe(1);
+    expect(got).toEqual([false, false, false, true, false, false]);
+  });
+
+  it('a reboot whose HELLO was lost is put right by its next HELLO (uptime went back)', () => {
+    const dec = new LinkDecoder(() => {});
+    const hello = (uptimeMs: number): LinkMessage => ({ type: MsgType.HELLO, fwMajor: 1, fwMinor: 0, fwPatch: 0, protocol: 2, wheelRadiusUm: 35000, wheelBaseUm: 200000, stepsPerRev: 200, microsteps: 16, maxWheelSpeedMmS: 300, maxWheelAccelMmS2: 500, ldsTargetRpm: 300, stopDecelMmS2: 4000, uptimeMs, resetCause: 2 });
+    const odom: LinkMessage = { type: MsgType.ODOM, deviceTimeUs: 0, leftSteps: 0, rightSteps: 0 };
+    dec.push(encodeFrame(hello(500_000), 39_999));
+    dec.push(encodeFrame(odom, 40_000));
+    dec.push(encodeFrame(odom, 1)); // the boot HELLO (seq 0) was lost: looks like 25 536 lost
+    expect(dec.stats.lost).toBe(25_536);
+    dec.push(encodeFrame(hello(1000), 50));
+    expect(dec.stats.lost).toBe(0);
+    expect(dec.stats.reboots).toBe(1);
+    // An ordinary HELLO of the same boot (uptime went on) changes nothing.
+    dec.push(encodeFrame(odom, 52));
+    dec.push(encodeFrame(hello(2000), 53));
+    expect(dec.stats.lost).toBe(1);
+    expect(dec.stats.reboots).toBe(1);
   });
 
   it('counts lost messages from sequence gaps', () => {

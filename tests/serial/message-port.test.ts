@@ -4,6 +4,7 @@ import { MessagePortTransport, SerialPump, type MessagePortLike } from '../../sr
 import { SerialRobot } from '../../src/serial/serial-robot.js';
 import { memoryTransportPair } from '../../src/serial/transport.js';
 import { VirtualDue } from '../../src/serial/virtual-due.js';
+import { PROTOCOL_VERSION } from '../../src/serial/link/messages.js';
 
 const sleep = (ms: number): Promise<void> => new Promise((r) => setTimeout(r, ms));
 
@@ -24,10 +25,13 @@ async function chain() {
 describe('MessagePort pump and transport (the worker path)', () => {
   it('carries scans to the worker side and commands back; the pump sees the telemetry', async () => {
     const { due, pump, robot, stop } = await chain();
+    let pilot: ReturnType<typeof setInterval> | undefined;
     try {
       const s = await robot.next();
       expect(s.kind).toBe('scan');
+      // A live Pilot commands at every scan; this one at 10 Hz.
       robot.drive({ left: 0.1, right: 0.1 });
+      pilot = setInterval(() => robot.drive({ left: 0.1, right: 0.1 }), 100);
       // Real time on a shared machine: poll rather than trust one sleep.
       for (let i = 0; i < 60 && Math.abs(due.wheelSpeeds.left - 0.1) > 1e-5; i++) await sleep(50);
       // The LDS motor spun up from rest at power-on; the firmware's PI loop settles it within ~3 s.
@@ -39,8 +43,9 @@ describe('MessagePort pump and transport (the worker path)', () => {
       expect(t.latencyMs).toBeLessThan(100);
       expect(t.linkErrorRate).toBe(0);
       expect(t.watchdog).toBe('ok');
-      expect(t.hello?.protocol).toBe(1);
+      expect(t.hello?.protocol).toBe(PROTOCOL_VERSION);
     } finally {
+      clearInterval(pilot);
       await robot.close();
       stop();
     }

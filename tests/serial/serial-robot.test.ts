@@ -6,7 +6,7 @@ import { helloMismatch, SerialRobot, type Scheduler } from '../../src/serial/ser
 import { VirtualDue } from '../../src/serial/virtual-due.js';
 import { memoryTransportPair } from '../../src/serial/transport.js';
 import { encodeFrame, LinkDecoder } from '../../src/serial/link/frame.js';
-import { MsgType, Watchdog, type LinkMessage } from '../../src/serial/link/messages.js';
+import { MsgType, ResetCause, Watchdog, type LinkMessage } from '../../src/serial/link/messages.js';
 import { encodeRevolution } from '../../src/serial/xv11/encoder.js';
 
 /** Timers on a hand-driven clock. */
@@ -67,7 +67,14 @@ async function rig(scene = quietScene()) {
       due.advanceTo(t);
     }
   };
-  return { sch, host, dev, due, robot, run, hostSent };
+  /** Runs like a live Pilot: the same command once per scan (every 0.2 s). */
+  const pilot = (cmd: { left: number; right: number }, seconds: number): void => {
+    for (let done = 0; done < seconds - 1e-9; done += 0.2) {
+      robot.drive(cmd);
+      run(Math.min(0.2, seconds - done));
+    }
+  };
+  return { sch, host, dev, due, robot, run, pilot, hostSent };
 }
 
 async function nextScan(robot: SerialRobot, run: (s: number) => void): Promise<RobotSample | RobotGone> {
@@ -107,10 +114,9 @@ describe('SerialRobot over the VirtualDue', () => {
   });
 
   it('turns step counts into odometry that follows the simulated robot', async () => {
-    const { robot, run, due } = await rig();
+    const { robot, run, pilot, due } = await rig();
     run(0.3);
-    robot.drive({ left: 0.2, right: 0.25 });
-    run(3);
+    pilot({ left: 0.2, right: 0.25 }, 3);
     const odo = robot.odometry();
     const truth = due.sim.odometryPose;
     // ODOM comes every 20 ms: at most 20 ms × 0.25 m/s behind.
@@ -127,9 +133,8 @@ describe('SerialRobot over the VirtualDue', () => {
   });
 
   it('sends DRIVE at 10 Hz or more plus HEARTBEATs, and the device follows without tripping', async () => {
-    const { robot, run, hostSent, due } = await rig();
-    robot.drive({ left: 0.1, right: 0.1 });
-    run(2);
+    const { robot, pilot, hostSent, due } = await rig();
+    pilot({ left: 0.1, right: 0.1 }, 2);
     const drives = hostSent.filter((m) => m.type === MsgType.DRIVE).length;
     const beats = hostSent.filter((m) => m.type === MsgType.HEARTBEAT).length;
     expect(drives).toBeGreaterThanOrEqual(20);
@@ -145,9 +150,8 @@ describe('SerialRobot over the VirtualDue', () => {
   });
 
   it('unplugged: next() reports the disconnect and the device watchdog stops the wheels within 300 ms', async () => {
-    const { robot, run, due, host } = await rig();
-    robot.drive({ left: 0.3, right: 0.3 });
-    run(1.5);
+    const { robot, run, pilot, due, host } = await rig();
+    pilot({ left: 0.3, right: 0.3 }, 1.5);
     // The step generator runs in 1/16 microstep/s units: 0.3 m/s is 0.2999988 m/s.
     expect(due.wheelSpeeds.left).toBeCloseTo(0.3, 5);
     host.end('unplugged');
@@ -174,9 +178,8 @@ describe('SerialRobot over the VirtualDue', () => {
   });
 
   it('close() stops the wheels and releases the transport', async () => {
-    const { robot, run, due, hostSent } = await rig();
-    robot.drive({ left: 0.2, right: 0.2 });
-    run(1);
+    const { robot, run, pilot, due, hostSent } = await rig();
+    pilot({ left: 0.2, right: 0.2 }, 1);
     await robot.close();
     expect(hostSent.some((m) => m.type === MsgType.STOP)).toBe(true);
     run(1);
@@ -191,7 +194,7 @@ describe('VirtualDue', () => {
     const spy = new LinkDecoder(({ msg }) => frames.push(msg));
     const due = await VirtualDue.create(quietScene(), (b) => spy.push(b));
     const drive = (seq: number, v: number): void =>
-      due.receive(encodeFrame({ type: MsgType.DRIVE, driveSeq: seq, leftUmS: v, rightUmS: v }, seq));
+      due.receive(encodeFrame({ type: MsgType.DRIVE, driveSeq: seq, leftUmS: v, rightUmS: v, cmdAgeMs: 0 }, seq));
     const beat = (t: number): void => {
       due.receive(encodeFrame({ type: MsgType.HEARTBEAT, token: 1 }, 0));
       due.advanceTo(t);
@@ -220,13 +223,85 @@ describe('VirtualDue', () => {
   });
 });
 
+describe("the host's watchdog on the Pilot (issue 15)", () => {
+  it('a Pilot that stops producing commands gets a STOP 300 ms later, and the wheels rest within 100 ms of it', async () => {
+    const { robot, run, pilot, due, hostSent, sch } = await rig();
+    run(0.5);
+    robot.drive({ left: 0.3, right: 0.3 });
+    const lastCmdAt = sch.now();
+    // The Pilot (its worker, its SLAM step) hangs now; the host's event loop runs on.
+    let stopAt: number | null = null;
+    let restAt: number | null = null;
+    const seen = hostSent.length;
+    for (let i = 0; i < 100; i++) {
+      run(0.01);
+      if (stopAt === null && hostSent.slice(seen).some((m) => m.type === MsgType.STOP)) stopAt = sch.now();
+      if (restAt === null && due.wheelSpeeds.left === 0 && due.wheelSpeeds.right === 0 && sch.now() - lastCmdAt > 100) restAt = sch.now();
+    }
+    expect(stopAt! - lastCmdAt).toBeGreaterThan(300);
+    expect(stopAt! - lastCmdAt).toBeLessThanOrEqual(350 + 1e-6);
+    expect(restAt! - stopAt!).toBeLessThanOrEqual(100);
+    // The link stays up: heartbeats keep the device's watchdog happy; the DRIVEs say how old the command is.
+    expect(due.watchdog).toBe(Watchdog.OK);
+    const drives = hostSent.filter((m) => m.type === MsgType.DRIVE);
+    const last = drives.at(-1)!;
+    expect(last.type === MsgType.DRIVE && last.leftUmS).toBe(0);
+    expect(last.type === MsgType.DRIVE && last.cmdAgeMs).toBeGreaterThan(900);
+    expect(robot.telemetry().pilotTimeouts).toBe(1);
+    // The Pilot comes back: the next command drives again.
+    pilot({ left: 0.1, right: 0.1 }, 1);
+    expect(due.wheelSpeeds.left).toBeCloseTo(0.1, 5);
+    await robot.close();
+  });
+
+  it('a Pilot commanding once per scan (5 Hz) never trips it', async () => {
+    const { robot, run, due } = await rig();
+    for (let i = 0; i < 25; i++) {
+      robot.drive({ left: 0.2, right: 0.2 });
+      run(0.2);
+    }
+    expect(robot.telemetry().pilotTimeouts).toBe(0);
+    expect(due.counters.staleCommands).toBe(0);
+    expect(due.wheelSpeeds.left).toBeCloseTo(0.2, 5);
+    await robot.close();
+  });
+
+  it('the device resetting itself (hardware watchdog): the host sees the new boot, counts no losses, keeps its odometry', async () => {
+    const { robot, run, due } = await rig();
+    run(0.5);
+    robot.drive({ left: 0.2, right: 0.2 });
+    for (let i = 0; i < 10; i++) {
+      robot.drive({ left: 0.2, right: 0.2 });
+      run(0.2);
+    }
+    const before = robot.odometry();
+    expect(before.pose.x).toBeGreaterThan(0.2);
+    due.board.stallLoop(400_000); // the loop hangs: the step interrupt stops the wheels, the watchdog resets the board at 250 ms
+    run(0.6);
+    expect(due.counters.watchdogResets).toBe(1);
+    expect(robot.hello?.resetCause).toBe(ResetCause.WATCHDOG);
+    const tm = robot.telemetry();
+    expect(tm.reboots).toBe(1);
+    expect(tm.lost).toBe(0);
+    expect(tm.lastError).toMatch(/hardware watchdog/);
+    // Odometry carries on from where it was (the new boot's step counts start at 0), and time runs forward.
+    const after = robot.odometry();
+    expect(Math.abs(after.pose.x - before.pose.x)).toBeLessThan(0.05);
+    expect(after.stamp).toBeGreaterThan(before.stamp);
+    for (let i = 0; i < 5; i++) {
+      robot.drive({ left: 0.2, right: 0.2 });
+      run(0.2);
+    }
+    expect(robot.odometry().pose.x).toBeGreaterThan(after.pose.x + 0.05);
+    await robot.close();
+  });
+});
+
 describe('VirtualDue: the firmware (WebAssembly) on the simulated robot', () => {
   it('turns the simulated wheels by its step pulses: the drivers count what ODOM reports, within DRV8825 timing', async () => {
-    const { robot, run, due } = await rig();
-    robot.drive({ left: 0.25, right: -0.1 });
-    run(2);
-    robot.drive({ left: -0.3, right: 0.3 });
-    run(2);
+    const { robot, pilot, due } = await rig();
+    pilot({ left: 0.25, right: -0.1 }, 2);
+    pilot({ left: -0.3, right: 0.3 }, 2);
     const b = due.board;
     expect(Math.abs(b.motorPositions.left)).toBeGreaterThan(1000);
     expect(b.motorPositions).toEqual(b.stepCounts);

@@ -21,14 +21,14 @@ xv11Frame(0, 300, [{ distanceMm: 1234 }, { distanceMm: NaN }, { distanceMm: 5000
 xv11Frame(1, 301.5, [{ distanceMm: 0x3fff }, { distanceMm: 256 }, { distanceMm: 255 }, { distanceMm: 1 }], lds, 22);
 
 const messages: [string, number, LinkMessage][] = [
-  ['hello', 0, { type: MsgType.HELLO, fwMajor: 1, fwMinor: 2, fwPatch: 3, protocol: 1, wheelRadiusUm: 35000, wheelBaseUm: 200000, stepsPerRev: 200, microsteps: 16, maxWheelSpeedMmS: 300, maxWheelAccelMmS2: 500, ldsTargetRpm: 300 }],
+  ['hello', 0, { type: MsgType.HELLO, fwMajor: 1, fwMinor: 2, fwPatch: 3, protocol: 2, wheelRadiusUm: 35000, wheelBaseUm: 200000, stepsPerRev: 200, microsteps: 16, maxWheelSpeedMmS: 300, maxWheelAccelMmS2: 500, ldsTargetRpm: 300, stopDecelMmS2: 4000, uptimeMs: 4000000000, resetCause: 2 }],
   ['lds-two-frames', 1, { type: MsgType.LDS, deviceTimeUs: 123456789, frames: lds }],
   ['odom-negative', 258, { type: MsgType.ODOM, deviceTimeUs: 0xfffffff0, leftSteps: -123456, rightSteps: 2147483647 }],
   ['odom-zero', 0xffff, { type: MsgType.ODOM, deviceTimeUs: 0, leftSteps: 0, rightSteps: 0 }],
-  ['status', 77, { type: MsgType.STATUS, deviceTimeUs: 5000000, ldsRpm64: 19200, ldsPwm: 180, watchdog: 2, ldsTargetRpm: 300, txDropped: 12, ldsChecksumErrors: 3, ldsSkippedBytes: 400, rxErrors: 1, staleDrives: 2, watchdogTrips: 1 }],
+  ['status', 77, { type: MsgType.STATUS, deviceTimeUs: 5000000, ldsRpm64: 19200, ldsPwm: 180, watchdog: 2, ldsTargetRpm: 300, txDropped: 12, ldsChecksumErrors: 3, ldsSkippedBytes: 400, rxErrors: 1, staleDrives: 2, watchdogTrips: 1, setRefusals: 3, lastRefusal: 2, loopStalls: 65535 }],
   ['echo', 9, { type: MsgType.ECHO, token: 0xdeadbeef, deviceTimeUs: 42 }],
-  ['drive', 10, { type: MsgType.DRIVE, driveSeq: 513, leftUmS: 300000, rightUmS: -150000 }],
-  ['drive-zero', 11, { type: MsgType.DRIVE, driveSeq: 0, leftUmS: 0, rightUmS: 0 }],
+  ['drive', 10, { type: MsgType.DRIVE, driveSeq: 513, leftUmS: 300000, rightUmS: -150000, cmdAgeMs: 301 }],
+  ['drive-zero', 11, { type: MsgType.DRIVE, driveSeq: 0, leftUmS: 0, rightUmS: 0, cmdAgeMs: 0 }],
   ['stop', 12, { type: MsgType.STOP }],
   ['heartbeat', 13, { type: MsgType.HEARTBEAT, token: 1 }],
   ['set', 14, { type: MsgType.SET, ldsTargetRpm: 270, maxWheelAccelMmS2: 800 }],
@@ -53,7 +53,8 @@ for (const [name, seq, msg] of messages) {
 const good = encodeFrame({ type: MsgType.STOP }, 99);
 const badCrc = rawFrame(MsgType.STOP, 5, new Uint8Array(0));
 badCrc[5]! ^= 0x01;
-const badVersion = rawFrame(MsgType.STOP, 5, new Uint8Array(0), 2);
+// Version 1: a device or host from before the v2 fields.
+const badVersion = rawFrame(MsgType.STOP, 5, new Uint8Array(0), 1);
 const badType = rawFrame(0x7f, 5, new Uint8Array(0));
 const badLength = rawFrame(MsgType.HEARTBEAT, 5, new Uint8Array(3));
 const rejects: [string, string, Uint8Array][] = [

@@ -59,7 +59,14 @@ interface Exports {
   rumbo_last_trip_us(): number;
   rumbo_wheels_stopped_us(): number;
   rumbo_lds_checksum_errors(): number;
+  rumbo_set_refusals(): number;
+  rumbo_last_refusal(): number;
+  rumbo_loop_stalls(): number;
+  rumbo_stale_commands(): number;
+  rumbo_watchdog_resets(): number;
+  rumbo_stall_loop(us: number): void;
   rumbo_fields(): number;
+  rumbo_max_fields(): number;
   rumbo_scratch(): number;
   rumbo_crc16(n: number): number;
   rumbo_cobs_encode(n: number): number;
@@ -116,6 +123,15 @@ export interface BoardCounters {
   rxErrors: number;
   txDropped: number;
   ldsChecksumErrors: number;
+  /** SETs refused as out of range, and why the last one was (Refusal in link/messages.ts). */
+  setRefusals: number;
+  lastRefusal: number;
+  /** Times the step interrupt found loop() stalled and stopped the wheels. */
+  loopStalls: number;
+  /** DRIVEs whose command was too old to follow. */
+  staleCommands: number;
+  /** Resets by the (emulated) hardware watchdog since power-on. */
+  watchdogResets: number;
 }
 
 /** u32 "never" the board uses for times that have not happened. */
@@ -188,6 +204,11 @@ export class FirmwareBoard {
     this.x.rumbo_run(Math.max(0, Math.round(us)));
   }
 
+  /** loop() stops running for `us` (a firmware bug, a blocking call): the step interrupt and the hardware watchdog carry on. */
+  stallLoop(us: number): void {
+    this.x.rumbo_stall_loop(Math.max(0, Math.round(us)) >>> 0);
+  }
+
   set usb(state: UsbState) {
     this.x.rumbo_set_usb(state);
   }
@@ -245,6 +266,11 @@ export class FirmwareBoard {
       rxErrors: x.rumbo_rx_errors() >>> 0,
       txDropped: x.rumbo_tx_dropped() >>> 0,
       ldsChecksumErrors: x.rumbo_lds_checksum_errors() >>> 0,
+      setRefusals: x.rumbo_set_refusals() >>> 0,
+      lastRefusal: x.rumbo_last_refusal(),
+      loopStalls: x.rumbo_loop_stalls() >>> 0,
+      staleCommands: x.rumbo_stale_commands() >>> 0,
+      watchdogResets: x.rumbo_watchdog_resets() >>> 0,
     };
   }
   /** Device time of the last DRIVE or HEARTBEAT [µs]. */
@@ -268,7 +294,7 @@ export class FirmwareBoard {
     return new Uint8Array(this.x.memory.buffer, this.x.rumbo_scratch(), n).slice();
   }
   private fieldArray(): Float64Array {
-    return new Float64Array(this.x.memory.buffer, this.x.rumbo_fields(), 11);
+    return new Float64Array(this.x.memory.buffer, this.x.rumbo_fields(), this.x.rumbo_max_fields());
   }
   private load(bytes: Uint8Array): number {
     if (bytes.length > this.inSize) throw new RangeError(`firmware: ${bytes.length} bytes > ${this.inSize}`);

@@ -6,7 +6,7 @@
  */
 import { cobsDecode, cobsEncode } from './cobs.js';
 import { crc16 } from './crc16.js';
-import { decodePayload, encodePayload, MAX_PAYLOAD, PROTOCOL_VERSION, type LinkMessage } from './messages.js';
+import { decodePayload, encodePayload, MAX_PAYLOAD, MsgType, PROTOCOL_VERSION, type LinkMessage } from './messages.js';
 
 export const HEADER_BYTES = 5;
 export const CRC_BYTES = 2;
@@ -46,22 +46,30 @@ export interface LinkDecoderStats {
   oversize: number;
   /** Good CRC but a wrong version, unknown type or wrong length. */
   badMessages: number;
-  /** Gaps in the sender's sequence numbers (messages lost in between). */
+  /** Gaps in the sender's sequence numbers (messages lost in between), since its last boot. */
   lost: number;
+  /** New boots of the sender seen (HELLO: uptime went backwards, or a boot's seq-0 HELLO). */
+  reboots: number;
   bytesIn: number;
 }
 
 export interface DecodedFrame {
   seq: number;
   msg: LinkMessage;
+  /** This HELLO starts a new boot of the sender: its sequence and clock started again. */
+  newBoot?: boolean;
 }
+
+/** A boot's first message is its HELLO with seq 0; 65 536 messages take minutes, not this. */
+const BOOT_HELLO_MAX_UPTIME_MS = 60_000;
 
 export class LinkDecoder {
   private readonly buf = new Uint8Array(MAX_ENCODED_FRAME);
   private len = 0;
   private overflow = false;
   private lastSeq = -1;
-  readonly stats: LinkDecoderStats = { frames: 0, cobsErrors: 0, crcErrors: 0, oversize: 0, badMessages: 0, lost: 0, bytesIn: 0 };
+  private lastUptimeMs: number | null = null;
+  readonly stats: LinkDecoderStats = { frames: 0, cobsErrors: 0, crcErrors: 0, oversize: 0, badMessages: 0, lost: 0, reboots: 0, bytesIn: 0 };
   /** The last problem, for a message to the user. */
   lastError = '';
 
@@ -129,13 +137,27 @@ export class LinkDecoder {
       this.lastError = msg;
       return;
     }
-    if (this.lastSeq >= 0) {
+    // A sender that restarted numbers its messages from 0 again: 40000 → 0 is a new boot,
+    // not 25 535 lost messages. Its HELLO says so (uptime smaller than the last HELLO's, or
+    // the boot's own HELLO, seq 0): the loss count starts again for the new boot.
+    let newBoot = false;
+    if (msg.type === MsgType.HELLO) {
+      newBoot =
+        this.lastSeq >= 0 &&
+        ((this.lastUptimeMs !== null && msg.uptimeMs < this.lastUptimeMs) || (seq === 0 && msg.uptimeMs < BOOT_HELLO_MAX_UPTIME_MS));
+      this.lastUptimeMs = msg.uptimeMs;
+    }
+    if (newBoot) {
+      this.stats.lost = 0;
+      this.stats.reboots++;
+    } else if (this.lastSeq >= 0) {
       const gap = (seq - this.lastSeq - 1) & 0xffff;
-      // A jump backwards (a device reset) is not a loss.
+      // A jump backwards is not a loss. (A reset whose boot HELLO was lost looks like a jump
+      // forwards until its next HELLO, at most a second later, resets the count.)
       if (gap < 0x8000) this.stats.lost += gap;
     }
     this.lastSeq = seq;
     this.stats.frames++;
-    this.onMessage({ seq, msg });
+    this.onMessage(newBoot ? { seq, msg, newBoot } : { seq, msg });
   }
 }

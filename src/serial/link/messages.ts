@@ -4,7 +4,9 @@
  * firmware host tests read too.
  */
 
-export const PROTOCOL_VERSION = 1;
+/** 2: HELLO gained stopDecelMmS2, uptimeMs, resetCause; STATUS setRefusals, lastRefusal,
+ * loopStalls; DRIVE cmdAgeMs. */
+export const PROTOCOL_VERSION = 2;
 /** Largest payload of one message [bytes]; keeps a whole frame in one COBS block. */
 export const MAX_PAYLOAD = 240;
 /** Most XV-11 frames one LDS message carries ((240 − 4) / 22). */
@@ -34,6 +36,15 @@ export const Watchdog = {
 } as const;
 export type WatchdogState = (typeof Watchdog)[keyof typeof Watchdog];
 
+/** Why the device refused the last SET (STATUS lastRefusal); the ranges are the firmware's (device.h). */
+export const Refusal = { NONE: 0, LDS_RPM: 1, ACCEL: 2 } as const;
+/** What a SET may ask for: LDS speed 0 (off) or 180..360 rpm, acceleration 50..2000 mm/s². */
+export const SET_LIMITS = Object.freeze({ ldsRpm: [180, 360] as const, accelMmS2: [50, 2000] as const });
+/** A DRIVE whose command is older than this stops the wheels (device.h kMaxCommandAgeMs). */
+export const MAX_COMMAND_AGE_MS = 300;
+/** Why the device last started (HELLO resetCause: the SAM3X reset controller's RSTTYP). */
+export const ResetCause = { POWER_ON: 0, BACKUP: 1, WATCHDOG: 2, SOFTWARE: 3, USER: 4 } as const;
+
 export interface HelloMsg {
   type: typeof MsgType.HELLO;
   fwMajor: number;
@@ -52,6 +63,12 @@ export interface HelloMsg {
   maxWheelAccelMmS2: number;
   /** LDS motor speed set point [rpm]. */
   ldsTargetRpm: number;
+  /** The fixed stop ramp of STOP, the watchdog and a stalled loop [mm/s²]. */
+  stopDecelMmS2: number;
+  /** Time since the device started [ms]: smaller than the last HELLO's means a new boot. */
+  uptimeMs: number;
+  /** ResetCause of that start (2: its hardware watchdog reset it). */
+  resetCause: number;
 }
 /** XV-11 frames byte for byte, as the device's UART received them. */
 export interface LdsMsg {
@@ -86,6 +103,11 @@ export interface StatusMsg {
   /** DRIVEs dropped for an old sequence number. */
   staleDrives: number;
   watchdogTrips: number;
+  /** SETs refused as out of range, and why the last one was (Refusal). */
+  setRefusals: number;
+  lastRefusal: number;
+  /** Times the step interrupt found loop() stalled and stopped the wheels. */
+  loopStalls: number;
 }
 export interface EchoMsg {
   type: typeof MsgType.ECHO;
@@ -99,6 +121,8 @@ export interface DriveMsg {
   /** Wheel surface speeds [µm/s], forward positive. */
   leftUmS: number;
   rightUmS: number;
+  /** How long ago the host's Pilot produced this command [ms, saturating at 65535]. */
+  cmdAgeMs: number;
 }
 export interface StopMsg {
   type: typeof MsgType.STOP;
@@ -142,6 +166,9 @@ export const LAYOUTS: Record<number, readonly (readonly [string, Kind])[]> = {
     ['maxWheelSpeedMmS', 'u16'],
     ['maxWheelAccelMmS2', 'u16'],
     ['ldsTargetRpm', 'u16'],
+    ['stopDecelMmS2', 'u16'],
+    ['uptimeMs', 'u32'],
+    ['resetCause', 'u8'],
   ],
   [MsgType.ODOM]: [
     ['deviceTimeUs', 'u32'],
@@ -160,6 +187,9 @@ export const LAYOUTS: Record<number, readonly (readonly [string, Kind])[]> = {
     ['rxErrors', 'u32'],
     ['staleDrives', 'u32'],
     ['watchdogTrips', 'u16'],
+    ['setRefusals', 'u16'],
+    ['lastRefusal', 'u8'],
+    ['loopStalls', 'u16'],
   ],
   [MsgType.ECHO]: [
     ['token', 'u32'],
@@ -169,6 +199,7 @@ export const LAYOUTS: Record<number, readonly (readonly [string, Kind])[]> = {
     ['driveSeq', 'u16'],
     ['leftUmS', 'i32'],
     ['rightUmS', 'i32'],
+    ['cmdAgeMs', 'u16'],
   ],
   [MsgType.STOP]: [],
   [MsgType.HEARTBEAT]: [['token', 'u32']],

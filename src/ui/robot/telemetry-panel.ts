@@ -63,6 +63,10 @@ export class TelemetryPanel {
     this.set('Watchdog', t.watchdog, t.watchdog === 'tripped');
     this.set('Dropped by device', String(t.txDropped), t.txDropped > 0);
     this.set('Stale drives', String(t.staleDrives));
+    // The device's own safety net: its loop stalled (the step interrupt stopped the wheels),
+    // it restarted (its hardware watchdog), it refused a SET as out of range.
+    if (t.loopStalls > 0 || t.reboots > 0) this.set('Device restarts / loop stalls', `${t.reboots} / ${t.loopStalls}`, true);
+    if (t.setRefusals > 0) this.set('Refused settings', `${t.setRefusals}: ${t.lastError}`, true);
     if (mismatch) this.set('Parameters', mismatch, true);
     if (t.hello) this.set('Firmware', `${t.hello.fwMajor}.${t.hello.fwMinor}.${t.hello.fwPatch} (protocol ${t.hello.protocol})`);
     if (device) {

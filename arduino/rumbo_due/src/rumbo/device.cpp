@@ -8,11 +8,26 @@ namespace {
 constexpr float kTwoPi = 6.2831853f;
 }
 
+uint16_t stopDecelOf(const DeviceConfig& cfg) {
+  uint32_t d = cfg.stopDecelMmS2;
+  if (d < kMaxSetAccelMmS2) d = kMaxSetAccelMmS2;
+  // v / d ≤ kMaxStopUs, i.e. d ≥ v / kMaxStopUs, rounded up.
+  uint32_t least = (static_cast<uint32_t>(cfg.maxWheelSpeedMmS) * 1000000u + kMaxStopUs - 1) / kMaxStopUs;
+  if (d < least) d = least;
+  return static_cast<uint16_t>(d > 0xFFFF ? 0xFFFF : d);
+}
+
 Device::Device(const DeviceConfig& cfg, const DevicePins& pins, PinOut& out, DeviceHal& hal)
-    : cfg_(cfg), hal_(hal), rx_(&Device::onMessage, this), ldsTargetRpm_(cfg.ldsTargetRpm) {
+    : cfg_(cfg), hal_(hal), rx_(&Device::onMessage, this), ldsTargetRpm_(cfg.ldsTargetRpm), stopDecelMmS2_(stopDecelOf(cfg)) {
   stepsPerUm_ = static_cast<float>(cfg.stepsPerRev) * cfg.microsteps / (kTwoPi * static_cast<float>(cfg.wheelRadiusUm));
+  // The build's own acceleration limit obeys the same range a SET must.
+  if (cfg_.maxWheelAccelMmS2 < kMinSetAccelMmS2) cfg_.maxWheelAccelMmS2 = kMinSetAccelMmS2;
+  if (cfg_.maxWheelAccelMmS2 > kMaxSetAccelMmS2) cfg_.maxWheelAccelMmS2 = kMaxSetAccelMmS2;
   left_.configure(&out, pins.leftStep, pins.leftDir, pins.leftInvert);
   right_.configure(&out, pins.rightStep, pins.rightDir, pins.rightInvert);
+  int32_t stopQ = speedQ(static_cast<int64_t>(stopDecelMmS2_) * 1000);
+  left_.setStopDecel(stopQ);
+  right_.setStopDecel(stopQ);
   applyAccel();
 }
 
@@ -28,8 +43,9 @@ void Device::applyAccel() {
   right_.setLimits(maxQ, accQ);
 }
 
-void Device::begin(uint32_t nowUs) {
-  now_ = lastOdomUs_ = lastStatusUs_ = lastPiUs_ = nowUs;
+void Device::begin(uint32_t nowUs, uint8_t resetCause) {
+  resetCause_ = resetCause;
+  now_ = lastOdomUs_ = lastStatusUs_ = lastPiUs_ = lastUptimeUs_ = nowUs;
   sendHello();
   lastHelloUs_ = nowUs;
 }
@@ -64,13 +80,19 @@ void Device::handle(const Message& m) {
       haveDriveSeq_ = true;
       lastDriveSeq_ = seq;
       counters_.drives++;
+      // The host is alive but its Pilot has not produced a command for a while: the
+      // command is not one to keep driving on.
+      if (m.f[DRIVE_CMD_AGE_MS] > kMaxCommandAgeMs) {
+        counters_.staleCommands++;
+        stopWheels();
+        break;
+      }
       left_.setTarget(speedQ(m.f[DRIVE_LEFT_UM_S]));
       right_.setTarget(speedQ(m.f[DRIVE_RIGHT_UM_S]));
       break;
     }
     case MSG_STOP:
-      left_.setTarget(0);
-      right_.setTarget(0);
+      stopWheels();
       break;
     case MSG_HEARTBEAT: {
       hostAlive();
@@ -83,6 +105,11 @@ void Device::handle(const Message& m) {
       break;
     }
     case MSG_SET:
+      if (refuseSet(m)) {
+        counters_.setRefusals++;
+        sendStatus();  // says why, at once
+        break;
+      }
       ldsTargetRpm_ = static_cast<uint16_t>(m.f[SET_LDS_TARGET_RPM]);
       cfg_.maxWheelAccelMmS2 = static_cast<uint16_t>(m.f[SET_MAX_ACCEL_MM_S2]);
       applyAccel();
@@ -90,6 +117,25 @@ void Device::handle(const Message& m) {
     default:
       break;  // device-to-host types from a host: ignored (they decoded, so not an rx error)
   }
+}
+
+// Whole or not at all: a SET with one bad field changes nothing.
+bool Device::refuseSet(const Message& m) {
+  int64_t rpm = m.f[SET_LDS_TARGET_RPM], acc = m.f[SET_MAX_ACCEL_MM_S2];
+  if (rpm != 0 && (rpm < kMinSetLdsRpm || rpm > kMaxSetLdsRpm)) {
+    counters_.lastRefusal = REFUSAL_LDS_RPM;
+    return true;
+  }
+  if (acc < kMinSetAccelMmS2 || acc > kMaxSetAccelMmS2) {
+    counters_.lastRefusal = REFUSAL_ACCEL;
+    return true;
+  }
+  return false;
+}
+
+void Device::stopWheels() {
+  left_.stop();
+  right_.stop();
 }
 
 void Device::send(Message& m) {
@@ -112,6 +158,9 @@ void Device::sendHello() {
   m.f[HELLO_MAX_SPEED_MM_S] = cfg_.maxWheelSpeedMmS;
   m.f[HELLO_MAX_ACCEL_MM_S2] = cfg_.maxWheelAccelMmS2;
   m.f[HELLO_LDS_TARGET_RPM] = ldsTargetRpm_;
+  m.f[HELLO_STOP_DECEL_MM_S2] = stopDecelMmS2_;
+  m.f[HELLO_UPTIME_MS] = uptimeMs_;
+  m.f[HELLO_RESET_CAUSE] = resetCause_;
   send(m);
 }
 
@@ -129,6 +178,9 @@ void Device::sendStatus() {
   m.f[STATUS_RX_ERRORS] = rx_.stats.errors();
   m.f[STATUS_STALE_DRIVES] = counters_.staleDrives;
   m.f[STATUS_WATCHDOG_TRIPS] = counters_.watchdogTrips & 0xFFFF;
+  m.f[STATUS_SET_REFUSALS] = counters_.setRefusals & 0xFFFF;
+  m.f[STATUS_LAST_REFUSAL] = counters_.lastRefusal;
+  m.f[STATUS_LOOP_STALLS] = counters_.loopStalls & 0xFFFF;
   send(m);
 }
 
@@ -155,13 +207,23 @@ void Device::flushLds() {
 }
 
 void Device::poll(uint32_t nowUs) {
+  uptimeRemUs_ += nowUs - lastUptimeUs_;
+  lastUptimeUs_ = nowUs;
+  uptimeMs_ += uptimeRemUs_ / 1000;
+  uptimeRemUs_ %= 1000;
   now_ = nowUs;
+  ticksSincePoll_ = 0;
+  if (loopStalled_) {
+    // The interrupt stopped the wheels while this loop was stuck; they stay stopped until
+    // the host asks for motion again.
+    loopStalled_ = false;
+    counters_.loopStalls++;
+    sendStatus();
+  }
   if (wd_ == WD_OK && nowUs - lastHostUs_ > cfg_.watchdogUs) {
     wd_ = WD_TRIPPED;
     counters_.watchdogTrips++;
-    int32_t decel = speedQ(static_cast<int64_t>(cfg_.emergencyDecelMmS2) * 1000);
-    left_.emergencyStop(decel);
-    right_.emergencyStop(decel);
+    stopWheels();
     sendStatus();  // tell the host at once, should it still be listening
   }
   if (ldsFrames_ > 0 && nowUs - ldsBatchStartUs_ > cfg_.ldsFlushUs) flushLds();

@@ -19,12 +19,12 @@ struct Layout {
 
 // Wire order, as src/serial/link/messages.ts LAYOUTS.
 const Layout kLayouts[] = {
-    {MSG_HELLO, 11, {U8, U8, U8, U8, U32, U32, U16, U8, U16, U16, U16}},
+    {MSG_HELLO, 14, {U8, U8, U8, U8, U32, U32, U16, U8, U16, U16, U16, U16, U32, U8}},
     {MSG_LDS, 1, {U32}},
     {MSG_ODOM, 3, {U32, I32, I32}},
-    {MSG_STATUS, 11, {U32, U16, U8, U8, U16, U32, U32, U32, U32, U32, U16}},
+    {MSG_STATUS, 14, {U32, U16, U8, U8, U16, U32, U32, U32, U32, U32, U16, U16, U8, U16}},
     {MSG_ECHO, 2, {U32, U32}},
-    {MSG_DRIVE, 3, {U16, I32, I32}},
+    {MSG_DRIVE, 4, {U16, I32, I32, U16}},
     {MSG_STOP, 0, {}},
     {MSG_HEARTBEAT, 1, {U32}},
     {MSG_SET, 2, {U16, U16}},

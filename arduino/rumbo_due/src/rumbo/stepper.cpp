@@ -13,18 +13,22 @@ void StepGenerator::configure(PinOut* pins, uint8_t stepPin, uint8_t dirPin, boo
 void StepGenerator::setLimits(int32_t maxSpeedQ, int32_t accelQ) {
   maxSpeed_ = maxSpeedQ > kMaxSpeedQ ? kMaxSpeedQ : maxSpeedQ;
   normalAccel_ = accelQ;
-  accel_ = accelQ;
+  // A SET during a stop (the watchdog's, or after STOP) must not replace its ramp.
+  if (!stopping_) accel_ = accelQ;
 }
 
 void StepGenerator::setTarget(int32_t speedQ) {
   if (speedQ > maxSpeed_) speedQ = maxSpeed_;
   if (speedQ < -maxSpeed_) speedQ = -maxSpeed_;
+  if (stopping_ && speedQ == 0) return;
+  stopping_ = false;
   accel_ = normalAccel_;
   target_ = speedQ;
 }
 
-void StepGenerator::emergencyStop(int32_t decelQ) {
-  accel_ = decelQ;
+void StepGenerator::stop() {
+  stopping_ = true;
+  accel_ = stopDecel_ > normalAccel_ ? stopDecel_ : normalAccel_;
   target_ = 0;
 }
 

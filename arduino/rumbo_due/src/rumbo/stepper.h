@@ -24,18 +24,26 @@ class StepGenerator {
   static constexpr int32_t kMaxSpeedQ = static_cast<int32_t>(kTickHz / 2) * kQ;
 
   void configure(PinOut* pins, uint8_t stepPin, uint8_t dirPin, bool invertDir);
-  // Most speed [steps/s × 16] and the ramp [steps/s² × 16] for normal commands.
+  // The stop ramp [steps/s² × 16]: STOP, the watchdog, a stalled loop. Set once, from the
+  // firmware's own validated constant; nothing a host sends reaches it.
+  void setStopDecel(int32_t decelQ) { stopDecel_ = decelQ; }
+  // Most speed [steps/s × 16] and the ramp [steps/s² × 16] for normal commands. Never
+  // touches a stop in progress.
   void setLimits(int32_t maxSpeedQ, int32_t accelQ);
-  // Target speed [steps/s × 16], forward positive; clamped to the limit.
+  // Target speed [steps/s × 16], forward positive; clamped to the limit. While a stop is in
+  // progress a target of 0 changes nothing (it cannot slow the stop down); a target that asks
+  // for motion ends the stop.
   void setTarget(int32_t speedQ);
-  // Target 0 with the (steeper) emergency ramp, for the watchdog.
-  void emergencyStop(int32_t decelQ);
+  // Target 0 with the stop ramp (or the normal one, if that is steeper), until a target
+  // that asks for motion. Safe from the interrupt.
+  void stop();
   // The timer interrupt.
   void tick();
 
   int32_t position() const { return position_; }
   int32_t speedQ() const { return speed_; }
   int32_t targetQ() const { return target_; }
+  bool stopping() const { return stopping_; }
 
  private:
   PinOut* pins_ = nullptr;
@@ -45,8 +53,10 @@ class StepGenerator {
   volatile int32_t accel_ = 0;
   volatile int32_t position_ = 0;
   volatile int32_t speed_ = 0;
+  volatile bool stopping_ = false;
   int32_t maxSpeed_ = 0;
   int32_t normalAccel_ = 0;
+  int32_t stopDecel_ = 0;
   uint32_t phase_ = 0;
   uint32_t ramp_ = 0;
   bool stepHigh_ = false;
