@@ -136,7 +136,7 @@ test('with ?fakeserial=1 "Connect Due (USB)" picks the Due through navigator.ser
   await expect(page.getByRole('button', { name: 'Robot: Due (USB)' })).toBeVisible();
   const panel = page.getByRole('region', { name: 'Robot telemetry' });
   await expect(panel.getByLabel('LDS speed')).toHaveText(/rpm$/, { timeout: 10_000 });
-  await expect(panel.getByLabel('Firmware')).toHaveText(/protocol 1/);
+  await expect(panel.getByLabel('Firmware')).toHaveText(/^1\.1\.0 \(protocol 2\)$/);
   await page.getByRole('button', { name: 'Robot: Due (USB)' }).click();
   await page.getByRole('dialog', { name: 'Robot link' }).getByRole('button', { name: 'Disconnect' }).click();
   await expect(page.getByRole('button', { name: 'Robot', exact: true })).toBeVisible();

@@ -1,6 +1,7 @@
 // Step pulses against the DRV8825's timing limits, and the acceleration limit.
 #include <cmath>
 
+#include "../rumbo_due/src/rumbo/device.h"
 #include "../rumbo_due/src/rumbo/stepper.h"
 #include "check.h"
 
@@ -143,4 +144,51 @@ TEST(commands_above_the_speed_limit_are_clamped) {
   CHECK_EQ(g.targetQ(), 1000 * StepGenerator::kQ);
   g.setTarget(-5000 * StepGenerator::kQ);
   CHECK_EQ(g.targetQ(), -1000 * StepGenerator::kQ);
+}
+
+TEST(the_stop_ramp_is_fixed_no_limit_change_or_zero_target_slows_it) {
+  Recorder r;
+  StepGenerator g;
+  g.configure(&r, STEP, DIR, false);
+  const int32_t v = 4000 * StepGenerator::kQ;        // ~0.27 m/s at 1/16 stepping
+  const int32_t stopQ = 60000 * StepGenerator::kQ;   // the fixed stop ramp
+  g.setStopDecel(stopQ);
+  g.setLimits(StepGenerator::kMaxSpeedQ, 8000 * StepGenerator::kQ);
+  auto tick = [&]() {
+    g.tick();
+    r.tick++;
+  };
+  g.setTarget(v);
+  for (int i = 0; i < 40000; i++) tick();
+  CHECK_EQ(g.speedQ(), v);
+  // STOP, then every way a host used to weaken it: a flat normal ramp, a zero one, DRIVE(0).
+  g.stop();
+  g.setLimits(StepGenerator::kMaxSpeedQ, 0);
+  g.setTarget(0);
+  g.setLimits(StepGenerator::kMaxSpeedQ, 1);
+  int ticks = 0;
+  while (g.speedQ() != 0 && ticks < 400000) {
+    tick();
+    ticks++;
+  }
+  // v / stop ramp = 4000 / 60000 s = 67 ms = 2667 ticks.
+  CHECK(std::abs(ticks - 2667) <= 2);
+  CHECK(g.stopping());
+  // A target that asks for motion ends the stop and uses the (now flat) normal ramp.
+  g.setTarget(v);
+  CHECK(!g.stopping());
+  for (int i = 0; i < 4000; i++) tick();
+  CHECK(g.speedQ() < 2 * StepGenerator::kQ);
+  checkTiming(r);
+}
+
+TEST(the_stop_ramp_is_validated_against_the_limits_a_set_may_ask_for) {
+  DeviceConfig cfg;
+  CHECK_EQ(stopDecelOf(cfg), 4000);
+  cfg.stopDecelMmS2 = 100;  // slower than a SET may make the normal ramp: raised
+  CHECK_EQ(stopDecelOf(cfg), 3000);  // 0.3 m/s in 100 ms
+  cfg.maxWheelSpeedMmS = 1000;
+  CHECK_EQ(stopDecelOf(cfg), 10000);
+  cfg.maxWheelSpeedMmS = 100;
+  CHECK_EQ(stopDecelOf(cfg), kMaxSetAccelMmS2);
 }

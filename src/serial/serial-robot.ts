@@ -24,7 +24,7 @@ import type { RobotParams } from '../core/params.js';
 import type { Pose2 } from '../core/pose.js';
 import type { DriveCommand, Odometry, Scan } from '../core/types.js';
 import { encodeFrame, LinkDecoder } from './link/frame.js';
-import { MAX_COMMAND_AGE_MS, MsgType, type HelloMsg, type LinkMessage } from './link/messages.js';
+import { MAX_COMMAND_AGE_MS, MsgType, SET_LIMITS, type HelloMsg, type LinkMessage } from './link/messages.js';
 import { LinkMonitor, type LinkTelemetry } from './link-monitor.js';
 import type { ByteTransport } from './transport.js';
 import { Xv11Decoder } from './xv11/decoder.js';
@@ -227,9 +227,19 @@ export class SerialRobot implements Robot {
     await this.transport.close();
   }
 
-  /** Asks the device for another LDS speed or acceleration limit. */
+  /**
+   * Asks the device for another LDS speed [rpm] or acceleration limit [m/s²]. Values the
+   * firmware would refuse (SET_LIMITS) are refused here first, with a RangeError naming
+   * the limit and the value; the device checks again and answers a bad one with STATUS.
+   */
   set(ldsTargetRpm: number, maxWheelAccel = this.params.maxWheelAccel): void {
-    this.send({ type: MsgType.SET, ldsTargetRpm: Math.round(ldsTargetRpm), maxWheelAccelMmS2: Math.round(maxWheelAccel * 1000) });
+    const rpm = Math.round(ldsTargetRpm);
+    const acc = Math.round(maxWheelAccel * 1000);
+    const [r0, r1] = SET_LIMITS.ldsRpm;
+    const [a0, a1] = SET_LIMITS.accelMmS2;
+    if (!(rpm === 0 || (rpm >= r0 && rpm <= r1))) throw new RangeError(`LDS speed ${ldsTargetRpm} rpm: the device takes 0 (off) or ${r0}–${r1} rpm`);
+    if (!(acc >= a0 && acc <= a1)) throw new RangeError(`wheel acceleration ${maxWheelAccel} m/s²: the device takes ${a0 / 1000}–${a1 / 1000} m/s²`);
+    this.send({ type: MsgType.SET, ldsTargetRpm: rpm, maxWheelAccelMmS2: acc });
   }
 
   private pilotCommanded(): void {

@@ -139,11 +139,12 @@ describe('link codec', () => {
     expect(decodePayload(0x55, new Uint8Array(0))).toMatch(/unknown message type 0x55/);
   });
 
+  const hello = (uptimeMs: number): LinkMessage => ({ type: MsgType.HELLO, fwMajor: 1, fwMinor: 1, fwPatch: 0, protocol: 2, wheelRadiusUm: 35000, wheelBaseUm: 200000, stepsPerRev: 200, microsteps: 16, maxWheelSpeedMmS: 300, maxWheelAccelMmS2: 500, ldsTargetRpm: 300, stopDecelMmS2: 4000, uptimeMs, resetCause: 2 });
+  const odom: LinkMessage = { type: MsgType.ODOM, deviceTimeUs: 0, leftSteps: 0, rightSteps: 0 };
+
   it('a device reboot is not a loss: 40000, then the new boot HELLO (seq 0) restarts the count', () => {
     const got: boolean[] = [];
     const dec = new LinkDecoder((f) => got.push(f.newBoot === true));
-    const hello = (uptimeMs: number): LinkMessage => ({ type: MsgType.HELLO, fwMajor: 1, fwMinor: 0, fwPatch: 0, protocol: 2, wheelRadiusUm: 35000, wheelBaseUm: 200000, stepsPerRev: 200, microsteps: 16, maxWheelSpeedMmS: 300, maxWheelAccelMmS2: 500, ldsTargetRpm: 300, stopDecelMmS2: 4000, uptimeMs, resetCause: 2 });
-    const odom: LinkMessage = { type: MsgType.ODOM, deviceTimeUs: 0, leftSteps: 0, rightSteps: 0 };
     dec.push(encodeFrame(hello(100_000), 39_990));
     dec.push(encodeFrame(odom, 39_995)); // 4 lost
     dec.push(encodeFrame(odom, 40_000)); // 4 more
@@ -158,8 +159,6 @@ describe('link codec', () => {
 
   it('a reboot whose HELLO was lost is put right by its next HELLO (uptime went back)', () => {
     const dec = new LinkDecoder(() => {});
-    const hello = (uptimeMs: number): LinkMessage => ({ type: MsgType.HELLO, fwMajor: 1, fwMinor: 0, fwPatch: 0, protocol: 2, wheelRadiusUm: 35000, wheelBaseUm: 200000, stepsPerRev: 200, microsteps: 16, maxWheelSpeedMmS: 300, maxWheelAccelMmS2: 500, ldsTargetRpm: 300, stopDecelMmS2: 4000, uptimeMs, resetCause: 2 });
-    const odom: LinkMessage = { type: MsgType.ODOM, deviceTimeUs: 0, leftSteps: 0, rightSteps: 0 };
     dec.push(encodeFrame(hello(500_000), 39_999));
     dec.push(encodeFrame(odom, 40_000));
     dec.push(encodeFrame(odom, 1)); // the boot HELLO (seq 0) was lost: looks like 25 536 lost

@@ -254,6 +254,24 @@ describe("the host's watchdog on the Pilot (issue 15)", () => {
     await robot.close();
   });
 
+  it('SET outside the limits: the host refuses it with the limit named; the device refuses it too and says why', async () => {
+    const { robot, run, due } = await rig();
+    run(0.3);
+    expect(() => robot.set(300, 0)).toThrow(/wheel acceleration 0 m\/s²: the device takes 0\.05–2 m\/s²/);
+    expect(() => robot.set(1000)).toThrow(/LDS speed 1000 rpm: the device takes 0 \(off\) or 180–360 rpm/);
+    robot.set(250, 1);
+    run(0.1);
+    expect(due.counters.setRefusals).toBe(0);
+    // A host that does not check (another program on the port): the device refuses, STATUS says why.
+    due.receive(encodeFrame({ type: MsgType.SET, ldsTargetRpm: 300, maxWheelAccelMmS2: 0 }, 9999));
+    run(0.05);
+    expect(due.counters.setRefusals).toBe(1);
+    const tm = robot.telemetry();
+    expect(tm.setRefusals).toBe(1);
+    expect(tm.lastError).toBe('the device refused a SET: acceleration must be 50–2000 mm/s²');
+    await robot.close();
+  });
+
   it('a Pilot commanding once per scan (5 Hz) never trips it', async () => {
     const { robot, run, due } = await rig();
     for (let i = 0; i < 25; i++) {

@@ -123,7 +123,7 @@ export class LinkDecoder {
     const length = raw[4]!;
     if (version !== PROTOCOL_VERSION) {
       this.stats.badMessages++;
-      this.lastError = `protocol version ${version}, expected ${PROTOCOL_VERSION}`;
+      this.lastError = `protocol version ${version}, expected ${PROTOCOL_VERSION}: the firmware and the app differ (flash this version's firmware: make -C arduino flash)`;
       return;
     }
     if (length !== n - HEADER_BYTES) {

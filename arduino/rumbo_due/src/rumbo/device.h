@@ -16,7 +16,8 @@
 namespace rumbo {
 
 struct DeviceConfig {
-  uint8_t fwMajor = 1, fwMinor = 0, fwPatch = 0;
+  // 1.1: protocol 2 (the stop that always stops, SET limits, command age, reset cause).
+  uint8_t fwMajor = 1, fwMinor = 1, fwPatch = 0;
   // The thesis's robot (DESIGN.md defaults, src/core/params.ts DEFAULT_ROBOT).
   uint32_t wheelRadiusUm = 35000;
   uint32_t wheelBaseUm = 200000;
