@@ -92,7 +92,7 @@ async function benchSerialRobot(): Promise<void> {
   const [host, dev] = memoryTransportPair();
   let bytesToHost = 0;
   let bytesToDev = 0;
-  const due = new VirtualDue(scene, (b) => {
+  const due = await VirtualDue.create(scene, (b) => {
     bytesToHost += b.length;
     dev.write(b);
   });
@@ -106,6 +106,8 @@ async function benchSerialRobot(): Promise<void> {
   const t0 = performance.now();
   for (let t = 0.01; t <= simSeconds + 1e-9; t += 0.01) {
     now = t * 1000;
+    // Like a live Pilot: a command at every scan (5 Hz), or the host's watchdog stops the wheels.
+    if (Math.round(t * 100) % 20 === 0) robot.drive({ left: 0.2, right: 0.22 });
     for (const h of timers)
       while (h.next <= now) {
         h.next += h.ms;

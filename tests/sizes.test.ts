@@ -11,20 +11,6 @@ const ROOT = resolve(__dirname, '..');
 const MAX_FILE_LINES = 400;
 const MAX_FUNCTION_LINES = 80;
 
-/**
- * Over the limits today, each still to be split; the list may only shrink (an entry that is
- * no longer over fails the test too, so it gets deleted).
- */
-const KNOWN_OVER: readonly string[] = [
-  'src/slam/grid/branch-and-bound.ts branchAndBound',
-  'src/slam/grid/grid-slam.ts',
-  'src/slam/grid/grid-slam.ts update',
-  'src/slam/grid/insert-scan.ts insertScan',
-  'src/slam/grid/pose-graph.ts optimize',
-  'src/slam/grid/sparse-cholesky.ts solveBlockSparse',
-  'src/ui/app.ts',
-];
-
 function sourceFiles(dir: string): string[] {
   const out: string[] = [];
   for (const f of readdirSync(dir)) {
@@ -69,7 +55,6 @@ describe('size rules', () => {
     for (const dir of ['src', 'bench']) {
       for (const abs of sourceFiles(join(ROOT, dir))) found.push(...oversized(relative(ROOT, abs), readFileSync(abs, 'utf8')));
     }
-    expect(found.filter((f) => !KNOWN_OVER.includes(f))).toEqual([]);
-    expect(KNOWN_OVER.filter((k) => !found.includes(k))).toEqual([]);
+    expect(found).toEqual([]);
   });
 });

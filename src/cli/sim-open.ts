@@ -9,15 +9,16 @@
  * scene's world frame), one of each per LDS revolution, so a simulated run is a dataset.
  */
 import { readFileSync, writeFileSync } from 'node:fs';
-import { parseArgs } from 'node:util';
+import { HELP } from './sim-help.js';
 import { CliError } from './errors.js';
-import { loadSceneArg, SceneLoadError } from '../io/scene/load-node.js';
+import { choiceListOption, numberOption, parseOptions, poseOption, QUIET_OPTION } from './options.js';
+import { Progress } from './progress.js';
+import { loadSceneOption } from './scene-arg.js';
 import { parseJsonText } from '../io/scene/parse.js';
 import { Simulator } from '../sim/simulator.js';
 import { wheelsToTwist } from '../core/drive.js';
 import type { DriveCommand, Scan } from '../core/types.js';
 import type { Pose2 } from '../core/pose.js';
-import type { Scene } from '../scene/types.js';
 import type { CarmenRecord } from '../io/carmen/types.js';
 import { robotStepRecords } from '../io/carmen/robot-records.js';
 import { createCarmenFileWriter, type CarmenFileWriter } from '../io/carmen/node.js';
@@ -27,9 +28,6 @@ export interface TimedCommand extends DriveCommand {
   t: number;
 }
 
-const USAGE = `usage: rumbo sim --scene <file|preset> --commands <file.json> [--seed N] [--max-seconds T]
-                 [--out result.json] [--log run.clf] [--motion-distortion]
-  commands: [{"t": s, "left": m/s, "right": m/s}, ...], each held until the next`;
 
 /** Validates a commands file's text; errors say file, entry and field. */
 export function parseCommands(text: string, file: string): TimedCommand[] {
@@ -87,43 +85,52 @@ export function revolutionRecords(sim: Simulator, scan: Scan): CarmenRecord[] {
   });
 }
 
-interface OpenLoopArgs {
-  loaded: { scene: Scene; source: string };
-  commands: TimedCommand[];
-  seed: number;
-  maxSeconds: number;
-  motionDistortion: boolean;
-  out?: string;
-  log?: string;
+/** Holds each command from its t on, for maxSeconds, logging every LDS revolution; returns the revolutions. */
+async function driveOpenLoop(sim: Simulator, commands: TimedCommand[], maxSeconds: number, log: CarmenFileWriter | null, progress: Progress): Promise<number> {
+  const totalTicks = Math.floor(maxSeconds / sim.dt + 1e-9);
+  const ticksPerRev = 1 / (sim.lidar.rateHz * sim.dt);
+  let nextCmd = 0;
+  let revs = 0;
+  const scanBuf = new Float32Array(sim.lidar.beams);
+  for (let tick = 0; tick < totalTicks; tick++) {
+    while (nextCmd < commands.length && commands[nextCmd]!.t <= sim.time + 1e-9) sim.setWheels(commands[nextCmd++]!);
+    sim.step();
+    // An LDS revolution ends on this tick.
+    if (Math.floor(sim.tickCount / ticksPerRev + 1e-9) > revs) {
+      revs++;
+      const scan = sim.scan(scanBuf);
+      if (log) for (const rec of revolutionRecords(sim, scan)) await log.write(rec);
+      progress.update(sim.time, `${revs} scans`);
+    }
+  }
+  return revs;
 }
 
-/** The options, checked, with the scene and the commands read: null for --help. */
-function parseOpenLoopArgs(args: string[]): OpenLoopArgs | null {
-  const { values } = parseArgs({
-    args,
-    options: {
-      scene: { type: 'string' },
-      commands: { type: 'string' },
-      seed: { type: 'string' },
-      'max-seconds': { type: 'string' },
-      out: { type: 'string' },
-      log: { type: 'string' },
-      'motion-distortion': { type: 'boolean' },
-      help: { type: 'boolean', short: 'h' },
-    },
-    strict: true,
+export async function runOpenLoop(args: string[]): Promise<number> {
+  const { values } = parseOptions(args, {
+    scene: { type: 'string' },
+    commands: { type: 'string' },
+    seed: { type: 'string' },
+    'max-seconds': { type: 'string' },
+    start: { type: 'string' },
+    out: { type: 'string' },
+    log: { type: 'string' },
+    'motion-distortion': { type: 'boolean' },
+    allow: { type: 'string' },
+    ...QUIET_OPTION,
   });
-  if (values.help) return null;
+  if (values.help) {
+    process.stdout.write(HELP + '\n');
+    return 0;
+  }
   if (!values.scene) throw new CliError('--scene <file|preset> is required');
   if (!values.commands) throw new CliError('--commands <file.json> is required');
 
-  let loaded;
-  try {
-    loaded = loadSceneArg(values.scene);
-  } catch (e) {
-    if (e instanceof SceneLoadError) throw new CliError(e.message);
-    throw e;
-  }
+  const allowCollision = choiceListOption(values.allow, 'allow', ['collision'] as const).length > 0;
+  const start = poseOption(values.start, 'start');
+  const loaded = loadSceneOption(values.scene, start ? { start } : {});
+  const quiet = values.quiet ?? false;
+  if (!quiet) for (const note of loaded.notes) process.stderr.write(`rumbo sim: ${note}\n`);
   let cmdText: string;
   try {
     cmdText = readFileSync(values.commands, 'utf8');
@@ -133,75 +140,29 @@ function parseOpenLoopArgs(args: string[]): OpenLoopArgs | null {
   }
   const commands = parseCommands(cmdText, values.commands);
 
-  let seed = loaded.scene.seed;
-  if (values.seed !== undefined) {
-    const s = Number(values.seed);
-    if (!Number.isInteger(s) || s < 0 || s > 0xffffffff) throw new CliError(`--seed: expected an integer in 0..4294967295, got '${values.seed}'`);
-    seed = s;
-  }
-  let maxSeconds = commands[commands.length - 1]!.t;
-  if (values['max-seconds'] !== undefined) {
-    const m = Number(values['max-seconds']);
-    if (!Number.isFinite(m) || m < 0) throw new CliError(`--max-seconds: expected a non-negative number, got '${values['max-seconds']}'`);
-    maxSeconds = m;
-  }
-  return {
-    loaded,
-    commands,
-    seed,
-    maxSeconds,
-    motionDistortion: values['motion-distortion'] ?? false,
-    ...(values.out ? { out: values.out } : {}),
-    ...(values.log ? { log: values.log } : {}),
-  };
-}
+  const seed = numberOption(values.seed, 'seed', loaded.scene.seed, { integer: true, min: 0, max: 0xffffffff });
+  const maxSeconds = numberOption(values['max-seconds'], 'max-seconds', commands[commands.length - 1]!.t, { min: 0 });
 
-/** Runs the commands on the simulator for the whole run, logging every revolution; returns the revolutions. */
-async function driveOpenLoop(a: OpenLoopArgs, sim: Simulator, log: CarmenFileWriter | null): Promise<number> {
-  const { commands } = a;
-  const totalTicks = Math.floor(a.maxSeconds / sim.dt + 1e-9);
-  const ticksPerRev = 1 / (sim.lidar.rateHz * sim.dt);
-  let nextCmd = 0;
-  let revs = 0;
-  const scanBuf = new Float32Array(sim.lidar.beams);
-  if (log) {
-    await log.write({ type: 'COMMENT', text: `rumbo sim open loop: scene ${a.loaded.source} (${a.loaded.scene.name}), seed ${a.seed}` });
-    await log.write({ type: 'COMMENT', text: 'ODOM = noisy odometry (odom frame = start pose), TRUEPOS = true pose (scene world frame)' });
-    await log.write({ type: 'PARAM', name: 'robot_wheel_base', value: String(sim.robot.wheelBase) });
-    await log.write({ type: 'PARAM', name: 'robot_radius', value: String(sim.robot.bodyRadius) });
-  }
-  for (let tick = 0; tick < totalTicks; tick++) {
-    while (nextCmd < commands.length && commands[nextCmd]!.t <= sim.time + 1e-9) sim.setWheels(commands[nextCmd++]!);
-    sim.step();
-    // An LDS revolution ends on this tick.
-    if (Math.floor(sim.tickCount / ticksPerRev + 1e-9) > revs) {
-      revs++;
-      const scan = sim.scan(scanBuf);
-      if (log) for (const rec of revolutionRecords(sim, scan)) await log.write(rec);
-    }
-  }
-  if (log) await log.close();
-  return revs;
-}
-
-export async function runOpenLoop(args: string[]): Promise<number> {
-  const a = parseOpenLoopArgs(args);
-  if (!a) {
-    process.stdout.write(USAGE + '\n');
-    return 0;
-  }
-  const { loaded, seed } = a;
-  const log = a.log ? createCarmenFileWriter(a.log) : null;
-  const sim = new Simulator(loaded.scene, { seed, motionDistortion: a.motionDistortion });
+  const log: CarmenFileWriter | null = values.log ? createCarmenFileWriter(values.log) : null;
+  const sim = new Simulator(loaded.scene, { seed, motionDistortion: values['motion-distortion'] ?? false });
   const t0 = performance.now();
+  const progress = new Progress({ label: 'rumbo sim', unit: 's simulated', total: maxSeconds, quiet, rate: (x) => `${x.toFixed(1)}× real time` });
   let revs: number;
   try {
-    revs = await driveOpenLoop(a, sim, log);
+    if (log) {
+      await log.write({ type: 'COMMENT', text: `rumbo sim open loop: scene ${loaded.source} (${loaded.scene.name}), seed ${seed}` });
+      await log.write({ type: 'COMMENT', text: 'ODOM = noisy odometry (odom frame = start pose), TRUEPOS = true pose (scene world frame)' });
+      await log.write({ type: 'PARAM', name: 'robot_wheel_base', value: String(sim.robot.wheelBase) });
+      await log.write({ type: 'PARAM', name: 'robot_radius', value: String(sim.robot.bodyRadius) });
+    }
+    revs = await driveOpenLoop(sim, commands, maxSeconds, log, progress);
+    if (log) await log.close();
   } catch (e) {
     const err = e as NodeJS.ErrnoException;
-    if (err.code && a.log) throw new CliError(`${a.log}: cannot write the log (${err.code})`);
+    if (err.code && values.log) throw new CliError(`${values.log}: cannot write the log (${err.code})`);
     throw e;
   }
+  progress.finish();
   const wallSeconds = (performance.now() - t0) / 1000;
   const result: OpenLoopResult = {
     scene: loaded.source,
@@ -218,14 +179,25 @@ export async function runOpenLoop(args: string[]): Promise<number> {
     finalOdometryPose: sim.odometryPose,
     wheelSteps: sim.wheelSteps,
   };
+  return report(result, values.out, allowCollision, quiet);
+}
+
+/** The result JSON (to `out`, else stdout), its line on stderr, and the exit code. */
+function report(result: OpenLoopResult, out: string | undefined, allowCollision: boolean, quiet: boolean): number {
   const text = JSON.stringify(result, null, 2) + '\n';
-  if (a.out) {
+  if (out) {
     try {
-      writeFileSync(a.out, text);
+      writeFileSync(out, text);
     } catch (e) {
-      throw new CliError(`${a.out}: cannot write the result (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`);
+      throw new CliError(`${out}: cannot write the result (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`);
     }
-    process.stderr.write(`rumbo sim: ${result.outcome}, ${result.simSeconds.toFixed(1)} s simulated, result in ${a.out}\n`);
   } else process.stdout.write(text);
-  return 0;
+  const code = result.outcome === 'collision' && !allowCollision ? 5 : 0;
+  // With the result on stdout, stderr stays empty unless something went wrong.
+  if ((!quiet && out) || code !== 0) {
+    process.stderr.write(
+      `rumbo sim: ${result.outcome}, ${result.simSeconds.toFixed(1)} s simulated${out ? `, result in ${out}` : ''}${code !== 0 ? `; exit ${code} (--allow collision to accept it)` : ''}\n`,
+    );
+  }
+  return code;
 }

@@ -5,7 +5,7 @@
  * beyond it costs more, so paths keep off walls when there is room; unknown cells are
  * passable at a premium so the robot explores but prefers what it has seen.
  */
-import { distanceTransform } from './distance-transform.js';
+import { distanceTransform } from '../core/distance-transform.js';
 import { OCCUPIED, UNKNOWN, type PlanningGrid } from './planning-grid.js';
 
 export interface InflationOptions {

@@ -4,7 +4,8 @@ import { readFileSync } from 'node:fs';
 import { cobsDecode, cobsEncode } from '../../src/serial/link/cobs.js';
 import { crc16, CRC16_CHECK } from '../../src/serial/link/crc16.js';
 import { encodeFrame, LinkDecoder, MAX_ENCODED_FRAME, type DecodedFrame } from '../../src/serial/link/frame.js';
-import { decodePayload, encodePayload, messageFields, MsgType } from '../../src/serial/link/messages.js';
+import { decodePayload, encodePayload, messageFields, MsgType, type LinkMessage } from '../../src/serial/link/messages.js';
+import { FirmwareBoard } from '../../src/serial/firmware/index.js';
 
 interface Vector {
   name: string;
@@ -78,11 +79,98 @@ describe('shared link vectors (also read by arduino/tests)', () => {
   }
 });
 
+describe('shared link vectors against the firmware in WebAssembly (its C++ codec, not the TypeScript one)', () => {
+  const board = (): Promise<FirmwareBoard> =>
+    FirmwareBoard.create({ wheelRadiusUm: 35000, wheelBaseUm: 200000, stepsPerRev: 200, microsteps: 16, maxWheelSpeedMmS: 300, maxWheelAccelMmS2: 500, ldsTargetRpm: 300 });
+
+  it('CRC and COBS vectors', async () => {
+    const fw = await board();
+    const crc = vectors.filter((v) => v.kind === 'crc');
+    expect(crc.length).toBe(1);
+    for (const v of crc) expect(fw.crc16(bytes(v.raw!))).toBe(v.value);
+    const cobs = vectors.filter((v) => v.kind === 'cobs');
+    expect(cobs.length).toBeGreaterThanOrEqual(5);
+    for (const v of cobs) {
+      expect(hex(fw.cobsEncode(bytes(v.raw!))), v.name).toBe(v.frame);
+      expect(hex(fw.cobsDecode(bytes(v.frame!))!), v.name).toBe(v.raw);
+    }
+  });
+
+  it('message vectors decode to their fields and re-encode byte for byte', async () => {
+    const fw = await board();
+    const msgs = vectors.filter((v) => v.kind === 'msg');
+    expect(msgs.length).toBeGreaterThanOrEqual(9);
+    for (const v of msgs) {
+      const d = fw.linkDecode(bytes(v.frame!));
+      expect(d.decoded, v.name).toBe(1);
+      expect(d.type, v.name).toBe(v.type);
+      expect(d.seq, v.name).toBe(v.seq);
+      expect(d.fields.slice(0, v.fields!.length), v.name).toEqual(v.fields);
+      const lds = d.lds.length > 0 ? d.lds : undefined;
+      expect(hex(fw.linkEncode(v.type!, v.seq!, v.fields!, lds)!), v.name).toBe(v.frame);
+    }
+  });
+
+  it('reject vectors are counted by kind and the next frame still decodes', async () => {
+    const fw = await board();
+    const rejects = vectors.filter((v) => v.kind === 'reject');
+    expect(rejects.length).toBeGreaterThanOrEqual(5);
+    for (const v of rejects) {
+      const d = fw.linkDecode(bytes(v.frame!));
+      expect(d.decoded, v.name).toBe(1);
+      expect(d.type, v.name).toBe(MsgType.STOP);
+      const kind = v.reason === 'crc' ? 'crc' : v.reason === 'message' ? 'message' : v.reason === 'cobs' ? 'cobs' : 'oversize';
+      expect(d.errors[kind], v.name).toBe(1);
+      expect(d.errors.cobs + d.errors.crc + d.errors.oversize + d.errors.message, v.name).toBe(1);
+    }
+  });
+
+  it('refuses fields that do not fit', async () => {
+    const fw = await board();
+    expect(fw.linkEncode(MsgType.DRIVE, 0, [70000, 0, 0, 0])).toBeNull();
+    expect(fw.linkEncode(MsgType.DRIVE, 0, [1, 0, 0, 70000])).toBeNull();
+  });
+});
+
 describe('link codec', () => {
   it('refuses fields that do not fit instead of wrapping them', () => {
-    expect(() => encodePayload({ type: MsgType.DRIVE, driveSeq: 70000, leftUmS: 0, rightUmS: 0 })).toThrow(/driveSeq/);
+    expect(() => encodePayload({ type: MsgType.DRIVE, driveSeq: 70000, leftUmS: 0, rightUmS: 0, cmdAgeMs: 0 })).toThrow(/driveSeq/);
     expect(() => encodePayload({ type: MsgType.LDS, deviceTimeUs: 0, frames: new Uint8Array(23) })).toThrow(/XV-11/);
     expect(decodePayload(0x55, new Uint8Array(0))).toMatch(/unknown message type 0x55/);
+  });
+
+  const hello = (uptimeMs: number): LinkMessage => ({ type: MsgType.HELLO, fwMajor: 1, fwMinor: 1, fwPatch: 0, protocol: 2, wheelRadiusUm: 35000, wheelBaseUm: 200000, stepsPerRev: 200, microsteps: 16, maxWheelSpeedMmS: 300, maxWheelAccelMmS2: 500, ldsTargetRpm: 300, stopDecelMmS2: 4000, uptimeMs, resetCause: 2 });
+  const odom: LinkMessage = { type: MsgType.ODOM, deviceTimeUs: 0, leftSteps: 0, rightSteps: 0 };
+
+  it('a device reboot is not a loss: 40000, then the new boot HELLO (seq 0) restarts the count', () => {
+    const got: boolean[] = [];
+    const dec = new LinkDecoder((f) => got.push(f.newBoot === true));
+    dec.push(encodeFrame(hello(100_000), 39_990));
+    dec.push(encodeFrame(odom, 39_995)); // 4 lost
+    dec.push(encodeFrame(odom, 40_000)); // 4 more
+    expect(dec.stats.lost).toBe(8);
+    dec.push(encodeFrame(hello(0), 0)); // the boot HELLO of the reset device
+    dec.push(encodeFrame(odom, 1));
+    dec.push(encodeFrame(odom, 3)); // 1 lost in the new boot
+    expect(dec.stats.lost).toBe(1);
+    expect(dec.stats.reboots).toBe(1);
+    expect(got).toEqual([false, false, false, true, false, false]);
+  });
+
+  it('a reboot whose HELLO was lost is put right by its next HELLO (uptime went back)', () => {
+    const dec = new LinkDecoder(() => {});
+    dec.push(encodeFrame(hello(500_000), 39_999));
+    dec.push(encodeFrame(odom, 40_000));
+    dec.push(encodeFrame(odom, 1)); // the boot HELLO (seq 0) was lost: looks like 25 536 lost
+    expect(dec.stats.lost).toBe(25_536);
+    dec.push(encodeFrame(hello(1000), 50));
+    expect(dec.stats.lost).toBe(0);
+    expect(dec.stats.reboots).toBe(1);
+    // An ordinary HELLO of the same boot (uptime went on) changes nothing.
+    dec.push(encodeFrame(odom, 52));
+    dec.push(encodeFrame(hello(2000), 53));
+    expect(dec.stats.lost).toBe(1);
+    expect(dec.stats.reboots).toBe(1);
   });
 
   it('counts lost messages from sequence gaps', () => {

@@ -12,6 +12,9 @@ import { resolveSeedParams, type SeedSlamParams } from './params.js';
 import { LineMapRaster } from './rasterize.js';
 import { SegmentIndex } from './segment-index.js';
 
+/** Below this motion [m] the direction of travel is undefined: the heading of a turn in place is the robot's. */
+const STILL_M = 1e-6;
+
 export { DEFAULT_SEED_SLAM, resolveSeedParams, type SeedSlamParams } from './params.js';
 export { LineMap, DEFAULT_LINE_MAP, type MapSegment, type LineMapParams, type AssociationKind } from './line-map.js';
 
@@ -53,6 +56,15 @@ function transformMoments(m: Moments, p: Pose2): Moments {
   };
 }
 
+/** The same readings: what feature extraction sees of a scan (a missing return, NaN, equals NaN). */
+function sameReadings(a: Scan, b: Scan): boolean {
+  if (a.stamp !== b.stamp || a.angleMin !== b.angleMin || a.angleIncrement !== b.angleIncrement || a.rangeMin !== b.rangeMin) return false;
+  const ra = a.ranges, rb = b.ranges;
+  if (ra.length !== rb.length) return false;
+  for (let i = 0; i < ra.length; i++) if (ra[i] !== rb[i] && !(Number.isNaN(ra[i]) && Number.isNaN(rb[i]))) return false;
+  return true;
+}
+
 /**
  * The thesis's SLAM (ch. 6): line features per scan, a segment map grown by association, and
  * the pose corrected against the map by Newton–Raphson least squares from the odometry
@@ -74,6 +86,8 @@ export class SeedSlam implements SlamEngine {
   private lastKeyframe: Pose2 | null = null;
   private gridCache: { version: number; grid: OccupancyGrid } | null = null;
   private mapVersion = 0;
+  /** The last scan update() saw (its ranges copied: callers may reuse their buffer) and its features. */
+  private lastScan: { scan: Scan; features: ScanFeatures } | null = null;
   readonly map: SlamMap;
 
   constructor(options: Record<string, unknown> = {}) {
@@ -101,6 +115,16 @@ export class SeedSlam implements SlamEngine {
     return this.poses.map((p) => ({ ...p }));
   }
 
+  /**
+   * The features update() extracted from `scan` (the clusters and segments it matched and
+   * mapped), if `scan` is the last one it was given, else null: views draw what the engine
+   * used instead of extracting again.
+   */
+  featuresOf(scan: Scan): ScanFeatures | null {
+    const last = this.lastScan;
+    return last && sameReadings(last.scan, scan) ? last.features : null;
+  }
+
   update(scan: Scan, odometry: Odometry): SlamUpdate {
     const t0 = performance.now();
     const p = this.params;
@@ -117,7 +141,7 @@ export class SeedSlam implements SlamEngine {
       motion = Math.hypot(d.x, d.y);
       turn = d.theta;
       predicted = compose(this.current, d);
-      heading = this.current.theta + (motion > 1e-6 ? Math.atan2(d.y, d.x) : 0);
+      heading = this.current.theta + (motion > STILL_M ? Math.atan2(d.y, d.x) : 0);
     }
     this.lastOdom = { ...odometry.pose };
 
@@ -178,6 +202,7 @@ export class SeedSlam implements SlamEngine {
       mapSegments: this.lineMap.segments.length,
     };
     if (note !== undefined) info.note = note;
+    this.lastScan = { scan: { ...scan, ranges: scan.ranges.slice() }, features };
     return { pose: { ...pose }, map: this.map, info };
   }
 

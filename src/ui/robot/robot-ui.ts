@@ -16,6 +16,9 @@ import { TelemetryPanel, type DeviceView } from './telemetry-panel.js';
 
 type LinkState = 'none' | 'connecting' | 'connected' | 'lost';
 
+/** The telemetry panel refreshes four times a second: readable, and cheap next to the link. */
+const TELEMETRY_PERIOD_MS = 250;
+
 const WD_NAME = { [Watchdog.IDLE]: 'idle', [Watchdog.OK]: 'ok', [Watchdog.TRIPPED]: 'tripped' } as const;
 
 export class RobotUi {
@@ -53,7 +56,7 @@ export class RobotUi {
     h.textContent = 'Robot';
     const intro = document.createElement('p');
     intro.className = 'robot-note';
-    intro.textContent = 'Drive the Arduino Due robot over its native USB port, or a virtual Due that runs the firmware’s link over the simulator.';
+    intro.textContent = 'Drive the Arduino Due robot over its native USB port, or a virtual Due that runs the firmware itself (WebAssembly) over the simulator.';
     this.stateLine = document.createElement('p');
     this.stateLine.className = 'robot-state';
     this.stateLine.setAttribute('role', 'status');
@@ -138,7 +141,13 @@ export class RobotUi {
   }
 
   private async connectVirtual(): Promise<void> {
-    const fake = new FakeSerialPort(this.host.scene());
+    let fake: FakeSerialPort;
+    try {
+      fake = await FakeSerialPort.create(this.host.scene());
+    } catch (e) {
+      this.host.notify(`Could not start the virtual robot: ${(e as Error).message}`, 'error');
+      return;
+    }
     await this.start(fake, 'Virtual robot', fake);
   }
 
@@ -166,7 +175,7 @@ export class RobotUi {
     this.userClosing = false;
     this.render();
     this.panel.show(label);
-    this.timer = setInterval(() => this.tick(), 250);
+    this.timer = setInterval(() => this.tick(), TELEMETRY_PERIOD_MS);
     this.params = this.host.scene().robot;
     this.warnedMismatch = false;
     this.host.useRobot(port2, this.params, label);
