@@ -10,11 +10,11 @@
  */
 import { appendFileSync, readFileSync } from 'node:fs';
 import { parseArgs } from 'node:util';
-import { getPreset, PRESET_NAMES } from '../src/io/scene/presets.js';
-import type { Scene } from '../src/io/scene/types.js';
-import { runMission, type MissionResult } from '../src/pilot/mission.js';
+import { getPreset, PRESET_NAMES } from '../src/scene/presets.js';
+import type { Scene } from '../src/scene/types.js';
+import { runMission, type MissionResult, type MissionSlamName } from '../src/pilot/mission.js';
 import type { PlannerName } from '../src/planner/index.js';
-import { getScenario, SCENARIO_NAMES } from '../src/sim/scenarios/index.js';
+import { getScenario, SCENARIO_NAMES } from '../src/scene/scenarios.js';
 
 export interface BenchScene {
   name: string;
@@ -81,6 +81,39 @@ export function table(rows: RunRow[]): string {
   return out.join('\n');
 }
 
+/** One mission as a table row (a thrown error is a row too, so a long bench keeps going). */
+async function runOne(s: BenchScene, planner: PlannerName, slam: MissionSlamName, seed: number, maxSeconds: number): Promise<RunRow> {
+  const base = { scene: s.name, planner, slam, seed, reachable: s.reachable };
+  try {
+    const r: MissionResult = await runMission(s.scene, { planner, slam, seed, maxSeconds });
+    return {
+      ...base,
+      outcome: r.outcome,
+      reason: r.reason,
+      collisions: r.collisions,
+      pathLengthM: r.pathLengthM,
+      shortestPathM: r.shortestPathM,
+      simSeconds: r.simSeconds,
+      wallSeconds: r.wallSeconds,
+      ateRmseM: r.ateRmseM,
+      finalGoalDistanceM: r.finalGoalDistanceM,
+    };
+  } catch (e) {
+    return {
+      ...base,
+      outcome: 'error',
+      reason: (e as Error).message,
+      collisions: 0,
+      pathLengthM: NaN,
+      shortestPathM: null,
+      simSeconds: NaN,
+      wallSeconds: NaN,
+      ateRmseM: NaN,
+      finalGoalDistanceM: NaN,
+    };
+  }
+}
+
 export async function run(args: string[]): Promise<void> {
   const { values } = parseArgs({
     args,
@@ -108,7 +141,7 @@ export async function run(args: string[]): Promise<void> {
   const first = Number(values['first-seed']);
   const maxSeconds = Number(values['max-seconds']);
   const planners = values.planners!.split(',') as PlannerName[];
-  const slams = values.slams!.split(',') as ('seed' | 'grid' | 'oracle')[];
+  const slams = values.slams!.split(',') as MissionSlamName[];
   const wanted = values.scenes?.split(',');
   const scenes = benchScenes().filter((s) => !wanted || wanted.includes(s.name));
   const rows: RunRow[] = [];
@@ -117,43 +150,7 @@ export async function run(args: string[]): Promise<void> {
     for (const planner of planners) {
       for (const slam of slams) {
         for (let seed = first; seed < first + seeds; seed++) {
-          let row: RunRow;
-          try {
-            const r: MissionResult = await runMission(s.scene, { planner, slam, seed, maxSeconds });
-            row = {
-              scene: s.name,
-              planner,
-              slam,
-              seed,
-              reachable: s.reachable,
-              outcome: r.outcome,
-              reason: r.reason,
-              collisions: r.collisions,
-              pathLengthM: r.pathLengthM,
-              shortestPathM: r.shortestPathM,
-              simSeconds: r.simSeconds,
-              wallSeconds: r.wallSeconds,
-              ateRmseM: r.ateRmseM,
-              finalGoalDistanceM: r.finalGoalDistanceM,
-            };
-          } catch (e) {
-            row = {
-              scene: s.name,
-              planner,
-              slam,
-              seed,
-              reachable: s.reachable,
-              outcome: 'error',
-              reason: (e as Error).message,
-              collisions: 0,
-              pathLengthM: NaN,
-              shortestPathM: null,
-              simSeconds: NaN,
-              wallSeconds: NaN,
-              ateRmseM: NaN,
-              finalGoalDistanceM: NaN,
-            };
-          }
+          const row = await runOne(s, planner, slam, seed, maxSeconds);
           rows.push(row);
           if (values.jsonl) appendFileSync(values.jsonl, JSON.stringify(row) + '\n');
           process.stderr.write(

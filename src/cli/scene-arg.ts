@@ -5,11 +5,12 @@
 import type { Point2, Pose2 } from '../core/pose.js';
 import { loadSceneArg, SceneLoadError } from '../io/scene/load-node.js';
 import { parseScene } from '../io/scene/parse.js';
-import { isPresetName } from '../io/scene/presets.js';
-import { formatSceneError, type Scene } from '../io/scene/types.js';
+import { isPresetName } from '../scene/presets.js';
+import { formatSceneError } from '../io/scene/errors.js';
+import type { Scene } from '../scene/types.js';
 import { loadMapScene } from '../io/map/node.js';
 import { MapFormatError } from '../io/map/map-server.js';
-import { getScenario, isScenarioName } from '../sim/scenarios/index.js';
+import { getScenario, isScenarioName } from '../scene/scenarios.js';
 import { CliError } from './errors.js';
 
 export interface LoadedScene {

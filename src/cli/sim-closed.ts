@@ -8,7 +8,7 @@
  */
 import { writeFileSync } from 'node:fs';
 import type { SlamMap } from '../core/contracts.js';
-import { HELP } from './commands/sim.js';
+import { HELP } from './sim-help.js';
 import { CliError } from './errors.js';
 import { choiceListOption, choiceOption, numberOption, parseOptions, pointOption, poseOption, QUIET_OPTION } from './options.js';
 import { Progress } from './progress.js';
@@ -18,10 +18,9 @@ import { loadSceneOption } from './scene-arg.js';
 import { createCarmenFileWriter } from '../io/carmen/node.js';
 import type { CarmenRecord } from '../io/carmen/types.js';
 import type { OutcomeKind } from '../pilot/frame.js';
-import { runMission, type MissionResult } from '../pilot/mission.js';
+import { MISSION_SLAM_NAMES, runMission, type MissionResult } from '../pilot/mission.js';
 import { PLANNER_NAMES, type PlannerName } from '../planner/index.js';
 
-const SLAMS = ['seed', 'grid', 'oracle'] as const;
 
 /** Exit code of each outcome: 0 only for `reached` (2 is taken by usage errors, 1 by internal ones). */
 export const SIM_EXIT_CODES: Record<OutcomeKind, number> = {
@@ -33,7 +32,6 @@ export const SIM_EXIT_CODES: Record<OutcomeKind, number> = {
   disconnected: 7,
 };
 const OUTCOMES = Object.keys(SIM_EXIT_CODES) as OutcomeKind[];
-
 
 export type ClosedLoopResult = Omit<MissionResult, 'trueTrajectory'>;
 
@@ -58,7 +56,7 @@ export async function runClosedLoop(args: string[]): Promise<number> {
   }
   if (!values.scene) throw new CliError('--scene <file|preset|scenario|map.yaml> is required');
   const planner = choiceOption(values.planner, 'planner', PLANNER_NAMES, 'grid');
-  const slam = choiceOption(values.slam, 'slam', SLAMS, 'grid');
+  const slam = choiceOption(values.slam, 'slam', MISSION_SLAM_NAMES, 'grid');
   const allowed = new Set<OutcomeKind>(['reached', ...choiceListOption(values.allow, 'allow', OUTCOMES)]);
   const start = poseOption(values.start, 'start');
   const goal = pointOption(values.goal, 'goal');
@@ -67,14 +65,8 @@ export async function runClosedLoop(args: string[]): Promise<number> {
   const maxSeconds = numberOption(values['max-seconds'], 'max-seconds', 600, { above: 0 });
   const quiet = values.quiet ?? false;
 
-  const writer = values.log ? createCarmenFileWriter(values.log) : null;
-  // The recorder's sink is synchronous; chain the writes so they keep their order.
-  let pending: Promise<void> = Promise.resolve();
-  const log = writer
-    ? (rec: CarmenRecord): void => {
-        pending = pending.then(() => writer.write(rec));
-      }
-    : undefined;
+  const sink = carmenSink(values.log);
+  const log = sink?.log;
   if (log) {
     log({ type: 'COMMENT', text: `rumbo sim closed loop: scene ${loaded.source} (${loaded.scene.name}), planner ${planner}, slam ${slam}, seed ${seed}` });
     log({ type: 'COMMENT', text: 'ODOM = noisy odometry (odom frame = start pose), TRUEPOS = true pose (scene world frame)' });
@@ -102,33 +94,50 @@ export async function runClosedLoop(args: string[]): Promise<number> {
     },
   });
   progress.finish();
-  if (writer) {
-    try {
-      await pending;
-      await writer.close();
-    } catch (e) {
-      const err = e as NodeJS.ErrnoException;
-      throw new CliError(`${values.log}: cannot write the log (${err.code ?? err.message})`);
-    }
-  }
+  await sink?.close();
   if (mcap) {
     const counts = await mcap.close(lastMap ?? undefined);
     if (!quiet) process.stderr.write(`rumbo sim: MCAP → ${values.mcap} (${counts.scan} scans, ${counts.map} maps, ${counts.plan} paths)\n`);
   }
   const { trueTrajectory: _t, ...rest } = r;
-  const result: ClosedLoopResult = { ...rest, scene: loaded.source };
+  return report({ ...rest, scene: loaded.source }, values.out, allowed, quiet);
+}
+
+/** A CARMEN log file for the run: the recorder's sink is synchronous, so the writes are chained to keep their order. */
+function carmenSink(path: string | undefined): { log: (rec: CarmenRecord) => void; close(): Promise<void> } | null {
+  if (!path) return null;
+  const writer = createCarmenFileWriter(path);
+  let pending: Promise<void> = Promise.resolve();
+  return {
+    log: (rec) => {
+      pending = pending.then(() => writer.write(rec));
+    },
+    close: async () => {
+      try {
+        await pending;
+        await writer.close();
+      } catch (e) {
+        const err = e as NodeJS.ErrnoException;
+        throw new CliError(`${path}: cannot write the log (${err.code ?? err.message})`);
+      }
+    },
+  };
+}
+
+/** The result JSON (to `out`, else stdout), the outcome's line, and its exit code. */
+function report(result: ClosedLoopResult, out: string | undefined, allowed: Set<OutcomeKind>, quiet: boolean): number {
   const text = JSON.stringify(result, null, 2) + '\n';
-  if (values.out) {
+  if (out) {
     try {
-      writeFileSync(values.out, text);
+      writeFileSync(out, text);
     } catch (e) {
-      throw new CliError(`${values.out}: cannot write the result (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`);
+      throw new CliError(`${out}: cannot write the result (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`);
     }
   } else process.stdout.write(text);
   const code = allowed.has(result.outcome) ? 0 : SIM_EXIT_CODES[result.outcome];
   if (!quiet || code !== 0) {
     process.stderr.write(
-      `rumbo sim: ${result.outcome} (${result.reason}), ${result.simSeconds.toFixed(1)} s simulated${values.out ? `, result in ${values.out}` : ''}${code !== 0 ? `; exit ${code} (--allow ${result.outcome} to accept it)` : ''}\n`,
+      `rumbo sim: ${result.outcome} (${result.reason}), ${result.simSeconds.toFixed(1)} s simulated${out ? `, result in ${out}` : ''}${code !== 0 ? `; exit ${code} (--allow ${result.outcome} to accept it)` : ''}\n`,
     );
   }
   return code;

@@ -9,13 +9,14 @@
  * scene's world frame), one of each per LDS revolution, so a simulated run is a dataset.
  */
 import { readFileSync, writeFileSync } from 'node:fs';
-import { HELP } from './commands/sim.js';
+import { HELP } from './sim-help.js';
 import { CliError } from './errors.js';
 import { choiceListOption, numberOption, parseOptions, poseOption, QUIET_OPTION } from './options.js';
 import { Progress } from './progress.js';
 import { loadSceneOption } from './scene-arg.js';
 import { parseJsonText } from '../io/scene/parse.js';
 import { Simulator } from '../sim/simulator.js';
+import { wheelsToTwist } from '../core/drive.js';
 import type { DriveCommand, Scan } from '../core/types.js';
 import type { Pose2 } from '../core/pose.js';
 import type { CarmenRecord } from '../io/carmen/types.js';
@@ -73,15 +74,36 @@ export interface OpenLoopResult {
 
 /** The CARMEN records of one LDS revolution: ODOM, ROBOTLASER1, TRUEPOS (same stamp). */
 export function revolutionRecords(sim: Simulator, scan: Scan): CarmenRecord[] {
-  const sp = sim.wheelSpeeds;
+  const twist = wheelsToTwist(sim.wheelSpeeds, sim.robot.wheelBase);
   return robotStepRecords({
     scan,
     odometry: sim.odometryPose,
     truth: sim.truePose,
-    tv: (sp.left + sp.right) / 2,
-    rv: (sp.right - sp.left) / sim.robot.wheelBase,
+    tv: twist.v,
+    rv: twist.w,
     host: 'rumbo-sim',
   });
+}
+
+/** Holds each command from its t on, for maxSeconds, logging every LDS revolution; returns the revolutions. */
+async function driveOpenLoop(sim: Simulator, commands: TimedCommand[], maxSeconds: number, log: CarmenFileWriter | null, progress: Progress): Promise<number> {
+  const totalTicks = Math.floor(maxSeconds / sim.dt + 1e-9);
+  const ticksPerRev = 1 / (sim.lidar.rateHz * sim.dt);
+  let nextCmd = 0;
+  let revs = 0;
+  const scanBuf = new Float32Array(sim.lidar.beams);
+  for (let tick = 0; tick < totalTicks; tick++) {
+    while (nextCmd < commands.length && commands[nextCmd]!.t <= sim.time + 1e-9) sim.setWheels(commands[nextCmd++]!);
+    sim.step();
+    // An LDS revolution ends on this tick.
+    if (Math.floor(sim.tickCount / ticksPerRev + 1e-9) > revs) {
+      revs++;
+      const scan = sim.scan(scanBuf);
+      if (log) for (const rec of revolutionRecords(sim, scan)) await log.write(rec);
+      progress.update(sim.time, `${revs} scans`);
+    }
+  }
+  return revs;
 }
 
 export async function runOpenLoop(args: string[]): Promise<number> {
@@ -121,18 +143,11 @@ export async function runOpenLoop(args: string[]): Promise<number> {
   const seed = numberOption(values.seed, 'seed', loaded.scene.seed, { integer: true, min: 0, max: 0xffffffff });
   const maxSeconds = numberOption(values['max-seconds'], 'max-seconds', commands[commands.length - 1]!.t, { min: 0 });
 
-  let log: CarmenFileWriter | null = null;
-  if (values.log) {
-    log = createCarmenFileWriter(values.log);
-  }
+  const log: CarmenFileWriter | null = values.log ? createCarmenFileWriter(values.log) : null;
   const sim = new Simulator(loaded.scene, { seed, motionDistortion: values['motion-distortion'] ?? false });
   const t0 = performance.now();
-  const totalTicks = Math.floor(maxSeconds / sim.dt + 1e-9);
-  const ticksPerRev = 1 / (sim.lidar.rateHz * sim.dt);
-  let nextCmd = 0;
-  let revs = 0;
-  const scanBuf = new Float32Array(sim.lidar.beams);
   const progress = new Progress({ label: 'rumbo sim', unit: 's simulated', total: maxSeconds, quiet, rate: (x) => `${x.toFixed(1)}× real time` });
+  let revs: number;
   try {
     if (log) {
       await log.write({ type: 'COMMENT', text: `rumbo sim open loop: scene ${loaded.source} (${loaded.scene.name}), seed ${seed}` });
@@ -140,17 +155,7 @@ export async function runOpenLoop(args: string[]): Promise<number> {
       await log.write({ type: 'PARAM', name: 'robot_wheel_base', value: String(sim.robot.wheelBase) });
       await log.write({ type: 'PARAM', name: 'robot_radius', value: String(sim.robot.bodyRadius) });
     }
-    for (let tick = 0; tick < totalTicks; tick++) {
-      while (nextCmd < commands.length && commands[nextCmd]!.t <= sim.time + 1e-9) sim.setWheels(commands[nextCmd++]!);
-      sim.step();
-      // An LDS revolution ends on this tick.
-      if (Math.floor(sim.tickCount / ticksPerRev + 1e-9) > revs) {
-        revs++;
-        const scan = sim.scan(scanBuf);
-        if (log) for (const rec of revolutionRecords(sim, scan)) await log.write(rec);
-        progress.update(sim.time, `${revs} scans`);
-      }
-    }
+    revs = await driveOpenLoop(sim, commands, maxSeconds, log, progress);
     if (log) await log.close();
   } catch (e) {
     const err = e as NodeJS.ErrnoException;
@@ -174,19 +179,24 @@ export async function runOpenLoop(args: string[]): Promise<number> {
     finalOdometryPose: sim.odometryPose,
     wheelSteps: sim.wheelSteps,
   };
+  return report(result, values.out, allowCollision, quiet);
+}
+
+/** The result JSON (to `out`, else stdout), its line on stderr, and the exit code. */
+function report(result: OpenLoopResult, out: string | undefined, allowCollision: boolean, quiet: boolean): number {
   const text = JSON.stringify(result, null, 2) + '\n';
-  if (values.out) {
+  if (out) {
     try {
-      writeFileSync(values.out, text);
+      writeFileSync(out, text);
     } catch (e) {
-      throw new CliError(`${values.out}: cannot write the result (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`);
+      throw new CliError(`${out}: cannot write the result (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`);
     }
   } else process.stdout.write(text);
   const code = result.outcome === 'collision' && !allowCollision ? 5 : 0;
   // With the result on stdout, stderr stays empty unless something went wrong.
-  if ((!quiet && values.out) || code !== 0) {
+  if ((!quiet && out) || code !== 0) {
     process.stderr.write(
-      `rumbo sim: ${result.outcome}, ${result.simSeconds.toFixed(1)} s simulated${values.out ? `, result in ${values.out}` : ''}${code !== 0 ? `; exit ${code} (--allow collision to accept it)` : ''}\n`,
+      `rumbo sim: ${result.outcome}, ${result.simSeconds.toFixed(1)} s simulated${out ? `, result in ${out}` : ''}${code !== 0 ? `; exit ${code} (--allow collision to accept it)` : ''}\n`,
     );
   }
   return code;

@@ -10,13 +10,14 @@
  * a noisy cell in a doorway does not end the mission).
  */
 import type { Planner, PlannerInput, PlannerOutput } from '../core/contracts.js';
+import { twistToWheels } from '../core/drive.js';
 import { DEFAULT_ROBOT, type RobotParams } from '../core/params.js';
-import type { Point2, Pose2 } from '../core/pose.js';
-import type { DriveCommand, Scan } from '../core/types.js';
+import { transformPointsInPlace, type Point2, type Pose2 } from '../core/pose.js';
+import { pointSegmentDistanceSq } from '../core/segment.js';
+import { scanToPoints, type Scan } from '../core/types.js';
 import { planPath, type PlanQuery } from './plan-path.js';
 import { DEFAULT_PLANNING_GRID, type PlanningGridOptions } from './planning-grid.js';
 import { DEFAULT_PURE_PURSUIT, purePursuit, type PurePursuitOptions } from './pure-pursuit.js';
-import { limitAcceleration, twistToWheels } from './wheel-limits.js';
 
 export interface GridPlannerOptions {
   robot: RobotParams;
@@ -69,28 +70,47 @@ export const DEFAULT_GRID_PLANNER: Readonly<GridPlannerOptions> = Object.freeze(
   margin: 0.05,
   // Paths keep 0.25 m more off walls where there is room: clear of pure pursuit's corner cutting.
   costBand: 0.25,
+  // A cell at the edge of the blocked zone costs 2.5× a free one: paths bend away from walls, not round the block.
   proximityWeight: 1.5,
   // Unknown space costs 30 % more: explore when it saves distance, not otherwise.
   unknownPenalty: 0.3,
   grid: DEFAULT_PLANNING_GRID,
   follower: DEFAULT_PURE_PURSUIT,
+  // One planning cell (10 cm): plans do not end any closer than that.
   goalTolerance: 0.1,
   // One replan per second: the map changes every scan, the route rarely does.
   replanPeriod: 1,
   // A grid render of a few ms costs nothing; a 100 ms one (a long mission's map) every 4 s.
   gridBudgetMsPerS: 25,
   maxReplanPeriod: 4,
+  // Pure pursuit's lookahead (0.35 m): farther off than that, following no longer brings it back.
   maxCrossTrack: 0.35,
+  // Four seconds at top speed (20 scans): room for a replan to take effect before the robot gets there.
   blockedLookahead: 1.2,
   // Three seconds of map updates (15 scans at 5 Hz) while turning on the spot to look.
   unreachableConfirm: 3,
   // Shorter than the Pilot's 10 s stuck window, so waiting at a blocked goal ends with this reason.
   goalBlockedConfirm: 8,
+  // Twice the robot's diameter: near enough to see the goal's surroundings at full resolution.
   goalApproachRadius: 0.6,
+  // 0.08 m/s at the wheels: a revolution in 8 s, slow enough for the LDS to see where it turns.
   searchTurnRate: 0.8,
   // Near enough that a few centimetres of heading error misplace a return by less than a cell.
   scanObstacleRange: 3,
 });
+
+/** After a failed plan, plan again at most this often [s] (a pass costs a grid fetch and an A*; the map needs a few scans to change). */
+const RETRY_PERIOD = 0.6;
+/** A blocked path or a stray from it replans at most this often [s] (two scans): one noisy scan must not thrash the plan. */
+const MIN_REPLAN_GAP = 0.4;
+/** The tight retry keeps this share of the margin: a doorway narrowed by map noise, still clear of the half-cell slop. */
+const TIGHT_MARGIN_SHARE = 0.2;
+/** Paths aim to keep the blocked radius plus this share of the cost band from walls where there is room. */
+const PREFERRED_BAND_SHARE = 0.6;
+/** A scan return within the body radius plus this share of the margin of the path ahead blocks it. */
+const BLOCKING_MARGIN_SHARE = 0.5;
+/** The robot counts as next to a blocked goal within goalApproachRadius plus this [m] (pure pursuit stops short). */
+const NEAR_GOAL_SLACK = 0.2;
 
 export class GridPlanner implements Planner {
   readonly name = 'grid';
@@ -99,11 +119,9 @@ export class GridPlanner implements Planner {
   private segment = 0;
   private planVersion = -1;
   private planTime = -Infinity;
-  private lastTime: number | null = null;
-  private lastCmd: DriveCommand = { left: 0, right: 0 };
   private noPathSince: number | null = null;
   private noPathReason = '';
-  private noPathConfirm = 3;
+  private noPathConfirm: number;
   /** The current path ends near, not at, a goal the map shows blocked. */
   private approaching = false;
   private lastGoalReason = '';
@@ -116,6 +134,7 @@ export class GridPlanner implements Planner {
 
   constructor(options: Partial<GridPlannerOptions> = {}) {
     this.options = { ...DEFAULT_GRID_PLANNER, ...options };
+    this.noPathConfirm = this.options.unreachableConfirm;
   }
 
   reset(): void {
@@ -126,8 +145,6 @@ export class GridPlanner implements Planner {
     this.noPathSince = null;
     this.approaching = false;
     this.goalBlockedSince = null;
-    this.lastCmd = { left: 0, right: 0 };
-    this.lastTime = null;
   }
 
   /** The current plan in the map frame (for views), or null. */
@@ -137,7 +154,7 @@ export class GridPlanner implements Planner {
 
   query(tight = false): PlanQuery {
     const o = this.options;
-    const blocked = o.robot.bodyRadius + (tight ? o.margin * 0.2 : o.margin);
+    const blocked = o.robot.bodyRadius + (tight ? o.margin * TIGHT_MARGIN_SHARE : o.margin);
     return {
       inflation: {
         blockedRadius: blocked,
@@ -146,7 +163,7 @@ export class GridPlanner implements Planner {
         unknownPenalty: o.unknownPenalty,
       },
       grid: o.grid,
-      preferredClearance: blocked + o.costBand * 0.6,
+      preferredClearance: blocked + o.costBand * PREFERRED_BAND_SHARE,
       goalSlack: o.goalTolerance + o.grid.resolution,
     };
   }
@@ -154,21 +171,16 @@ export class GridPlanner implements Planner {
   step(input: PlannerInput): PlannerOutput {
     const o = this.options;
     const { pose, goal, time } = input;
-    const dt = this.lastTime === null ? 0.2 : Math.max(0, time - this.lastTime);
-    this.lastTime = time;
     const dGoal = Math.hypot(goal.x - pose.x, goal.y - pose.y);
-    if (dGoal <= o.goalTolerance) {
-      this.lastCmd = { left: 0, right: 0 };
-      return { kind: 'done' };
-    }
+    if (dGoal <= o.goalTolerance) return { kind: 'done' };
 
     let why = '';
-    if (!this.path) why = this.replans === 0 ? 'first plan' : time - this.planTime >= 0.6 ? 'retry' : '';
+    if (!this.path) why = this.replans === 0 ? 'first plan' : time - this.planTime >= RETRY_PERIOD ? 'retry' : '';
     else if (this.planVersion !== input.map.version && time - this.planTime >= this.replanPeriod()) why = 'map changed';
-    else if (time - this.planTime >= 0.4 && this.pathBlocked(pose, input.scan)) why = 'path blocked';
+    else if (time - this.planTime >= MIN_REPLAN_GAP && this.pathBlocked(pose, input.scan)) why = 'path blocked';
     if (!why && this.path) {
       const pp = purePursuit(pose, this.path, this.segment, o.robot, o.follower);
-      if (pp.crossTrack > o.maxCrossTrack && time - this.planTime >= 0.4) why = 'off the path';
+      if (pp.crossTrack > o.maxCrossTrack && time - this.planTime >= MIN_REPLAN_GAP) why = 'off the path';
     }
     if (why) this.plan(input, why);
 
@@ -188,26 +200,18 @@ export class GridPlanner implements Planner {
         return { kind: 'unreachable', why: `${this.noPathReason} for ${(time - since).toFixed(1)} s of map updates` };
       }
       // Look around: turning on the spot is always safe for a round robot and fills the map.
-      const cmd = this.limit(twistToWheels(0, o.searchTurnRate, o.robot), dt);
-      return { kind: 'drive', cmd, note: `no path yet (${this.noPathReason}); looking around` };
+      return { kind: 'drive', cmd: twistToWheels(0, o.searchTurnRate, o.robot), note: `no path yet (${this.noPathReason}); looking around` };
     }
     this.noPathSince = null;
     const pp = purePursuit(pose, this.path, this.segment, o.robot, o.follower);
     this.segment = pp.segment;
-    const cmd = this.limit(twistToWheels(pp.v, pp.w, o.robot), dt);
-    return { kind: 'drive', cmd, path: this.path, note: this.lastNote };
+    return { kind: 'drive', cmd: twistToWheels(pp.v, pp.w, o.robot), path: this.path, note: this.lastNote };
   }
 
   /** Replan period on map changes [s], stretched when map.grid() is slow. */
   private replanPeriod(): number {
     const o = this.options;
     return Math.min(o.maxReplanPeriod, Math.max(o.replanPeriod, this.lastGridMs / o.gridBudgetMsPerS));
-  }
-
-  private limit(cmd: DriveCommand, dt: number): DriveCommand {
-    const out = limitAcceleration(cmd, this.lastCmd, dt, this.options.robot);
-    this.lastCmd = out;
-    return out;
   }
 
   private plan(input: PlannerInput, why: string): void {
@@ -221,7 +225,7 @@ export class GridPlanner implements Planner {
     this.planVersion = input.map.version;
     this.planTime = input.time;
     this.replans++;
-    const seen = scanObstacles(input.pose, input.scan, this.options.scanObstacleRange);
+    const seen = transformPointsInPlace(input.pose, scanToPoints(input.scan, this.options.scanObstacleRange));
     let r = planPath(grid, input.pose, input.goal, this.query(false), seen);
     let tight = false;
     if (!r.ok) {
@@ -237,7 +241,7 @@ export class GridPlanner implements Planner {
     // The wait for a blocked goal to clear only counts once the robot is next to it: from
     // afar the map near the goal is coarse, and it often sharpens as the robot comes closer.
     const o = this.options;
-    const nearGoal = Math.hypot(input.goal.x - input.pose.x, input.goal.y - input.pose.y) <= o.goalApproachRadius + 0.2;
+    const nearGoal = Math.hypot(input.goal.x - input.pose.x, input.goal.y - input.pose.y) <= o.goalApproachRadius + NEAR_GOAL_SLACK;
     if (!r.ok && r.code === 'goal-blocked') {
       this.lastGoalReason = r.reason;
       const near = planPath(grid, input.pose, input.goal, { ...this.query(false), goalSlack: o.goalApproachRadius }, seen);
@@ -276,7 +280,7 @@ export class GridPlanner implements Planner {
     const path = this.path;
     if (!path || path.length < 2) return false;
     const o = this.options;
-    const rad = o.robot.bodyRadius + o.margin * 0.5;
+    const rad = o.robot.bodyRadius + o.margin * BLOCKING_MARGIN_SHARE;
     // The stretch of path ahead, as segments.
     const segs: number[] = [];
     let left = o.blockedLookahead;
@@ -289,50 +293,19 @@ export class GridPlanner implements Planner {
       left -= l;
       prev = p;
     }
-    const c = Math.cos(pose.theta);
-    const s = Math.sin(pose.theta);
-    const r = scan.ranges;
-    for (let i = 0; i < r.length; i++) {
-      const d = r[i]!;
-      if (!Number.isFinite(d) || d > o.blockedLookahead + rad) continue;
-      const a = scan.angleMin + i * scan.angleIncrement;
-      const lx = d * Math.cos(a);
-      const ly = d * Math.sin(a);
-      const x = pose.x + c * lx - s * ly;
-      const y = pose.y + s * lx + c * ly;
+    const pts = transformPointsInPlace(pose, scanToPoints(scan, o.blockedLookahead + rad));
+    const rad2 = rad * rad;
+    for (let i = 0; i < pts.length; i += 2) {
+      const x = pts[i]!;
+      const y = pts[i + 1]!;
       for (let k = 0; k < segs.length; k += 4) {
-        if (pointSegDist(x, y, segs[k]!, segs[k + 1]!, segs[k + 2]!, segs[k + 3]!) < rad) return true;
+        if (pointSegmentDistanceSq(x, y, segs[k]!, segs[k + 1]!, segs[k + 2]!, segs[k + 3]!) < rad2) return true;
       }
     }
     return false;
   }
 }
 
-function pointSegDist(px: number, py: number, x1: number, y1: number, x2: number, y2: number): number {
-  const dx = x2 - x1;
-  const dy = y2 - y1;
-  const l2 = dx * dx + dy * dy;
-  let t = l2 > 0 ? ((px - x1) * dx + (py - y1) * dy) / l2 : 0;
-  t = t < 0 ? 0 : t > 1 ? 1 : t;
-  return Math.hypot(px - (x1 + t * dx), py - (y1 + t * dy));
-}
-
 function now(): number {
   return typeof performance !== 'undefined' ? performance.now() : Date.now();
-}
-
-/** Returns of `scan` within `range` [m], in the map frame, packed [x0, y0, …]. */
-function scanObstacles(pose: Pose2, scan: Scan, range: number): Float64Array {
-  const c = Math.cos(pose.theta);
-  const s = Math.sin(pose.theta);
-  const out: number[] = [];
-  for (let i = 0; i < scan.ranges.length; i++) {
-    const d = scan.ranges[i]!;
-    if (!Number.isFinite(d) || d > range) continue;
-    const a = scan.angleMin + i * scan.angleIncrement;
-    const lx = d * Math.cos(a);
-    const ly = d * Math.sin(a);
-    out.push(pose.x + c * lx - s * ly, pose.y + s * lx + c * ly);
-  }
-  return Float64Array.from(out);
 }

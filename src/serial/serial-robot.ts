@@ -20,9 +20,10 @@
  * - Unplug, close or a silent device: next() resolves { kind: 'disconnected', reason }.
  */
 import type { Robot, RobotGone, RobotSample } from '../core/contracts.js';
+import { arcStepDistances, clampWheelSpeed, stepLength } from '../core/drive.js';
 import type { RobotParams } from '../core/params.js';
 import type { Pose2 } from '../core/pose.js';
-import type { DriveCommand, Odometry, Scan } from '../core/types.js';
+import { STOP, type DriveCommand, type Odometry, type Scan } from '../core/types.js';
 import { encodeFrame, LinkDecoder } from './link/frame.js';
 import { MAX_COMMAND_AGE_MS, MsgType, SET_LIMITS, type HelloMsg, type LinkMessage } from './link/messages.js';
 import { LinkMonitor, type LinkTelemetry } from './link-monitor.js';
@@ -59,7 +60,7 @@ export interface SerialRobotOptions {
 
 export const DEFAULT_SERIAL_ROBOT: Readonly<Omit<SerialRobotOptions, 'scheduler'>> = Object.freeze({
   lidar: {},
-  // 50 ms: DRIVE at 10 Hz (the minimum) and a HEARTBEAT in between.
+  // 50 ms: DRIVE at 10 Hz (the link protocol's host rate, docs/link-protocol.md) and a HEARTBEAT in between.
   linkPeriodMs: 50,
   // Ten STATUS periods: a healthy device sends something every 20 ms (ODOM).
   silenceMs: 2000,
@@ -130,7 +131,7 @@ export class SerialRobot implements Robot {
   private waiters: ((s: RobotSample | RobotGone) => void)[] = [];
   private gone: RobotGone | null = null;
   private timer: unknown = null;
-  private cmd: DriveCommand = { left: 0, right: 0 };
+  private cmd: DriveCommand = STOP;
   /** When the Pilot last called drive() or stop() [scheduler ms], and whether the host gave up on it. */
   private cmdAt: number;
   private pilotSilent = false;
@@ -207,14 +208,13 @@ export class SerialRobot implements Robot {
   drive(cmd: DriveCommand): void {
     if (this.gone) return;
     const m = this.params.maxWheelSpeed;
-    const clamp = (v: number): number => (Number.isFinite(v) ? Math.max(-m, Math.min(m, v)) : 0);
-    this.cmd = { left: clamp(cmd.left), right: clamp(cmd.right) };
+    this.cmd = { left: clampWheelSpeed(cmd.left, m), right: clampWheelSpeed(cmd.right, m) };
     this.pilotCommanded();
     this.sendDrive();
   }
 
   stop(): void {
-    this.cmd = { left: 0, right: 0 };
+    this.cmd = STOP;
     this.pilotCommanded();
     if (this.gone) return;
     this.send({ type: MsgType.STOP });
@@ -259,7 +259,7 @@ export class SerialRobot implements Robot {
       this.pilotSilent = true;
       if (this.cmd.left !== 0 || this.cmd.right !== 0) {
         this.pilotTimeouts++;
-        this.cmd = { left: 0, right: 0 };
+        this.cmd = STOP;
         this.send({ type: MsgType.STOP });
       }
     }
@@ -337,27 +337,11 @@ export class SerialRobot implements Robot {
     const prev = this.lastSteps;
     this.lastSteps = { left, right };
     if (!prev) return;
-    const p = this.params;
-    const perStep = (2 * Math.PI * p.wheelRadius) / (p.stepsPerRev * p.microsteps);
+    const perStep = stepLength(this.params);
     // int32 wrap-around: the difference of two int32 counters is exact modulo 2^32.
     const dl = ((left - prev.left) | 0) * perStep;
     const dr = ((right - prev.right) | 0) * perStep;
-    const ds = (dl + dr) / 2;
-    const dth = (dr - dl) / p.wheelBase;
-    const th = this.pose.theta;
-    // Exact arc (thesis ch. 4 kinematics, written in REP-103: x forward).
-    let dx: number;
-    let dy: number;
-    if (Math.abs(dth) < 1e-9) {
-      dx = ds * Math.cos(th);
-      dy = ds * Math.sin(th);
-    } else {
-      const rad = ds / dth;
-      dx = rad * (Math.sin(th + dth) - Math.sin(th));
-      dy = -rad * (Math.cos(th + dth) - Math.cos(th));
-    }
-    const t = th + dth;
-    this.pose = { x: this.pose.x + dx, y: this.pose.y + dy, theta: Math.atan2(Math.sin(t), Math.cos(t)) };
+    this.pose = arcStepDistances(this.pose, dl, dr, this.params.wheelBase, { x: 0, y: 0, theta: 0 });
     this.recordOdom(stamp, true);
   }
 

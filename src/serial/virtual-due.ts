@@ -17,8 +17,9 @@
  * There is no TypeScript model of the device's behaviour any more: the shared vectors
  * (tests/vectors/) run against this build and the host build of the same C++.
  */
+import { stepLength } from '../core/drive.js';
 import type { Scan } from '../core/types.js';
-import type { Scene } from '../io/scene/types.js';
+import type { Scene } from '../scene/types.js';
 import { Simulator } from '../sim/simulator.js';
 import type { WatchdogState } from './link/messages.js';
 import { FirmwareBoard, Usb, type BoardCounters } from './firmware/index.js';
@@ -67,8 +68,7 @@ export class VirtualDue {
     this.board = board;
     this.sim = sim;
     this.opts = opts;
-    const r = sim.robot;
-    this.stepLength = (2 * Math.PI * r.wheelRadius) / (r.stepsPerRev * r.microsteps);
+    this.stepLength = stepLength(sim.robot);
     this.lastPos = board.motorPositions;
     // The boot HELLO.
     this.flush();

@@ -19,16 +19,16 @@
  * body is blocked (the wheels slip), so the wheel step counts and the odometry keep
  * advancing: like the real robot, which has no encoders.
  */
-import type { DriveCommand, Scan } from '../core/types.js';
+import { STOP, type DriveCommand, type Scan } from '../core/types.js';
 import type { LidarNoise, LidarParams, OdometryNoise, RobotParams } from '../core/params.js';
 import type { Pose2 } from '../core/pose.js';
 import { between, compose } from '../core/pose.js';
 import { Rng } from '../core/rng.js';
 import { wrapAngle } from '../core/angle.js';
-import type { Scene } from '../io/scene/types.js';
+import type { Scene } from '../scene/types.js';
 import { World } from './world.js';
 import { Lds } from './lidar.js';
-import { arcStepDistances, rampWheel } from './kinematics.js';
+import { arcStepDistances, clampWheelSpeed, rampWheel, stepLength } from '../core/drive.js';
 import { drawSeedMultipliers, OdometryIntegrator, seedPerturb, type SeedMultipliers } from './odometry-noise.js';
 
 export interface SimulatorOptions {
@@ -66,8 +66,8 @@ export class Simulator {
   private ticks = 0;
   private readonly body: Pose2;
   private readonly next: Pose2 = { x: 0, y: 0, theta: 0 };
-  private readonly cmd: DriveCommand = { left: 0, right: 0 };
-  private readonly speed: DriveCommand = { left: 0, right: 0 };
+  private readonly cmd: DriveCommand = { ...STOP };
+  private readonly speed: DriveCommand = { ...STOP };
   private readonly wheelDist = { left: 0, right: 0 };
   private readonly odo: OdometryIntegrator;
   /** Exact integration of the wheel motion in the odom frame (what perfect odometry reads). */
@@ -105,7 +105,7 @@ export class Simulator {
     this.lds = new Lds(this.world, this.lidar, this.lidarNoise, lidarRng);
     this.odo = new OdometryIntegrator(this.robot, this.odometryNoise, odoRng);
     if (this.odometryNoise.model === 'seed') this.seedMul = drawSeedMultipliers(this.odometryNoise.f, this.seedRng);
-    this.stepLength = (2 * Math.PI * this.robot.wheelRadius) / (this.robot.stepsPerRev * this.robot.microsteps);
+    this.stepLength = stepLength(this.robot);
     this.histLen = Math.ceil(hz / this.lidar.rateHz) + 2;
     this.hist = new Float64Array(3 * this.histLen);
     this.record();
@@ -190,10 +190,8 @@ export class Simulator {
 
   /** Sets the wheel speeds [m/s], held until the next command, clamped to ±maxWheelSpeed. */
   setWheels(cmd: DriveCommand): void {
-    const m = this.robot.maxWheelSpeed;
-    const clamp = (v: number): number => (Number.isFinite(v) ? (v > m ? m : v < -m ? -m : v) : 0);
-    this.cmd.left = clamp(cmd.left);
-    this.cmd.right = clamp(cmd.right);
+    this.cmd.left = clampWheelSpeed(cmd.left, this.robot.maxWheelSpeed);
+    this.cmd.right = clampWheelSpeed(cmd.right, this.robot.maxWheelSpeed);
   }
 
   /** Advances one physics tick. */

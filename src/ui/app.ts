@@ -5,7 +5,7 @@
  * scene sources are shell/scene-source.ts, shortcuts shell/keymap.ts.
  */
 import { IDENTITY_POSE, type Pose2 } from '../core/pose.js';
-import type { Scene } from '../io/scene/types.js';
+import type { Scene } from '../scene/types.js';
 import { CanvasView } from './canvas-view.js';
 import { SceneDoc, type DocChange } from './editor/scene-doc.js';
 import { EditorTools, type ToolName } from './editor/tools.js';

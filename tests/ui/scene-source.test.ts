@@ -1,5 +1,6 @@
 import { describe, expect, it } from 'vitest';
-import { getPreset, parseScene } from '../../src/io/scene/index.js';
+import { parseScene } from '../../src/io/scene/index.js';
+import { getPreset } from '../../src/scene/presets.js';
 import { encodeRun } from '../../src/ui/share/url-codec.js';
 import { autosaveText, fitBox, initialScene, presetChoices, readSceneFile, readSettings, replayScene, sceneFile, shareHash } from '../../src/ui/shell/scene-source.js';
 

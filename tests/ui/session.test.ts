@@ -1,6 +1,6 @@
 import { afterEach, beforeEach, describe, expect, it, vi } from 'vitest';
-import { getPreset } from '../../src/io/scene/index.js';
-import type { Scene } from '../../src/io/scene/types.js';
+import { getPreset } from '../../src/scene/presets.js';
+import type { Scene } from '../../src/scene/types.js';
 import type { FrameMsg, ToWorker } from '../../src/ui/run/protocol.js';
 import { RunState } from '../../src/ui/run/run-state.js';
 import { replayScansPerTick, Session, type SessionHost } from '../../src/ui/shell/session.js';

@@ -1,4 +1,5 @@
 import { existsSync, statSync, writeFileSync } from 'node:fs';
+import type { SlamEngine } from '../../core/contracts.js';
 import type { Pose2 } from '../../core/pose.js';
 import { compose, inverse } from '../../core/pose.js';
 import type { Scan } from '../../core/types.js';
@@ -50,7 +51,20 @@ interface PendingStep {
   truth?: Pose2;
 }
 
-export async function run(args: string[]): Promise<number> {
+interface SlamArgs {
+  log: string;
+  engine: SlamName;
+  format: (typeof FORMATS)[number];
+  maxRange: number;
+  params: Record<string, unknown>;
+  quiet: boolean;
+  out?: string;
+  map?: string;
+  mcap?: string;
+}
+
+/** The options, checked: null for --help. */
+function parseSlamArgs(args: string[]): SlamArgs | null {
   const { values } = parseOptions(args, {
     log: { type: 'string' },
     engine: { type: 'string', default: 'seed' },
@@ -62,13 +76,10 @@ export async function run(args: string[]): Promise<number> {
     params: { type: 'string' },
     ...QUIET_OPTION,
   });
-  if (values.help) {
-    process.stdout.write(HELP + '\n');
-    return 0;
-  }
+  if (values.help) return null;
   if (!values.log) throw new CliError('--log <file> is required');
   if (!existsSync(values.log)) throw new CliError(`${values.log}: no such file`);
-  const engineName = choiceOption(values.engine, 'engine', SLAM_NAMES, 'seed') as SlamName;
+  const engine = choiceOption(values.engine, 'engine', SLAM_NAMES, 'seed') as SlamName;
   const format = choiceOption(values.format, 'format', FORMATS, 'tsv');
   const maxRange = numberOption(values['max-range'], 'max-range', DEFAULT_CARMEN_SCAN.maxRange, { above: 0 });
   let params: Record<string, unknown> = {};
@@ -82,22 +93,27 @@ export async function run(args: string[]): Promise<number> {
     }
   }
   if (values.map !== undefined && !/\.ya?ml$/i.test(values.map)) throw new CliError(`--map: expected a .yaml file name, got '${values.map}'`);
-  const quiet = values.quiet ?? false;
+  return {
+    log: values.log,
+    engine,
+    format,
+    maxRange,
+    params,
+    quiet: values.quiet ?? false,
+    ...(values.out !== undefined ? { out: values.out } : {}),
+    ...(values.map !== undefined ? { map: values.map } : {}),
+    ...(values.mcap !== undefined ? { mcap: values.mcap } : {}),
+  };
+}
 
-  let slam;
-  try {
-    slam = createSlam(engineName, params);
-  } catch (e) {
-    throw new CliError(`--engine ${engineName}: ${(e as Error).message}`);
-  }
-  const mcap: McapOutput | null = values.mcap ? await openMcapOutput(values.mcap, { metadata: { source: values.log, engine: engineName } }) : null;
+/** Every laser record of the log through the engine (and into the MCAP, with its true pose when the log has one). */
+async function slamOverLog(a: SlamArgs, slam: SlamEngine, mcap: McapOutput | null): Promise<{ stamps: number[]; poses: Pose2[]; corrected: number }> {
   const stamps: number[] = [];
   const poses: Pose2[] = [];
   let corrected = 0;
-  const t0 = performance.now();
-  const progress = new Progress({ label: `slam ${engineName}`, unit: 'bytes', total: statSync(values.log).size, quiet });
+  const progress = new Progress({ label: `slam ${a.engine}`, unit: 'bytes', total: statSync(a.log).size, quiet: a.quiet });
   let bytes = 0;
-  const counted = () => countBytes(openCarmenFile(values.log!), (n) => (bytes += n));
+  const counted = () => countBytes(openCarmenFile(a.log), (n) => (bytes += n));
   // MCAP truth: TRUEPOS follows its scan, so a step waits for the next record.
   let pending: PendingStep | null = null;
   let truthAnchor: Pose2 | null = null;
@@ -117,12 +133,12 @@ export async function run(args: string[]): Promise<number> {
       }
       if (record.type !== 'FLASER' && record.type !== 'ROBOTLASER1') continue;
       flush();
-      const { scan, odometry } = laserRecordToScan(record, { maxRange });
+      const { scan, odometry } = laserRecordToScan(record, { maxRange: a.maxRange });
       let u;
       try {
         u = slam.update(scan, odometry);
       } catch (e) {
-        throw new CliError(`${values.log}: line ${line}: ${engineName} SLAM failed on this scan: ${(e as Error).message}`);
+        throw new CliError(`${a.log}: line ${line}: ${a.engine} SLAM failed on this scan: ${(e as Error).message}`);
       }
       stamps.push(scan.stamp);
       poses.push({ ...u.pose });
@@ -132,33 +148,52 @@ export async function run(args: string[]): Promise<number> {
     }
     flush();
   } catch (e) {
-    if (e instanceof CarmenParseError) throw new CliError(`${values.log}: ${e.message}`);
+    if (e instanceof CarmenParseError) throw new CliError(`${a.log}: ${e.message}`);
     throw e;
   }
   progress.finish();
+  return { stamps, poses, corrected };
+}
+
+export async function run(args: string[]): Promise<number> {
+  const a = parseSlamArgs(args);
+  if (!a) {
+    process.stdout.write(HELP + '\n');
+    return 0;
+  }
+  const { engine: engineName, quiet } = a;
+  let slam;
+  try {
+    slam = createSlam(engineName, a.params);
+  } catch (e) {
+    throw new CliError(`--engine ${engineName}: ${(e as Error).message}`);
+  }
+  const mcap: McapOutput | null = a.mcap ? await openMcapOutput(a.mcap, { metadata: { source: a.log, engine: engineName } }) : null;
+  const t0 = performance.now();
+  const { stamps, poses, corrected } = await slamOverLog(a, slam, mcap);
   const traj = slam.trajectory();
   const final = traj.length === poses.length ? traj : poses;
   const text =
-    format === 'tum'
+    a.format === 'tum'
       ? formatTum(
           final.map((p, i) => ({ stamp: stamps[i]!, pose: p })),
-          [`rumbo slam --engine ${engineName} over ${values.log}`],
+          [`rumbo slam --engine ${engineName} over ${a.log}`],
         )
       : [POSES_TSV_HEADER, ...final.map((p, i) => formatPoseLine(i, stamps[i]!, p))].join('\n') + '\n';
-  if (values.out) writeFileSync(values.out, text);
+  if (a.out) writeFileSync(a.out, text);
   else process.stdout.write(text);
-  if (values.map) {
-    const pgm = writeMapServerFiles(values.map, slam.map.grid());
-    if (!quiet) process.stderr.write(`slam ${engineName}: map → ${values.map}, ${pgm}\n`);
+  if (a.map) {
+    const pgm = writeMapServerFiles(a.map, slam.map.grid());
+    if (!quiet) process.stderr.write(`slam ${engineName}: map → ${a.map}, ${pgm}\n`);
   }
   if (mcap) {
     const counts = await mcap.close(slam.map);
-    if (!quiet) process.stderr.write(`slam ${engineName}: MCAP → ${values.mcap} (${counts.scan} scans, ${counts.map} maps${counts.truth ? `, ${counts.truth} true poses` : ''})\n`);
+    if (!quiet) process.stderr.write(`slam ${engineName}: MCAP → ${a.mcap} (${counts.scan} scans, ${counts.map} maps${counts.truth ? `, ${counts.truth} true poses` : ''})\n`);
   }
   const ms = performance.now() - t0;
   if (!quiet) {
     process.stderr.write(
-      `slam ${engineName}: ${poses.length} scans in ${(ms / 1000).toFixed(1)} s (${(ms / Math.max(1, poses.length)).toFixed(2)} ms/scan), corrected ${corrected}/${poses.length}${values.out ? ` → ${values.out}` : ''}\n`,
+      `slam ${engineName}: ${poses.length} scans in ${(ms / 1000).toFixed(1)} s (${(ms / Math.max(1, poses.length)).toFixed(2)} ms/scan), corrected ${corrected}/${poses.length}${a.out ? ` → ${a.out}` : ''}\n`,
     );
   }
   return 0;

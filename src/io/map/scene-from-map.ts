@@ -18,10 +18,10 @@
 import type { Point2, Pose2 } from '../../core/pose.js';
 import { DEFAULT_ROBOT } from '../../core/params.js';
 import type { OccupancyGrid } from '../../core/types.js';
-import { distanceTransform } from '../../planner/distance-transform.js';
+import { distanceTransform } from '../../core/distance-transform.js';
 import { parseScene } from '../scene/parse.js';
-import type { Scene } from '../scene/types.js';
-import { formatSceneError } from '../scene/types.js';
+import type { Scene } from '../../scene/types.js';
+import { formatSceneError } from '../scene/errors.js';
 import { MapFormatError, type MapServerMeta } from './map-server.js';
 import { traceOutline } from './outline.js';
 
@@ -62,14 +62,9 @@ export interface MapScene {
   counts: { occupied: number; free: number; unknown: number };
 }
 
-/**
- * Builds the scene; throws MapFormatError naming what is wrong (no free space, a start on
- * an occupied cell, …). `where` prefixes messages (the file name).
- */
-export function sceneFromMap(grid: OccupancyGrid, o: MapSceneOptions = {}, where = 'map'): MapScene {
-  const { width, height, resolution: res } = grid;
-  const n = width * height;
-  const classify = classifier(o.meta ?? { mode: 'trinary', occupiedThresh: 0.65, freeThresh: 0.196 });
+/** Every cell as occupied / free / unknown: the occupied and the not-free masks, and the counts. */
+function classifyCells(grid: OccupancyGrid, classify: ReturnType<typeof classifier>): { occupied: Uint8Array; notFree: Uint8Array; counts: MapScene['counts'] } {
+  const n = grid.width * grid.height;
   const occupied = new Uint8Array(n);
   const notFree = new Uint8Array(n);
   const counts = { occupied: 0, free: 0, unknown: 0 };
@@ -79,6 +74,17 @@ export function sceneFromMap(grid: OccupancyGrid, o: MapSceneOptions = {}, where
     if (k === 'occupied') occupied[i] = 1;
     if (k !== 'free') notFree[i] = 1;
   }
+  return { occupied, notFree, counts };
+}
+
+/**
+ * Builds the scene; throws MapFormatError naming what is wrong (no free space, a start on
+ * an occupied cell, …). `where` prefixes messages (the file name).
+ */
+export function sceneFromMap(grid: OccupancyGrid, o: MapSceneOptions = {}, where = 'map'): MapScene {
+  const { width, height, resolution: res } = grid;
+  const classify = classifier(o.meta ?? { mode: 'trinary', occupiedThresh: 0.65, freeThresh: 0.196 });
+  const { occupied, notFree, counts } = classifyCells(grid, classify);
   if (counts.free === 0) throw new MapFormatError(`${where}: no free cell: nothing to drive in`);
 
   const yaw = o.yaw ?? 0;

@@ -1,4 +1,4 @@
-import type { Scene } from '../../io/scene/types.js';
+import type { Scene } from '../../scene/types.js';
 import type { RunSettings } from '../run/protocol.js';
 import { byId, setText } from './dom.js';
 

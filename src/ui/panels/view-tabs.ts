@@ -1,5 +1,5 @@
 import type { Pose2 } from '../../core/pose.js';
-import type { Scene } from '../../io/scene/types.js';
+import type { Scene } from '../../scene/types.js';
 import type { RunState } from '../run/run-state.js';
 import type { View3D } from '../view3d/view3d.js';
 import { byId } from './dom.js';

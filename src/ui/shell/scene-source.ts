@@ -5,8 +5,9 @@
  */
 import { IDENTITY_POSE } from '../../core/pose.js';
 import type { OccupancyGrid } from '../../core/types.js';
-import { getPreset, parseScene, PRESET_NAMES, serializeScene } from '../../io/scene/index.js';
-import { formatSceneError, type Scene } from '../../io/scene/types.js';
+import { formatSceneError, parseScene, serializeScene } from '../../io/scene/index.js';
+import { getPreset, PRESET_NAMES } from '../../scene/presets.js';
+import type { Scene } from '../../scene/types.js';
 import { DEFAULT_RUN_SETTINGS, type RunSettings } from '../run/protocol.js';
 import { decodeRun, encodeRun } from '../share/url-codec.js';
 

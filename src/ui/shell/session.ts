@@ -6,7 +6,7 @@
  */
 import type { DriveCommand } from '../../core/types.js';
 import type { RobotParams } from '../../core/params.js';
-import type { Scene } from '../../io/scene/types.js';
+import type { Scene } from '../../scene/types.js';
 import { DEFAULT_SPEED, type FromWorker, type RunSettings, type ToWorker } from '../run/protocol.js';
 import type { RunState } from '../run/run-state.js';
 

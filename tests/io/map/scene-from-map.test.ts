@@ -2,7 +2,7 @@ import { describe, expect, it } from 'vitest';
 import { mkdtempSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { getPreset } from '../../../src/io/scene/presets.js';
+import { getPreset } from '../../../src/scene/presets.js';
 import { rasterizeWalls } from '../../../src/planner/rasterize.js';
 import { mapServerToGrid, mapYaml, occupancyToPgm, parseMapYaml, parsePgm } from '../../../src/io/map/map-server.js';
 import { sceneFromMap, traceOutline } from '../../../src/io/map/scene-from-map.js';

@@ -4,7 +4,7 @@ import { RunMcapWriter, stepOfFrame } from '../../../src/io/mcap/run-writer.js';
 import { runMission } from '../../../src/pilot/mission.js';
 import type { PilotFrame } from '../../../src/pilot/frame.js';
 import type { OccupancyGrid } from '../../../src/core/types.js';
-import { getPreset } from '../../../src/io/scene/presets.js';
+import { getPreset } from '../../../src/scene/presets.js';
 import { compose } from '../../../src/core/pose.js';
 import { readMcap } from './mcap-reader.js';
 

@@ -2,7 +2,7 @@
  * Exact Euclidean distance transform (Felzenszwalb & Huttenlocher 2012, "Distance
  * Transforms of Sampled Functions"): for every cell, the distance [cells] to the nearest
  * seed cell, by two passes of the 1-D lower-envelope-of-parabolas algorithm. O(width·height).
- * The planner's inflation reads it (inflation.ts).
+ * The planner's inflation (src/planner/inflation.ts) and the map importer (src/io/map) read it.
  */
 
 const INF = 1e20;

@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import fc from 'fast-check';
-import { distanceTransform } from '../../src/planner/distance-transform.js';
+import { distanceTransform } from '../../src/core/distance-transform.js';
 
 describe('distanceTransform', () => {
   it('matches brute force on random seed sets', () => {
