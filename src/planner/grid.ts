@@ -1,21 +1,28 @@
 /**
  * GridPlanner: plans on the SLAM occupancy grid and follows the plan (the thesis's future
- * work, ch. 7: use the map to find the doors). A* over the grid inflated by the robot
- * radius plus a margin, unknown cells passable at a premium so it explores; a shortcut
- * pass makes the path any-angle; pure pursuit follows it within the wheel limits.
- * Replans when the map changes (map.version, at most once per replanPeriod), when the
- * scan shows something on the path, or when the robot strays from it. When no path is
- * left through free or unknown space, it says `unreachable` with the reason (confirmed
- * over unreachableConfirm seconds of map updates, and with a tighter inflation, so
- * a noisy cell in a doorway does not end the mission).
+ * work, ch. 7: use the map to find the doors). The planning grid is the SLAM map at its own
+ * 5 cm cell with the latest scans on top (src/planner/evidence.ts: cells their beams crossed
+ * are free, their returns are exact obstacle points), so a gap keeps its measured width.
+ * A* over it, inflated by the robot radius plus a margin (a tighter margin when nothing else
+ * fits), unknown cells passable at a premium so it explores; shortcutting makes the path
+ * any-angle; pure pursuit follows it within the wheel limits, slowly where it is narrow.
+ *
+ * Replans when the map changes (map.version, at most once per replanPeriod, stretched by the
+ * map's size — never by the wall clock, so a scene and a seed replay exactly on any machine),
+ * when the scan shows something on the path, or when the robot strays from it. When no path
+ * fits, it looks at every narrow place that might be a passage the map drew too narrow
+ * (grid-tiers.ts, passages.ts) before it says `unreachable`.
  */
 import type { Planner, PlannerInput, PlannerOutput } from '../core/contracts.js';
 import { twistToWheels } from '../core/drive.js';
 import { DEFAULT_ROBOT, type RobotParams } from '../core/params.js';
-import { transformPointsInPlace, type Point2, type Pose2 } from '../core/pose.js';
-import { pointSegmentDistanceSq } from '../core/segment.js';
-import { scanToPoints, type Scan } from '../core/types.js';
-import { planPath, type PlanQuery } from './plan-path.js';
+import type { Point2 } from '../core/pose.js';
+import { DEFAULT_EVIDENCE, RecentScans, type EvidenceOptions } from './evidence.js';
+import { GoalWait } from './goal-wait.js';
+import { pathBlocked } from './path-blocked.js';
+import { searchTiers, segmentClearances, type Tier, type TierQueries, type TierResult } from './grid-tiers.js';
+import { SettledPassages, type Pinch } from './passages.js';
+import { prepareGrid, type PlanQuery, type PreparedGrid } from './plan-path.js';
 import { DEFAULT_PLANNING_GRID, type PlanningGridOptions } from './planning-grid.js';
 import { DEFAULT_PURE_PURSUIT, purePursuit, type PurePursuitOptions } from './pure-pursuit.js';
 
@@ -23,29 +30,48 @@ export interface GridPlannerOptions {
   robot: RobotParams;
   /** Added to the body radius for the blocked zone [m]. */
   margin: number;
+  /** The smaller margin tried when nothing fits with `margin` [m]: the narrowest passage driven is 2·(body radius + this). */
+  tightMargin: number;
   /** Width of the proximity-cost band beyond the blocked zone [m]. */
   costBand: number;
   proximityWeight: number;
   /** Extra cost factor of unknown cells. */
   unknownPenalty: number;
   grid: PlanningGridOptions;
+  /** The latest scans laid over the map (scans: 0 = the map alone). */
+  evidence: EvidenceOptions;
   follower: PurePursuitOptions;
+  /** Where the path's clearance is below this [m], drive slowly, with a short lookahead, turning to the path before moving. */
+  narrowClearance: number;
+  narrowSpeed: number;
+  narrowLookahead: number;
   /** Distance to the goal that counts as reached [m]. */
   goalTolerance: number;
   /** Minimum time between replans triggered by map changes [s]. */
   replanPeriod: number;
   /**
-   * When fetching the map (map.grid()) is slow, replan on map changes less often, so that
-   * fetching costs at most this many wall milliseconds per simulated second, up to
-   * maxReplanPeriod. A blocked path is still noticed at once, from the scan.
+   * On a large map, replan on map changes less often: at most this many map cells fetched
+   * (map.grid()) and planned over per simulated second, up to maxReplanPeriod. Counted in
+   * cells, not milliseconds: the same scene replays the same on any machine.
    */
-  gridBudgetMsPerS: number;
+  gridBudgetCellsPerS: number;
   maxReplanPeriod: number;
   /** Replan when the robot is farther than this from its path [m]. */
   maxCrossTrack: number;
   /** Scan points within the blocked radius of the next this-many metres of path trigger a replan. */
   blockedLookahead: number;
-  /** How long "no path" must persist, through map updates, before reporting unreachable [s]. */
+  /** A narrow place at least 2× this wide on the map [m] may hide a passage the map drew too narrow: look at it before giving up. */
+  lookClearance: number;
+  /** Extra cost per cell of such a place in the look search (paths cross as few as they can). */
+  lookPenalty: number;
+  /** Stop this far [m] (along the path) before the narrow place to look at it. */
+  lookBackoff: number;
+  /** A narrow place is looked at once the robot has been within lookDistance [m] of it for lookScans scans. */
+  lookDistance: number;
+  lookScans: number;
+  /** A narrow place found too narrow closes this much around it [m] (no search may squeeze past it a cell aside). */
+  settleRadius: number;
+  /** How long "no path, every narrow place looked at" must last, through map updates, before reporting unreachable [s]. */
   unreachableConfirm: number;
   /**
    * How long the goal may look blocked on the map (an obstacle on or next to it) before
@@ -56,18 +82,14 @@ export interface GridPlannerOptions {
   goalApproachRadius: number;
   /** Turn rate while looking around with no path [rad/s]. */
   searchTurnRate: number;
-  /**
-   * Returns of the latest scan within this range are obstacles for planning on top of the
-   * map [m] (a costmap's obstacle layer): a thing the map missed — a column too small for a
-   * line map — still gets planned round once the robot sees it.
-   */
-  scanObstacleRange: number;
 }
 
 export const DEFAULT_GRID_PLANNER: Readonly<GridPlannerOptions> = Object.freeze({
   robot: DEFAULT_ROBOT,
-  // 5 cm covers the SLAM pose error (≲ 3 cm) and the half-cell rasterisation slop.
+  // 5 cm covers the SLAM pose error (≲ 3 cm) and a wall drawn a cell too thick.
   margin: 0.05,
+  // The safety layer's 3 cm plus half a centimetre: a passage it would refuse is never planned (0.37 m for the 0.30 m robot).
+  tightMargin: 0.035,
   // Paths keep 0.25 m more off walls where there is room: clear of pure pursuit's corner cutting.
   costBand: 0.25,
   // A cell at the edge of the blocked zone costs 2.5× a free one: paths bend away from walls, not round the block.
@@ -75,19 +97,34 @@ export const DEFAULT_GRID_PLANNER: Readonly<GridPlannerOptions> = Object.freeze(
   // Unknown space costs 30 % more: explore when it saves distance, not otherwise.
   unknownPenalty: 0.3,
   grid: DEFAULT_PLANNING_GRID,
+  evidence: DEFAULT_EVIDENCE,
   follower: DEFAULT_PURE_PURSUIT,
-  // One planning cell (10 cm): plans do not end any closer than that.
+  // A passage under 0.5 m: 2.5 cm of steering error per side is a third of what it leaves.
+  narrowClearance: 0.25,
+  // A third of cruise: the safety layer stops it within 1.5 cm; turning to the path first keeps the body square to the gap.
+  narrowSpeed: 0.1,
+  narrowLookahead: 0.2,
+  // One planning cell (5 cm) and a half: plans do not end any closer than the goal's cell.
   goalTolerance: 0.1,
   // One replan per second: the map changes every scan, the route rarely does.
   replanPeriod: 1,
-  // A grid render of a few ms costs nothing; a 100 ms one (a long mission's map) every 4 s.
-  gridBudgetMsPerS: 25,
+  // The office map at 5 cm is 80 000 cells: once a second; a 50 × 50 m floor (1 M cells) every 4 s.
+  gridBudgetCellsPerS: 250_000,
   maxReplanPeriod: 4,
   // Pure pursuit's lookahead (0.35 m): farther off than that, following no longer brings it back.
   maxCrossTrack: 0.35,
   // Four seconds at top speed (20 scans): room for a replan to take effect before the robot gets there.
   blockedLookahead: 1.2,
-  // Three seconds of map updates (15 scans at 5 Hz) while turning on the spot to look.
+  // A doorway the map shows 0.2 m wide may be a 0.45 m one whose jambs it drew 12 cm too long.
+  lookClearance: 0.1,
+  // Four extra cell lengths per cell: a look path crosses one narrow place, not a wall's whole length.
+  lookPenalty: 4,
+  lookBackoff: 0.5,
+  // From 0.8 m the LDS's beams are 1.4 cm apart and its range noise under 1 cm: the gap's width to within a few cm.
+  lookDistance: 0.8,
+  lookScans: 5,
+  settleRadius: 0.35,
+  // Three seconds of map updates (15 scans at 5 Hz) after every narrow place has been looked at.
   unreachableConfirm: 3,
   // Shorter than the Pilot's 10 s stuck window, so waiting at a blocked goal ends with this reason.
   goalBlockedConfirm: 8,
@@ -95,56 +132,62 @@ export const DEFAULT_GRID_PLANNER: Readonly<GridPlannerOptions> = Object.freeze(
   goalApproachRadius: 0.6,
   // 0.08 m/s at the wheels: a revolution in 8 s, slow enough for the LDS to see where it turns.
   searchTurnRate: 0.8,
-  // Near enough that a few centimetres of heading error misplace a return by less than a cell.
-  scanObstacleRange: 3,
 });
 
 /** After a failed plan, plan again at most this often [s] (a pass costs a grid fetch and an A*; the map needs a few scans to change). */
 const RETRY_PERIOD = 0.6;
 /** A blocked path or a stray from it replans at most this often [s] (two scans): one noisy scan must not thrash the plan. */
 const MIN_REPLAN_GAP = 0.4;
-/** The tight retry keeps this share of the margin: a doorway narrowed by map noise, still clear of the half-cell slop. */
-const TIGHT_MARGIN_SHARE = 0.2;
 /** Paths aim to keep the blocked radius plus this share of the cost band from walls where there is room. */
 const PREFERRED_BAND_SHARE = 0.6;
-/** A scan return within the body radius plus this share of the margin of the path ahead blocks it. */
-const BLOCKING_MARGIN_SHARE = 0.5;
-/** The robot counts as next to a blocked goal within goalApproachRadius plus this [m] (pure pursuit stops short). */
-const NEAR_GOAL_SLACK = 0.2;
+/** The narrow-passage follower turns on the spot when its lookahead point is more than this off the heading [rad]. */
+const NARROW_ROTATE = Math.PI / 8;
+/** Narrow places settled in one plan at most (each settle repeats the look search). */
+const MAX_SETTLES_PER_PLAN = 8;
 
 export class GridPlanner implements Planner {
   readonly name = 'grid';
   readonly options: GridPlannerOptions;
   private path: Point2[] | null = null;
+  /** Smallest clearance along each segment of the path [m]. */
+  private pathClear: number[] = [];
+  private tier: Tier = 'comfortable';
+  private pinch: Pinch | null = null;
   private segment = 0;
   private planVersion = -1;
   private planTime = -Infinity;
+  private mapCells = 0;
   private noPathSince: number | null = null;
   private noPathReason = '';
+  /** How long "no path" must last before it is final [s]. */
   private noPathConfirm: number;
-  /** The current path ends near, not at, a goal the map shows blocked. */
-  private approaching = false;
-  private lastGoalReason = '';
-  private lastGridMs = 0;
-  private goalBlockedSince: number | null = null;
+  /** Scans in a row the robot has spent within lookDistance of the narrow place it went to look at. */
+  private lookedScans = 0;
+  private readonly recent: RecentScans;
+  private readonly settled = new SettledPassages();
+  private readonly goalWait: GoalWait;
   private replans = 0;
   private lastNote = '';
-  /** Work counters for benchmarks: time in map.grid() and in planning [ms], and plans made. */
-  readonly stats = { plans: 0, gridMs: 0, planMs: 0, cells: 0 };
+  /** Work counters for benchmarks: time in map.grid() and in planning [ms] (measured, never acted on), plans made, cells. */
+  readonly stats = { plans: 0, gridMs: 0, planMs: 0, cells: 0, settled: 0 };
 
   constructor(options: Partial<GridPlannerOptions> = {}) {
     this.options = { ...DEFAULT_GRID_PLANNER, ...options };
+    this.recent = new RecentScans(this.options.evidence.scans);
     this.noPathConfirm = this.options.unreachableConfirm;
+    this.goalWait = new GoalWait(this.options.goalBlockedConfirm, this.options.goalApproachRadius);
   }
 
+  /** Forgets the plan (a stuck reset or a new goal); what it learnt about narrow places stays. */
   reset(): void {
     this.path = null;
+    this.pinch = null;
     this.segment = 0;
     this.planVersion = -1;
     this.planTime = -Infinity;
     this.noPathSince = null;
-    this.approaching = false;
-    this.goalBlockedSince = null;
+    this.lookedScans = 0;
+    this.goalWait.reset();
   }
 
   /** The current plan in the map frame (for views), or null. */
@@ -152,158 +195,168 @@ export class GridPlanner implements Planner {
     return this.path;
   }
 
-  query(tight = false): PlanQuery {
+  /** The planner's searches for this robot: comfortable, tight, look. */
+  queries(): TierQueries {
     const o = this.options;
-    const blocked = o.robot.bodyRadius + (tight ? o.margin * TIGHT_MARGIN_SHARE : o.margin);
-    return {
-      inflation: {
-        blockedRadius: blocked,
-        costRadius: blocked + o.costBand,
-        proximityWeight: o.proximityWeight,
-        unknownPenalty: o.unknownPenalty,
-      },
-      grid: o.grid,
-      preferredClearance: blocked + o.costBand * PREFERRED_BAND_SHARE,
-      goalSlack: o.goalTolerance + o.grid.resolution,
+    const q = (margin: number): PlanQuery => {
+      const blocked = o.robot.bodyRadius + margin;
+      return {
+        inflation: { blockedRadius: blocked, costRadius: blocked + o.costBand, proximityWeight: o.proximityWeight, unknownPenalty: o.unknownPenalty },
+        grid: o.grid,
+        preferredClearance: blocked + o.costBand * PREFERRED_BAND_SHARE,
+        goalSlack: o.goalTolerance + o.grid.resolution,
+      };
     };
+    return { comfortable: q(o.margin), tight: q(o.tightMargin), look: { radius: o.lookClearance, penalty: o.lookPenalty } };
   }
 
   step(input: PlannerInput): PlannerOutput {
     const o = this.options;
     const { pose, goal, time } = input;
+    this.recent.push(pose, input.scan);
     const dGoal = Math.hypot(goal.x - pose.x, goal.y - pose.y);
     if (dGoal <= o.goalTolerance) return { kind: 'done' };
+    if (this.pinch && Math.hypot(this.pinch.at.x - pose.x, this.pinch.at.y - pose.y) <= o.lookDistance) this.lookedScans++;
+    else this.lookedScans = 0;
 
-    let why = '';
-    if (!this.path) why = this.replans === 0 ? 'first plan' : time - this.planTime >= RETRY_PERIOD ? 'retry' : '';
-    else if (this.planVersion !== input.map.version && time - this.planTime >= this.replanPeriod()) why = 'map changed';
-    else if (time - this.planTime >= MIN_REPLAN_GAP && this.pathBlocked(pose, input.scan)) why = 'path blocked';
-    if (!why && this.path) {
-      const pp = purePursuit(pose, this.path, this.segment, o.robot, o.follower);
-      if (pp.crossTrack > o.maxCrossTrack && time - this.planTime >= MIN_REPLAN_GAP) why = 'off the path';
-    }
+    const why = this.replanReason(input);
     if (why) this.plan(input, why);
 
-    if (this.path && this.approaching) {
+    if (this.path && this.goalWait.approaching) {
       const end = this.path[this.path.length - 1]!;
+      // As near as the map lets it: wait here, looking, for the map to clear or confirm.
       if (Math.hypot(end.x - pose.x, end.y - pose.y) <= o.goalTolerance) {
-        // As near as the map lets it: wait here, looking, for the map to clear or confirm.
         this.path = null;
-        this.noPathReason = this.lastGoalReason;
+        this.noPathReason = this.goalWait.reason;
         this.noPathConfirm = o.goalBlockedConfirm;
       }
     }
-    if (!this.path) {
-      this.noPathSince ??= time;
-      if (time - this.noPathSince >= this.noPathConfirm) {
-        const since = this.noPathConfirm === o.unreachableConfirm ? this.noPathSince : (this.goalBlockedSince ?? this.noPathSince);
-        return { kind: 'unreachable', why: `${this.noPathReason} for ${(time - since).toFixed(1)} s of map updates` };
-      }
-      // Look around: turning on the spot is always safe for a round robot and fills the map.
-      return { kind: 'drive', cmd: twistToWheels(0, o.searchTurnRate, o.robot), note: `no path yet (${this.noPathReason}); looking around` };
-    }
+    if (!this.path) return this.noPath(time);
     this.noPathSince = null;
-    const pp = purePursuit(pose, this.path, this.segment, o.robot, o.follower);
-    this.segment = pp.segment;
-    return { kind: 'drive', cmd: twistToWheels(pp.v, pp.w, o.robot), path: this.path, note: this.lastNote };
+    return this.follow(input);
   }
 
-  /** Replan period on map changes [s], stretched when map.grid() is slow. */
+  /** Why to plan now, or '' to keep the plan. */
+  private replanReason(input: PlannerInput): string {
+    const { pose, time } = input;
+    const o = this.options;
+    const since = time - this.planTime;
+    if (!this.path) return this.replans === 0 ? 'first plan' : since >= RETRY_PERIOD ? 'retry' : '';
+    if (this.pinch && this.lookedScans >= o.lookScans && since >= MIN_REPLAN_GAP) return 'looked at the narrow place';
+    if (this.planVersion !== input.map.version && since >= this.replanPeriod()) return 'map changed';
+    if (since < MIN_REPLAN_GAP) return '';
+    const rad = o.robot.bodyRadius + Math.min(o.tightMargin, o.margin) * 0.5;
+    if (pathBlocked(pose, input.scan, this.path, this.segment, rad, o.blockedLookahead)) return 'path blocked';
+    const pp = purePursuit(pose, this.path, this.segment, o.robot, o.follower);
+    if (pp.crossTrack > o.maxCrossTrack) return 'off the path';
+    return '';
+  }
+
+  /** Replan period on map changes [s]: longer on big maps, counted in cells. */
   private replanPeriod(): number {
     const o = this.options;
-    return Math.min(o.maxReplanPeriod, Math.max(o.replanPeriod, this.lastGridMs / o.gridBudgetMsPerS));
+    return Math.min(o.maxReplanPeriod, Math.max(o.replanPeriod, this.mapCells / o.gridBudgetCellsPerS));
+  }
+
+  /** No path: turn on the spot (always safe for a round robot, and it fills the map) until the wait is over. */
+  private noPath(time: number): PlannerOutput {
+    const o = this.options;
+    this.noPathSince ??= time;
+    if (time - this.noPathSince >= this.noPathConfirm) {
+      const since = this.noPathConfirm === o.unreachableConfirm ? this.noPathSince : (this.goalWait.since ?? this.noPathSince);
+      return { kind: 'unreachable', why: `${this.noPathReason} for ${(time - since).toFixed(1)} s of map updates` };
+    }
+    return { kind: 'drive', cmd: twistToWheels(0, o.searchTurnRate, o.robot), note: `no path yet (${this.noPathReason}); looking around` };
+  }
+
+  private follow(input: PlannerInput): PlannerOutput {
+    const o = this.options;
+    const path = this.path!;
+    let f = o.follower;
+    const pp0 = purePursuit(input.pose, path, this.segment, o.robot, f);
+    if (this.narrowAhead(pp0.segment) < o.narrowClearance) {
+      f = { ...f, maxLinear: Math.min(f.maxLinear, o.narrowSpeed), lookahead: o.narrowLookahead, rotateInPlace: NARROW_ROTATE };
+    }
+    const pp = f === o.follower ? pp0 : purePursuit(input.pose, path, this.segment, o.robot, f);
+    this.segment = pp.segment;
+    return { kind: 'drive', cmd: twistToWheels(pp.v, pp.w, o.robot), path, note: this.lastNote };
+  }
+
+  /** Smallest clearance of the path from segment `from` over the next few segments (about a metre) [m]. */
+  private narrowAhead(from: number): number {
+    const path = this.path!;
+    let m = Infinity;
+    let left = 1;
+    for (let k = from; k < this.pathClear.length && left > 0; k++) {
+      m = Math.min(m, this.pathClear[k]!);
+      left -= Math.hypot(path[k + 1]!.x - path[k]!.x, path[k + 1]!.y - path[k]!.y);
+    }
+    return m;
   }
 
   private plan(input: PlannerInput, why: string): void {
+    const o = this.options;
     const t0 = now();
     const grid = input.map.grid();
     const t1 = now();
     this.stats.gridMs += t1 - t0;
-    this.lastGridMs = t1 - t0;
     this.stats.plans++;
-    this.stats.cells += grid.width * grid.height;
+    this.mapCells = grid.width * grid.height;
     this.planVersion = input.map.version;
     this.planTime = input.time;
     this.replans++;
-    const seen = transformPointsInPlace(input.pose, scanToPoints(input.scan, this.options.scanObstacleRange));
-    let r = planPath(grid, input.pose, input.goal, this.query(false), seen);
-    let tight = false;
-    if (!r.ok) {
-      // A doorway narrowed by map noise: try once more with almost no margin.
-      const r2 = planPath(grid, input.pose, input.goal, this.query(true), seen);
-      if (r2.ok) {
-        r = r2;
-        tight = true;
-      }
+    const q = this.queries();
+    const prep = prepareGrid(grid, input.pose, input.goal, o.grid, this.recent.scans, o.evidence);
+    this.stats.cells += prep.grid.width * prep.grid.height;
+    let r = searchTiers(prep, input.pose, input.goal, q, this.settled, o.lookBackoff);
+    // Looked at closely and still too narrow: settle it, and look for the next narrow place.
+    for (let k = 0; k < MAX_SETTLES_PER_PLAN && r.ok && r.tier === 'look' && this.lookedScans >= o.lookScans; k++) {
+      if (Math.hypot(r.pinch!.at.x - input.pose.x, r.pinch!.at.y - input.pose.y) > o.lookDistance) break;
+      this.settled.settle(r.result.costMap, r.pinch!.at, o.settleRadius);
+      this.stats.settled++;
+      r = searchTiers(prep, input.pose, input.goal, q, this.settled, o.lookBackoff);
     }
     this.stats.planMs += now() - t1;
-    this.approaching = false;
-    // The wait for a blocked goal to clear only counts once the robot is next to it: from
-    // afar the map near the goal is coarse, and it often sharpens as the robot comes closer.
-    const o = this.options;
-    const nearGoal = Math.hypot(input.goal.x - input.pose.x, input.goal.y - input.pose.y) <= o.goalApproachRadius + NEAR_GOAL_SLACK;
-    if (!r.ok && r.code === 'goal-blocked') {
-      this.lastGoalReason = r.reason;
-      const near = planPath(grid, input.pose, input.goal, { ...this.query(false), goalSlack: o.goalApproachRadius }, seen);
-      if (near.ok) {
-        this.approaching = true;
-        if (nearGoal) this.goalBlockedSince ??= input.time;
-        else this.goalBlockedSince = null;
-        if (this.goalBlockedSince === null || input.time - this.goalBlockedSince < o.goalBlockedConfirm) r = near;
-      } else this.goalBlockedSince ??= input.time;
-    } else if (r.ok && r.goalMovedM > 0) {
-      // The goal's own cell is blocked but a cell next to it is open: go there, and if the
-      // goal is still blocked when the robot arrives, it is the same wait as above.
-      this.approaching = true;
-      this.lastGoalReason = `the goal (${input.goal.x.toFixed(2)}, ${input.goal.y.toFixed(2)}) is closer than ${this.query(false).inflation.blockedRadius.toFixed(2)} m to an obstacle on the map`;
-      if (nearGoal) this.goalBlockedSince ??= input.time;
-      else this.goalBlockedSince = null;
-      if (this.goalBlockedSince !== null && input.time - this.goalBlockedSince >= o.goalBlockedConfirm) {
-        r = { ok: false, code: 'goal-blocked', reason: this.lastGoalReason, expanded: r.expanded, costMap: r.costMap };
-      }
-    } else this.goalBlockedSince = null;
-    if (r.ok) {
-      this.path = r.path;
+    const g = this.goalWait.judge(r, input, () => searchTiersNearGoal(prep, input, q, this.settled, o));
+    if (g.ok) {
+      const moved = this.pinch === null || g.pinch === undefined || Math.hypot(g.pinch.at.x - this.pinch.at.x, g.pinch.at.y - this.pinch.at.y) > o.settleRadius;
+      if (moved) this.lookedScans = 0;
+      this.path = g.path;
+      this.pathClear = segmentClearances(g.costMap, g.path);
+      this.tier = g.tier;
+      this.pinch = g.pinch ?? null;
       this.segment = 0;
-      this.lastNote = `plan #${this.replans} (${why}): ${r.lengthM.toFixed(2)} m${tight ? ', tight margin' : ''}${this.approaching ? `, approaching: ${this.lastGoalReason}` : ''}`;
+      const what = this.tier === 'look' ? `, going to look at a narrow place at (${this.pinch!.at.x.toFixed(2)}, ${this.pinch!.at.y.toFixed(2)})` : this.tier === 'tight' ? ', tight margin' : '';
+      this.lastNote = `plan #${this.replans} (${why}): ${g.lengthM.toFixed(2)} m${what}${this.goalWait.approaching ? `, approaching: ${this.goalWait.reason}` : ''}`;
     } else {
       this.path = null;
-      this.approaching = false;
-      this.noPathReason = r.reason;
-      this.noPathConfirm = r.code === 'goal-blocked' ? Math.max(0, this.options.goalBlockedConfirm - (input.time - (this.goalBlockedSince ?? input.time))) : this.options.unreachableConfirm;
-      this.lastNote = `plan #${this.replans} (${why}) failed: ${r.reason}`;
+      this.pinch = null;
+      this.noPathReason = g.goalBlocked || r.ok ? g.reason : this.noPassageReason(r, input);
+      this.noPathConfirm = g.confirm ?? o.unreachableConfirm;
+      this.lastNote = `plan #${this.replans} (${why}) failed: ${this.noPathReason}`;
     }
   }
 
-  /** True when a scan point lies within the blocked radius of the next stretch of path. */
-  private pathBlocked(pose: Pose2, scan: Scan): boolean {
-    const path = this.path;
-    if (!path || path.length < 2) return false;
+  /** Why no search found a way, in terms of the robot's size and the narrow places looked at. */
+  private noPassageReason(r: Extract<TierResult, { ok: false }>, input: PlannerInput): string {
     const o = this.options;
-    const rad = o.robot.bodyRadius + o.margin * BLOCKING_MARGIN_SHARE;
-    // The stretch of path ahead, as segments.
-    const segs: number[] = [];
-    let left = o.blockedLookahead;
-    let prev: Point2 = { x: pose.x, y: pose.y };
-    for (let k = Math.max(1, this.segment + 1); k < path.length && left > 0; k++) {
-      const p = path[k]!;
-      const l = Math.hypot(p.x - prev.x, p.y - prev.y);
-      const u = Math.min(1, left / Math.max(l, 1e-9));
-      segs.push(prev.x, prev.y, prev.x + (p.x - prev.x) * u, prev.y + (p.y - prev.y) * u);
-      left -= l;
-      prev = p;
-    }
-    const pts = transformPointsInPlace(pose, scanToPoints(scan, o.blockedLookahead + rad));
-    const rad2 = rad * rad;
-    for (let i = 0; i < pts.length; i += 2) {
-      const x = pts[i]!;
-      const y = pts[i + 1]!;
-      for (let k = 0; k < segs.length; k += 4) {
-        if (pointSegmentDistanceSq(x, y, segs[k]!, segs[k + 1]!, segs[k + 2]!, segs[k + 3]!) < rad2) return true;
-      }
-    }
-    return false;
+    const t = r.tight.ok ? r.result : r.tight;
+    if (t.code !== 'no-path') return r.result.reason;
+    const f = (p: Point2): string => `(${p.x.toFixed(2)}, ${p.y.toFixed(2)})`;
+    const width = 2 * (o.robot.bodyRadius + o.tightMargin);
+    const n = this.settled.size;
+    return (
+      `no path through free or unknown space from ${f(input.pose)} to the goal ${f(input.goal)} for the robot's ${width.toFixed(2)} m ` +
+      `(searched ${t.expanded} cells of ${t.costMap.grid.resolution} m; ${n} narrow place${n === 1 ? '' : 's'} looked at from within ${o.lookDistance} m and found too narrow)`
+    );
   }
+}
+
+/** The searches to any open cell within goalApproachRadius of the goal (the goal itself looks blocked). */
+function searchTiersNearGoal(prep: PreparedGrid, input: PlannerInput, q: TierQueries, settled: SettledPassages, o: GridPlannerOptions): TierResult {
+  const r = o.goalApproachRadius;
+  const near = { ...q, comfortable: { ...q.comfortable, goalSlack: r }, tight: { ...q.tight, goalSlack: r } };
+  return searchTiers(prep, input.pose, input.goal, near, settled, o.lookBackoff);
 }
 
 function now(): number {

@@ -1,14 +1,16 @@
 /**
- * One planning query on an occupancy grid: resample, inflate, search, shortcut. Shared
- * by GridPlanner (on the SLAM map) and the metrics (shortest path on the true map with
- * the same inflation).
+ * One planning query on an occupancy grid: resample, add the latest scans, measure clearance,
+ * inflate, search, shortcut. Shared by GridPlanner (on the SLAM map) and the metrics
+ * (shortest path on the true map with the same inflation). `prepareGrid` + `searchPath` let a
+ * caller measure clearance once and search it with several inflations (GridPlanner's tiers).
  */
 import type { Point2 } from '../core/pose.js';
 import type { OccupancyGrid } from '../core/types.js';
 import { aStar } from './a-star.js';
-import { inflate, type CostMap, type InflationOptions } from './inflation.js';
+import { applyEvidence, type EvidenceOptions, type PlacedScan } from './evidence.js';
+import { clearanceField, inflate, type CostMap, type InflationOptions } from './inflation.js';
 import { nearestCell } from './nearest-cell.js';
-import { OCCUPIED, cellIndex, toPlanningGrid, type PlanningGridOptions } from './planning-grid.js';
+import { OCCUPIED, cellIndex, toPlanningGrid, type PlanningGrid, type PlanningGridOptions } from './planning-grid.js';
 import { pathLength, shortcutPath } from './shortcut.js';
 
 export interface PlanQuery {
@@ -21,30 +23,38 @@ export interface PlanQuery {
 }
 
 export type PlanResult =
-  | { ok: true; path: Point2[]; lengthM: number; expanded: number; costMap: CostMap; goalMovedM: number }
+  | { ok: true; path: Point2[]; cells: number[]; lengthM: number; expanded: number; costMap: CostMap; goalMovedM: number }
   | { ok: false; code: 'start-blocked' | 'goal-blocked' | 'no-path'; reason: string; expanded: number; costMap: CostMap };
 
-/**
- * `obstacles`: extra obstacle points [x0, y0, x1, y1, …] in the map frame, marked occupied on
- * top of the map (the latest scan's returns: what the robot sees now counts even if the map
- * missed it, like a costmap's obstacle layer).
- */
-export function planPath(map: OccupancyGrid, start: Point2, goal: Point2, q: PlanQuery, obstacles?: Float64Array): PlanResult {
-  const pg = toPlanningGrid(map, [start, goal], q.grid);
-  if (obstacles) {
-    for (let k = 0; k + 1 < obstacles.length; k += 2) {
-      const i = cellIndex(pg, { x: obstacles[k]!, y: obstacles[k + 1]! });
-      if (i >= 0) pg.state[i] = OCCUPIED;
-    }
-  }
-  const cm = inflate(pg, q.inflation);
+/** A planning grid with the evidence applied and its clearance measured. */
+export interface PreparedGrid {
+  grid: PlanningGrid;
+  clearance: Float32Array;
+}
+
+/** The planning grid of `map` around start and goal, with `scans` applied (src/planner/evidence.ts). */
+export function prepareGrid(map: OccupancyGrid, start: Point2, goal: Point2, grid: PlanningGridOptions, scans?: readonly PlacedScan[], evidence?: EvidenceOptions): PreparedGrid {
+  const pg = toPlanningGrid(map, [start, goal], grid);
+  if (scans && scans.length > 0) applyEvidence(pg, scans, evidence);
+  return { grid: pg, clearance: clearanceField(pg) };
+}
+
+export function planPath(map: OccupancyGrid, start: Point2, goal: Point2, q: PlanQuery, scans?: readonly PlacedScan[]): PlanResult {
+  return searchPath(prepareGrid(map, start, goal, q.grid, scans), start, goal, q);
+}
+
+const fmt = (p: Point2): string => `(${p.x.toFixed(2)}, ${p.y.toFixed(2)})`;
+
+/** Inflates the prepared grid with q.inflation and searches it from start to goal. */
+export function searchPath(prep: PreparedGrid, start: Point2, goal: Point2, q: PlanQuery): PlanResult {
+  const pg = prep.grid;
+  const cm = inflate(pg, q.inflation, prep.clearance);
   const { cost } = cm;
   const W = pg.width;
   const H = pg.height;
   const res = pg.resolution;
   const si = cellIndex(pg, start);
   const gi = cellIndex(pg, goal);
-  const fmt = (p: Point2): string => `(${p.x.toFixed(2)}, ${p.y.toFixed(2)})`;
 
   // The start may sit inside the inflated band (noise, or the robot was put there): step
   // out through cells that are not themselves obstacles.
@@ -82,5 +92,5 @@ export function planPath(map: OccupancyGrid, start: Point2, goal: Point2, q: Pla
   // Start exactly at the robot and end exactly at the goal when the goal cell itself is open.
   path[0] = { x: start.x, y: start.y };
   if (target === gi) path[path.length - 1] = { x: goal.x, y: goal.y };
-  return { ok: true, path, lengthM: pathLength(path), expanded: r.expanded, costMap: cm, goalMovedM };
+  return { ok: true, path, cells, lengthM: pathLength(path), expanded: r.expanded, costMap: cm, goalMovedM };
 }

@@ -2,7 +2,10 @@
  * The grid the planner searches: the SLAM occupancy grid resampled to the planning
  * resolution and padded with unknown space so that the pose, the goal and a border
  * around them always lie inside. Cells are free, unknown or occupied (trinary, like
- * ROS map_server's thresholds).
+ * ROS map_server's thresholds). An occupied cell stands for an obstacle at its centre,
+ * unless `points` holds where in the cell the obstacle really is (the returns of recent
+ * scans, src/planner/evidence.ts): clearance is measured to those points, so a gap keeps
+ * its width to within the scans' own precision rather than a cell's.
  */
 import type { Point2 } from '../core/pose.js';
 import type { OccupancyGrid } from '../core/types.js';
@@ -21,6 +24,12 @@ export interface PlanningGrid {
   height: number;
   /** FREE | UNKNOWN | OCCUPIED per cell, row-major. */
   state: Uint8Array;
+  /**
+   * Obstacle points [x0, y0, x1, y1, …] (map frame) of occupied cells whose obstacle is known
+   * more precisely than "somewhere near the centre": cell index → points in that cell
+   * (addObstaclePoint keeps eight, repeated when fewer).
+   */
+  points: Map<number, number[]>;
 }
 
 export interface PlanningGridOptions {
@@ -35,9 +44,9 @@ export interface PlanningGridOptions {
 }
 
 export const DEFAULT_PLANNING_GRID: Readonly<PlanningGridOptions> = Object.freeze({
-  // 5 cm is the SLAM grid's own cell; planning at 10 cm keeps A* and the distance transform
-  // 4× cheaper and still resolves a 0.8 m door into eight cells.
-  resolution: 0.1,
+  // The SLAM grids' own 5 cm cell: resampling to 10 cm cost a 0.6 m door up to 0.2 m of its
+  // width (max-pooling plus the cell lattice), enough to close it for a 0.3 m robot.
+  resolution: 0.05,
   // ROS map_server's trinary defaults (occupied_thresh 0.65, free_thresh 0.196).
   occupiedThreshold: 65,
   freeThreshold: 20,
@@ -45,16 +54,20 @@ export const DEFAULT_PLANNING_GRID: Readonly<PlanningGridOptions> = Object.freez
   padding: 1.5,
 });
 
+/** A planning grid larger than this many cells plans at twice the cell (a building-size map stays a few tens of MB per plan). */
+const MAX_PLANNING_CELLS = 4_000_000;
+
 /**
  * Resamples `map` to the planning grid. A planning cell is OCCUPIED if any map cell in it is,
- * else FREE if any is free, else UNKNOWN: obstacles are never lost by resampling.
+ * else FREE if any is free, else UNKNOWN: obstacles are never lost by resampling. The cell is
+ * never finer than the map's (a finer lattice would leave holes between the map's cells).
  */
 export function toPlanningGrid(
   map: OccupancyGrid,
   include: readonly Point2[],
   options: PlanningGridOptions = DEFAULT_PLANNING_GRID,
 ): PlanningGrid {
-  const res = options.resolution;
+  let res = map.width > 0 ? Math.max(options.resolution, map.resolution) : options.resolution;
   let minX = map.originX;
   let minY = map.originY;
   let maxX = map.originX + map.width * map.resolution;
@@ -78,6 +91,7 @@ export function toPlanningGrid(
   // Align planning cells to the map's cells so that resampling is a clean max-pool.
   const ax = map.originX;
   const ay = map.originY;
+  while (((maxX - minX) / res) * ((maxY - minY) / res) > MAX_PLANNING_CELLS) res *= 2;
   const originX = ax + Math.floor((minX - ax) / res) * res;
   const originY = ay + Math.floor((minY - ay) / res) * res;
   const width = Math.max(1, Math.ceil((maxX - originX) / res));
@@ -102,7 +116,7 @@ export function toPlanningGrid(
       else if (v < freeT && state[i] === UNKNOWN) state[i] = FREE;
     }
   }
-  return { resolution: res, originX, originY, width, height, state };
+  return { resolution: res, originX, originY, width, height, state, points: new Map() };
 }
 
 /** Index of the cell containing p, or -1 outside the grid. */
@@ -111,6 +125,36 @@ export function cellIndex(g: PlanningGrid, p: Point2): number {
   const cy = Math.floor((p.y - g.originY) / g.resolution);
   if (cx < 0 || cy < 0 || cx >= g.width || cy >= g.height) return -1;
   return cy * g.width + cx;
+}
+
+/** Directions in which addObstaclePoint keeps a cell's extreme point: ±x, ±y and both diagonals. */
+const EXTREME_DIRS = [1, 0, -1, 0, 0, 1, 0, -1, 1, 1, -1, -1, 1, -1, -1, 1];
+
+/**
+ * Marks the cell containing (x, y) occupied with an obstacle exactly there; false outside the
+ * grid. A cell keeps, of the points it is given, the farthest in each of eight directions
+ * (EXTREME_DIRS): the nearest of them to anything outside the cell is within a few millimetres
+ * of the nearest of all (at 5 cm cells, at most 5 cm · (1 − cos 22.5°) = 4 mm).
+ */
+export function addObstaclePoint(g: PlanningGrid, x: number, y: number): boolean {
+  const i = cellIndex(g, { x, y });
+  if (i < 0) return false;
+  if (g.state[i] !== OCCUPIED) g.points.delete(i);
+  g.state[i] = OCCUPIED;
+  const e = g.points.get(i);
+  if (!e) {
+    g.points.set(i, [x, y, x, y, x, y, x, y, x, y, x, y, x, y, x, y]);
+    return true;
+  }
+  for (let k = 0; k < 16; k += 2) {
+    const dx = EXTREME_DIRS[k]!;
+    const dy = EXTREME_DIRS[k + 1]!;
+    if (x * dx + y * dy > e[k]! * dx + e[k + 1]! * dy) {
+      e[k] = x;
+      e[k + 1] = y;
+    }
+  }
+  return true;
 }
 
 /** Centre of cell i [m]. */

@@ -2,6 +2,7 @@ import { describe, expect, it } from 'vitest';
 import type { Planner, PlannerInput, PlannerOutput } from '../../src/core/contracts.js';
 import { BugPlanner, DEFAULT_BUG } from '../../src/planner/bug.js';
 import { GridPlanner } from '../../src/planner/grid.js';
+import { DEFAULT_EVIDENCE } from '../../src/planner/evidence.js';
 import { Pilot } from '../../src/pilot/pilot.js';
 import type { SlamEngine, SlamMap } from '../../src/core/contracts.js';
 import type { Odometry, Scan } from '../../src/core/types.js';
@@ -73,7 +74,7 @@ describe('Pilot closed loop (ground-truth-map SLAM double)', () => {
     const walls: Wall[] = [...rect(-1, -2, 6, 2), [3, -2, 3, 2]];
     const robot = new FakeRobot(walls, { x: 0, y: 0, theta: 0 });
     // The planner's own use of the scan is switched off: only the safety layer sees the wall.
-    const pilot = new Pilot({ robot, slam: new BlindSlam(), planner: new GridPlanner({ scanObstacleRange: 0 }), goal: { x: 5, y: 0 } });
+    const pilot = new Pilot({ robot, slam: new BlindSlam(), planner: new GridPlanner({ evidence: { ...DEFAULT_EVIDENCE, scans: 0 } }), goal: { x: 5, y: 0 } });
     const f = await pilot.run(undefined, { maxSeconds: 60 });
     expect(robot.collisions).toBe(0);
     expect(f.metrics.safetyInterventions).toBeGreaterThan(0);

@@ -58,8 +58,10 @@ describe('planning grid and inflation', () => {
     const g = boxGrid(3, 3, 0.1);
     const cm = inflate(toPlanningGrid(g, [], gridOpts), infl);
     const at = (x: number, y: number): number => cm.cost[cellIndex(cm.grid, { x, y })]!;
-    expect(at(0.25, 1.5)).toBe(Infinity); // 0.15 m from the wall's inner face
-    expect(at(0.35, 1.5)).toBeGreaterThan(1); // in the cost band
+    // Clearance is measured to the occupied cell's centre (x = 0.05): the wall stands for a point there.
+    expect(at(0.15, 1.5)).toBe(Infinity); // 0.1 m from the wall
+    expect(at(0.25, 1.5)).toBeGreaterThan(1); // 0.2 m: just clear, in the cost band
+    expect(at(0.35, 1.5)).toBeGreaterThan(1);
     expect(at(1.5, 1.5)).toBe(1);
   });
 });
@@ -126,7 +128,7 @@ describe('planPath on hand-made grids', () => {
     const r = planPath(g, { x: 0.8, y: 0.8 }, { x: 2.5, y: 2.5 }, query);
     expect(r.ok).toBe(false);
     if (!r.ok) expect(r.reason).toMatch(/no path through free or unknown space/);
-    const r2 = planPath(g, { x: 0.8, y: 0.8 }, { x: 2.02, y: 2.5 }, query);
+    const r2 = planPath(g, { x: 0.8, y: 0.8 }, { x: 2.02, y: 2.5 }, { ...query, grid: { ...gridOpts, resolution: 0.05 } });
     expect(r2.ok).toBe(false);
     if (!r2.ok) expect(r2.reason).toMatch(/goal .* (lies on an obstacle|is closer than)/);
   });

@@ -144,6 +144,26 @@ function segmentFrom(xy: Float64Array, first: number, last: number, m: Moments):
   return { x1: a.x, y1: a.y, x2: b.x, y2: b.y, theta: f.theta, rho: f.rho, first, last, n: m.n, rms: f.rms, moments: m };
 }
 
+/** More missing beams than this between two wall pieces is a view through the gap, not a dropout. */
+const MAX_MISSING_BEAMS_TO_MERGE = 1;
+
+/**
+ * Did the beams between segment a's last point and b's first look through the gap between
+ * them? They did if one returned from behind a's line, or if more than a dropout's worth of
+ * them returned nothing. Then the gap is a doorway, not a wall hidden behind something in
+ * front of it (a chair leg), and the two pieces must not be merged into one wall across it.
+ */
+function seenThrough(a: FeatureSegment, b: FeatureSegment, xy: Float64Array, beams: Int32Array, nBeams: number, tolerance: number): boolean {
+  const c = Math.cos(a.theta);
+  const s = Math.sin(a.theta);
+  for (let k = a.last + 1; k < b.first; k++) {
+    // The sensor is at the origin, on the side of the line where x·cosθ + y·sinθ < ρ.
+    if (c * xy[2 * k]! + s * xy[2 * k + 1]! > a.rho + tolerance) return true;
+  }
+  const beamGap = (beams[b.first]! - beams[a.last]! - 1 + nBeams) % nBeams;
+  return beamGap - Math.max(0, b.first - a.last - 1) > MAX_MISSING_BEAMS_TO_MERGE;
+}
+
 function pointLineDistance(s: FeatureSegment, x: number, y: number): number {
   return Math.abs(Math.cos(s.theta) * x + Math.sin(s.theta) * y - s.rho);
 }
@@ -195,7 +215,8 @@ export function extractFeatures(scan: Scan, params: Partial<FeatureParams> = {},
         gap <= p.mergeGapM &&
         directionDiff(prev, s) <= p.mergeAngleRad &&
         pointLineDistance(prev, s.x1, s.y1) <= p.mergeDistanceM &&
-        pointLineDistance(prev, s.x2, s.y2) <= p.mergeDistanceM
+        pointLineDistance(prev, s.x2, s.y2) <= p.mergeDistanceM &&
+        !seenThrough(prev, s, xy, beams, scan.ranges.length, p.mergeDistanceM)
       ) {
         merged[merged.length - 1] = segmentFrom(xy, prev.first, s.last, sumMoments(prev.moments, s.moments));
         continue;

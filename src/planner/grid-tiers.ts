@@ -1,0 +1,70 @@
+/**
+ * GridPlanner's searches, from the most comfortable to the most hopeful, on one prepared grid
+ * (the SLAM map with the latest scans applied, its clearance measured once):
+ *  1. comfortable: clear of everything by body radius + margin;
+ *  2. tight: body radius + the tight margin, for a passage narrower than comfortable that the
+ *     robot still fits through (it is then driven slowly);
+ *  3. look: tight, but a narrow place that has not been looked at closely may be crossed at a
+ *     high cost (src/planner/passages.ts): the path leads to it so the robot can see it.
+ */
+import type { Point2 } from '../core/pose.js';
+import type { CostMap } from './inflation.js';
+import { approachCells, firstPinch, type Pinch, type SettledPassages } from './passages.js';
+import { searchPath, type PlanQuery, type PlanResult, type PreparedGrid } from './plan-path.js';
+import { shortcutPath } from './shortcut.js';
+
+export type Tier = 'comfortable' | 'tight' | 'look';
+
+export interface TierQueries {
+  comfortable: PlanQuery;
+  tight: PlanQuery;
+  /** Clearance a narrow place must have to be worth looking at [m], and the cost of crossing one cell of it. */
+  look: { radius: number; penalty: number };
+}
+
+export type TierResult =
+  | { ok: true; tier: Tier; result: Extract<PlanResult, { ok: true }>; pinch?: Pinch; path: Point2[] }
+  | { ok: false; result: Extract<PlanResult, { ok: false }>; tight: PlanResult };
+
+/** The comfortable search, else the tight one, else (when neither finds a way) the look search. */
+export function searchTiers(prep: PreparedGrid, start: Point2, goal: Point2, q: TierQueries, settled: SettledPassages, approachBackoff: number): TierResult {
+  const r = searchPath(prep, start, goal, q.comfortable);
+  if (r.ok) return { ok: true, tier: 'comfortable', result: r, path: r.path };
+  const t = searchPath(prep, start, goal, q.tight);
+  if (t.ok) return { ok: true, tier: 'tight', result: t, path: t.path };
+  if (r.code !== 'no-path' && t.code !== 'no-path') return { ok: false, result: r, tight: t };
+  const look = lookSearch(prep, start, goal, q, settled);
+  if (!look.ok) return { ok: false, result: r, tight: t };
+  const pinch = firstPinch(look.costMap, look.cells);
+  if (!pinch) return { ok: true, tier: 'tight', result: look, path: look.path };
+  const cells = approachCells(look.costMap, look.cells, pinch.cell, approachBackoff);
+  const path = shortcutPath(look.costMap, cells, q.tight.preferredClearance);
+  path[0] = { x: start.x, y: start.y };
+  return { ok: true, tier: 'look', result: look, pinch, path };
+}
+
+/** The tight search with unsettled narrow places passable at a premium. */
+export function lookSearch(prep: PreparedGrid, start: Point2, goal: Point2, q: TierQueries, settled: SettledPassages): PlanResult {
+  const inflation = { ...q.tight.inflation, relaxed: { radius: q.look.radius, penalty: q.look.penalty, settled: settled.predicate(prep.grid) } };
+  return searchPath(prep, start, goal, { ...q.tight, inflation });
+}
+
+/** The smallest clearance along each segment of `path` [m] (sampled every half cell). */
+export function segmentClearances(cm: CostMap, path: readonly Point2[]): number[] {
+  const g = cm.grid;
+  const out: number[] = [];
+  for (let k = 1; k < path.length; k++) {
+    const a = path[k - 1]!;
+    const b = path[k]!;
+    const n = Math.max(1, Math.ceil(Math.hypot(b.x - a.x, b.y - a.y) / (g.resolution * 0.5)));
+    let m = Infinity;
+    for (let s = 0; s <= n; s++) {
+      const cx = Math.floor((a.x + ((b.x - a.x) * s) / n - g.originX) / g.resolution);
+      const cy = Math.floor((a.y + ((b.y - a.y) * s) / n - g.originY) / g.resolution);
+      if (cx < 0 || cy < 0 || cx >= g.width || cy >= g.height) continue;
+      m = Math.min(m, cm.clearance[cy * g.width + cx]!);
+    }
+    out.push(m);
+  }
+  return out;
+}
