@@ -1,26 +1,23 @@
 /**
- * `rumbo bench planners [--seeds 20] [--planners bug,grid] [--slams seed,grid] [--scenes a,b]
- *  [--max-seconds 600] [--jsonl results.jsonl] [--from results.jsonl]`
+ * `rumbo bench planners [--set all|old|narrow] [--seeds 20] [--planners bug,grid] [--slams seed,grid]
+ *  [--scenes a,b] [--max-seconds 600] [--motion-distortion on|off] [--jsonl results.jsonl] [--from results.jsonl]`
  *
- * Both planners × both SLAMs over the presets and the generated scenarios, each over N noise
- * seeds; prints one table row per (scene, planner, slam): success rate (reached, or for the
- * enclosed goal: reported unreachable), runs with a collision, path length / shortest path
- * on the true map (reached runs), mean simulated and wall time, ATE. --jsonl appends every
- * run as it finishes (so a long bench can be resumed or tabled later with --from).
+ * The old set: both planners × both SLAMs over the presets and the generated scenarios, each
+ * over N noise seeds; one table row per (scene, planner, slam): success rate (reached, or for
+ * the enclosed goal: reported unreachable), runs with a collision, path length / shortest path
+ * on the true map (reached runs), mean simulated and wall time, ATE.
+ * The narrow set (bench/planners-narrow.ts): the generated narrow scenes, seed k = layout k and
+ * noise seed k, GridPlanner only unless --planners says otherwise; its own table.
+ * --jsonl appends every run as it finishes (so a long bench can be resumed or tabled later with --from).
  */
 import { appendFileSync, readFileSync } from 'node:fs';
 import { parseArgs } from 'node:util';
 import { getPreset, PRESET_NAMES } from '../src/scene/presets.js';
-import type { Scene } from '../src/scene/types.js';
 import { runMission, type MissionResult, type MissionSlamName } from '../src/pilot/mission.js';
 import type { PlannerName } from '../src/planner/index.js';
 import { getScenario, SCENARIO_NAMES } from '../src/scene/scenarios.js';
-
-export interface BenchScene {
-  name: string;
-  scene: Scene;
-  reachable: boolean;
-}
+import { narrowBenchScenes, narrowTable } from './planners-narrow.js';
+import { f, mean, success, type BenchScene, type RunRow } from './lib/planner-rows.js';
 
 export function benchScenes(): BenchScene[] {
   return [
@@ -31,30 +28,6 @@ export function benchScenes(): BenchScene[] {
     }),
   ];
 }
-
-export interface RunRow {
-  scene: string;
-  planner: string;
-  slam: string;
-  seed: number;
-  reachable: boolean;
-  outcome: string;
-  reason: string;
-  collisions: number;
-  pathLengthM: number;
-  shortestPathM: number | null;
-  simSeconds: number;
-  wallSeconds: number;
-  ateRmseM: number;
-  finalGoalDistanceM: number;
-}
-
-function success(r: RunRow): boolean {
-  return r.reachable ? r.outcome === 'reached' : r.outcome === 'unreachable' && r.simSeconds <= 600;
-}
-
-const mean = (xs: number[]): number => (xs.length ? xs.reduce((a, b) => a + b, 0) / xs.length : NaN);
-const f = (x: number, d = 2): string => (Number.isFinite(x) ? x.toFixed(d) : '–');
 
 export function table(rows: RunRow[]): string {
   const groups = new Map<string, RunRow[]>();
@@ -82,10 +55,20 @@ export function table(rows: RunRow[]): string {
 }
 
 /** One mission as a table row (a thrown error is a row too, so a long bench keeps going). */
-async function runOne(s: BenchScene, planner: PlannerName, slam: MissionSlamName, seed: number, maxSeconds: number): Promise<RunRow> {
-  const base = { scene: s.name, planner, slam, seed, reachable: s.reachable };
+async function runOne(s: BenchScene, planner: PlannerName, slam: MissionSlamName, seed: number, maxSeconds: number, motionDistortion: boolean): Promise<RunRow> {
+  const made = s.sceneFor?.(seed);
+  const base = {
+    scene: s.name,
+    set: s.set ?? 'old',
+    planner,
+    slam,
+    seed,
+    reachable: s.reachable,
+    motionDistortion,
+    ...(made ? { passageM: made.passageM } : {}),
+  };
   try {
-    const r: MissionResult = await runMission(s.scene, { planner, slam, seed, maxSeconds });
+    const r: MissionResult = await runMission(made?.scene ?? s.scene, { planner, slam, seed, maxSeconds, motionDistortion });
     return {
       ...base,
       outcome: r.outcome,
@@ -114,16 +97,28 @@ async function runOne(s: BenchScene, planner: PlannerName, slam: MissionSlamName
   }
 }
 
+/** Both tables of `rows`: the old set's, then the narrow set's. */
+function tables(rows: RunRow[]): string {
+  const old = rows.filter((r) => (r.set ?? 'old') === 'old');
+  const narrow = rows.filter((r) => r.set === 'narrow');
+  const out: string[] = [];
+  if (old.length) out.push(table(old));
+  if (narrow.length) out.push(narrowTable(narrow));
+  return out.join('\n\n');
+}
+
 export async function run(args: string[]): Promise<void> {
   const { values } = parseArgs({
     args,
     options: {
+      set: { type: 'string', default: 'all' },
       seeds: { type: 'string', default: '20' },
       'first-seed': { type: 'string', default: '1' },
-      planners: { type: 'string', default: 'bug,grid' },
+      planners: { type: 'string' },
       slams: { type: 'string', default: 'seed,grid' },
       scenes: { type: 'string' },
       'max-seconds': { type: 'string', default: '600' },
+      'motion-distortion': { type: 'string', default: 'off' },
       jsonl: { type: 'string' },
       from: { type: 'string' },
     },
@@ -134,23 +129,28 @@ export async function run(args: string[]): Promise<void> {
       .split('\n')
       .filter((l) => l.trim())
       .map((l) => JSON.parse(l) as RunRow);
-    process.stdout.write(table(rows) + '\n');
+    process.stdout.write(tables(rows) + '\n');
     return;
   }
+  const set = values.set!;
+  if (!['all', 'old', 'narrow'].includes(set)) throw new Error(`--set must be all, old or narrow, not ${set}`);
+  const md = values['motion-distortion']!;
+  if (md !== 'on' && md !== 'off') throw new Error(`--motion-distortion must be on or off, not ${md}`);
   const seeds = Number(values.seeds);
   const first = Number(values['first-seed']);
   const maxSeconds = Number(values['max-seconds']);
-  const planners = values.planners!.split(',') as PlannerName[];
   const slams = values.slams!.split(',') as MissionSlamName[];
   const wanted = values.scenes?.split(',');
-  const scenes = benchScenes().filter((s) => !wanted || wanted.includes(s.name));
+  const all = [...(set !== 'narrow' ? benchScenes() : []), ...(set !== 'old' ? narrowBenchScenes() : [])];
+  const scenes = all.filter((s) => !wanted || wanted.includes(s.name));
   const rows: RunRow[] = [];
   const t0 = performance.now();
   for (const s of scenes) {
+    const planners = (values.planners ?? (s.set === 'narrow' ? 'grid' : 'bug,grid')).split(',') as PlannerName[];
     for (const planner of planners) {
       for (const slam of slams) {
         for (let seed = first; seed < first + seeds; seed++) {
-          const row = await runOne(s, planner, slam, seed, maxSeconds);
+          const row = await runOne(s, planner, slam, seed, maxSeconds, md === 'on');
           rows.push(row);
           if (values.jsonl) appendFileSync(values.jsonl, JSON.stringify(row) + '\n');
           process.stderr.write(
@@ -160,6 +160,6 @@ export async function run(args: string[]): Promise<void> {
       }
     }
   }
-  process.stdout.write(`planners bench: ${rows.length} runs, ${((performance.now() - t0) / 1000).toFixed(0)} s wall\n`);
-  process.stdout.write(table(rows) + '\n');
+  process.stdout.write(`planners bench: ${rows.length} runs, motion distortion ${md}, ${((performance.now() - t0) / 1000).toFixed(0)} s wall\n`);
+  process.stdout.write(tables(rows) + '\n');
 }

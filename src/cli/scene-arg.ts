@@ -11,6 +11,7 @@ import type { Scene } from '../scene/types.js';
 import { loadMapScene } from '../io/map/node.js';
 import { MapFormatError } from '../io/map/map-server.js';
 import { getScenario, isScenarioName } from '../scene/scenarios.js';
+import { narrowScenario } from '../scene/narrow.js';
 import { CliError } from './errors.js';
 
 export interface LoadedScene {
@@ -39,7 +40,9 @@ export function loadSceneOption(arg: string, o: { start?: Pose2; goal?: Point2; 
     }
   }
   let loaded: { scene: Scene; source: string };
+  const narrow = o.scenarios && !isPresetName(arg) ? narrowScenario(arg) : undefined;
   if (o.scenarios && !isPresetName(arg) && isScenarioName(arg)) loaded = { scene: getScenario(arg).scene, source: arg };
+  else if (narrow) loaded = { scene: narrow.scene, source: arg };
   else {
     try {
       loaded = loadSceneArg(arg);

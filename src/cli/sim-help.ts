@@ -1,4 +1,5 @@
 /** The usage of `rumbo sim`, both loops (each command module exports its HELP: src/cli/commands/sim.ts re-exports this). */
+import { NARROW_FAMILY_NAMES } from '../scene/narrow.js';
 import { SCENARIO_NAMES } from '../scene/scenarios.js';
 
 /** Both usages; in a module of its own so `rumbo help sim` needs neither implementation loaded. */
@@ -8,7 +9,8 @@ export const HELP = `usage: rumbo sim --scene <file|preset|scenario|map.yaml> [o
 closed loop:
   --planner bug|grid (grid)  --slam seed|grid|oracle (grid)  --seed N (the scene's)  --max-seconds T (600)
   --scene      a preset (seed-floor, office, maze), a scenario (${SCENARIO_NAMES.join(', ')}),
-               a rumbo-scene .json, or a ROS map_server .yaml + its PGM: occupied cells become walls;
+               a generated narrow scene ${NARROW_FAMILY_NAMES.join('|')}[-045][:SEED] (passages of
+               0.5–0.8 m, or 0.45 m with -045; gaps of 0.25 m in narrow-closed), a rumbo-scene .json, or a ROS map_server .yaml + its PGM: occupied cells become walls;
                start and goal come from --start/--goal, else they are picked in free space (the
                roomiest free spot of the largest open region, and the roomiest spot at least half
                its longest path away) and printed as the flags that reproduce them

@@ -44,6 +44,8 @@ export interface MissionOptions {
   stopOnCollision?: boolean;
   /** Skip the shortest-path reference (saves a few ms). */
   skipShortest?: boolean;
+  /** Cast each LDS beam from the pose at its own time (the head spins while the robot moves; SimulatorOptions). */
+  motionDistortion?: boolean;
 }
 
 export interface MissionResult {
@@ -76,7 +78,7 @@ function now(): number {
 export async function runMission(scene: Scene, o: MissionOptions): Promise<MissionResult> {
   const t0 = now();
   const seed = o.seed ?? scene.seed;
-  const robot = new SimRobot(scene, { seed });
+  const robot = new SimRobot(scene, { seed, ...(o.motionDistortion !== undefined ? { motionDistortion: o.motionDistortion } : {}) });
   const mapFromWorld = inverse(scene.start);
   const slam =
     o.slam === 'oracle'

@@ -8,7 +8,6 @@
  *     high cost (src/planner/passages.ts): the path leads to it so the robot can see it.
  */
 import type { Point2 } from '../core/pose.js';
-import type { CostMap } from './inflation.js';
 import { approachCells, firstPinch, type Pinch, type SettledPassages } from './passages.js';
 import { searchPath, type PlanQuery, type PlanResult, type PreparedGrid } from './plan-path.js';
 import { shortcutPath } from './shortcut.js';
@@ -47,24 +46,4 @@ export function searchTiers(prep: PreparedGrid, start: Point2, goal: Point2, q: 
 export function lookSearch(prep: PreparedGrid, start: Point2, goal: Point2, q: TierQueries, settled: SettledPassages): PlanResult {
   const inflation = { ...q.tight.inflation, relaxed: { radius: q.look.radius, penalty: q.look.penalty, settled: settled.predicate(prep.grid) } };
   return searchPath(prep, start, goal, { ...q.tight, inflation });
-}
-
-/** The smallest clearance along each segment of `path` [m] (sampled every half cell). */
-export function segmentClearances(cm: CostMap, path: readonly Point2[]): number[] {
-  const g = cm.grid;
-  const out: number[] = [];
-  for (let k = 1; k < path.length; k++) {
-    const a = path[k - 1]!;
-    const b = path[k]!;
-    const n = Math.max(1, Math.ceil(Math.hypot(b.x - a.x, b.y - a.y) / (g.resolution * 0.5)));
-    let m = Infinity;
-    for (let s = 0; s <= n; s++) {
-      const cx = Math.floor((a.x + ((b.x - a.x) * s) / n - g.originX) / g.resolution);
-      const cy = Math.floor((a.y + ((b.y - a.y) * s) / n - g.originY) / g.resolution);
-      if (cx < 0 || cy < 0 || cx >= g.width || cy >= g.height) continue;
-      m = Math.min(m, cm.clearance[cy * g.width + cx]!);
-    }
-    out.push(m);
-  }
-  return out;
 }

@@ -20,7 +20,8 @@ import type { Point2 } from '../core/pose.js';
 import { DEFAULT_EVIDENCE, RecentScans, type EvidenceOptions } from './evidence.js';
 import { GoalWait } from './goal-wait.js';
 import { pathBlocked } from './path-blocked.js';
-import { searchTiers, segmentClearances, type Tier, type TierQueries, type TierResult } from './grid-tiers.js';
+import { ClearanceProfile, narrowSpeed } from './clearance-profile.js';
+import { searchTiers, type Tier, type TierQueries, type TierResult } from './grid-tiers.js';
 import { SettledPassages, type Pinch } from './passages.js';
 import { prepareGrid, type PlanQuery, type PreparedGrid } from './plan-path.js';
 import { DEFAULT_PLANNING_GRID, type PlanningGridOptions } from './planning-grid.js';
@@ -41,8 +42,13 @@ export interface GridPlannerOptions {
   /** The latest scans laid over the map (scans: 0 = the map alone). */
   evidence: EvidenceOptions;
   follower: PurePursuitOptions;
-  /** Where the path's clearance is below this [m], drive slowly, with a short lookahead, turning to the path before moving. */
-  narrowClearance: number;
+  /**
+   * Where the path leaves less than narrowSlackHigh [m] of room beyond body radius + tightMargin,
+   * the speed falls linearly, to narrowSpeed at narrowSlackLow, with a shorter lookahead, turning
+   * to the path on the spot before moving (src/planner/clearance-profile.ts).
+   */
+  narrowSlackHigh: number;
+  narrowSlackLow: number;
   narrowSpeed: number;
   narrowLookahead: number;
   /** Distance to the goal that counts as reached [m]. */
@@ -99,8 +105,9 @@ export const DEFAULT_GRID_PLANNER: Readonly<GridPlannerOptions> = Object.freeze(
   grid: DEFAULT_PLANNING_GRID,
   evidence: DEFAULT_EVIDENCE,
   follower: DEFAULT_PURE_PURSUIT,
-  // A passage under 0.5 m: 2.5 cm of steering error per side is a third of what it leaves.
-  narrowClearance: 0.25,
+  // Full speed through a 0.57 m gap; a third of it through 0.41 m (2 cm of room a side beyond the safety margin).
+  narrowSlackHigh: 0.1,
+  narrowSlackLow: 0.02,
   // A third of cruise: the safety layer stops it within 1.5 cm; turning to the path first keeps the body square to the gap.
   narrowSpeed: 0.1,
   narrowLookahead: 0.2,
@@ -142,6 +149,8 @@ const MIN_REPLAN_GAP = 0.4;
 const PREFERRED_BAND_SHARE = 0.6;
 /** The narrow-passage follower turns on the spot when its lookahead point is more than this off the heading [rad]. */
 const NARROW_ROTATE = Math.PI / 8;
+/** The follower slows for the narrowest place from a body radius behind the robot to this far ahead [m]: braking from top speed takes 0.1 m. */
+const NARROW_AHEAD = 0.5;
 /** Narrow places settled in one plan at most (each settle repeats the look search). */
 const MAX_SETTLES_PER_PLAN = 8;
 
@@ -149,8 +158,8 @@ export class GridPlanner implements Planner {
   readonly name = 'grid';
   readonly options: GridPlannerOptions;
   private path: Point2[] | null = null;
-  /** Smallest clearance along each segment of the path [m]. */
-  private pathClear: number[] = [];
+  /** Clearance along the path, for the speed. */
+  private profile: ClearanceProfile | null = null;
   private tier: Tier = 'comfortable';
   private pinch: Pinch | null = null;
   private segment = 0;
@@ -274,24 +283,14 @@ export class GridPlanner implements Planner {
     const path = this.path!;
     let f = o.follower;
     const pp0 = purePursuit(input.pose, path, this.segment, o.robot, f);
-    if (this.narrowAhead(pp0.segment) < o.narrowClearance) {
-      f = { ...f, maxLinear: Math.min(f.maxLinear, o.narrowSpeed), lookahead: o.narrowLookahead, rotateInPlace: NARROW_ROTATE };
-    }
+    const at = this.profile ? this.profile.length - pp0.remaining : 0;
+    const c = this.profile ? this.profile.min(at - o.robot.bodyRadius, at + NARROW_AHEAD) : Infinity;
+    const vTop = Math.min(f.maxLinear, o.robot.maxWheelSpeed);
+    const v = narrowSpeed(c, { needed: o.robot.bodyRadius + o.tightMargin, vTop, vLow: o.narrowSpeed, slackHigh: o.narrowSlackHigh, slackLow: o.narrowSlackLow });
+    if (v < vTop) f = { ...f, maxLinear: v, lookahead: o.narrowLookahead, rotateInPlace: NARROW_ROTATE };
     const pp = f === o.follower ? pp0 : purePursuit(input.pose, path, this.segment, o.robot, f);
     this.segment = pp.segment;
     return { kind: 'drive', cmd: twistToWheels(pp.v, pp.w, o.robot), path, note: this.lastNote };
-  }
-
-  /** Smallest clearance of the path from segment `from` over the next few segments (about a metre) [m]. */
-  private narrowAhead(from: number): number {
-    const path = this.path!;
-    let m = Infinity;
-    let left = 1;
-    for (let k = from; k < this.pathClear.length && left > 0; k++) {
-      m = Math.min(m, this.pathClear[k]!);
-      left -= Math.hypot(path[k + 1]!.x - path[k]!.x, path[k + 1]!.y - path[k]!.y);
-    }
-    return m;
   }
 
   private plan(input: PlannerInput, why: string): void {
@@ -322,7 +321,7 @@ export class GridPlanner implements Planner {
       const moved = this.pinch === null || g.pinch === undefined || Math.hypot(g.pinch.at.x - this.pinch.at.x, g.pinch.at.y - this.pinch.at.y) > o.settleRadius;
       if (moved) this.lookedScans = 0;
       this.path = g.path;
-      this.pathClear = segmentClearances(g.costMap, g.path);
+      this.profile = new ClearanceProfile(g.costMap, g.path);
       this.tier = g.tier;
       this.pinch = g.pinch ?? null;
       this.segment = 0;

@@ -10,3 +10,4 @@ export * from './maze.js';
 export * from './presets.js';
 export * from './scenarios.js';
 export * from './generate.js';
+export * from './narrow.js';

@@ -42,3 +42,23 @@ export function sceneBounds(scene: Pick<Scene, 'walls'>): { minX: number; minY: 
   }
   return { minX, minY, maxX, maxY };
 }
+
+/**
+ * The wall from a to b with a gap in it: `w` metres of opening starting `u` metres from a
+ * (measured along the wall). Returns the pieces either side (none where the gap reaches an end).
+ */
+export function wallWithGap(a: { x: number; y: number }, b: { x: number; y: number }, u: number, w: number): Wall[] {
+  const L = Math.hypot(b.x - a.x, b.y - a.y);
+  const ux = (b.x - a.x) / L;
+  const uy = (b.y - a.y) / L;
+  const out: Wall[] = [];
+  if (u > 1e-9) out.push([a.x, a.y, a.x + ux * u, a.y + uy * u]);
+  if (u + w < L - 1e-9) out.push([a.x + ux * (u + w), a.y + uy * (u + w), b.x, b.y]);
+  return out;
+}
+
+/** A square post (a chair leg, a baluster) of side `size` centred at (x, y). */
+export function post(x: number, y: number, size: number): Wall[] {
+  const h = size / 2;
+  return box(x - h, y - h, x + h, y + h);
+}

@@ -1,0 +1,41 @@
+/** The rows of `rumbo bench planners` and what both its tables share. */
+import type { Scene } from '../../src/scene/types.js';
+
+export interface BenchScene {
+  name: string;
+  scene: Scene;
+  reachable: boolean;
+  /** Which table it belongs in. */
+  set?: 'old' | 'narrow';
+  /** A scene per seed (the narrow set's layouts): overrides `scene`. */
+  sceneFor?: (seed: number) => { scene: Scene; passageM: number };
+}
+
+export interface RunRow {
+  scene: string;
+  set?: 'old' | 'narrow';
+  /** Width of the passages the goal lies behind [m] (narrow set). */
+  passageM?: number;
+  motionDistortion?: boolean;
+  planner: string;
+  slam: string;
+  seed: number;
+  reachable: boolean;
+  outcome: string;
+  reason: string;
+  collisions: number;
+  pathLengthM: number;
+  shortestPathM: number | null;
+  simSeconds: number;
+  wallSeconds: number;
+  ateRmseM: number;
+  finalGoalDistanceM: number;
+}
+
+export function success(r: RunRow): boolean {
+  return r.reachable ? r.outcome === 'reached' : r.outcome === 'unreachable' && r.simSeconds <= 600;
+}
+
+export const mean = (xs: number[]): number => (xs.length ? xs.reduce((a, b) => a + b, 0) / xs.length : NaN);
+export const f = (x: number, d = 2): string => (Number.isFinite(x) ? x.toFixed(d) : '–');
+
