@@ -26,8 +26,10 @@ export interface EvidenceOptions {
 export const DEFAULT_EVIDENCE: Readonly<EvidenceOptions> = Object.freeze({
   // One second: enough beams to fill a doorway's edges, little enough motion that the poses agree to millimetres.
   scans: 5,
-  // At 2 m the LDS's 1° beams are 3.5 cm apart, under a 5 cm cell: no cell of a wall slips between two returns.
-  clearRange: 2,
+  // The LDS's whole range: a beam that went through a doorway 5 m away proves it open, whatever
+  // a line map drew across it. Only cells a beam passed near the centre of are cleared, and never
+  // the cell of its return, so a far wall keeps its cells between two beams.
+  clearRange: 6,
   // Near enough that a few centimetres of heading error misplace a return by less than a cell.
   markRange: 3,
 });

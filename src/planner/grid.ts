@@ -14,16 +14,21 @@
  * (grid-tiers.ts, passages.ts) before it says `unreachable`.
  */
 import type { Planner, PlannerInput, PlannerOutput } from '../core/contracts.js';
+import { wrapAngle } from '../core/angle.js';
 import { twistToWheels } from '../core/drive.js';
+import { scanToPoints } from '../core/types.js';
 import { DEFAULT_ROBOT, type RobotParams } from '../core/params.js';
 import type { Point2 } from '../core/pose.js';
 import { DEFAULT_EVIDENCE, RecentScans, type EvidenceOptions } from './evidence.js';
 import { GoalWait } from './goal-wait.js';
 import { pathBlocked } from './path-blocked.js';
 import { ClearanceProfile, narrowSpeed } from './clearance-profile.js';
+import { DEFAULT_NARROW_STEER, narrowSteer } from './narrow-steer.js';
 import { searchTiers, type Tier, type TierQueries, type TierResult } from './grid-tiers.js';
 import { SettledPassages, type Pinch } from './passages.js';
+import { inflate } from './inflation.js';
 import { prepareGrid, type PlanQuery, type PreparedGrid } from './plan-path.js';
+import { segmentCost } from './shortcut.js';
 import { DEFAULT_PLANNING_GRID, type PlanningGridOptions } from './planning-grid.js';
 import { DEFAULT_PURE_PURSUIT, purePursuit, type PurePursuitOptions } from './pure-pursuit.js';
 
@@ -147,10 +152,17 @@ const RETRY_PERIOD = 0.6;
 const MIN_REPLAN_GAP = 0.4;
 /** Paths aim to keep the blocked radius plus this share of the cost band from walls where there is room. */
 const PREFERRED_BAND_SHARE = 0.6;
-/** The narrow-passage follower turns on the spot when its lookahead point is more than this off the heading [rad]. */
-const NARROW_ROTATE = Math.PI / 8;
 /** The follower slows for the narrowest place from a body radius behind the robot to this far ahead [m]: braking from top speed takes 0.1 m. */
 const NARROW_AHEAD = 0.5;
+/** Returns within this range [m] steer the robot in a narrow place (narrow-steer.ts). */
+const NARROW_SCAN_RANGE = 1.5;
+/** The disc steered clear of in a narrow place: body radius + this share of the tight margin (just over the safety layer's). */
+const NARROW_RADIUS_SHARE = 0.95;
+/** In a narrow place the plan is made again this often [s] (every scan at 5 Hz). */
+const NARROW_REPLAN_PERIOD = 0.2;
+/** A route still open is kept unless the new one is shorter than it by more than this ratio and slack [m]. */
+const KEEP_ROUTE_RATIO = 1.2;
+const KEEP_ROUTE_SLACK = 0.3;
 /** Narrow places settled in one plan at most (each settle repeats the look search). */
 const MAX_SETTLES_PER_PLAN = 8;
 
@@ -161,6 +173,8 @@ export class GridPlanner implements Planner {
   /** Clearance along the path, for the speed. */
   private profile: ClearanceProfile | null = null;
   private tier: Tier = 'comfortable';
+  /** The follower was in a narrow place at the last step: replan on every scan (the plan follows the latest scans, not a pose estimate that may have moved). */
+  private narrow = false;
   private pinch: Pinch | null = null;
   private segment = 0;
   private planVersion = -1;
@@ -191,6 +205,7 @@ export class GridPlanner implements Planner {
   reset(): void {
     this.path = null;
     this.pinch = null;
+    this.narrow = false;
     this.segment = 0;
     this.planVersion = -1;
     this.planTime = -Infinity;
@@ -252,7 +267,7 @@ export class GridPlanner implements Planner {
     const since = time - this.planTime;
     if (!this.path) return this.replans === 0 ? 'first plan' : since >= RETRY_PERIOD ? 'retry' : '';
     if (this.pinch && this.lookedScans >= o.lookScans && since >= MIN_REPLAN_GAP) return 'looked at the narrow place';
-    if (this.planVersion !== input.map.version && since >= this.replanPeriod()) return 'map changed';
+    if (this.planVersion !== input.map.version && since >= (this.narrow ? NARROW_REPLAN_PERIOD : this.replanPeriod())) return 'map changed';
     if (since < MIN_REPLAN_GAP) return '';
     const rad = o.robot.bodyRadius + Math.min(o.tightMargin, o.margin) * 0.5;
     if (pathBlocked(pose, input.scan, this.path, this.segment, rad, o.blockedLookahead)) return 'path blocked';
@@ -281,16 +296,24 @@ export class GridPlanner implements Planner {
   private follow(input: PlannerInput): PlannerOutput {
     const o = this.options;
     const path = this.path!;
-    let f = o.follower;
-    const pp0 = purePursuit(input.pose, path, this.segment, o.robot, f);
-    const at = this.profile ? this.profile.length - pp0.remaining : 0;
+    const f = o.follower;
+    const pp = purePursuit(input.pose, path, this.segment, o.robot, f);
+    this.segment = pp.segment;
+    const at = this.profile ? this.profile.length - pp.remaining : 0;
     const c = this.profile ? this.profile.min(at - o.robot.bodyRadius, at + NARROW_AHEAD) : Infinity;
     const vTop = Math.min(f.maxLinear, o.robot.maxWheelSpeed);
     const v = narrowSpeed(c, { needed: o.robot.bodyRadius + o.tightMargin, vTop, vLow: o.narrowSpeed, slackHigh: o.narrowSlackHigh, slackLow: o.narrowSlackLow });
-    if (v < vTop) f = { ...f, maxLinear: v, lookahead: o.narrowLookahead, rotateInPlace: NARROW_ROTATE };
-    const pp = f === o.follower ? pp0 : purePursuit(input.pose, path, this.segment, o.robot, f);
-    this.segment = pp.segment;
-    return { kind: 'drive', cmd: twistToWheels(pp.v, pp.w, o.robot), path, note: this.lastNote };
+    this.narrow = v < vTop;
+    if (!this.narrow) return { kind: 'drive', cmd: twistToWheels(pp.v, pp.w, o.robot), path, note: this.lastNote };
+    // In a narrow place: the path gives the direction, the latest scan the heading (narrow-steer.ts).
+    const near = purePursuit(input.pose, path, this.segment, o.robot, { ...f, lookahead: o.narrowLookahead, stopAtVertices: true });
+    const dx = near.target.x - input.pose.x;
+    const dy = near.target.y - input.pose.y;
+    const dir = wrapAngle(Math.atan2(dy, dx) - input.pose.theta);
+    const pts = scanToPoints(input.scan, NARROW_SCAN_RANGE);
+    const st = narrowSteer(pts, dir, Math.hypot(dx, dy), { ...DEFAULT_NARROW_STEER, radius: o.robot.bodyRadius + o.tightMargin * NARROW_RADIUS_SHARE, speed: v });
+    const note = `${this.lastNote}; narrow place: ${st.action} (${((st.dir * 180) / Math.PI).toFixed(0)}°)`;
+    return { kind: 'drive', cmd: twistToWheels(st.v, st.w, o.robot), path, note };
   }
 
   private plan(input: PlannerInput, why: string): void {
@@ -316,6 +339,10 @@ export class GridPlanner implements Planner {
       r = searchTiers(prep, input.pose, input.goal, q, this.settled, o.lookBackoff);
     }
     this.stats.planMs += now() - t1;
+    if (why === 'map changed' && this.keepCurrent(prep, q, input, r)) {
+      this.lastNote = `plan #${this.replans} (${why}): kept the route (${this.tier === 'tight' ? 'tight margin, ' : ''}still open, no shorter one)`;
+      return;
+    }
     const g = this.goalWait.judge(r, input, () => searchTiersNearGoal(prep, input, q, this.settled, o));
     if (g.ok) {
       const moved = this.pinch === null || g.pinch === undefined || Math.hypot(g.pinch.at.x - this.pinch.at.x, g.pinch.at.y - this.pinch.at.y) > o.settleRadius;
@@ -334,6 +361,21 @@ export class GridPlanner implements Planner {
       this.noPathConfirm = g.confirm ?? o.unreachableConfirm;
       this.lastNote = `plan #${this.replans} (${why}) failed: ${this.noPathReason}`;
     }
+  }
+
+  /**
+   * Keep following the current route when the map changed but the route is still open at the
+   * margin it was planned with and the new plan is not clearly shorter: a map that shifts by a
+   * few cells between scans must not swap the route to another doorway and back.
+   */
+  private keepCurrent(prep: PreparedGrid, q: TierQueries, input: PlannerInput, r: TierResult): boolean {
+    const path = this.path;
+    if (!path || this.tier === 'look' || this.goalWait.approaching || !r.ok || r.tier === 'look') return false;
+    const cm = inflate(prep.grid, (this.tier === 'tight' ? q.tight : q.comfortable).inflation, prep.clearance);
+    const pp = purePursuit(input.pose, path, this.segment, this.options.robot, this.options.follower);
+    const rest: Point2[] = [{ x: input.pose.x, y: input.pose.y }, ...path.slice(pp.segment + 1)];
+    for (let k = 1; k < rest.length; k++) if (segmentCost(cm, rest[k - 1]!, rest[k]!, 0) === Infinity) return false;
+    return pp.remaining <= r.result.lengthM * KEEP_ROUTE_RATIO + KEEP_ROUTE_SLACK;
   }
 
   /** Why no search found a way, in terms of the robot's size and the narrow places looked at. */

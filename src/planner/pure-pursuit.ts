@@ -20,6 +20,11 @@ export interface PurePursuitOptions {
   rotateInPlace: number;
   /** Proportional gain of the on-the-spot turn [1/s]. */
   turnGain: number;
+  /**
+   * Look no farther than the end of the current segment, stop there and turn to the next one
+   * (no corner cutting: for narrow places, where the cut corner is the jamb).
+   */
+  stopAtVertices?: boolean;
 }
 
 export const DEFAULT_PURE_PURSUIT: Readonly<PurePursuitOptions> = Object.freeze({
@@ -32,6 +37,9 @@ export const DEFAULT_PURE_PURSUIT: Readonly<PurePursuitOptions> = Object.freeze(
   rotateInPlace: Math.PI / 4,
   turnGain: 2.5,
 });
+
+/** Within this of a vertex [m], the follower that stops at vertices turns to the next segment. */
+const VERTEX_REACHED = 0.02;
 
 export interface PursuitResult {
   v: number;
@@ -76,6 +84,14 @@ export function purePursuit(
       bestT = t;
     }
   }
+  if (o.stopAtVertices) {
+    // A vertex reached is passed: from there the next segment is the one to follow.
+    while (bestSeg < path.length - 2 && Math.hypot(path[bestSeg + 1]!.x - pose.x, path[bestSeg + 1]!.y - pose.y) <= VERTEX_REACHED) {
+      bestSeg++;
+      bestT = 0;
+      bestD = Math.hypot(path[bestSeg]!.x - pose.x, path[bestSeg]!.y - pose.y);
+    }
+  }
   // Walk the lookahead distance along the path from the projection.
   let s = bestSeg;
   let t = bestT;
@@ -88,6 +104,7 @@ export function purePursuit(
     const segLen = Math.hypot(b.x - a.x, b.y - a.y);
     remaining += segLen * (k === s ? 1 - t : 1);
   }
+  let stopIn = remaining;
   for (;;) {
     const a = path[s]!;
     const b = path[s + 1]!;
@@ -96,6 +113,12 @@ export function purePursuit(
     if (rest >= left && segLen > 0) {
       const u = t + left / segLen;
       target = { x: a.x + (b.x - a.x) * u, y: a.y + (b.y - a.y) * u };
+      if (o.stopAtVertices) stopIn = rest;
+      break;
+    }
+    if (o.stopAtVertices) {
+      target = b;
+      stopIn = rest;
       break;
     }
     left -= rest;
@@ -106,7 +129,8 @@ export function purePursuit(
       break;
     }
   }
-  return steerTo(pose, target, remaining, bestSeg, bestD, robot, o);
+  const r = steerTo(pose, target, stopIn, bestSeg, bestD, robot, o);
+  return { ...r, remaining };
 }
 
 function steerTo(

@@ -20,6 +20,12 @@ export interface ClusteringParams {
   maxGapM: number;
   /** Clusters with fewer points are dropped. */
   minPoints: number;
+  /**
+   * More consecutive beams than this without a return between two points split them: the beams
+   * looked through a gap (into the distance, beyond the range), and a wall must not be drawn
+   * across it however close its two sides are. One missing beam is a dropout.
+   */
+  maxMissingBeams: number;
 }
 
 export const DEFAULT_CLUSTERING: Readonly<ClusteringParams> = Object.freeze({
@@ -28,6 +34,7 @@ export const DEFAULT_CLUSTERING: Readonly<ClusteringParams> = Object.freeze({
   minGapM: 0.05,
   maxGapM: 0.5, // below a doorway (≥ 0.6 m): a wall seen at a grazing angle must not close a door
   minPoints: 5,
+  maxMissingBeams: 1,
 });
 
 /** A run of consecutive points [start, end) in the point arrays, and why it was kept. */
@@ -47,12 +54,15 @@ export interface ClusteringResult {
  * Clusters packed points [x0, y0, x1, y1, …] given in beam order with their beam angles [rad]
  * and ranges [m]. When the scan is a full circle the first and last runs are not joined: the
  * caller starts the arrays at a gap (see scanPoints) so no cluster crosses the seam.
+ * `beamStep` [rad], the scan's angle increment, lets missing beams split clusters
+ * (maxMissingBeams); without it only the distance between points does.
  */
 export function clusterPoints(
   xy: Float64Array,
   angles: Float64Array,
   ranges: Float64Array,
   params: Partial<ClusteringParams> = {},
+  beamStep?: number,
 ): ClusteringResult {
   const p = { ...DEFAULT_CLUSTERING, ...params };
   const n = ranges.length;
@@ -60,6 +70,8 @@ export function clusterPoints(
   const dropped: Cluster[] = [];
   if (n === 0) return { clusters, dropped };
   const k = 1 / Math.sin(p.incidenceRad);
+  // Half a beam of slack on the angle between two points that are maxMissingBeams + 1 beams apart.
+  const maxStep = beamStep ? Math.abs(beamStep) * (p.maxMissingBeams + 1.5) : Infinity;
   let start = 0;
   const close = (end: number): void => {
     (end - start >= p.minPoints ? clusters : dropped).push({ start, end });
@@ -74,7 +86,7 @@ export function clusterPoints(
     const thr = Math.min(p.maxGapM, Math.max(p.minGapM, (s > 0 ? adaptive : r * Math.sin(dphi) * k) + p.gapNoiseM));
     const dx = xy[2 * i]! - xy[2 * i - 2]!;
     const dy = xy[2 * i + 1]! - xy[2 * i - 1]!;
-    if (dx * dx + dy * dy > thr * thr) close(i);
+    if (dx * dx + dy * dy > thr * thr || dphi > maxStep) close(i);
   }
   close(n);
   return { clusters, dropped };
