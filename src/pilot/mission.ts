@@ -48,6 +48,12 @@ export interface MissionOptions {
   motionDistortion?: boolean;
 }
 
+/**
+ * The only fields of a MissionResult measured on the wall clock. Everything else replays
+ * exactly from the scene and the seed, on any machine, however slow (tests/pilot/replay.test.ts).
+ */
+export const WALL_CLOCK_FIELDS = ['wallSeconds', 'slamMsMean'] as const;
+
 export interface MissionResult {
   scene: string;
   seed: number;
@@ -66,6 +72,7 @@ export interface MissionResult {
   odometryAteRmseM: number;
   steps: number;
   safetyInterventions: number;
+  /** Mean wall time of a SLAM update [ms] (a measurement: see WALL_CLOCK_FIELDS). */
   slamMsMean: number;
   /** True trajectory in the WORLD frame (x, y per step), for pictures. */
   trueTrajectory: Point2[];

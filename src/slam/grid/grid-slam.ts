@@ -143,13 +143,20 @@ export class GridSlam implements SlamEngine {
 
   renderGrid(): OccupancyGrid {
     // Finished submaps are cached by the renderer until the pose graph moves them.
+    const { finished, live } = this.placements(true);
+    return this.renderer.render(finished, live);
+  }
+
+  /** The submaps at their optimised poses: finished (and frozen) ones, and the live ones if asked. */
+  private placements(withLive: boolean): { finished: PlacedSubmap[]; live: PlacedSubmap[] } {
     const finished: PlacedSubmap[] = [];
     const live: PlacedSubmap[] = [];
     for (const s of this.submaps.all) {
       if (s.nodes.length === 0) continue;
-      (s.finished && s.frozen ? finished : live).push({ grid: s.bytes(), toMap: this.traj.submapToMap(s) });
+      if (s.finished && s.frozen) finished.push({ grid: s.bytes(), toMap: this.traj.submapToMap(s) });
+      else if (withLive) live.push({ grid: s.bytes(), toMap: this.traj.submapToMap(s) });
     }
-    return this.renderer.render(finished, live);
+    return { finished, live };
   }
 
   // ───────────────────────────── the stages ─────────────────────────────
@@ -268,6 +275,9 @@ export class GridSlam implements SlamEngine {
     info.loopClosures = this.closures.accepted;
     info.rejectedClosures = this.closures.rejected;
     info.segment = this.submaps.segment;
+    // Where finished submaps are drawn is settled here, every update, so the grid of an update
+    // does not depend on which earlier grids were asked for (MapRenderer.commit).
+    this.renderer.commit(this.placements(false).finished);
     info.elapsedMs = performance.now() - u.t0;
     return { pose: this.pose(), map: this.map, info };
   }

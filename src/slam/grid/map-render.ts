@@ -149,11 +149,22 @@ function movedCells(drawn: PlacedSubmap, toMap: Pose2, resolution: number): numb
   return worst / resolution;
 }
 
-/** Incremental renderer: finished submaps cached in a layer, live ones drawn per call. */
+/**
+ * Incremental renderer: finished submaps cached in a layer, live ones drawn per call.
+ *
+ * Where a finished submap is drawn is settled by `commit`, which GridSlam calls at the end of
+ * every update, not by when someone asks for the grid: the grid of a given update is then the
+ * same whether the planner, a view or nobody asked for the ones before it (the web app fetches
+ * the grid on the wall clock; a replay must not depend on that).
+ */
 export class MapRenderer {
   private layer: Layer | null = null;
   /** Finished submaps in the layer, in drawing order, with the pose they were drawn at. */
   private drawn: PlacedSubmap[] = [];
+  /** Where each finished submap is to be drawn (settled by commit). */
+  private committed: Pose2[] = [];
+  /** A committed pose moved: the layer must be redrawn. */
+  private stale = false;
   /** Layer rebuilds and incremental renders so far (for benchmarks and tests). */
   readonly stats = { rebuilds: 0, incremental: 0 };
 
@@ -169,33 +180,49 @@ export class MapRenderer {
   ) {}
 
   /**
+   * Settles where the finished submaps are drawn: new ones where they are now; all of them
+   * where they are now as soon as one has moved more than the tolerance from where it was
+   * settled. `finished` keeps its order from call to call (new ones appended).
+   */
+  commit(finished: readonly PlacedSubmap[]): void {
+    const c = this.committed;
+    let moved = finished.length < c.length;
+    for (let i = 0; i < c.length && !moved; i++) moved = movedCells({ grid: finished[i]!.grid, toMap: c[i]! }, finished[i]!.toMap, this.resolution) > this.moveToleranceCells;
+    if (moved) {
+      this.committed = finished.map((f) => ({ ...f.toMap }));
+      this.stale = true;
+      return;
+    }
+    for (let i = c.length; i < finished.length; i++) c.push({ ...finished[i]!.toMap });
+  }
+
+  /**
    * `finished` must keep its order from call to call (new ones appended), and its grids
-   * must not change once finished; `live` submaps are drawn after them on every call.
+   * must not change once finished; `live` submaps are drawn after them on every call, where
+   * they are now. Finished ones are drawn where the last commit put them.
    */
   render(finished: PlacedSubmap[], live: PlacedSubmap[]): OccupancyGrid {
     const r = this.resolution;
+    this.commit(finished);
+    const placed = finished.map((f, i) => ({ grid: f.grid, toMap: this.committed[i]! }));
     let box: CellBox | null = null;
-    for (const p of finished) box = union(box, placedBox(p, r));
+    for (const p of placed) box = union(box, placedBox(p, r));
     for (const p of live) box = union(box, placedBox(p, r));
     if (!box) return emptyGrid(r);
-    if (!this.layerStillValid(finished, box)) this.rebuild(box);
+    if (!this.layerStillValid(placed, box)) this.rebuild(box);
     else this.stats.incremental++;
-    for (let i = this.drawn.length; i < finished.length; i++) {
-      accumulate(this.layer!, finished[i]!, r);
-      this.drawn.push({ grid: finished[i]!.grid, toMap: { ...finished[i]!.toMap } });
+    for (let i = this.drawn.length; i < placed.length; i++) {
+      accumulate(this.layer!, placed[i]!, r);
+      this.drawn.push(placed[i]!);
     }
     return toOccupancy(this.layer!, box, live, r);
   }
 
-  private layerStillValid(finished: PlacedSubmap[], box: CellBox): boolean {
+  private layerStillValid(placed: PlacedSubmap[], box: CellBox): boolean {
     const L = this.layer;
-    if (!L || finished.length < this.drawn.length) return false;
+    if (!L || this.stale || placed.length < this.drawn.length) return false;
     if (box.ix0 < L.ix0 || box.iy0 < L.iy0 || box.ix1 >= L.ix0 + L.width || box.iy1 >= L.iy0 + L.height) return false;
-    for (let i = 0; i < this.drawn.length; i++) {
-      const d = this.drawn[i]!;
-      const f = finished[i]!;
-      if (d.grid !== f.grid || movedCells(d, f.toMap, this.resolution) > this.moveToleranceCells) return false;
-    }
+    for (let i = 0; i < this.drawn.length; i++) if (this.drawn[i]!.grid !== placed[i]!.grid) return false;
     return true;
   }
 
@@ -203,6 +230,7 @@ export class MapRenderer {
     const pad = this.paddingCells;
     this.layer = newLayer({ ix0: box.ix0 - pad, iy0: box.iy0 - pad, ix1: box.ix1 + pad, iy1: box.iy1 + pad });
     this.drawn = [];
+    this.stale = false;
     this.stats.rebuilds++;
   }
 }

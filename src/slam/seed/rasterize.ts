@@ -98,7 +98,12 @@ export class LineMapRaster {
     }
   }
 
-  /** The grid: the free layer with the segments drawn over it. */
+  /**
+   * The grid: the free layer with the segments drawn over it, on the layer's cells, grown where
+   * a segment reaches beyond the layer. It never changes the layer: the grid of a map depends on
+   * the keyframes and segments only, not on when grids were asked for before (a replay must not
+   * depend on how often a view looked).
+   */
   grid(segments: readonly MapSegment[]): OccupancyGrid {
     let minX = Infinity, minY = Infinity, maxX = -Infinity, maxY = -Infinity;
     for (const s of segments) {
@@ -107,11 +112,32 @@ export class LineMapRaster {
       minY = Math.min(minY, s.y1, s.y2);
       maxY = Math.max(maxY, s.y1, s.y2);
     }
-    if (minX <= maxX) this.ensure(minX, minY, maxX, maxY);
-    else if (this.width === 0) this.ensure(-1, -1, 1, 1);
-    const { res, width, height, originX, originY } = this;
-    const data = new Int8Array(width * height);
-    for (let i = 0; i < data.length; i++) data[i] = this.free[i] ? 0 : -1;
+    const res = this.res;
+    if (this.width === 0) {
+      // No keyframe yet: a window round the segments (or the origin) on cells aligned to 0.
+      if (!(minX <= maxX)) {
+        minX = minY = -1;
+        maxX = maxY = 1;
+      }
+      const ox = Math.floor(minX / res) * res, oy = Math.floor(minY / res) * res;
+      return this.draw(segments, ox, oy, Math.ceil((maxX - ox) / res) + 1, Math.ceil((maxY - oy) / res) + 1);
+    }
+    // The layer's window, grown by whole cells to take in every segment.
+    const gx0 = minX < this.originX ? Math.ceil((this.originX - minX) / res) : 0;
+    const gy0 = minY < this.originY ? Math.ceil((this.originY - minY) / res) : 0;
+    const gx1 = maxX >= this.originX + this.width * res ? Math.ceil((maxX - (this.originX + this.width * res)) / res) + 1 : 0;
+    const gy1 = maxY >= this.originY + this.height * res ? Math.ceil((maxY - (this.originY + this.height * res)) / res) + 1 : 0;
+    return this.draw(segments, this.originX - gx0 * res, this.originY - gy0 * res, this.width + gx0 + gx1, this.height + gy0 + gy1, gx0, gy0);
+  }
+
+  /** The free layer (placed at cell (dx, dy) of the window) and the segments, on the window's cells. */
+  private draw(segments: readonly MapSegment[], originX: number, originY: number, width: number, height: number, dx = 0, dy = 0): OccupancyGrid {
+    const res = this.res;
+    const data = new Int8Array(width * height).fill(-1);
+    for (let iy = 0; iy < this.height; iy++) {
+      const row = (iy + dy) * width + dx;
+      for (let ix = 0; ix < this.width; ix++) if (this.free[iy * this.width + ix]) data[row + ix] = 0;
+    }
     for (const sg of segments) {
       const len = Math.hypot(sg.x2 - sg.x1, sg.y2 - sg.y1);
       const n = Math.max(1, Math.ceil(len / (res * WALL_STEP_CELLS)));

@@ -58,6 +58,27 @@ describe('MapRenderer (incremental global grid)', () => {
     expect(Buffer.from(moved.data.buffer).equals(Buffer.from(atNew.data.buffer))).toBe(true);
   });
 
+  it('gives the same grid whatever grids were asked for before, when commits follow the updates', () => {
+    // Two renderers see the same updates (commit after each); one is asked for a grid after
+    // every update, the other only at the end (a view that looks often, and one that never does).
+    const rng = new Rng(23);
+    const often = new MapRenderer(0.05);
+    const once = new MapRenderer(0.05);
+    const finished: PlacedSubmap[] = [];
+    for (let step = 0; step < 30; step++) {
+      if (step % 4 === 0) finished.push(place(rng, randomSubmap(rng), 2));
+      // Pose graph optimisation nudging every finished submap by a tenth of a cell.
+      if (step % 5 === 4) for (const f of finished) f.toMap = { ...f.toMap, x: f.toMap.x + 0.005 };
+      often.commit(finished);
+      once.commit(finished);
+      often.render(finished, []);
+    }
+    const a = once.render(finished, []);
+    const b = often.render(finished, []);
+    expect([b.originX, b.originY, b.width, b.height]).toEqual([a.originX, a.originY, a.width, a.height]);
+    expect(Buffer.from(b.data.buffer).equals(Buffer.from(a.data.buffer))).toBe(true);
+  });
+
   it('draws log-odds as ROS occupancy: unknown −1, walls high, free low', () => {
     const data = new Uint8Array([0, 255, 1, 128]);
     const g: FrozenGrid = { resolution: 0.05, originX: 0, originY: 0, width: 4, height: 1, data };

@@ -25,4 +25,28 @@ describe('LineMapRaster', () => {
     expect(cell(g2, 30.01, -18)).toBe(0);
     expect(cell(g2, 2.01, 0.5)).toBe(100);
   });
+  it('gives the same grid whatever grids were asked for before (a view must not change a replay)', () => {
+    const beams = Float32Array.from({ length: 90 }, (_, i) => 1 + (i % 7) * 0.3);
+    const frames = [
+      { pose: { x: 0, y: 0, theta: 0 }, angleMin: 0, angleIncrement: 0.07, ranges: beams },
+      { pose: { x: 3, y: 1, theta: 1 }, angleMin: 0, angleIncrement: 0.07, ranges: beams },
+      { pose: { x: 9, y: -4, theta: 2 }, angleMin: 0, angleIncrement: 0.07, ranges: beams },
+    ];
+    // Walls reaching beyond anything a beam saw, so a grid has to grow past the free layer.
+    const walls = [seg(-6, -6, 14, -6), seg(14, -6, 14, 8)];
+    const quiet = new LineMapRaster(0.05, 15);
+    const asked = new LineMapRaster(0.05, 15);
+    asked.grid(walls);
+    for (const f of frames) {
+      quiet.addKeyframe(f);
+      asked.addKeyframe(f);
+      asked.grid(walls);
+    }
+    const a = quiet.grid(walls);
+    const b = asked.grid(walls);
+    expect([b.originX, b.originY, b.width, b.height]).toEqual([a.originX, a.originY, a.width, a.height]);
+    expect(Buffer.from(b.data.buffer).equals(Buffer.from(a.data.buffer))).toBe(true);
+    expect(cell(b, 14, 7)).toBe(100);
+  });
 });
+
