@@ -30,8 +30,11 @@ export const DEFAULT_EVIDENCE: Readonly<EvidenceOptions> = Object.freeze({
   // a line map drew across it. Only cells a beam passed near the centre of are cleared, and never
   // the cell of its return, so a far wall keeps its cells between two beams.
   clearRange: 6,
-  // Near enough that a few centimetres of heading error misplace a return by less than a cell.
-  markRange: 3,
+  // The whole range too: a wall the robot sees now is a wall, whether or not the map has it yet
+  // (a line map may miss a wall seen only at a grazing angle; a plan through it would stand
+  // until the robot came within a shorter range of it). At 6 m the 1° beams are 10 cm apart,
+  // still too close together for the robot to be planned between them.
+  markRange: 6,
 });
 
 /** A cell is cleared only when a beam passes this close to its centre [cells]: grazing beams leave wall cells alone. */

@@ -29,7 +29,7 @@ import { SettledPassages, type Pinch } from './passages.js';
 import { inflate } from './inflation.js';
 import { prepareGrid, type PlanQuery, type PreparedGrid } from './plan-path.js';
 import { segmentCost } from './shortcut.js';
-import { DEFAULT_PLANNING_GRID, type PlanningGridOptions } from './planning-grid.js';
+import { cellIndex, DEFAULT_PLANNING_GRID, type PlanningGridOptions } from './planning-grid.js';
 import { DEFAULT_PURE_PURSUIT, purePursuit, type PurePursuitOptions } from './pure-pursuit.js';
 
 export interface GridPlannerOptions {
@@ -340,7 +340,7 @@ export class GridPlanner implements Planner {
     }
     this.stats.planMs += now() - t1;
     if (why === 'map changed' && this.keepCurrent(prep, q, input, r)) {
-      this.lastNote = `plan #${this.replans} (${why}): kept the route (${this.tier === 'tight' ? 'tight margin, ' : ''}still open, no shorter one)`;
+      this.lastNote = `plan #${this.replans} (${why}): kept the route (${this.tier === 'look' ? 'still going to look at the narrow place' : `${this.tier === 'tight' ? 'tight margin, ' : ''}still open, no shorter one`})`;
       return;
     }
     const g = this.goalWait.judge(r, input, () => searchTiersNearGoal(prep, input, q, this.settled, o));
@@ -370,11 +370,15 @@ export class GridPlanner implements Planner {
    */
   private keepCurrent(prep: PreparedGrid, q: TierQueries, input: PlannerInput, r: TierResult): boolean {
     const path = this.path;
-    if (!path || this.tier === 'look' || this.goalWait.approaching || !r.ok || r.tier === 'look') return false;
-    const cm = inflate(prep.grid, (this.tier === 'tight' ? q.tight : q.comfortable).inflation, prep.clearance);
+    if (!path || this.goalWait.approaching || !r.ok) return false;
+    // A way found beats going to look; going to look at one narrow place beats swapping to
+    // another while it is still worth a look (each swap costs the way back).
+    if ((this.tier === 'look') !== (r.tier === 'look')) return false;
+    const cm = this.tier === 'look' ? r.result.costMap : inflate(prep.grid, (this.tier === 'tight' ? q.tight : q.comfortable).inflation, prep.clearance);
     const pp = purePursuit(input.pose, path, this.segment, this.options.robot, this.options.follower);
     const rest: Point2[] = [{ x: input.pose.x, y: input.pose.y }, ...path.slice(pp.segment + 1)];
     for (let k = 1; k < rest.length; k++) if (segmentCost(cm, rest[k - 1]!, rest[k]!, 0) === Infinity) return false;
+    if (this.tier === 'look') return !this.settled.has(cm, cellIndex(cm.grid, this.pinch!.at));
     return pp.remaining <= r.result.lengthM * KEEP_ROUTE_RATIO + KEEP_ROUTE_SLACK;
   }
 
