@@ -7,6 +7,7 @@
  *  3. look: tight, but a narrow place that has not been looked at closely may be crossed at a
  *     high cost (src/planner/passages.ts): the path leads to it so the robot can see it.
  */
+import type { PlannerInput } from '../core/contracts.js';
 import type { Point2 } from '../core/pose.js';
 import { approachCells, firstPinch, type Pinch, type SettledPassages } from './passages.js';
 import { searchPath, type PlanQuery, type PlanResult, type PreparedGrid } from './plan-path.js';
@@ -46,4 +47,29 @@ export function searchTiers(prep: PreparedGrid, start: Point2, goal: Point2, q: 
 export function lookSearch(prep: PreparedGrid, start: Point2, goal: Point2, q: TierQueries, settled: SettledPassages): PlanResult {
   const inflation = { ...q.tight.inflation, relaxed: { radius: q.look.radius, penalty: q.look.penalty, settled: settled.predicate(prep.grid) } };
   return searchPath(prep, start, goal, { ...q.tight, inflation });
+}
+
+/** The path from segment `segment` on, starting `skip` metres along it from the robot's position. */
+export function pathAhead(pose: Point2, path: readonly Point2[], segment: number, skip: number): Point2[] {
+  const pts: Point2[] = [{ x: pose.x, y: pose.y }, ...path.slice(segment + 1)];
+  let left = skip;
+  while (pts.length > 1 && left > 0) {
+    const a = pts[0]!;
+    const b = pts[1]!;
+    const l = Math.hypot(b.x - a.x, b.y - a.y);
+    if (l > left) {
+      pts[0] = { x: a.x + ((b.x - a.x) * left) / l, y: a.y + ((b.y - a.y) * left) / l };
+      break;
+    }
+    left -= l;
+    pts.shift();
+  }
+  return pts;
+}
+
+/** The searches to any open cell within goalApproachRadius of the goal (the goal itself looks blocked). */
+export function searchTiersNearGoal(prep: PreparedGrid, input: PlannerInput, q: TierQueries, settled: SettledPassages, radius: number, backoff: number): TierResult {
+  const r = radius;
+  const near = { ...q, comfortable: { ...q.comfortable, goalSlack: r }, tight: { ...q.tight, goalSlack: r } };
+  return searchTiers(prep, input.pose, input.goal, near, settled, backoff);
 }
