@@ -162,7 +162,12 @@ export class App {
   }
 
   private buildFiles(): void {
-    const list = exporters({ run: this.run, viewPng: () => new Promise((resolve) => this.canvas.toBlob(resolve)) });
+    const list = exporters({
+      run: this.run,
+      mapToWorld: () => this.mapToWorld(),
+      viewPng: () => new Promise((resolve) => this.canvas.toBlob(resolve)),
+      mcap: () => this.session.exportMcap(),
+    });
     new FilesPanel(
       {
         importScene: (text, source) => this.importSceneText(text, source),

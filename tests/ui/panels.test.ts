@@ -101,15 +101,31 @@ describe('panels and view helpers', () => {
 
   it('the Export menu says why before there is a map or a trajectory, and names its files after', async () => {
     const run = new RunState();
-    const menu = exporters({ run, viewPng: async () => null });
-    expect(menu.map((x) => x.label)).toEqual(['Export map (YAML + PGM)', 'Export map (PNG)', 'Export view (PNG)', 'Export trajectory (TSV)']);
+    let asked = 0;
+    const menu = exporters({
+      run,
+      mapToWorld: () => ({ x: 0, y: 0, theta: 0 }),
+      viewPng: async () => null,
+      mcap: async () => (asked++, { ok: false, message: 'Nothing recorded yet: run the robot or replay a log first' }),
+    });
+    expect(menu.map((x) => x.label)).toEqual([
+      'Export map (YAML + PGM)',
+      'Export map (PNG)',
+      'Export view (PNG)',
+      'Export trajectory (TSV)',
+      'Export trajectory (TUM, for evo)',
+      'Export session (MCAP, for Foxglove)',
+    ]);
     const byId = (id: string) => menu.find((x) => x.id === id)!;
     expect(await byId('export-map').files()).toBe('No map yet: run the robot or replay a log first');
     expect(await byId('export-png').files()).toBe('No map yet: run the robot or replay a log first');
     expect(await byId('export-traj').files()).toBe('No trajectory yet: run the robot or replay a log first');
+    expect(await byId('export-tum').files()).toBe('No trajectory yet: run the robot or replay a log first');
+    expect(await byId('export-mcap').files()).toBe('Nothing recorded yet: run the robot or replay a log first');
+    expect(asked).toBe(1);
     expect(await byId('export-view').files()).toEqual([]);
     const fb = new FrameBuilder();
-    fb.add(0, { x: 0, y: 0, theta: 0 }, { x: 0, y: 0, theta: 0 }, undefined, undefined);
+    fb.add({ time: 0, stamp: 0, est: { x: 0, y: 0, theta: 0 }, odom: { x: 0, y: 0, theta: 0 } });
     const base = { mode: 'sim' as const, running: false, estPose: { x: 0, y: 0, theta: 0 }, odomPose: { x: 0, y: 0, theta: 0 } };
     run.apply(fb.build(base, null, { time: 0, scans: 1, collisions: 0, slamMs: 0, slamMeanMs: 0, pathLengthM: 0 }, { kind: 'running' }, true).msg);
     run.grid = { resolution: 0.05, originX: 0, originY: 0, width: 2, height: 1, data: Int8Array.from([0, 100]) };
@@ -118,5 +134,21 @@ describe('panels and view helpers', () => {
     const traj = (await byId('export-traj').files()) as { name: string; data: string }[];
     expect(traj[0]!.name).toBe('trajectory.tsv');
     expect(traj[0]!.data.split('\n')[1]!.startsWith('0\t')).toBe(true);
+    // No truth in this run: one TUM file, the estimate.
+    const tum = (await byId('export-tum').files()) as { name: string }[];
+    expect(tum.map((f) => f.name)).toEqual(['trajectory.tum']);
+  });
+
+  it('the MCAP export saves the worker\'s file and says what it holds, and when the cap cut it short', async () => {
+    const data = new ArrayBuffer(2_500_000);
+    const ok = { ok: true as const, name: 'office-seed1.mcap', data, scans: 283, maps: 57, seconds: 56.6, capped: false, capBytes: 64_000_000 };
+    for (const capped of [false, true]) {
+      const menu = exporters({ run: new RunState(), mapToWorld: () => ({ x: 0, y: 0, theta: 0 }), viewPng: async () => null, mcap: async () => ({ ...ok, capped }) });
+      const r = (await menu.find((x) => x.id === 'export-mcap')!.files()) as { files: { name: string; data: unknown }[]; note: string; level: string };
+      expect(r.files.map((f) => [f.name, f.data])).toEqual([['office-seed1.mcap', data]]);
+      expect(r.note.startsWith('Saved office-seed1.mcap: 283 scans over 56.6 s, 57 maps, 2.5 MB')).toBe(true);
+      expect(r.level).toBe(capped ? 'warn' : 'info');
+      expect(r.note.includes('reached its 64 MB cap')).toBe(capped);
+    }
   });
 });

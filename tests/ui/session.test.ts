@@ -41,7 +41,7 @@ function frame(running: boolean, scans: number): FrameMsg {
     running,
     estPose: { x: 0, y: 0, theta: 0 },
     odomPose: { x: 0, y: 0, theta: 0 },
-    traj: { from: 0, est: empty, odom: empty, truth: empty, t: empty, err: empty },
+    traj: { from: 0, est: empty, odom: empty, truth: empty, t: empty, stamp: empty, err: empty },
     metrics: { time: scans * 0.2, scans, collisions: 0, slamMs: 1, slamMeanMs: 1, pathLengthM: 0 },
     outcome: { kind: 'running' },
   };

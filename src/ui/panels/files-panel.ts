@@ -9,7 +9,7 @@ export interface FilesActions {
   /** The edited scene as a file. */
   sceneFile(): ExportFile;
   share(): void;
-  notify(message: string, level: 'warn'): void;
+  notify(message: string, level: 'info' | 'warn' | 'error'): void;
 }
 
 /** What a file given to the page is, by its name: a scene (.json) or, otherwise, a CARMEN log. */
@@ -60,7 +60,11 @@ export class FilesPanel {
         b.closest('details')?.removeAttribute('open');
         const r = await x.files();
         if (typeof r === 'string') this.actions.notify(r, 'warn');
-        else save(r);
+        else if (Array.isArray(r)) save(r);
+        else {
+          save(r.files);
+          this.actions.notify(r.note, r.level);
+        }
       });
       items.appendChild(b);
     }

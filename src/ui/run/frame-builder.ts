@@ -41,6 +41,7 @@ export class FrameBuilder {
   private odom: number[] = [];
   private truth: number[] = [];
   private t: number[] = [];
+  private stamps: number[] = [];
   private err: number[] = [];
   /** Index of the first point not yet posted. */
   private from = 0;
@@ -63,12 +64,18 @@ export class FrameBuilder {
     this.lastGridAt = -Infinity;
   }
 
-  /** Records one step. `truthWorld` in the world frame; est and odom in the map frame. */
-  add(time: number, est: Pose2, odom: Pose2, truthWorld: Pose2 | undefined, poseErrorM: number | undefined): void {
+  /**
+   * Records one step: `time` since the run began and the scan's own `stamp` [s] (a log's
+   * stamps are Unix times; TUM exports carry them), est and odom in the map frame, truth in
+   * the world frame.
+   */
+  add(p: { time: number; stamp: number; est: Pose2; odom: Pose2; truthWorld?: Pose2 | undefined; poseErrorM?: number | undefined }): void {
+    const { est, odom, truthWorld, poseErrorM } = p;
     this.est.push(est.x, est.y, est.theta);
     this.odom.push(odom.x, odom.y, odom.theta);
     if (truthWorld) this.truth.push(truthWorld.x, truthWorld.y, truthWorld.theta);
-    this.t.push(time);
+    this.t.push(p.time);
+    this.stamps.push(p.stamp);
     this.err.push(poseErrorM ?? NaN);
     if (poseErrorM !== undefined && Number.isFinite(poseErrorM)) {
       this.sqErr += poseErrorM * poseErrorM;
@@ -83,6 +90,7 @@ export class FrameBuilder {
     this.odom = [];
     this.truth = [];
     this.t = [];
+    this.stamps = [];
     this.err = [];
     this.from = 0;
     this.count = 0;
@@ -116,14 +124,16 @@ export class FrameBuilder {
       odom: new Float64Array(this.odom),
       truth: new Float64Array(this.truth),
       t: new Float64Array(this.t),
+      stamp: new Float64Array(this.stamps),
       err: new Float64Array(this.err),
     };
-    transfer.push(traj.est.buffer, traj.odom.buffer, traj.truth.buffer, traj.t.buffer, traj.err.buffer);
+    transfer.push(traj.est.buffer, traj.odom.buffer, traj.truth.buffer, traj.t.buffer, traj.stamp.buffer, traj.err.buffer);
     this.from = this.count;
     this.est = [];
     this.odom = [];
     this.truth = [];
     this.t = [];
+    this.stamps = [];
     this.err = [];
     const msg: FrameMsg = {
       type: 'frame',

@@ -8,11 +8,13 @@ import { type Pose2 } from '../../core/pose.js';
 import type { Scene } from '../../io/scene/types.js';
 import { Pilot, worldToMap } from '../../pilot/pilot.js';
 import type { PilotFrame } from '../../pilot/frame.js';
+import { stepOfFrame } from '../../io/mcap/run-writer.js';
 import { SimRobot } from '../../sim/sim-robot.js';
 import { makePlanner, makeSlam } from './factories.js';
 import { FrameBuilder, truthToWorld } from './frame-builder.js';
-import { DEFAULT_SPEED, type FromWorker, type Metrics, type Outcome, type RunSettings, type ToWorker } from './protocol.js';
+import { DEFAULT_SPEED, type FromWorker, type McapExport, type Metrics, type Outcome, type RunSettings, type ToWorker } from './protocol.js';
 import { ReplaySession } from './replay-session.js';
+import { MAX_RECORDING_BYTES, mcapFileName, recordingFullMessage, SessionRecorder, type Recording } from './session-recorder.js';
 import { makeSerialRobot } from './serial-link.js';
 import { yieldTask } from './yield-task.js';
 
@@ -35,6 +37,8 @@ class RunSession {
   readonly pilot: Pilot;
   readonly slam: SlamEngine;
   readonly frames = new FrameBuilder();
+  /** The run so far, for the MCAP export. */
+  readonly recorder = new SessionRecorder();
   readonly worldFromMap: Pose2;
   last: PilotFrame | null = null;
   running = false;
@@ -99,7 +103,10 @@ class RunSession {
       this.timedOut = `no outcome within ${MAX_MISSION_SECONDS} s of simulated time`;
       this.pilot.abort(this.timedOut);
     }
-    this.frames.add(f.time, f.pose, f.odometry, truthToWorld(this.worldFromMap, f.truth), f.metrics.poseErrorM);
+    if (this.recorder.add(stepOfFrame(f), this.slam.map) === 'filled') {
+      post({ type: 'notice', level: 'warn', message: recordingFullMessage(this.recorder.summary()) });
+    }
+    this.frames.add({ time: f.time, stamp: f.scan.stamp, est: f.pose, odom: f.odometry, truthWorld: truthToWorld(this.worldFromMap, f.truth), poseErrorM: f.metrics.poseErrorM });
     return f;
   }
 
@@ -128,6 +135,17 @@ class RunSession {
   }
 
   private mapErrorShown = false;
+
+  /** What the MCAP export needs of this run. */
+  recording(): Recording {
+    const { scene, settings } = this;
+    return {
+      recorder: this.recorder,
+      map: this.slam.map,
+      name: mcapFileName({ kind: this.mode, scene: scene.name, seed: scene.seed }),
+      metadata: { source: 'rumbo app', mode: this.mode, scene: scene.name, seed: String(scene.seed), slam: settings.slam, planner: settings.planner },
+    };
+  }
 
   async close(): Promise<void> {
     this.running = false;
@@ -245,6 +263,27 @@ async function useRobot(port: MessagePort, params: import('../../core/params.js'
   session.post(true);
 }
 
+/** Writes the current run (the replayed log while one is open) as MCAP and posts it to the page. */
+async function exportMcap(id: number): Promise<void> {
+  const rec = replay ? replay.recording() : session?.recording();
+  let result: McapExport;
+  if (!rec || rec.recorder.size === 0) {
+    result = { ok: false, message: 'Nothing recorded yet: run the robot or replay a log first' };
+  } else {
+    try {
+      const summary = rec.recorder.summary();
+      const { bytes, counts } = await rec.recorder.toMcap({ metadata: rec.metadata, ...(rec.map ? { liveMap: rec.map } : {}) });
+      const data = bytes.byteLength === bytes.buffer.byteLength ? (bytes.buffer as ArrayBuffer) : bytes.slice().buffer;
+      result = { ok: true, name: rec.name, data, scans: counts.scan, maps: counts.map, seconds: summary.lastStamp - summary.firstStamp, capped: summary.capped, capBytes: MAX_RECORDING_BYTES };
+      post({ type: 'mcap', id, result }, [data]);
+      return;
+    } catch (e) {
+      result = { ok: false, message: `The MCAP could not be written: ${(e as Error).message}` };
+    }
+  }
+  post({ type: 'mcap', id, result });
+}
+
 self.onmessage = (e: MessageEvent<ToWorker>) => {
   const m = e.data;
   switch (m.type) {
@@ -308,6 +347,9 @@ self.onmessage = (e: MessageEvent<ToWorker>) => {
     }
     case 'replay-seek':
       replay?.seek(m.index);
+      break;
+    case 'export-mcap':
+      void exportMcap(m.id);
       break;
   }
 };

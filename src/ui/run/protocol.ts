@@ -34,7 +34,27 @@ export type ToWorker =
   | { type: 'robot'; port: MessagePort; params: RobotParams; label: string }
   | { type: 'simulator' }
   | { type: 'replay-open'; name: string; data: ArrayBuffer; settings: RunSettings }
-  | { type: 'replay-seek'; index: number };
+  | { type: 'replay-seek'; index: number }
+  /** The current run (simulation, robot drive or replayed log) as an MCAP file; answered by `mcap` with the same id. */
+  | { type: 'export-mcap'; id: number };
+
+/** The answer to `export-mcap`: the file, or why there is none. */
+export type McapExport =
+  | {
+      ok: true;
+      name: string;
+      data: ArrayBuffer;
+      /** Scans and /map messages in the file. */
+      scans: number;
+      maps: number;
+      /** Stamp span of the recorded scans [s]. */
+      seconds: number;
+      /** The recording reached its cap: the file holds the run's first part. */
+      capped: boolean;
+      /** The cap [bytes]. */
+      capBytes: number;
+    }
+  | { ok: false; message: string };
 
 export type OutcomeKind = 'running' | 'reached' | 'unreachable' | 'collision' | 'timeout' | 'disconnected' | 'stopped';
 
@@ -95,9 +115,10 @@ export interface FrameMsg {
   path?: Float64Array;
   /**
    * Trajectory points appended since index `from` (the app truncates to `from` first, so a
-   * reset or a seek just restarts from 0): est and odom in their frames, truth in world, x y theta triples.
+   * reset or a seek just restarts from 0): est and odom in their frames, truth in world, x y theta triples;
+   * `t` the time since the run began, `stamp` the scan's own stamp [s].
    */
-  traj: { from: number; est: Float64Array; odom: Float64Array; truth: Float64Array; t: Float64Array; err: Float64Array };
+  traj: { from: number; est: Float64Array; odom: Float64Array; truth: Float64Array; t: Float64Array; stamp: Float64Array; err: Float64Array };
   metrics: Metrics;
   outcome: Outcome;
 }
@@ -108,4 +129,5 @@ export type FromWorker =
   | { type: 'notice'; message: string; level: 'info' | 'warn' | 'error' }
   | { type: 'progress'; phase: 'load' | 'slam'; fraction: number; detail: string }
   | { type: 'replay-ready'; name: string; scans: number; duration: number }
+  | { type: 'mcap'; id: number; result: McapExport }
   | { type: 'ready' };

@@ -4,9 +4,11 @@ import type { Odometry, Scan } from '../../core/types.js';
 import { readCarmenEntries } from '../../io/carmen/reader.js';
 import { laserRecordToScan } from '../../io/carmen/scan.js';
 import type { CarmenError } from '../../io/carmen/types.js';
+import { MAX_TRUEPOS_GAP_S } from '../../io/carmen/trajectory.js';
 import { makeSlam } from './factories.js';
 import { FrameBuilder } from './frame-builder.js';
 import type { FromWorker, Metrics, RunSettings } from './protocol.js';
+import { mcapFileName, recordingFullMessage, SessionRecorder, type Recording } from './session-recorder.js';
 import { yieldTask } from './yield-task.js';
 
 /** Bytes handed to the reader at a time: small enough for a smooth progress bar. */
@@ -29,6 +31,8 @@ export class ReplaySession {
   private slamMs: number[] = [];
   private slam: SlamEngine | null = null;
   private readonly frames = new FrameBuilder();
+  /** The SLAM pass, step by step, for the MCAP export. */
+  private readonly recorder = new SessionRecorder();
   private ready = false;
   cancelled = false;
 
@@ -56,16 +60,18 @@ export class ReplaySession {
       }
     }
     const errors: CarmenError[] = [];
-    let lastTruth: Pose2 | undefined;
     await progress('load', 0, '', true);
     for await (const { record } of readCarmenEntries(chunks(), { onError: (e) => errors.push(e) })) {
       if (this.cancelled) return;
-      if (record.type === 'TRUEPOS') lastTruth = record.truePose;
-      else if (record.type === 'FLASER' || record.type === 'ROBOTLASER1') {
+      if (record.type === 'TRUEPOS') {
+        // A scan's TRUEPOS follows it with its stamp (`rumbo log corrupt`, `rumbo sim --log`).
+        const k = this.scans.length - 1;
+        if (k >= 0 && this.truths[k] === undefined && Math.abs(record.stamp - this.scans[k]!.stamp) <= MAX_TRUEPOS_GAP_S) this.truths[k] = record.truePose;
+      } else if (record.type === 'FLASER' || record.type === 'ROBOTLASER1') {
         const { scan, odometry } = laserRecordToScan(record);
         this.scans.push(scan);
         this.odoms.push(odometry);
-        this.truths.push(lastTruth);
+        this.truths.push(undefined);
       }
       await progress('load', consumed / Math.max(1, total), `${this.scans.length} scans`);
     }
@@ -95,6 +101,7 @@ export class ReplaySession {
       }
       this.est.push({ ...u.pose });
       this.slamMs.push(u.info.elapsedMs);
+      this.record(i, slam);
       const now = performance.now();
       if (now - lastProgress >= PROGRESS_PERIOD_MS) {
         this.postFrame(i, false);
@@ -109,6 +116,25 @@ export class ReplaySession {
     const duration = this.scans[n - 1]!.stamp - this.scans[0]!.stamp;
     this.post({ type: 'replay-ready', name: this.name, scans: n, duration });
     this.postFrame(n - 1, true);
+  }
+
+  /** The scan's step for the MCAP: live estimate, the log's odometry, truth anchored on the first estimate (like `rumbo slam --mcap`). */
+  private record(i: number, slam: SlamEngine): void {
+    const t = this.truths[i];
+    const t0 = this.truths[0];
+    const truth = t && t0 ? compose(this.est[0]!, between(t0, t)) : undefined;
+    const r = this.recorder.add({ stamp: this.scans[i]!.stamp, scan: this.scans[i]!, odometry: this.odoms[i]!.pose, pose: this.est[i]!, ...(truth ? { truth } : {}) }, slam.map);
+    if (r === 'filled') this.post({ type: 'notice', level: 'warn', message: `${this.name}: ${recordingFullMessage(this.recorder.summary())}` });
+  }
+
+  /** What the MCAP export needs: the SLAM pass so far (all of it once the log is ready). */
+  recording(): Recording {
+    return {
+      recorder: this.recorder,
+      map: this.slam?.map ?? null,
+      name: mcapFileName({ kind: 'replay', log: this.name }),
+      metadata: { source: this.name, mode: 'replay', slam: this.settings.slam },
+    };
   }
 
   seek(index: number): void {
@@ -130,7 +156,7 @@ export class ReplaySession {
       const t = this.truths[i];
       const tm = t && truth0 ? inMap(truth0, t) : undefined;
       const err = tm ? Math.hypot(e.x - tm.x, e.y - tm.y) : undefined;
-      this.frames.add(this.scans[i]!.stamp - this.scans[0]!.stamp, e, inMap(odom0, this.odoms[i]!.pose), undefined, err);
+      this.frames.add({ time: this.scans[i]!.stamp - this.scans[0]!.stamp, stamp: this.scans[i]!.stamp, est: e, odom: inMap(odom0, this.odoms[i]!.pose), poseErrorM: err });
       ms += this.slamMs[i]!;
     }
     const k = Math.min(index, this.est.length - 1);

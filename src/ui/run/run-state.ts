@@ -48,6 +48,8 @@ export class RunState {
   readonly odom = new Track();
   readonly truth = new Track();
   readonly times = new Track();
+  /** The scans' own stamps [s], one per point (a log's are Unix times). */
+  readonly stamps = new Track();
   readonly errors = new Track();
   metrics: Metrics | null = null;
   outcome: Outcome = { kind: 'running' };
@@ -62,7 +64,7 @@ export class RunState {
     this.grid = null;
     this.gridVersion++;
     this.path = null;
-    for (const t of [this.est, this.odom, this.truth, this.times, this.errors]) t.truncate(0);
+    for (const t of [this.est, this.odom, this.truth, this.times, this.stamps, this.errors]) t.truncate(0);
     this.metrics = null;
     this.outcome = { kind: 'running' };
     this.running = false;
@@ -88,11 +90,13 @@ export class RunState {
     this.odom.truncate(3 * n);
     this.truth.truncate(3 * n);
     this.times.truncate(n);
+    this.stamps.truncate(n);
     this.errors.truncate(n);
     this.est.append(f.traj.est);
     this.odom.append(f.traj.odom);
     this.truth.append(f.traj.truth);
     this.times.append(f.traj.t);
+    this.stamps.append(f.traj.stamp);
     this.errors.append(f.traj.err);
     this.metrics = f.metrics;
     this.outcome = f.outcome;

@@ -7,7 +7,7 @@
 import type { DriveCommand } from '../../core/types.js';
 import type { RobotParams } from '../../core/params.js';
 import type { Scene } from '../../io/scene/types.js';
-import { DEFAULT_SPEED, type FromWorker, type RunSettings, type ToWorker } from '../run/protocol.js';
+import { DEFAULT_SPEED, type FromWorker, type McapExport, type RunSettings, type ToWorker } from '../run/protocol.js';
 import type { RunState } from '../run/run-state.js';
 
 /** The Pilot worker as the session uses it (PilotClient; tests record the messages). */
@@ -80,6 +80,8 @@ export class Session {
   private hasPlayed = false;
   private sceneDirty = true;
   private replayTimer: ReturnType<typeof setInterval> | null = null;
+  private nextExportId = 1;
+  private readonly pendingExports = new Map<number, (r: McapExport) => void>();
 
   constructor(
     private readonly run: RunState,
@@ -175,9 +177,24 @@ export class Session {
       case 'replay-ready':
         this.logReady(m.name, m.scans, m.duration);
         break;
+      case 'mcap': {
+        const done = this.pendingExports.get(m.id);
+        this.pendingExports.delete(m.id);
+        done?.(m.result);
+        break;
+      }
       case 'ready':
         break;
     }
+  }
+
+  /** The current run (the open log while one is replayed) as an MCAP file, written by the worker. */
+  exportMcap(): Promise<McapExport> {
+    const id = this.nextExportId++;
+    return new Promise((resolve) => {
+      this.pendingExports.set(id, resolve);
+      this.pilot.send({ type: 'export-mcap', id });
+    });
   }
 
   private showRunning(on: boolean): void {
