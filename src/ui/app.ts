@@ -24,6 +24,7 @@ import { RunPanel } from './panels/run-panel.js';
 import { StatusBar } from './panels/status-bar.js';
 import { toast } from './panels/toast.js';
 import { Toolbar } from './panels/toolbar.js';
+import { WallForm } from './panels/wall-form.js';
 import { ViewTabs } from './panels/view-tabs.js';
 import type { RobotUiHost } from './robot/host.js';
 import { PilotClient } from './run/pilot-client.js';
@@ -31,7 +32,8 @@ import { RunState } from './run/run-state.js';
 import { Autosave } from './share/autosave.js';
 import { exporters } from './share/exporters.js';
 import type { AppCommand } from './shell/keymap.js';
-import { autosaveText, fitBox, initialScene, presetChoices, presetScene, readSceneFile, replayScene, sceneFile, shareHash } from './shell/scene-source.js';
+import { autosaveText, fitBox, initialScene, presetChoices, presetScene, readSceneFile, replayScene, sceneFile, shareLink } from './shell/scene-source.js';
+import { importMapInWorker } from './shell/map-import-client.js';
 import { Session, type Level } from './shell/session.js';
 
 /** The metrics, chart and outcome badge refresh this often [ms]: five times a second reads calmly and costs little. */
@@ -65,6 +67,7 @@ export class App {
   private readonly runPanel: RunPanel;
   private readonly replayBar: ReplayBarPanel;
   private readonly views: ViewTabs;
+  private readonly wallForm: WallForm;
   private lastPanelUpdate = 0;
   private drawnRunVersion = -1;
   private replaySceneCache: { base: Scene; scene: Scene } | null = null;
@@ -104,6 +107,11 @@ export class App {
     new LayerPanel(this.layers);
     this.buildFiles();
     this.views = new ViewTabs(() => this.canvasView.requestDraw());
+    this.wallForm = new WallForm({
+      addWall: (w) => this.doc.addWalls([w]),
+      canEdit: () => !this.session.editLocked,
+      notify: (m, level) => this.notify(m, level),
+    });
     new Keyboard({
       command: (c) => this.command(c),
       editorKey: (e) => this.tools.key(e),
@@ -171,6 +179,7 @@ export class App {
     new FilesPanel(
       {
         importScene: (text, source) => this.importSceneText(text, source),
+        importMap: (files) => void this.importMap(files),
         openLog: (f) => void this.session.openLog(f),
         sceneFile: () => {
           const f = sceneFile(this.doc.scene);
@@ -205,6 +214,13 @@ export class App {
         return this.session.setSpeed(c.speed);
       case 'fit':
         return this.fitScene();
+      case 'zoom':
+        this.view.zoomAt(this.canvas.clientWidth / 2, this.canvas.clientHeight / 2, c.factor);
+        return this.canvasView.requestDraw();
+      case 'select-all':
+        return this.tools.selectAll();
+      case 'type-wall':
+        return this.wallForm.open();
       case 'tool':
         return this.selectTool(c.tool);
     }
@@ -226,6 +242,20 @@ export class App {
     return true;
   }
 
+  /** A ROS map (YAML + PGM) becomes the scene, built in a worker; on any problem the current scene stays. */
+  async importMap(files: File[]): Promise<boolean> {
+    const r = await importMapInWorker(files);
+    if (!r.ok) {
+      this.notify(r.message, 'error');
+      return false;
+    }
+    this.session.closeReplay();
+    this.doc.load(r.scene);
+    this.fitScene();
+    this.notify(r.message, 'info');
+    return true;
+  }
+
   loadPreset(name: string): void {
     const s = presetScene(name);
     if (!s) return this.notify(`No preset '${name}'`, 'error');
@@ -234,9 +264,14 @@ export class App {
     this.fitScene();
   }
 
-  /** Puts the scene, its seed and the settings in the address bar and copies the link. */
-  share(): string {
-    history.replaceState(null, '', `#${shareHash(this.doc.scene, this.session.settings)}`);
+  /** Puts the scene, its seed and the settings in the address bar and copies the link; a scene too large for a link says so and the address bar stays. */
+  share(): string | null {
+    const link = shareLink(this.doc.scene, this.session.settings);
+    if (!link.ok) {
+      this.notify(link.message, 'warn');
+      return null;
+    }
+    history.replaceState(null, '', `#${link.hash}`);
     const url = location.href;
     navigator.clipboard?.writeText(url).then(
       () => this.notify('Link copied: it reloads this scene with its seed and settings', 'info'),

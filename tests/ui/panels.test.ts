@@ -5,7 +5,7 @@ import { formatMetres, scaleBarLength } from '../../src/ui/layers/scale-bar.js';
 import { gridStep } from '../../src/ui/layers/background-grid.js';
 import { HeldKeys, teleopCommand } from '../../src/ui/shell/teleop-keys.js';
 import { parseSeed } from '../../src/ui/panels/run-panel.js';
-import { fileKind } from '../../src/ui/panels/files-panel.js';
+import { dropAction, fileKind } from '../../src/ui/panels/files-panel.js';
 import { exporters } from '../../src/ui/share/exporters.js';
 import { RunState } from '../../src/ui/run/run-state.js';
 import { FrameBuilder } from '../../src/ui/run/frame-builder.js';
@@ -93,10 +93,22 @@ describe('panels and view helpers', () => {
     }
   });
 
-  it('a dropped file is a scene by its .json name, else a log', () => {
+  it('a dropped file is a scene by its .json name, part of a ROS map by .yaml/.yml/.pgm, else a log', () => {
     expect(fileKind('room.JSON')).toBe('scene');
     expect(fileKind('aces.log.gz')).toBe('log');
     expect(fileKind('intel.clf')).toBe('log');
+    expect(['map.yaml', 'lab.YML', 'map (1).pgm'].map(fileKind)).toEqual(['map', 'map', 'map']);
+  });
+
+  it('a drop loads one scene or one log, or a map from its files together; anything else says what to drop', () => {
+    expect(dropAction([])).toEqual({ kind: 'none' });
+    expect(dropAction(['box.json'])).toEqual({ kind: 'scene', index: 0 });
+    expect(dropAction(['aces.log.gz'])).toEqual({ kind: 'log', index: 0 });
+    expect(dropAction(['map.pgm', 'map.yaml'])).toEqual({ kind: 'map' });
+    // A lone part of a map goes to the map import, which says what is missing.
+    expect(dropAction(['map.yaml'])).toEqual({ kind: 'map' });
+    expect(dropAction(['a.json', 'b.log'])).toEqual({ kind: 'error', message: "Drop one scene or one log, or a map's .yaml and .pgm together (got 2 files: a.json, b.log)" });
+    expect(dropAction(['map.yaml', 'map.pgm', 'notes.txt']).kind).toBe('error');
   });
 
   it('the Export menu says why before there is a map or a trajectory, and names its files after', async () => {

@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import { getPreset, parseScene } from '../../src/io/scene/index.js';
 import { encodeRun } from '../../src/ui/share/url-codec.js';
-import { autosaveText, fitBox, initialScene, presetChoices, readSceneFile, readSettings, replayScene, sceneFile, shareHash } from '../../src/ui/shell/scene-source.js';
+import { autosaveText, fitBox, initialScene, presetChoices, readSceneFile, readSettings, replayScene, sceneFile, shareHash, shareLink, MAX_SHARE_HASH_CHARS } from '../../src/ui/shell/scene-source.js';
 
 const office = getPreset('office')!;
 const seedFloor = getPreset('seed-floor')!;
@@ -73,5 +73,23 @@ describe('the box the view fits', () => {
     expect(fitBox(empty, null)).toEqual({ minX: -2, minY: -2, maxX: 2, maxY: 2 });
     const grid = { resolution: 0.1, originX: -10, originY: -5, width: 300, height: 200, data: new Int8Array(60000) };
     expect(fitBox(empty, grid)).toEqual({ minX: -10, minY: -5, maxX: 20, maxY: 15 });
+  });
+
+});
+
+describe('share links', () => {
+  it('a link carries a drawn scene, but a scene too large for a link says so instead of making a broken one', () => {
+    const ok = shareLink(office, { slam: 'grid', planner: 'grid' });
+    expect(ok).toEqual({ ok: true, hash: shareHash(office, { slam: 'grid', planner: 'grid' }) });
+    // An imported map's outline: thousands of short, irregular walls.
+    const walls: [number, number, number, number][] = [];
+    for (let i = 0; i < 3000; i++) walls.push([100 + Math.sin(i) * 20 + i * 0.013, Math.cos(i * 1.7) * 15, 100 + Math.sin(i * 0.3) * 20 + 0.05, Math.cos(i) * 15 + 0.05]);
+    const big = parseScene({ ...office, walls });
+    expect(big.ok).toBe(true);
+    if (!big.ok) return;
+    const r = shareLink(big.scene, { slam: 'grid', planner: 'grid' });
+    expect(r.ok).toBe(false);
+    expect(!r.ok && r.message).toMatch(/^This scene \(3000 walls\) needs a \d+ kB link, more than a link can safely carry \(8 kB\): share it as a file with Export scene instead$/);
+    expect(shareHash(big.scene, { slam: 'grid', planner: 'grid' }).length).toBeGreaterThan(MAX_SHARE_HASH_CHARS);
   });
 });

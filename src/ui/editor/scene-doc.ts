@@ -26,6 +26,8 @@ export class SceneDoc {
   /** Selected wall indices. */
   selection = new Set<number>();
   private dragBase: Scene | null = null;
+  /** What the last edit was, when a held key may continue it (keyboard moves). */
+  private lastMove: string | null = null;
 
   constructor(scene: Scene) {
     this.stack = new UndoStack(cloneScene(scene));
@@ -43,14 +45,20 @@ export class SceneDoc {
     for (const fn of this.listeners) fn(why);
   }
 
-  private edit(mutate: (s: Scene) => void): void {
+  /**
+   * One undo step; `move` names a keyboard move so a held key continues it: with `continuing`
+   * and the same name as the last edit, the step is extended instead of a new one pushed.
+   */
+  private edit(mutate: (s: Scene) => void, move: { name: string; continuing: boolean } | null = null): void {
     const next = cloneScene(this.dragBase ?? this.scene);
     mutate(next);
     if (this.dragBase) {
       this.stack.replace(this.dragBase);
       this.dragBase = null;
     }
-    this.stack.push(next);
+    if (move?.continuing && move.name === this.lastMove && this.stack.canUndo()) this.stack.replace(next);
+    else this.stack.push(next);
+    this.lastMove = move?.name ?? null;
     this.emit('edit');
   }
 
@@ -58,6 +66,7 @@ export class SceneDoc {
   load(scene: Scene, undoable = true): void {
     this.selection.clear();
     this.dragBase = null;
+    this.lastMove = null;
     if (undoable) this.stack.push(cloneScene(scene));
     else this.stack.reset(cloneScene(scene));
     this.emit('load');
@@ -107,6 +116,49 @@ export class SceneDoc {
     });
   }
 
+  /**
+   * Moves walls by (dx, dy) [m] (arrow keys). One undo step per press; `continuing` (a held
+   * key's repeats) extends the step of the same move.
+   */
+  moveWalls(indices: Iterable<number>, dx: number, dy: number, continuing = false): void {
+    const list = [...indices].sort((a, b) => a - b);
+    if (list.length === 0) return;
+    this.edit(
+      (s) => {
+        for (const i of list) {
+          const w = s.walls[i];
+          if (!w) continue;
+          w[0] += dx;
+          w[1] += dy;
+          w[2] += dx;
+          w[3] += dy;
+        }
+      },
+      { name: `walls:${list.join(',')}`, continuing },
+    );
+  }
+
+  /** Moves the start by (dx, dy) [m] and turns it by dtheta [rad] (keyboard); like moveWalls for undo. */
+  moveStart(dx: number, dy: number, dtheta: number, continuing = false): void {
+    this.edit(
+      (s) => {
+        const t = s.start.theta + dtheta;
+        s.start = { x: s.start.x + dx, y: s.start.y + dy, theta: Math.atan2(Math.sin(t), Math.cos(t)) };
+      },
+      { name: 'start', continuing },
+    );
+  }
+
+  /** Moves the goal by (dx, dy) [m] (keyboard); like moveWalls for undo. */
+  moveGoal(dx: number, dy: number, continuing = false): void {
+    this.edit(
+      (s) => {
+        s.goal = { x: s.goal.x + dx, y: s.goal.y + dy };
+      },
+      { name: 'goal', continuing },
+    );
+  }
+
   /** Generic edit of any scene field (noise, robot…), one undo step. */
   update(mutate: (s: Scene) => void): void {
     this.edit(mutate);
@@ -117,6 +169,7 @@ export class SceneDoc {
    * makes the whole drag a single step, `cancelPreview` returns to the state before it.
    */
   preview(mutate: (s: Scene) => void): void {
+    this.lastMove = null;
     if (!this.dragBase) this.dragBase = this.scene;
     const next = cloneScene(this.dragBase);
     mutate(next);
@@ -170,6 +223,7 @@ export class SceneDoc {
 
   undo(): boolean {
     this.cancelPreview();
+    this.lastMove = null;
     if (!this.stack.undo()) return false;
     this.selection.clear();
     this.emit('undo');
@@ -177,6 +231,7 @@ export class SceneDoc {
   }
 
   redo(): boolean {
+    this.lastMove = null;
     if (!this.stack.redo()) return false;
     this.selection.clear();
     this.emit('redo');

@@ -1,5 +1,6 @@
 import type { Point2 } from '../../core/pose.js';
 import type { EditorOverlay } from '../layers/draw-context.js';
+import { BIG_TURN_RAD, editorKeyAction, nudgeStep, PAN_STEP_PX, steppedWall, TURN_STEP_RAD } from './editor-keys.js';
 import { pickWall, wallsInBox } from './hit-test.js';
 import type { SceneDoc, Wall } from './scene-doc.js';
 import { snapPoint } from './snap.js';
@@ -296,24 +297,92 @@ export class EditorTools {
     this.cb.redraw();
   }
 
-  /** Keys that belong to the tools; returns true when handled. */
+  /** Keys that belong to the tools (editor-keys.ts says which); returns true when handled. */
   key(e: KeyboardEvent): boolean {
-    if (e.key === 'Escape') {
-      if (this.overlay.polyline.length > 0) this.overlay.polyline = [];
-      else if (this.overlay.measure.length > 0) this.overlay.measure = [];
-      else if (this.doc.selection.size > 0) this.doc.select([]);
-      this.cancelDrag();
-      return true;
+    const a = editorKeyAction(e, this.tool);
+    if (!a) return false;
+    switch (a.kind) {
+      case 'cancel':
+        if (this.overlay.polyline.length > 0) this.overlay.polyline = [];
+        else if (this.overlay.measure.length > 0) this.overlay.measure = [];
+        else if (this.doc.selection.size > 0) this.doc.select([]);
+        this.cancelDrag();
+        return true;
+      case 'finish':
+        if (this.overlay.polyline.length === 0) return false;
+        this.finishPolyline();
+        return true;
+      case 'delete':
+        if (this.doc.selection.size === 0 || !this.editable()) return false;
+        this.doc.deleteSelection();
+        this.cb.redraw();
+        return true;
+      case 'select-step': {
+        const i = steppedWall(this.doc.scene.walls.length, this.doc.selection, a.dir);
+        if (i === null) return false;
+        this.doc.select([i]);
+        const w = this.doc.scene.walls[i]!;
+        this.cb.status(`Wall ${i + 1} of ${this.doc.scene.walls.length} selected: (${f2(w[0])}, ${f2(w[1])}) → (${f2(w[2])}, ${f2(w[3])}) m`);
+        this.cb.redraw();
+        return true;
+      }
+      case 'turn': {
+        if (!this.editable()) return false;
+        this.doc.moveStart(0, 0, a.dir * (a.big ? BIG_TURN_RAD : TURN_STEP_RAD), a.repeat);
+        this.announceStart();
+        return true;
+      }
+      case 'arrow':
+        return this.arrow(a.dx, a.dy, a.big, a.repeat);
     }
-    if (e.key === 'Enter' && this.overlay.polyline.length > 0) {
-      this.finishPolyline();
-      return true;
-    }
-    if ((e.key === 'Delete' || e.key === 'Backspace') && this.doc.selection.size > 0 && this.editable()) {
-      this.doc.deleteSelection();
+  }
+
+  /** Selects every wall (Ctrl+A). */
+  selectAll(): void {
+    this.doc.select(this.doc.scene.walls.map((_, i) => i));
+    this.cb.status(`${this.doc.selection.size} walls selected`);
+    this.cb.redraw();
+  }
+
+  /** An arrow key: moves the start or the goal (their tools), or the selected walls; with nothing to move, pans. */
+  private arrow(sx: number, sy: number, big: boolean, repeat: boolean): boolean {
+    const step = nudgeStep(this.gridM, big);
+    const dx = sx * step;
+    const dy = sy * step;
+    const moves = this.tool === 'start' || this.tool === 'goal' || this.doc.selection.size > 0;
+    if (moves && this.editable()) {
+      if (this.tool === 'start') {
+        this.doc.moveStart(dx, dy, 0, repeat);
+        this.announceStart();
+      } else if (this.tool === 'goal') {
+        this.doc.moveGoal(dx, dy, repeat);
+        const g = this.doc.scene.goal;
+        this.cb.status(`Goal at (${f2(g.x)}, ${f2(g.y)}) m`);
+      } else {
+        const n = this.doc.selection.size;
+        this.doc.moveWalls(this.doc.selection, dx, dy, repeat);
+        this.cb.status(`Moved ${n} wall${n === 1 ? '' : 's'} by (${f2(dx)}, ${f2(dy)}) m`);
+      }
       this.cb.redraw();
       return true;
     }
-    return false;
+    // The view moves the other way to show what lies in the arrow's direction.
+    const px = PAN_STEP_PX * (big ? BIG_STEP_PAN : 1);
+    this.view.panBy(-sx * px, sy * px);
+    this.cb.redraw();
+    return true;
   }
+
+  private announceStart(): void {
+    const s = this.doc.scene.start;
+    this.cb.status(`Start at (${f2(s.x)}, ${f2(s.y)}) m, heading ${Math.round((s.theta * 180) / Math.PI)}°`);
+    this.cb.redraw();
+  }
+}
+
+/** Shift-arrows pan this many steps at once. */
+const BIG_STEP_PAN = 5;
+
+function f2(v: number): string {
+  return (Math.abs(v) < 0.005 ? 0 : v).toFixed(2);
 }

@@ -1,10 +1,13 @@
 import { download } from '../share/download.js';
+import { MAP_IMAGE_NAME, MAP_YAML_NAME } from '../shell/map-import.js';
 import type { ExportFile, Exporter } from '../share/exporters.js';
 import { byId } from './dom.js';
 
 /** What the Files group and a drop on the page ask of the app. */
 export interface FilesActions {
   importScene(text: string, source: string): void;
+  /** A ROS map: its YAML and its PGM among `files`. */
+  importMap(files: File[]): void;
   openLog(file: File): void;
   /** The edited scene as a file. */
   sceneFile(): ExportFile;
@@ -12,9 +15,22 @@ export interface FilesActions {
   notify(message: string, level: 'info' | 'warn' | 'error'): void;
 }
 
-/** What a file given to the page is, by its name: a scene (.json) or, otherwise, a CARMEN log. */
-export function fileKind(name: string): 'scene' | 'log' {
-  return /\.json$/i.test(name) ? 'scene' : 'log';
+/** What a file given to the page is, by its name: a scene (.json), part of a ROS map (.yaml, .yml, .pgm) or, otherwise, a CARMEN log. */
+export function fileKind(name: string): 'scene' | 'map' | 'log' {
+  if (/\.json$/i.test(name)) return 'scene';
+  if (MAP_YAML_NAME.test(name) || MAP_IMAGE_NAME.test(name)) return 'map';
+  return 'log';
+}
+
+export type DropAction = { kind: 'scene' | 'log'; index: number } | { kind: 'map' } | { kind: 'none' } | { kind: 'error'; message: string };
+
+/** What dropping these files does: one scene or one log, or a map's files together (its YAML and PGM). */
+export function dropAction(names: readonly string[]): DropAction {
+  if (names.length === 0) return { kind: 'none' };
+  const kinds = names.map(fileKind);
+  if (kinds.every((k) => k === 'map')) return { kind: 'map' };
+  if (names.length === 1) return { kind: kinds[0] as 'scene' | 'log', index: 0 };
+  return { kind: 'error', message: `Drop one scene or one log, or a map's .yaml and .pgm together (got ${names.length} files: ${names.join(', ')})` };
 }
 
 function save(files: readonly ExportFile[]): void {
@@ -36,6 +52,12 @@ export class FilesPanel {
       imp.value = '';
       if (f) actions.importScene(await f.text(), f.name);
     });
+    const map = byId<HTMLInputElement>('import-map');
+    map.addEventListener('change', () => {
+      const files = [...(map.files ?? [])];
+      map.value = '';
+      if (files.length > 0) actions.importMap(files);
+    });
     byId('export-scene').addEventListener('click', () => save([actions.sceneFile()]));
     byId('share').addEventListener('click', () => actions.share());
     this.buildExportMenu(exporters);
@@ -50,6 +72,19 @@ export class FilesPanel {
 
   private buildExportMenu(exporters: readonly Exporter[]): void {
     const items = byId('export-items');
+    const menu = items.closest('details');
+    if (menu) {
+      // Like any menu: Esc closes it (focus back on its button), and so does a click elsewhere.
+      menu.addEventListener('keydown', (e) => {
+        if (e.key !== 'Escape' || !menu.open) return;
+        e.preventDefault();
+        menu.open = false;
+        menu.querySelector('summary')?.focus();
+      });
+      document.addEventListener('pointerdown', (e) => {
+        if (menu.open && !menu.contains(e.target as Node)) menu.open = false;
+      });
+    }
     for (const x of exporters) {
       const b = document.createElement('button');
       b.type = 'button';
@@ -88,10 +123,12 @@ export class FilesPanel {
       e.preventDefault();
       depth = 0;
       hint.hidden = true;
-      const f = e.dataTransfer?.files?.[0];
-      if (!f) return;
-      if (fileKind(f.name) === 'scene') this.actions.importScene(await f.text(), f.name);
-      else this.actions.openLog(f);
+      const files = [...(e.dataTransfer?.files ?? [])];
+      const a = dropAction(files.map((f) => f.name));
+      if (a.kind === 'error') this.actions.notify(a.message, 'error');
+      else if (a.kind === 'map') this.actions.importMap(files);
+      else if (a.kind === 'scene') this.actions.importScene(await files[a.index]!.text(), files[a.index]!.name);
+      else if (a.kind === 'log') this.actions.openLog(files[a.index]!);
     });
   }
 }

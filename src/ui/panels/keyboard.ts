@@ -1,5 +1,5 @@
 import type { DriveCommand } from '../../core/types.js';
-import { controlTakesKeys, keyCommand, type AppCommand } from '../shell/keymap.js';
+import { controlTakesKeys, keyCommand, type AppCommand, type FocusedControl } from '../shell/keymap.js';
 import { HeldKeys, TELEOP_KEYS } from '../shell/teleop-keys.js';
 import { byId } from './dom.js';
 import { fillShortcutTable } from './shortcuts.js';
@@ -16,6 +16,18 @@ export interface KeyboardActions {
   maxWheelSpeed(): number;
   /** A manual-driving command; null hands control back to the planner. */
   teleop(cmd: DriveCommand | null): void;
+}
+
+/** The focused element as controlTakesKeys reads it. */
+function focusedControl(t: EventTarget | null): FocusedControl | null {
+  if (!(t instanceof HTMLElement)) return null;
+  return {
+    tagName: t.tagName,
+    type: t instanceof HTMLInputElement ? t.type : undefined,
+    isContentEditable: t.isContentEditable,
+    role: t.getAttribute('role'),
+    href: t instanceof HTMLAnchorElement ? t.href : undefined,
+  };
 }
 
 /** The page's keyboard: shortcuts (shell/keymap.ts), manual driving, and the help dialog (?). */
@@ -42,7 +54,8 @@ export class Keyboard {
   }
 
   private keydown(e: KeyboardEvent): void {
-    if (controlTakesKeys(e.target as HTMLInputElement | null) || this.help.open) return;
+    // A control that took the key, a focused control it belongs to, or a dialog (the page behind it is inert).
+    if (e.defaultPrevented || controlTakesKeys(focusedControl(e.target), e.key) || document.querySelector('dialog[open]')) return;
     const c = keyCommand(e);
     if (c) {
       if (c.preventDefault) e.preventDefault();

@@ -23,6 +23,9 @@ export class ViewTabs {
     const show = (three: boolean): void => {
       t2.setAttribute('aria-selected', String(!three));
       t3.setAttribute('aria-selected', String(three));
+      // One tab stop for the list (the selected tab); arrows move between the tabs (ARIA tabs pattern).
+      t2.tabIndex = three ? -1 : 0;
+      t3.tabIndex = three ? 0 : -1;
       this.view2d.hidden = three;
       this.view3dPanel.hidden = !three;
       if (three) void this.ensure3d();
@@ -31,6 +34,18 @@ export class ViewTabs {
     };
     t2.addEventListener('click', () => show(false));
     t3.addEventListener('click', () => show(true));
+    for (const [tab, other] of [
+      [t2, t3],
+      [t3, t2],
+    ] as const) {
+      tab.addEventListener('keydown', (e) => {
+        const to = e.key === 'ArrowLeft' || e.key === 'Home' ? t2 : e.key === 'ArrowRight' || e.key === 'End' ? t3 : e.key === 'ArrowUp' || e.key === 'ArrowDown' ? other : null;
+        if (!to) return;
+        e.preventDefault();
+        to.focus();
+        show(to === t3);
+      });
+    }
     this.follow.addEventListener('change', () => this.view3d?.setFollow(this.follow.checked));
   }
 

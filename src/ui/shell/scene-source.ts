@@ -99,6 +99,26 @@ export function shareHash(scene: Scene, settings: RunSettings): string {
   return encodeRun({ scene: JSON.parse(serializeScene(scene)), settings: { ...settings } });
 }
 
+/**
+ * The longest link hash the app makes [characters]. Chat and mail clients, and people, cut or
+ * mangle longer links; the presets need under 1000, a hand-drawn floor of ~500 walls fits.
+ * An imported map with thousands of walls does not: it travels as a scene file.
+ */
+export const MAX_SHARE_HASH_CHARS = 8000;
+
+export type ShareLink = { ok: true; hash: string } | { ok: false; message: string };
+
+/** The hash of `shareHash`, or — when it would be too long to share — why not, and what to do instead. */
+export function shareLink(scene: Scene, settings: RunSettings): ShareLink {
+  const hash = shareHash(scene, settings);
+  if (hash.length <= MAX_SHARE_HASH_CHARS) return { ok: true, hash };
+  const kb = (n: number): string => `${Math.ceil(n / 1000)} kB`;
+  return {
+    ok: false,
+    message: `This scene (${scene.walls.length} walls) needs a ${kb(hash.length)} link, more than a link can safely carry (${kb(MAX_SHARE_HASH_CHARS)}): share it as a file with Export scene instead`,
+  };
+}
+
 /** An empty world for log replay: the log's own frame is the map frame. */
 export function replayScene(base: Scene): Scene {
   return { ...base, name: 'log', walls: [], start: { ...IDENTITY_POSE }, goal: { x: 0, y: 0 } };
