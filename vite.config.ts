@@ -14,6 +14,10 @@ export default defineConfig({
   define: { 'process.env': '{}' },
   server: { host: '127.0.0.1', port: 5173, ...(noHmr ? { hmr: false, watch: null } : {}) },
   worker: { format: 'es' },
+  // Libraries only the workers import (the MCAP writer in the Pilot worker, the YAML reader in
+  // the map import's): the dev server's dependency scan starts from index.html and does not
+  // follow `new Worker(...)`, so without this it finds them on first use and reloads the page.
+  optimizeDeps: { include: ['@mcap/core', '@foxglove/rosmsg', '@foxglove/rosmsg2-serialization', 'yaml'] },
   // three.js alone is ~560 kB minified; it loads only when the 3D tab opens.
   build: { target: 'es2022', sourcemap: true, chunkSizeWarningLimit: 700 },
   plugins: [

@@ -1,5 +1,6 @@
 import { readFile } from 'node:fs/promises';
 import { join } from 'node:path';
+import { readMcap } from '../tests/io/mcap/mcap-reader.js';
 import { expect, metric, openApp, SHARED_DIR, test } from './fixtures.js';
 
 const ACES = join(SHARED_DIR, 'datasets', 'aces-corrected.log.gz');
@@ -58,6 +59,20 @@ test('replay a shared CARMEN log (.gz): progress reaches 100 %, the timeline see
   expect(counts.get(254) ?? 0).toBeGreaterThan(1000);
   expect(counts.get(0) ?? 0).toBeGreaterThan(200);
   expect(counts.get(205) ?? 0).toBeGreaterThan(1000);
+
+  // The replayed log as MCAP for Foxglove: every scan through SLAM, the map as it grew.
+  await page.getByText('Export', { exact: true }).click();
+  const [mcapDl] = await Promise.all([page.waitForEvent('download'), page.getByRole('button', { name: 'Export session (MCAP, for Foxglove)' }).click()]);
+  expect(mcapDl.suggestedFilename()).toBe('aces-corrected.mcap');
+  const file = readMcap(new Uint8Array(await readFile((await mcapDl.path())!)));
+  expect(file.complete).toBe(true);
+  const count = (topic: string): number => file.messages.filter((m) => m.topic === topic).length;
+  for (const topic of ['/scan', '/odom', '/tf', '/slam/pose']) expect(count(topic), topic).toBe(440);
+  // A log has no planner and (this one) no TRUEPOS: those channels stay empty.
+  expect([count('/plan'), count('/goal'), count('/ground_truth/pose')]).toEqual([0, 0, 0]);
+  expect(count('/map')).toBeGreaterThan(5);
+  expect(file.metadata.get('rumbo')?.get('source')).toBe('aces-corrected.log.gz');
+  await expect(page.getByRole('status').filter({ hasText: /^Saved aces-corrected\.mcap: 440 scans over \d+\.\d s/ })).toBeVisible();
 });
 
 test('a file that is not a CARMEN log says why; the scene stays', async ({ page }) => {

@@ -50,8 +50,8 @@ describe('the app session recording (MCAP export)', async () => {
     expect(count('/scan')).toBe(run.steps.length);
     expect(count('/ground_truth/pose')).toBe(run.steps.length);
     expect(count('/map')).toBe(exported.counts.map);
-    // The map grows about once a simulated second (the seed floor's map is small).
-    expect(count('/map')).toBeGreaterThanOrEqual(20);
+    // The map as it grows: the seed floor's (~40 kB) every few simulated seconds.
+    expect(count('/map')).toBeGreaterThanOrEqual(5);
     expect(rec.summary()).toMatchObject({ scans: run.steps.length, capped: false });
   });
 

@@ -1,5 +1,5 @@
 import { download } from '../share/download.js';
-import { MAP_IMAGE_NAME, MAP_YAML_NAME } from '../shell/map-import.js';
+import { MAP_IMAGE_NAME, MAP_YAML_NAME } from '../shell/map-files.js';
 import type { ExportFile, Exporter } from '../share/exporters.js';
 import { byId } from './dom.js';
 

@@ -14,15 +14,21 @@ import { RunMcapWriter, TempBuffer, type GridSource, type RunMcapOptions, type R
 import { yieldTask } from './yield-task.js';
 
 /**
- * The largest MCAP the app records [bytes]: about 20 minutes of a simulated mission
- * (~50 kB per simulated second on the presets, `rumbo sim --mcap`), and small enough that
- * the worker can hold the recording and the file while it writes.
+ * The largest MCAP the app records [bytes]: over half an hour of a simulated mission (~32 kB
+ * per simulated second on the presets, most of it the planned path; a mission times out at
+ * 600 s), a 20-minute building log with room to spare, and small enough that the worker can
+ * hold the recording and the file while it writes.
  */
 export const MAX_RECORDING_BYTES = 64_000_000;
 
-/** The writer's /map cadence (its defaults, said here so the snapshots follow the same rule). */
+/**
+ * The /map cadence, given to the writer so the snapshots follow the same rule: at most once a
+ * second, and at most 16 kB of map per second of run (a quarter of the CLI's default: the app
+ * holds the file in memory). A 1200 × 1200 building map then goes out every 90 s, so a
+ * 20-minute log (aces) is ~20 MB; the small maps of a simulated floor every few seconds.
+ */
 export const RECORD_GRID_PERIOD_S = 1;
-export const RECORD_GRID_BYTES_PER_S = 64_000;
+export const RECORD_GRID_BYTES_PER_S = 16_000;
 
 /** The export yields to the worker's messages every this many steps (a run may go on meanwhile). */
 const YIELD_EVERY_STEPS = 500;

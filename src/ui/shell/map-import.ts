@@ -8,9 +8,8 @@ import { MapFormatError, mapServerToGrid, MAX_MAP_YAML_BYTES, MAX_PGM_BYTES, par
 import { sceneFromMap } from '../../io/map/scene-from-map.js';
 import type { Scene } from '../../io/scene/types.js';
 import { readBytesFile, readTextFile, type GivenFile } from './file-read.js';
+import { MAP_IMAGE_NAME, MAP_YAML_NAME } from './map-files.js';
 
-export const MAP_YAML_NAME = /\.ya?ml$/i;
-export const MAP_IMAGE_NAME = /\.pgm$/i;
 
 export type MapImport = { ok: true; scene: Scene; message: string } | { ok: false; message: string };
 
