@@ -123,7 +123,7 @@ export class App {
     this.doc.onChange((why) => this.sceneChanged(why));
     this.pilot.on((m) => this.session.fromWorker(m));
     this.canvasView.onFrame(() => this.frame());
-    this.tools.setTool('wall');
+    this.selectTool('wall');
     this.syncEditState();
     this.runPanel.showScene(this.doc.scene, this.session.settings);
     requestAnimationFrame(() => this.fitScene());

@@ -33,7 +33,7 @@ export class TelemetryPanel {
     this.el.className = 'robot-telemetry';
     this.el.setAttribute('aria-label', 'Robot telemetry');
     this.el.hidden = true;
-    this.title = document.createElement('h3');
+    this.title = document.createElement('h2');
     this.list = document.createElement('dl');
     this.el.append(this.title, this.list);
     parent.appendChild(this.el);
