@@ -154,6 +154,12 @@ describe('ROS map import in the app', () => {
     tight.data[50 * 140 + 70] = 0;
     const noRoom = await msg([file('map.yaml', mapYaml(tight, 'map.pgm')), file('map.pgm', occupancyToPgm(tight))]);
     expect(noRoom).toMatch(/^map\.yaml was not loaded: no free place 0\.\d\d m from every wall and unknown cell for the robot$/);
+    // A map half speckled (sensor noise kept as obstacles): too many walls to draw and simulate.
+    const n = 700;
+    const speckled: OccupancyGrid = { resolution: 0.05, originX: 0, originY: 0, width: n, height: n, data: new Int8Array(n * n) };
+    for (let r = 0; r < n; r++) for (let c = 0; c < n; c++) if ((c < n / 2 && r % 3 === 0 && c % 3 === 0) || r === 0 || c === 0 || r === n - 1 || c === n - 1) speckled.data[r * n + c] = 100;
+    const many = await msg([file('noisy.yaml', mapYaml(speckled, 'noisy.pgm')), file('noisy.pgm', occupancyToPgm(speckled))]);
+    expect(many).toMatch(/^noisy\.yaml was not loaded: its occupied cells trace into \d+ walls, more than the app draws and simulates smoothly \(50000\); crop the map or lower its resolution$/);
   });
 
   it('the app\'s file reads: size checked first, read failures named', async () => {

@@ -11,6 +11,14 @@ import { readBytesFile, readTextFile, type GivenFile } from './file-read.js';
 import { MAP_IMAGE_NAME, MAP_YAML_NAME } from './map-files.js';
 
 
+/**
+ * The most walls an imported map may trace into. A 200 m × 200 m building at 5 cm (4000 ×
+ * 4000 cells, rooms every 5 m) is ~19 000 walls and runs at ~15 frames a second (measured
+ * under load); past this the editor and the views crawl, and a clutter-filled or noisy map
+ * would be better cropped or coarsened first.
+ */
+export const MAX_IMPORTED_WALLS = 50_000;
+
 export type MapImport = { ok: true; scene: Scene; message: string } | { ok: false; message: string };
 
 /** The last part of a path as map_server writes it (either slash). */
@@ -61,6 +69,12 @@ export async function importMapFiles(files: readonly GivenFile[]): Promise<MapIm
   try {
     const grid = mapServerToGrid(meta, pgm);
     const m = sceneFromMap(grid, { name, yaw: meta.origin[2], meta }, yamlFile.name);
+    if (m.scene.walls.length > MAX_IMPORTED_WALLS) {
+      return {
+        ok: false,
+        message: `${yamlFile.name} was not loaded: its occupied cells trace into ${m.scene.walls.length} walls, more than the app draws and simulates smoothly (${MAX_IMPORTED_WALLS}); crop the map or lower its resolution`,
+      };
+    }
     const renamed = imageFile.name === baseName(meta.image) ? '' : ` (as its image ${baseName(meta.image)})`;
     const message =
       `Loaded ${yamlFile.name} + ${imageFile.name}${renamed}: ${pgm.width}×${pgm.height} cells → ${m.scene.walls.length} walls; ` +
