@@ -230,21 +230,16 @@ export class App {
 
   /** Loads scene JSON text from a file or a drop; on any problem the current scene stays. */
   importSceneText(text: string, source: string): boolean {
-    const r = readSceneFile(text, source);
-    if (!r.ok) {
-      this.notify(r.message, 'error');
-      return false;
-    }
-    this.session.closeReplay();
-    this.doc.load(r.scene);
-    this.fitScene();
-    this.notify(r.message, 'info');
-    return true;
+    return this.loadImported(readSceneFile(text, source));
   }
 
   /** A ROS map (YAML + PGM) becomes the scene, built in a worker; on any problem the current scene stays. */
   async importMap(files: File[]): Promise<boolean> {
-    const r = await importMapInWorker(files);
+    return this.loadImported(await importMapInWorker(files));
+  }
+
+  /** An imported scene replaces the edited one (one undo step), or its reason is shown and nothing changes. */
+  private loadImported(r: { ok: true; scene: Scene; message: string } | { ok: false; message: string }): boolean {
     if (!r.ok) {
       this.notify(r.message, 'error');
       return false;

@@ -123,19 +123,7 @@ export class SceneDoc {
   moveWalls(indices: Iterable<number>, dx: number, dy: number, continuing = false): void {
     const list = [...indices].sort((a, b) => a - b);
     if (list.length === 0) return;
-    this.edit(
-      (s) => {
-        for (const i of list) {
-          const w = s.walls[i];
-          if (!w) continue;
-          w[0] += dx;
-          w[1] += dy;
-          w[2] += dx;
-          w[3] += dy;
-        }
-      },
-      { name: `walls:${list.join(',')}`, continuing },
-    );
+    this.edit((s) => shiftWalls(s, list, dx, dy), { name: `walls:${list.join(',')}`, continuing });
   }
 
   /** Moves the start by (dx, dy) [m] and turns it by dtheta [rad] (keyboard); like moveWalls for undo. */
@@ -195,16 +183,7 @@ export class SceneDoc {
 
   /** Moves walls by (dx, dy) [m] relative to the state when the drag began. */
   previewMove(indices: readonly number[], dx: number, dy: number): void {
-    this.preview((s) => {
-      for (const i of indices) {
-        const w = s.walls[i];
-        if (!w) continue;
-        w[0] += dx;
-        w[1] += dy;
-        w[2] += dx;
-        w[3] += dy;
-      }
-    });
+    this.preview((s) => shiftWalls(s, indices, dx, dy));
   }
 
   select(indices: Iterable<number>, add = false): void {
@@ -236,5 +215,16 @@ export class SceneDoc {
     this.selection.clear();
     this.emit('redo');
     return true;
+  }
+}
+
+function shiftWalls(s: Scene, indices: readonly number[], dx: number, dy: number): void {
+  for (const i of indices) {
+    const w = s.walls[i];
+    if (!w) continue;
+    w[0] += dx;
+    w[1] += dy;
+    w[2] += dx;
+    w[3] += dy;
   }
 }
