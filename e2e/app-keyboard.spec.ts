@@ -56,6 +56,15 @@ test('Escape works wherever the focus is: it closes the help, the Export menu, t
   await expect(page.getByRole('button', { name: 'Export map (PNG)' })).toBeVisible();
   await page.keyboard.press('Escape');
   await expect(page.getByRole('button', { name: 'Export map (PNG)' })).toBeHidden();
+  // From the keyboard: Enter opens the menu, Tab reaches an item, Enter chooses it, the focus comes back to Export.
+  await expect(page.getByText('Export', { exact: true })).toBeFocused();
+  await page.keyboard.press('Enter');
+  for (let i = 0; i < 6; i++) await page.keyboard.press('Tab');
+  await expect(page.getByRole('button', { name: 'Export session (MCAP, for Foxglove)' })).toBeFocused();
+  await page.keyboard.press('Enter');
+  await expect(page.getByRole('status').filter({ hasText: 'Nothing recorded yet' })).toBeVisible();
+  await expect(page.getByText('Export', { exact: true })).toBeFocused();
+  await expect(page.getByRole('button', { name: 'Export map (PNG)' })).toBeHidden();
 
   await page.keyboard.press('t');
   const form = page.getByRole('dialog', { name: 'Type a wall' });

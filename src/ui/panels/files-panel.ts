@@ -91,8 +91,10 @@ export class FilesPanel {
       b.id = x.id;
       b.textContent = x.label;
       b.addEventListener('click', async () => {
-        // The menu closes once an item is chosen, like any menu.
-        b.closest('details')?.removeAttribute('open');
+        // The menu closes once an item is chosen, like any menu, and the focus goes back to its button.
+        const menu = b.closest('details');
+        menu?.removeAttribute('open');
+        menu?.querySelector('summary')?.focus();
         const r = await x.files();
         if (typeof r === 'string') this.actions.notify(r, 'warn');
         else if (Array.isArray(r)) save(r);
