@@ -33,6 +33,9 @@ export function dropAction(names: readonly string[]): DropAction {
   return { kind: 'error', message: `Drop one scene or one log, or a map's .yaml and .pgm together (got ${names.length} files: ${names.join(', ')})` };
 }
 
+/** An export still busy after this long [ms] says so. */
+const SLOW_EXPORT_MS = 500;
+
 function save(files: readonly ExportFile[]): void {
   for (const f of files) download(f.name, f.data, f.type);
 }
@@ -95,7 +98,9 @@ export class FilesPanel {
         const menu = b.closest('details');
         menu?.removeAttribute('open');
         menu?.querySelector('summary')?.focus();
-        const r = await x.files();
+        // A long export (a big session MCAP takes seconds) says it is on its way.
+        const slow = setTimeout(() => this.actions.notify(`${x.label}: writing the file…`, 'info'), SLOW_EXPORT_MS);
+        const r = await Promise.resolve(x.files()).finally(() => clearTimeout(slow));
         if (typeof r === 'string') this.actions.notify(r, 'warn');
         else if (Array.isArray(r)) save(r);
         else {
