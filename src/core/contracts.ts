@@ -51,7 +51,11 @@ export interface Robot {
 export interface SlamMap {
   /** Line map in the `map` frame (the seed SLAM's native map; grid SLAM may return []). */
   lines(): Segment[];
-  /** Occupancy grid in the `map` frame. May be computed on demand: call when needed. */
+  /**
+   * Occupancy grid in the `map` frame. May be computed on demand: call when needed. Must
+   * depend on the updates only, not on which earlier grids were asked for (views ask on the
+   * wall clock; a replay must not depend on them).
+   */
   grid(): OccupancyGrid;
   /** Increments whenever the map changes, so planners and views can cache. */
   readonly version: number;
