@@ -68,16 +68,9 @@ export function toPlanningGrid(
   options: PlanningGridOptions = DEFAULT_PLANNING_GRID,
 ): PlanningGrid {
   let res = map.width > 0 ? Math.max(options.resolution, map.resolution) : options.resolution;
-  let minX = map.originX;
-  let minY = map.originY;
-  let maxX = map.originX + map.width * map.resolution;
-  let maxY = map.originY + map.height * map.resolution;
-  if (map.width === 0 || map.height === 0) {
-    minX = Infinity;
-    minY = Infinity;
-    maxX = -Infinity;
-    maxY = -Infinity;
-  }
+  // The known part of the map: a map's array may carry metres of unknown margin (a line map's
+  // free layer grows 4 m at a time), and every planning cell costs in every search.
+  let { minX, minY, maxX, maxY } = knownBounds(map);
   for (const p of include) {
     minX = Math.min(minX, p.x);
     minY = Math.min(minY, p.y);
@@ -117,6 +110,32 @@ export function toPlanningGrid(
     }
   }
   return { resolution: res, originX, originY, width, height, state, points: new Map() };
+}
+
+/** The bounding box [m] of the map's known cells (all infinite when it has none). */
+function knownBounds(map: OccupancyGrid): { minX: number; minY: number; maxX: number; maxY: number } {
+  let x0 = map.width;
+  let y0 = map.height;
+  let x1 = -1;
+  let y1 = -1;
+  for (let y = 0; y < map.height; y++) {
+    const row = y * map.width;
+    let first = -1;
+    let last = -1;
+    for (let x = 0; x < map.width; x++) {
+      if (map.data[row + x]! < 0) continue;
+      if (first < 0) first = x;
+      last = x;
+    }
+    if (first < 0) continue;
+    if (first < x0) x0 = first;
+    if (last > x1) x1 = last;
+    if (y < y0) y0 = y;
+    y1 = y;
+  }
+  if (x1 < 0) return { minX: Infinity, minY: Infinity, maxX: -Infinity, maxY: -Infinity };
+  const r = map.resolution;
+  return { minX: map.originX + x0 * r, minY: map.originY + y0 * r, maxX: map.originX + (x1 + 1) * r, maxY: map.originY + (y1 + 1) * r };
 }
 
 /** Index of the cell containing p, or -1 outside the grid. */
