@@ -6,7 +6,7 @@
  * worst over reached runs), simulated and wall time, and what the failures were.
  */
 import { NARROW_SET, narrowScenario } from '../src/scene/narrow.js';
-import { f, mean, success, type BenchScene, type RunRow } from './lib/planner-rows.js';
+import { f, failures, groupRows, mean, success, type BenchScene, type RunRow } from './lib/planner-rows.js';
 
 export function narrowBenchScenes(): BenchScene[] {
   return NARROW_SET.map((name) => {
@@ -25,12 +25,7 @@ export function narrowBenchScenes(): BenchScene[] {
 }
 
 export function narrowTable(rows: RunRow[]): string {
-  const groups = new Map<string, RunRow[]>();
-  for (const r of rows) {
-    const k = `${r.scene}|${r.planner}|${r.slam}`;
-    if (!groups.has(k)) groups.set(k, []);
-    groups.get(k)!.push(r);
-  }
+  const groups = groupRows(rows);
   const out = [
     '| scene | planner | slam | runs | passages m | success | collision runs | path / shortest (mean, worst) | sim s | wall s | failures |',
     '|---|---|---|---|---|---|---|---|---|---|---|',
@@ -41,10 +36,8 @@ export function narrowTable(rows: RunRow[]): string {
     const ratios = rs.filter((r) => r.outcome === 'reached' && r.shortestPathM).map((r) => r.pathLengthM / r.shortestPathM!);
     const widths = rs.map((r) => r.passageM ?? NaN);
     const range = `${f(Math.min(...widths))}–${f(Math.max(...widths))}`;
-    const fails = new Map<string, number>();
-    for (const r of rs) if (!success(r)) fails.set(r.outcome, (fails.get(r.outcome) ?? 0) + 1);
     out.push(
-      `| ${scene} | ${planner} | ${slam} | ${rs.length} | ${Math.min(...widths) === Math.max(...widths) ? f(widths[0]!) : range} | ${f((100 * ok.length) / rs.length, 0)} % | ${rs.filter((r) => r.collisions > 0).length} | ${f(mean(ratios))}, ${f(ratios.length ? Math.max(...ratios) : NaN)} | ${f(mean(rs.map((r) => r.simSeconds)), 1)} | ${f(mean(rs.map((r) => r.wallSeconds)), 2)} | ${[...fails].map(([o, n]) => `${o} ×${n}`).join(', ')} |`,
+      `| ${scene} | ${planner} | ${slam} | ${rs.length} | ${Math.min(...widths) === Math.max(...widths) ? f(widths[0]!) : range} | ${f((100 * ok.length) / rs.length, 0)} % | ${rs.filter((r) => r.collisions > 0).length} | ${f(mean(ratios))}, ${f(ratios.length ? Math.max(...ratios) : NaN)} | ${f(mean(rs.map((r) => r.simSeconds)), 1)} | ${f(mean(rs.map((r) => r.wallSeconds)), 2)} | ${failures(rs)} |`,
     );
   }
   return out.join('\n');

@@ -17,7 +17,7 @@ import { runMission, type MissionResult, type MissionSlamName } from '../src/pil
 import type { PlannerName } from '../src/planner/index.js';
 import { getScenario, SCENARIO_NAMES } from '../src/scene/scenarios.js';
 import { narrowBenchScenes, narrowTable } from './planners-narrow.js';
-import { f, mean, success, type BenchScene, type RunRow } from './lib/planner-rows.js';
+import { f, failures, groupRows, mean, success, type BenchScene, type RunRow } from './lib/planner-rows.js';
 
 export function benchScenes(): BenchScene[] {
   return [
@@ -30,12 +30,7 @@ export function benchScenes(): BenchScene[] {
 }
 
 export function table(rows: RunRow[]): string {
-  const groups = new Map<string, RunRow[]>();
-  for (const r of rows) {
-    const k = `${r.scene}|${r.planner}|${r.slam}`;
-    if (!groups.has(k)) groups.set(k, []);
-    groups.get(k)!.push(r);
-  }
+  const groups = groupRows(rows);
   const out = [
     '| scene | planner | slam | runs | success | collision runs | path / shortest | sim s | wall s | ATE m | failures |',
     '|---|---|---|---|---|---|---|---|---|---|---|',
@@ -45,10 +40,8 @@ export function table(rows: RunRow[]): string {
     const ok = rs.filter(success);
     const reached = rs.filter((r) => r.outcome === 'reached' && r.shortestPathM);
     const ratio = mean(reached.map((r) => r.pathLengthM / r.shortestPathM!));
-    const fails = new Map<string, number>();
-    for (const r of rs) if (!success(r)) fails.set(r.outcome, (fails.get(r.outcome) ?? 0) + 1);
     out.push(
-      `| ${scene} | ${planner} | ${slam} | ${rs.length} | ${f((100 * ok.length) / rs.length, 0)} % | ${rs.filter((r) => r.collisions > 0).length} | ${f(ratio)} | ${f(mean(rs.map((r) => r.simSeconds)), 1)} | ${f(mean(rs.map((r) => r.wallSeconds)), 2)} | ${f(mean(rs.map((r) => r.ateRmseM)), 3)} | ${[...fails].map(([o, n]) => `${o} ×${n}`).join(', ')} |`,
+      `| ${scene} | ${planner} | ${slam} | ${rs.length} | ${f((100 * ok.length) / rs.length, 0)} % | ${rs.filter((r) => r.collisions > 0).length} | ${f(ratio)} | ${f(mean(rs.map((r) => r.simSeconds)), 1)} | ${f(mean(rs.map((r) => r.wallSeconds)), 2)} | ${f(mean(rs.map((r) => r.ateRmseM)), 3)} | ${failures(rs)} |`,
     );
   }
   return out.join('\n');
