@@ -26,12 +26,28 @@ export type TierResult =
   | { ok: true; tier: Tier; result: Extract<PlanResult, { ok: true }>; pinch?: Pinch; path: Point2[] }
   | { ok: false; result: Extract<PlanResult, { ok: false }>; tight: PlanResult };
 
-/** The comfortable search, else the tight one, else (when neither finds a way) the look search. */
+/**
+ * A narrow passage is worth a detour this long: the tight path wins when the comfortable one is
+ * longer than ratio × its length + slack [m]. Generous, since the tight path is driven at a
+ * creep with centimetres a side: a wide opening half a metre further on is the better way; a
+ * round trip of metres (often through unknown space that may well be closed) is not.
+ */
+const NARROW_WORTH_RATIO = 1.5;
+const NARROW_WORTH_SLACK = 1.0;
+
+/**
+ * The comfortable search, else the tight one, else (when neither finds a way) the look search.
+ * A comfortable path much longer than the straight line is checked against the tight one: a
+ * round trip through unknown space must not win over a known narrow door beside the robot.
+ */
 export function searchTiers(prep: PreparedGrid, start: Point2, goal: Point2, q: TierQueries, settled: SettledPassages, approachBackoff: number): TierResult {
   const r = searchPath(prep, start, goal, q.comfortable);
-  if (r.ok) return { ok: true, tier: 'comfortable', result: r, path: r.path };
+  const straight = Math.hypot(goal.x - start.x, goal.y - start.y);
+  if (r.ok && r.lengthM <= straight * NARROW_WORTH_RATIO + NARROW_WORTH_SLACK) return { ok: true, tier: 'comfortable', result: r, path: r.path };
   const t = searchPath(prep, start, goal, q.tight);
+  if (r.ok && (!t.ok || r.lengthM <= t.lengthM * NARROW_WORTH_RATIO + NARROW_WORTH_SLACK)) return { ok: true, tier: 'comfortable', result: r, path: r.path };
   if (t.ok) return { ok: true, tier: 'tight', result: t, path: t.path };
+  if (r.ok) return { ok: true, tier: 'comfortable', result: r, path: r.path };
   if (r.code !== 'no-path' && t.code !== 'no-path') return { ok: false, result: r, tight: t };
   const look = lookSearch(prep, start, goal, q, settled);
   if (!look.ok) return { ok: false, result: r, tight: t };

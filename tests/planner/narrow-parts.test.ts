@@ -9,6 +9,8 @@ import { Rng } from '../../src/core/rng.js';
 import type { OccupancyGrid, Scan } from '../../src/core/types.js';
 import { applyEvidence } from '../../src/planner/evidence.js';
 import { GridPlanner } from '../../src/planner/grid.js';
+import { searchTiers } from '../../src/planner/grid-tiers.js';
+import { SettledPassages } from '../../src/planner/passages.js';
 import { clearanceField } from '../../src/planner/inflation.js';
 import { freeAlong, narrowSteer, DEFAULT_NARROW_STEER } from '../../src/planner/narrow-steer.js';
 import { addObstaclePoint, cellIndex, FREE, OCCUPIED, toPlanningGrid, type PlanningGrid } from '../../src/planner/planning-grid.js';
@@ -147,5 +149,45 @@ describe('looking at a narrow place before giving up', () => {
     // Looking took its 5 scans (1 s) before the 3 s wait began.
     expect(t).toBeGreaterThan(3.9);
     expect(notes.some((n) => /looking around/.test(n))).toBe(true);
+  });
+});
+
+describe('a narrow door beside the robot against a comfortable detour', () => {
+  /**
+   * A 6 × 4 m room split at x = 3.025 by a wall of measured points, with a door of 0.38 m
+   * (y 0.435–0.815, centred on a row of cells: the tight search's 0.37 m fits, the comfortable
+   * 0.40 m does not) and a wide opening from y = `openFrom` to 2.0 m or, with `openFrom` = 3,
+   * to the north wall.
+   */
+  function room(openFrom: number): { comfortableOnly: boolean; tier: string; lengthM: number } {
+    const g = toPlanningGrid(boxGrid(6, 4, 0.05, [], 0), [], opts);
+    const wallTo = openFrom === 3 ? 4 : 2;
+    for (let k = 0; k <= 800; k++) {
+      const y = k * 0.005;
+      const open = (y > 0.435 && y < 0.815) || (y > openFrom && y < wallTo);
+      if (!open) addObstaclePoint(g, 3.025, y);
+    }
+    const prep = { grid: g, clearance: clearanceField(g) };
+    const q = new GridPlanner().queries();
+    const start = { x: 2.5, y: 0.625 };
+    const goal = { x: 3.5, y: 0.625 };
+    const r = searchTiers(prep, start, goal, q, new SettledPassages(), 0.5);
+    if (!r.ok) throw new Error(r.result.reason);
+    const door = searchTiers(prep, start, goal, { ...q, tight: q.comfortable }, new SettledPassages(), 0.5);
+    return { comfortableOnly: door.ok && door.tier === 'comfortable', tier: r.tier, lengthM: r.result.lengthM };
+  }
+
+  it('takes the door rather than a 6 m round trip to the far opening', () => {
+    const r = room(3);
+    expect(r.comfortableOnly).toBe(true); // a comfortable way round exists…
+    expect(r.tier).toBe('tight'); // …but the door is the way
+    expect(r.lengthM).toBeLessThan(1.3);
+  });
+
+  it('keeps its distance when the comfortable way is only a little longer', () => {
+    const r = room(0.85);
+    expect(r.tier).toBe('comfortable');
+    expect(r.lengthM).toBeGreaterThan(1.3);
+    expect(r.lengthM).toBeLessThan(2.2);
   });
 });
