@@ -1,7 +1,8 @@
 /**
  * A* on an 8-connected cost grid (Hart, Nilsson & Raphael 1968) with the octile distance
  * as heuristic. Admissible because every cell costs at least 1 per metre, so the path is
- * optimal on the grid. Diagonal moves may not cut a blocked corner. Typed arrays, the
+ * optimal on the grid. Diagonal moves may not cut a blocked corner unless the caller says the
+ * costs are of an inflated configuration space in which that is safe (`cutCorners`). Typed arrays, the
  * project's binary heap with lazy deletion; no allocation per expansion.
  */
 import { MinHeap } from '../core/heap.js';
@@ -22,6 +23,11 @@ const HEAP_START_CAPACITY = 1 << 19;
 /**
  * cost[i]: traversal factor of cell i (≥ 1, Infinity = blocked). Edge cost is the step
  * length [cells] times the mean factor of its two cells, scaled by `resolution` [m].
+ * cutCorners: a diagonal step between two open cells is allowed whatever its corners are. Safe
+ * when a cell is blocked by its centre's clearance being below a radius R of at least a cell:
+ * clearance is 1-Lipschitz, so along the step it stays above √(R² − (cell·√2/2)²) (3.4 mm less
+ * at R = 0.185 m, 5 cm cells), and no obstacle lies between. Without it, a channel at 45° that
+ * leaves the robot centre a band of ±4 cm has no path unless the cells line up within 5 mm.
  */
 export function aStar(
   cost: Float32Array,
@@ -30,6 +36,7 @@ export function aStar(
   start: number,
   goal: number,
   resolution = 1,
+  cutCorners = false,
 ): AStarResult {
   const n = width * height;
   if (start < 0 || goal < 0 || start >= n || goal >= n) return { path: null, cost: Infinity, expanded: 0 };
@@ -73,7 +80,7 @@ export function aStar(
         let step = 1;
         if (dx !== 0 && dy !== 0) {
           // No squeezing diagonally between two blocked cells.
-          if (cost[cy * width + nx] === Infinity || cost[ny * width + cx] === Infinity) continue;
+          if (!cutCorners && (cost[cy * width + nx] === Infinity || cost[ny * width + cx] === Infinity)) continue;
           step = SQRT2;
         }
         const ng = gc + step * 0.5 * (kc + kn);

@@ -77,7 +77,8 @@ export function searchPath(prep: PreparedGrid, start: Point2, goal: Point2, q: P
     goalMovedM = Math.hypot(((target % W) - (gi % W)) * res, (Math.floor(target / W) - Math.floor(gi / W)) * res);
   }
   const s0 = prefix[prefix.length - 1]!;
-  const r = aStar(cost, W, H, s0, target, res);
+  // Blocking by clearance of a cell or more makes a cut corner safe (a-star.ts).
+  const r = aStar(cost, W, H, s0, target, res, q.inflation.blockedRadius >= res);
   if (!r.path) {
     return {
       ok: false,

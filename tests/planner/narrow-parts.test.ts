@@ -10,6 +10,9 @@ import type { OccupancyGrid, Scan } from '../../src/core/types.js';
 import { applyEvidence } from '../../src/planner/evidence.js';
 import { GridPlanner } from '../../src/planner/grid.js';
 import { searchTiers } from '../../src/planner/grid-tiers.js';
+import { aStar } from '../../src/planner/a-star.js';
+import { inflate } from '../../src/planner/inflation.js';
+import { searchPath } from '../../src/planner/plan-path.js';
 import { SettledPassages } from '../../src/planner/passages.js';
 import { clearanceField } from '../../src/planner/inflation.js';
 import { freeAlong, narrowSteer, DEFAULT_NARROW_STEER } from '../../src/planner/narrow-steer.js';
@@ -189,5 +192,55 @@ describe('a narrow door beside the robot against a comfortable detour', () => {
     expect(r.tier).toBe('comfortable');
     expect(r.lengthM).toBeGreaterThan(1.3);
     expect(r.lengthM).toBeLessThan(2.2);
+  });
+});
+
+describe('a 0.44 m channel at 45° to the cells', () => {
+  // Walls y = x ± 0.22·√2 (0.44 m apart), the centre line on a diagonal of cell centres: the
+  // robot's centre has a band of ±3.5 cm at the tight margin, and a staircase of cells (the
+  // only way without cutting corners) needs cells 3.54 cm off the line. A 0.45 m channel on a
+  // map a few millimetres off is the same case.
+  const g = toPlanningGrid(boxGrid(3, 3, 0.05, [], 0), [], opts);
+  const wall: [number, number][] = [];
+  for (let k = 0; k <= 520; k++) {
+    const x = 0.2 + k * 0.005;
+    for (const off of [0.22 * Math.SQRT2, -0.22 * Math.SQRT2]) {
+      addObstaclePoint(g, x, x + off);
+      wall.push([x, x + off]);
+    }
+  }
+  const prep = { grid: g, clearance: clearanceField(g) };
+  const tight = new GridPlanner().queries().tight;
+  const start = { x: 0.825, y: 0.825 };
+  const goal = { x: 2.225, y: 2.225 };
+
+  it('is planned straight through at the tight margin, keeping the clearance within millimetres', () => {
+    const r = searchPath(prep, start, goal, tight);
+    expect(r.ok).toBe(true);
+    if (!r.ok) return;
+    expect(r.lengthM).toBeLessThan(Math.hypot(1.4, 1.4) + 0.05);
+    // Every point of the path keeps ≥ R − 4 mm from every wall point (R = 0.185 m).
+    let worst = Infinity;
+    for (let k = 1; k < r.path.length; k++) {
+      const a = r.path[k - 1]!;
+      const b = r.path[k]!;
+      for (let t = 0; t <= 1; t += 0.02) {
+        const x = a.x + (b.x - a.x) * t;
+        const y = a.y + (b.y - a.y) * t;
+        for (const [px, py] of wall) worst = Math.min(worst, Math.hypot(px - x, py - y));
+      }
+    }
+    expect(worst).toBeGreaterThan(tight.inflation.blockedRadius - 0.004);
+  });
+
+  it('has no way through for a search that may not cut a blocked corner', () => {
+    const cm = inflate(g, tight.inflation, prep.clearance);
+    const si = cellIndex(g, start);
+    const gi = cellIndex(g, goal);
+    const direct = aStar(cm.cost, g.width, g.height, si, gi, g.resolution, false);
+    const cut = aStar(cm.cost, g.width, g.height, si, gi, g.resolution, true);
+    expect(cut.path).not.toBeNull();
+    // Without cuts: no path, or the long way round the walls' ends.
+    expect(direct.path === null || direct.cost > 1.5 * cut.cost).toBe(true);
   });
 });
