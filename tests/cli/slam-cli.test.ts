@@ -158,4 +158,39 @@ describe('rumbo log corrupt → slam → eval', () => {
     expect(bad.code).toBe(2);
     expect(bad.stderr.trim()).toBe("rumbo slam: --mcap: expected a .mcap file name, got '" + join(dir, 'x.bag') + "'");
   }, 120_000);
+  it('log corrupt --faults: a named profile writes a log that eval scores, reproducibly, and says what it did', () => {
+    const out = join(dir, 'room-f.log');
+    const a = rumbo('log', 'corrupt', '--in', join(dir, 'room.log'), '--out', out, '--seed', '3', '--faults', 'stall,stream', '--stall-rate', '0.1', '--drop-rate', '0.05');
+    expect(a.code, a.stderr).toBe(0);
+    expect(a.stderr).toMatch(/log corrupt: \d+ scans \(\d+ lost\), seed 3; faults: .*\d+ stall/);
+    const text = readFileSync(out, 'utf8');
+    expect(text).toMatch(/# rumbo log corrupt --seed 3 .* --faults stall,stream --stall-rate 0.1 --drop-rate 0.05;/);
+    const flaser = text.split('\n').filter((l) => l.startsWith('FLASER'));
+    const truepos = text.split('\n').filter((l) => l.startsWith('TRUEPOS'));
+    expect(flaser.length).toBe(truepos.length);
+    expect(flaser.length).toBeLessThan(scans);
+    // A stall repeats the laser pose (= odometry) of the line before while TRUEPOS moves on.
+    const pose = (l: string): string => l.split(' ').slice(182, 185).join(' ');
+    let frozen = 0;
+    for (let i = 1; i < flaser.length; i++) if (pose(flaser[i]!) === pose(flaser[i - 1]!)) frozen++;
+    expect(frozen).toBeGreaterThan(2);
+    const b = rumbo('log', 'corrupt', '--in', join(dir, 'room.log'), '--out', join(dir, 'room-f2.log'), '--seed', '3', '--faults', 'stall,stream', '--stall-rate', '0.1', '--drop-rate', '0.05');
+    expect(b.code).toBe(0);
+    expect(readFileSync(join(dir, 'room-f2.log'), 'utf8')).toBe(text);
+    const e = rumbo('eval', '--log', out, '--est', 'odometry');
+    expect(e.code, e.stderr).toBe(0);
+    expect(JSON.parse(e.stdout).poses).toBe(flaser.length);
+  }, 60_000);
+
+  it('log corrupt refuses an unknown profile and an impossible rate in one line', () => {
+    const r = rumbo('log', 'corrupt', '--in', join(dir, 'room.log'), '--out', join(dir, 'z.log'), '--faults', 'real,gremlins');
+    expect(r.code).toBe(2);
+    expect(r.stderr.trim()).toBe("rumbo log: --faults: unknown profile 'gremlins' (have: none, stall, slip, turn, stream, kidnap, real)");
+    const s = rumbo('log', 'corrupt', '--in', join(dir, 'room.log'), '--out', join(dir, 'z.log'), '--stall-rate', '2');
+    expect(s.code).toBe(2);
+    expect(s.stderr.trim()).toBe('rumbo log: fault options: stallRate: expected a probability in [0, 1], got 2');
+    const t = rumbo('log', 'corrupt', '--in', join(dir, 'room.log'), '--out', join(dir, 'z.log'), '--stall-scans', '6-2');
+    expect(t.code).toBe(2);
+    expect(t.stderr).toMatch(/stallMinScans\/stallMaxScans: expected whole numbers/);
+  }, 60_000);
 });

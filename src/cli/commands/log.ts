@@ -2,7 +2,7 @@ import { existsSync, statSync, writeFileSync } from 'node:fs';
 import { Rng } from '../../core/rng.js';
 import { CliError } from '../errors.js';
 import { CarmenParseError } from '../../io/carmen/parse.js';
-import { DEFAULT_CORRUPT, OdometryCorrupter } from '../../io/carmen/corrupt.js';
+import { DEFAULT_CORRUPT, OdometryCorrupter, type CorruptOptions } from '../../io/carmen/corrupt.js';
 import { createCarmenFileWriter, openCarmenFile, readCarmenFileEntries } from '../../io/carmen/node.js';
 import { readCarmenEntries } from '../../io/carmen/reader.js';
 import { collectLogTrajectories } from '../../io/carmen/trajectory.js';
@@ -10,6 +10,8 @@ import { formatTum } from '../../io/tum/index.js';
 import { formatPosesTsv } from '../../eval/poses-tsv.js';
 import { choiceOption, numberOption, parseOptions, QUIET_OPTION } from '../options.js';
 import { countBytes, Progress } from '../progress.js';
+import { hasFaults, OdometryFaultInjector } from '../../sim/odometry-faults.js';
+import { FAULT_ARG_OPTIONS, FAULT_HELP, parseFaultOptions, type ParsedFaults } from '../fault-options.js';
 
 const CORRUPT_HELP = `usage: rumbo log corrupt --in <log[.gz]> --out <log[.gz]> [--seed N] [noise options] [--quiet]
 
@@ -23,6 +25,11 @@ Each motion between scans (distance d [m], turn Δθ [rad]) gets Gaussian noise,
   --bias-base B    every rotation scaled by 1+B (wheel base error)                (default ${DEFAULT_CORRUPT.biasBase})
   --seed N         random seed; the same log and seed give the same output       (default 1)
   --quiet, -q      no progress line on stderr
+A profile that makes rotation lie (turn, real) sets --rot to a multiple of --trans and
+--bias-base to ±the profile's turn scale error (sign from the seed); explicit --rot and
+--bias-base win.
+${FAULT_HELP}
+Lost scans (dropped, kidnap) are not written, nor their TRUEPOS; 'rumbo eval' scores the rest.
 The output is gzipped when its name ends in .gz.`;
 
 const POSES_HELP = `usage: rumbo log poses --in <log[.gz]> [--which truth|odometry] [--format tum|tsv] [--out file]
@@ -44,6 +51,30 @@ function num(v: string | undefined, name: string, fallback: number): number {
   return numberOption(v, name, fallback);
 }
 
+type CorruptValues = Partial<Record<'trans' | 'rot' | 'bias-radius' | 'bias-base', string>>;
+
+/** The drift options: defaults, then what a fault profile sets for rotation, then explicit flags. */
+function driftOptions(values: CorruptValues, faults: ParsedFaults, turnSign: number): CorruptOptions {
+  const trans = num(values.trans, 'trans', DEFAULT_CORRUPT.trans);
+  const ratio = faults.drift.rotationNoiseRatio;
+  const turnError = faults.drift.turnScaleError;
+  return {
+    trans,
+    rot: num(values.rot, 'rot', ratio !== undefined ? ratio * trans : DEFAULT_CORRUPT.rot),
+    biasRadius: num(values['bias-radius'], 'bias-radius', DEFAULT_CORRUPT.biasRadius),
+    biasBase: num(values['bias-base'], 'bias-base', turnError !== undefined ? turnSign * turnError : DEFAULT_CORRUPT.biasBase),
+  };
+}
+
+/** "3 stall, 2 drop" for the final line. */
+function faultSummary(injector: OdometryFaultInjector | undefined): string {
+  if (!injector) return '';
+  return Object.entries(injector.counts)
+    .filter(([, n]) => n > 0)
+    .map(([k, n]) => `${n} ${k}`)
+    .join(', ');
+}
+
 async function corrupt(args: string[]): Promise<number> {
   const { values } = parseOptions(args, {
     in: { type: 'string' },
@@ -53,6 +84,7 @@ async function corrupt(args: string[]): Promise<number> {
     rot: { type: 'string' },
     'bias-radius': { type: 'string' },
     'bias-base': { type: 'string' },
+    ...FAULT_ARG_OPTIONS,
     ...QUIET_OPTION,
   });
   if (values.help) {
@@ -63,46 +95,50 @@ async function corrupt(args: string[]): Promise<number> {
   if (!values.out) throw new CliError('--out <log> is required');
   if (!existsSync(values.in)) throw new CliError(`${values.in}: no such file`);
   const seed = numberOption(values.seed, 'seed', 1, { integer: true });
-  const options = {
-    trans: num(values.trans, 'trans', DEFAULT_CORRUPT.trans),
-    rot: num(values.rot, 'rot', DEFAULT_CORRUPT.rot),
-    biasRadius: num(values['bias-radius'], 'bias-radius', DEFAULT_CORRUPT.biasRadius),
-    biasBase: num(values['bias-base'], 'bias-base', DEFAULT_CORRUPT.biasBase),
-  };
-  const corrupter = new OdometryCorrupter(new Rng(seed), options);
-  const writer = createCarmenFileWriter(values.out);
+  const faults = parseFaultOptions(values);
+  // Fault draws come from their own stream, so the drift of a given seed is the same with or without faults.
+  const faultRng = new Rng(seed).fork();
+  const options = driftOptions(values, faults, faultRng.chance(0.5) ? 1 : -1);
+  const injector = hasFaults(faults.faults) ? new OdometryFaultInjector(faults.faults, faultRng) : undefined;
+  const corrupter = new OdometryCorrupter(new Rng(seed), options, injector);
+  const header = `rumbo log corrupt --seed ${seed} --trans ${options.trans} --rot ${options.rot} --bias-radius ${options.biasRadius} --bias-base ${options.biasBase}${faults.summary ? ' ' + faults.summary : ''}; TRUEPOS = original laser poses`;
+  await corruptFile(values.in, values.out, corrupter, header, values.quiet ?? false);
+  const events = faultSummary(injector);
+  const lost = corrupter.dropped ? ` (${corrupter.dropped} lost)` : '';
+  if (!values.quiet) process.stderr.write(`log corrupt: ${corrupter.scans} scans${lost}, seed ${seed}${events ? `; faults: ${events}` : ''} → ${values.out}\n`);
+  return 0;
+}
+
+/** Streams the log through the corrupter into the output, with progress. */
+async function corruptFile(inPath: string, outPath: string, corrupter: OdometryCorrupter, header: string, quiet: boolean): Promise<void> {
+  const writer = createCarmenFileWriter(outPath);
   let wroteHeader = false;
-  const progress = new Progress({ label: 'log corrupt', unit: 'bytes', total: statSync(values.in).size, quiet: values.quiet ?? false });
+  const progress = new Progress({ label: 'log corrupt', unit: 'bytes', total: statSync(inPath).size, quiet });
   let bytes = 0;
-  const inPath = values.in;
   const counted = () => countBytes(openCarmenFile(inPath), (n) => (bytes += n));
   try {
     for await (const { line, record } of readCarmenEntries(counted())) {
       progress.update(bytes, `${corrupter.scans} scans`);
       if (!wroteHeader && record.type !== 'COMMENT') {
-        await writer.write({
-          type: 'COMMENT',
-          text: `rumbo log corrupt --seed ${seed} --trans ${options.trans} --rot ${options.rot} --bias-radius ${options.biasRadius} --bias-base ${options.biasBase}; TRUEPOS = original laser poses`,
-        });
+        await writer.write({ type: 'COMMENT', text: header });
         wroteHeader = true;
       }
       let out;
       try {
         out = corrupter.push(record);
       } catch (e) {
-        throw new CliError(`${values.in}: line ${line}: ${(e as Error).message}`);
+        throw new CliError(`${inPath}: line ${line}: ${(e as Error).message}`);
       }
       for (const r of out) await writer.write(r);
     }
     for (const r of corrupter.finish()) await writer.write(r);
   } catch (e) {
     await writer.close().catch(() => undefined);
-    if (e instanceof CarmenParseError) throw new CliError(`${values.in}: ${e.message}`);
+    if (e instanceof CarmenParseError) throw new CliError(`${inPath}: ${e.message}`);
     throw e;
   }
   await writer.close();
-  progress.finish(`log corrupt: ${corrupter.scans} scans, seed ${seed} → ${values.out}`);
-  return 0;
+  progress.finish('');
 }
 
 async function poses(args: string[]): Promise<number> {

@@ -75,6 +75,14 @@ export function corruptIncrement(a: Pose2, b: Pose2, o: CorruptOptions, rng: Rng
 /** Turning on the spot still slips the wheels a little: as if driving this far per radian [m]. */
 const MIN_TURN_LEVER_M = 0.1;
 
+/**
+ * What a faulty robot does to each scan's report after the drift (src/sim/odometry-faults.ts's
+ * injector fits): it may change the stamp, the odometry and the ranges, or lose the scan (null).
+ */
+export interface LaserReportFilter {
+  next(report: { stamp: number; odom: Pose2; ranges: Float32Array }): { stamp: number; odom: Pose2; ranges: Float32Array } | null;
+}
+
 export class OdometryCorrupter {
   private readonly o: CorruptOptions;
   private lastTrue: Pose2 | null = null;
@@ -84,10 +92,13 @@ export class OdometryCorrupter {
   /** Lines after the last scan, waiting for the next one to interpolate their drift. */
   private pending: CarmenRecord[] = [];
   scans = 0;
+  /** Scans the filter lost (not written, nor their TRUEPOS). */
+  dropped = 0;
 
   constructor(
     private readonly rng: Rng,
     options: Partial<CorruptOptions> = {},
+    private readonly filter?: LaserReportFilter,
   ) {
     this.o = { ...DEFAULT_CORRUPT, ...options };
   }
@@ -102,16 +113,28 @@ export class OdometryCorrupter {
     }
     const truth = rec.laserPose;
     const corrupt = this.lastTrue === null ? { ...truth } : compose(this.lastCorrupt!, corruptIncrement(this.lastTrue, truth, this.o, this.rng));
-    const drift = compose(corrupt, inverse(truth));
-    const out = this.flushPending(drift, rec.stamp);
     this.lastTrue = { ...truth };
     this.lastCorrupt = corrupt;
+    let reported = corrupt;
+    let stamp = rec.stamp;
+    let ranges = rec.ranges;
+    if (this.filter) {
+      const f = this.filter.next({ stamp, odom: corrupt, ranges });
+      if (!f) {
+        // Lost: nothing is written; lines waiting for a scan wait for the next one.
+        this.dropped++;
+        return [];
+      }
+      ({ odom: reported, stamp, ranges } = f);
+    }
+    const drift = compose(reported, inverse(truth));
+    const out = this.flushPending(drift, stamp);
     this.lastDrift = drift;
-    this.lastStamp = rec.stamp;
+    this.lastStamp = stamp;
     this.scans++;
-    if (rec.type === 'ROBOTLASER1') out.push({ ...rec, laserPose: corrupt, robotPose: compose(drift, rec.robotPose) });
-    else out.push({ ...rec, laserPose: corrupt, odomPose: compose(drift, rec.odomPose) });
-    out.push({ type: 'TRUEPOS', truePose: { ...truth }, odomPose: corrupt, stamp: rec.stamp, host: rec.host, loggerStamp: rec.loggerStamp });
+    if (rec.type === 'ROBOTLASER1') out.push({ ...rec, stamp, ranges, laserPose: reported, robotPose: compose(drift, rec.robotPose) });
+    else out.push({ ...rec, stamp, ranges, laserPose: reported, odomPose: compose(drift, rec.odomPose) });
+    out.push({ type: 'TRUEPOS', truePose: { ...truth }, odomPose: reported, stamp, host: rec.host, loggerStamp: rec.loggerStamp });
     return out;
   }
 

@@ -1,0 +1,143 @@
+/**
+ * `rumbo bench faults [--datasets aces,intel,freiburg-079] [--profiles none,stall,…] [--seeds 1,2,3]
+ *  [--engines seed,grid] [--dir DIR] [--summary]`
+ *
+ * Issue 10's table: every odometry-fault profile of `rumbo log corrupt --faults` on every shared
+ * dataset and several seeds, scored for the log's odometry, SeedSlam and GridSlam (local and
+ * revisit relative errors after Kümmerle et al. 2009, ATE) with the time per scan. The logs are
+ * made in-process by the same command a user runs (left in --dir, so any row can be re-checked:
+ * `rumbo slam --log DIR/<row>.log --engine grid --out p.tsv && rumbo eval --log DIR/<row>.log --est p.tsv`).
+ * Prints figures and the rows that miss issue 10's targets; never passes or fails.
+ */
+import { mkdirSync } from 'node:fs';
+import { join } from 'node:path';
+import { parseArgs } from 'node:util';
+import type { TrajectoryScore } from '../src/eval/index.js';
+import { run as logCommand } from '../src/cli/commands/log.js';
+import { FAULT_PROFILE_NAMES, type FaultProfileName } from '../src/sim/odometry-faults.js';
+import { createSlam, type SlamName } from '../src/slam/index.js';
+import { DATASET_DIR, DATASETS, loadLog, odometryScore, runEngine, type Dataset } from './_grid-common.js';
+
+/** Issue 10's "done when" for GridSlam: mean local and revisit errors. */
+const TARGET = { localM: 0.03, localDeg: 0.5, revisitM: 0.1, revisitDeg: 1.0 };
+
+interface Row {
+  dataset: Dataset;
+  profile: FaultProfileName;
+  seed: number;
+  who: string;
+  s: TrajectoryScore;
+  msPerScan: number;
+  realTime: number;
+}
+
+function fmt(r: Row): string {
+  const s = r.s;
+  const t = r.msPerScan > 0 ? `${r.msPerScan.toFixed(2)} ms (${r.realTime.toFixed(0)}×)` : '';
+  return `| ${r.dataset} | ${r.profile} | ${r.seed} | ${r.who} | ${s.local.trans.mean.toFixed(4)} | ${s.local.rot.mean.toFixed(3)} | ${s.revisit.trans.mean.toFixed(4)} | ${s.revisit.rot.mean.toFixed(3)} | ${s.ate.rmse.toFixed(3)} | ${t} |`;
+}
+
+function list<T extends string>(v: string, allowed: readonly T[], what: string): T[] {
+  const out = v.split(',').map((x) => x.trim()) as T[];
+  for (const x of out) if (!allowed.includes(x)) throw new Error(`unknown ${what} '${x}' (have: ${allowed.join(', ')})`);
+  return out;
+}
+
+/** What misses the targets: GridSlam's absolute bounds, and any engine worse than odometry. */
+function misses(r: Row, odo: TrajectoryScore): string[] {
+  const out: string[] = [];
+  const s = r.s;
+  if (r.who === 'GridSlam') {
+    if (!(s.local.trans.mean <= TARGET.localM)) out.push(`local ${s.local.trans.mean.toFixed(4)} m`);
+    if (!(s.local.rot.mean <= TARGET.localDeg)) out.push(`local ${s.local.rot.mean.toFixed(3)}°`);
+    if (!(s.revisit.trans.mean <= TARGET.revisitM)) out.push(`revisit ${s.revisit.trans.mean.toFixed(4)} m`);
+    if (!(s.revisit.rot.mean <= TARGET.revisitDeg)) out.push(`revisit ${s.revisit.rot.mean.toFixed(3)}°`);
+  }
+  if (!(s.revisit.trans.mean <= odo.revisit.trans.mean)) out.push(`revisit ${s.revisit.trans.mean.toFixed(3)} m worse than odometry's ${odo.revisit.trans.mean.toFixed(3)}`);
+  if (!(s.revisit.rot.mean <= odo.revisit.rot.mean)) out.push(`revisit ${s.revisit.rot.mean.toFixed(2)}° worse than odometry's ${odo.revisit.rot.mean.toFixed(2)}`);
+  if (!(s.ate.rmse <= odo.ate.rmse)) out.push(`ATE ${s.ate.rmse.toFixed(3)} worse than odometry's ${odo.ate.rmse.toFixed(3)}`);
+  return out;
+}
+
+export async function run(args: string[]): Promise<void> {
+  const { values } = parseArgs({
+    args,
+    options: {
+      datasets: { type: 'string', default: DATASETS.join(',') },
+      profiles: { type: 'string', default: FAULT_PROFILE_NAMES.join(',') },
+      seeds: { type: 'string', default: '1,2,3' },
+      engines: { type: 'string', default: 'seed,grid' },
+      dir: { type: 'string', default: '/tmp/rumbo-faults-bench' },
+      summary: { type: 'boolean', default: false },
+    },
+    strict: true,
+  });
+  const datasets = list(values.datasets!, DATASETS, 'dataset');
+  const profiles = list(values.profiles!, FAULT_PROFILE_NAMES, 'profile');
+  const engines = list(values.engines!, ['seed', 'grid'] as const, 'engine') as SlamName[];
+  const seeds = values.seeds!.split(',').map((x) => {
+    const n = Number(x);
+    if (!Number.isInteger(n)) throw new Error(`--seeds: expected whole numbers, got '${x}'`);
+    return n;
+  });
+  mkdirSync(values.dir!, { recursive: true });
+  const header = [
+    '| dataset | faults | seed | trajectory | local [m] | local [°] | revisit [m] | revisit [°] | ATE [m] | time per scan |',
+    '|---|---|---|---|---|---|---|---|---|---|',
+  ];
+  if (!values.summary) process.stdout.write(header.join('\n') + '\n');
+  const all: Row[] = [];
+  const missed: string[] = [];
+  for (const dataset of datasets) {
+    for (const profile of profiles) {
+      for (const seed of seeds) {
+        const path = join(values.dir!, `${dataset}-${profile}-seed${seed}.log`);
+        const code = await logCommand(['corrupt', '--in', join(DATASET_DIR, `${dataset}-corrected.log.gz`), '--out', path, '--seed', String(seed), '--faults', profile]);
+        if (code !== 0) throw new Error(`rumbo log corrupt failed for ${path}`);
+        const log = await loadLog(path, dataset);
+        const odo = odometryScore(log);
+        const rows: Row[] = [{ dataset, profile, seed, who: 'odometry', s: odo, msPerScan: 0, realTime: 0 }];
+        for (const e of engines) {
+          const r = runEngine(createSlam(e), log);
+          rows.push({
+            dataset,
+            profile,
+            seed,
+            who: e === 'grid' ? 'GridSlam' : 'SeedSlam',
+            s: r.score,
+            msPerScan: (1000 * r.seconds) / log.scans.length,
+            realTime: log.duration / r.seconds,
+          });
+        }
+        for (const r of rows) {
+          all.push(r);
+          if (!values.summary) process.stdout.write(fmt(r) + '\n');
+          if (r.who === 'odometry') continue;
+          const m = misses(r, odo);
+          if (m.length) missed.push(`${dataset} ${profile} seed ${seed} ${r.who}: ${m.join(', ')}`);
+        }
+      }
+    }
+  }
+  // Mean over seeds per dataset × profile × trajectory: the table for docs/grid-slam.md.
+  process.stdout.write('\nmean over seeds ' + seeds.join(',') + ':\n' + header.map((h) => h.replace('| seed ', '').replace('|---|---|---|', '|---|---|')).join('\n') + '\n');
+  for (const dataset of datasets) {
+    for (const profile of profiles) {
+      for (const who of ['odometry', ...engines.map((e) => (e === 'grid' ? 'GridSlam' : 'SeedSlam'))]) {
+        const rs = all.filter((r) => r.dataset === dataset && r.profile === profile && r.who === who);
+        const m = (f: (s: TrajectoryScore) => number): number => rs.reduce((a, r) => a + f(r.s), 0) / rs.length;
+        const ms = rs.reduce((a, r) => a + r.msPerScan, 0) / rs.length;
+        const rt = rs.reduce((a, r) => a + r.realTime, 0) / rs.length;
+        const t = ms > 0 ? `${ms.toFixed(2)} ms (${rt.toFixed(0)}×)` : '';
+        process.stdout.write(
+          `| ${dataset} | ${profile} | ${who} | ${m((s) => s.local.trans.mean).toFixed(4)} | ${m((s) => s.local.rot.mean).toFixed(3)} | ${m((s) => s.revisit.trans.mean).toFixed(4)} | ${m((s) => s.revisit.rot.mean).toFixed(3)} | ${m((s) => s.ate.rmse).toFixed(3)} | ${t} |\n`,
+        );
+      }
+    }
+  }
+  process.stdout.write(
+    `\ntargets (issue 10): GridSlam local ≤ ${TARGET.localM} m and ≤ ${TARGET.localDeg}°, revisit ≤ ${TARGET.revisitM} m and ≤ ${TARGET.revisitDeg}° (means, each seed); ` +
+      `SeedSlam and GridSlam revisit and ATE never worse than odometry.\n`,
+  );
+  process.stdout.write(missed.length ? `${missed.length} run(s) miss a target:\n${missed.map((m) => '  ' + m).join('\n')}\n` : 'every run meets the targets\n');
+}
