@@ -16,19 +16,19 @@
  * No DOM, no Node APIs: the same code runs in Node and in a Web Worker.
  */
 import type { SlamEngine, SlamMap, SlamUpdate } from '../../core/contracts.js';
-import { between, type Pose2 } from '../../core/pose.js';
+import { between, compose, type Pose2 } from '../../core/pose.js';
 import type { Segment } from '../../core/segment.js';
 import type { OccupancyGrid, Odometry, Scan } from '../../core/types.js';
 import { LoopCloser, type ClosureStats } from './closures.js';
 import { MapRenderer, type PlacedSubmap } from './map-render.js';
-import { CLOSURE_POINTS, judgeMatch, LostDetector, matchScan, type MatchResult } from './match.js';
+import { CLOSURE_POINTS, judgeMatch, LostDetector, matchScan, odometryResidual, type MatchResult } from './match.js';
 import { OptimizeSchedule, optimizeAndPrune } from './optimize.js';
 import { resolveGridSlamParams, type GridSlamParams } from './params.js';
 import type { PoseEdge } from './pose-graph.js';
 import { MotionPredictor, type OdometryStep } from './predict.js';
 import { prepareScan, subsample } from './scan-points.js';
 import { SubmapManager } from './submaps.js';
-import { nodeDue, Trajectory } from './trajectory.js';
+import { nodeDue, Trajectory, type StepDoubt } from './trajectory.js';
 import { startRecord, type UpdateRecord } from './update-info.js';
 
 export type { GridSlamInfo } from './update-info.js';
@@ -75,6 +75,10 @@ export class GridSlam implements SlamEngine {
   /** The tracked pose in the local (scan-matching) frame, and the path length along it [m]. */
   private local: Pose2 = { x: 0, y: 0, theta: 0 };
   private pathLength = 0;
+  /** The last scan's ranges, to recognise a repeated revolution. */
+  private lastRanges: Float32Array | null = null;
+  /** How the motion since the last node is known, when odometry did not confirm it (see StepDoubt). */
+  private doubt: StepDoubt | null = null;
 
   constructor(options: Partial<GridSlamParams> | Record<string, unknown> = {}) {
     const P = resolveGridSlamParams(options as Record<string, unknown>);
@@ -100,6 +104,7 @@ export class GridSlam implements SlamEngine {
     const P = this.params;
     const u = startRecord(scan.stamp, prepareScan(scan, P.maxRange, P.clearDistance, P.matchPoints), this.submaps.segment, t0);
     const step = this.predictor.observe(odometry, scan.stamp);
+    const repeated = this.isRepeat(scan);
     u.info.mode = step.useOdom ? 'odometry' : 'scan-only';
     if (step.warning) u.warnings.push(step.warning);
     if (this.traj.nodes.length === 0) {
@@ -108,7 +113,7 @@ export class GridSlam implements SlamEngine {
       u.info.corrected = true;
       u.info.score = 1;
     } else {
-      this.track(u, step);
+      this.track(u, step, repeated);
     }
     return this.finishUpdate(u);
   }
@@ -155,49 +160,71 @@ export class GridSlam implements SlamEngine {
   // ───────────────────────────── the stages ─────────────────────────────
 
   /** Every scan after the first: predict, then keep the prediction, start a segment, or match. */
-  private track(u: UpdateRecord, step: OdometryStep): void {
+  private track(u: UpdateRecord, step: OdometryStep, repeated: boolean): void {
     const prediction = this.predictor.predict(this.local, step);
     u.info.odometryScale = prediction.scale;
     u.info.odometryTurnScale = prediction.turnScale;
-    const predicted = prediction.pose;
+    const hypotheses = this.predictor.hypotheses(this.local, step);
+    // Where the robot most likely is when the scan cannot say.
+    const likely = hypotheses[0]?.pose ?? prediction.pose;
+    const kept = hypotheses[0]?.kind ?? 'prediction';
     const target = this.submaps.matchTarget;
-    if (u.scan.match.length < 2 * MIN_SCAN_RETURNS) {
+    if (step.frozen && step.gap) {
+      // No scans for a while, and the odometry did not move although the robot had been: carried?
+      // The scans still track, but the step is kept loose so a later loop closure can move it.
+      this.noteDoubt('relocalised', null);
+      u.warnings.push(`odometry did not move across a gap of ${step.dt.toFixed(1)} s while the robot had been moving (picked up?): this step is held loosely`);
+    }
+    if (repeated) {
+      // A laser driver re-sent the last revolution: its ranges say nothing about this moment.
+      this.advance(likely);
+      this.predictor.untrusted();
+      u.notes.push(`repeated scan (same ranges as the last one): not matched nor inserted, kept ${kept}`);
+    } else if (u.scan.match.length < 2 * MIN_SCAN_RETURNS) {
       // Too few returns to say anything (open space, sensor blinded): keep the prediction.
-      this.advance(predicted, step.dt, false);
-      u.notes.push(`only ${u.scan.match.length / 2} returns: scan not matched nor inserted, kept ${step.useOdom ? 'odometry' : 'prediction'}`);
+      this.advance(likely);
+      this.predictor.untrusted();
+      u.notes.push(`only ${u.scan.match.length / 2} returns: scan not matched nor inserted, kept ${kept}`);
     } else if (!target) {
       // A fresh segment (after being lost for good) starts from this scan.
-      this.advance(predicted, step.dt, false);
+      this.advance(likely);
+      this.predictor.untrusted();
       this.insertNode(u);
       u.notes.push(`first scan of map segment ${this.submaps.segment}`);
     } else {
       const tm = performance.now();
-      const outcome = matchScan(target, u.scan.match, { predicted, local: this.local, step, lost: this.health.lost }, this.params);
+      const outcome = matchScan(target, u.scan.match, { hypotheses, local: this.local, lost: this.health.lost, implausible: step.jumped }, this.params);
       u.info.matchMs = performance.now() - tm;
       if (outcome.note) u.notes.push(outcome.note);
-      this.judge(u, step, predicted, outcome.result, outcome.quick);
+      this.judge(u, step, likely, kept, outcome.result, outcome.quick);
     }
   }
 
   /** Accepts or rejects the match. */
-  private judge(u: UpdateRecord, step: OdometryStep, predicted: Pose2, result: MatchResult | null, quick: boolean): void {
+  private judge(u: UpdateRecord, step: OdometryStep, likely: Pose2, kept: string, result: MatchResult | null, quick: boolean): void {
     const P = this.params;
     u.info.quick = quick;
     u.info.score = result ? result.score : 0;
     u.info.overlap = result ? result.overlap : 0;
+    u.info.hypothesis = result?.from ?? 'none';
     const { accepted, littleOverlap } = judgeMatch(result, P);
     if (littleOverlap) u.notes.push(`little overlap with the map (${(result!.overlap * 100).toFixed(0)} % of points): trusting the prediction more`);
-    if (accepted) this.accept(u, step, result!, littleOverlap);
-    else this.reject(u, step, predicted, result);
+    if (result?.from === 'wide-search') {
+      // One scan is not enough to jump elsewhere in the map: kept out, the next scan confirms or not.
+      this.predictor.relocalised(result.pose, step);
+      this.reject(u, step, likely, kept, null);
+    } else if (accepted) this.accept(u, step, result!, littleOverlap);
+    else this.reject(u, step, likely, kept, result);
   }
 
-  /** A bad match is not written into the map: keep the prediction; lost after a few in a row. */
-  private reject(u: UpdateRecord, step: OdometryStep, predicted: Pose2, result: MatchResult | null): void {
+  /** A bad match is not written into the map: keep the most likely hypothesis; lost after a few in a row. */
+  private reject(u: UpdateRecord, step: OdometryStep, likely: Pose2, kept: string, result: MatchResult | null): void {
     const P = this.params;
     u.info.corrected = false;
-    const kept = step.useOdom ? 'odometry' : 'prediction';
     u.notes.push(result ? `match score ${result.score.toFixed(2)} < ${P.minMatchScore}: scan not inserted, kept ${kept}` : 'no match found: scan not inserted');
-    this.advance(step.jumped ? this.local : predicted, step.dt, false);
+    this.noteDoubt('scan-only', null);
+    this.advance(likely);
+    this.predictor.untrusted();
     const state = this.health.rejected(step.jumped, P.lostAfter);
     if (state === 'lost') u.warnings.push(`lost: ${this.health.failures} scan(s) did not match; searching a wider window`);
     else if (state === 'new-segment') {
@@ -208,14 +235,24 @@ export class GridSlam implements SlamEngine {
     }
   }
 
-  /** A good match: trust it, learn the odometry calibration from it, and make a node when moved enough. */
+  /** A good match: trust it, learn the odometry's error and calibration from it, and make a node when moved enough. */
   private accept(u: UpdateRecord, step: OdometryStep, result: MatchResult, littleOverlap: boolean): void {
     const P = this.params;
     this.health.matched();
     u.info.corrected = true;
+    const confident = !littleOverlap && result.score >= P.quickMatchScore && result.from === 'odometry';
     // Calibration learns from confident matches of plain odometry steps only.
-    if (step.delta && !step.jumped && !littleOverlap && result.score >= P.quickMatchScore) this.predictor.calibrate(this.local, result.pose, step.delta);
-    this.advance(result.pose, step.dt, true);
+    if (step.delta && !step.jumped && !step.frozen && confident) this.predictor.calibrate(this.local, result.pose, step.delta);
+    let odometryError = null;
+    const target = this.submaps.matchTarget;
+    if (confident && step.delta && !step.jumped && !step.frozen && target?.grid) {
+      odometryError = odometryResidual(target.grid, u.scan.match, result.pose, compose(this.local, step.delta), P);
+    }
+    this.predictor.trusted(this.local, result.pose, step, odometryError);
+    if (result.from === 'relocalised') this.noteDoubt('relocalised', result.information ?? null);
+    else if (result.from !== 'odometry' || step.jumped || step.frozen) this.noteDoubt('scan-only', result.information ?? null);
+    else if (this.doubt && result.information) this.doubt.information = result.information;
+    this.advance(result.pose);
     if (!nodeDue(this.traj.lastNode!, this.local, u.stamp, P)) return;
     const id = this.insertNode(u);
     const tc = performance.now();
@@ -233,7 +270,8 @@ export class GridSlam implements SlamEngine {
   private insertNode(u: UpdateRecord): number {
     const ti = performance.now();
     const node = { local: this.local, stamp: u.stamp, path: this.pathLength, segment: this.submaps.segment };
-    const id = this.traj.addNode({ ...node, points: subsample(u.scan.match, CLOSURE_POINTS).slice() });
+    const id = this.traj.addNode({ ...node, points: subsample(u.scan.match, CLOSURE_POINTS).slice() }, this.doubt);
+    this.doubt = null;
     this.traj.nodes[id]!.submaps = this.submaps.insert(id, this.local, u.scan, this.pathLength);
     this.mapVersion++;
     u.info.insertMs = performance.now() - ti;
@@ -248,12 +286,31 @@ export class GridSlam implements SlamEngine {
     this.mapVersion++;
   }
 
-  /** Moves the tracked pose (trusted: a match, so it sets the constant velocity). */
-  private advance(p: Pose2, dt: number, trusted: boolean): void {
+  /** The motion since the last node is less sure than an odometry-confirmed match: its edge will say so. */
+  private noteDoubt(kind: StepDoubt['kind'], information: Float64Array | null): void {
+    const worse = !this.doubt || (kind === 'relocalised' && this.doubt.kind !== 'relocalised');
+    if (worse) this.doubt = { kind, information };
+    else if (information) this.doubt!.information = information;
+  }
+
+  /** Moves the tracked pose. */
+  private advance(p: Pose2): void {
     const d = between(this.local, p);
-    this.predictor.moved(d, dt, trusted);
     this.pathLength += Math.hypot(d.x, d.y);
     this.local = p;
+  }
+
+  /** The scan repeats the previous one's ranges exactly (a laser driver re-sending a revolution). */
+  private isRepeat(scan: Scan): boolean {
+    const last = this.lastRanges;
+    const r = scan.ranges;
+    let same = last !== null && last.length === r.length;
+    for (let i = 0; same && i < r.length; i++) {
+      const a = r[i]!, b = last![i]!;
+      if (a !== b && !(Number.isNaN(a) && Number.isNaN(b))) same = false;
+    }
+    if (!same) this.lastRanges = r.slice();
+    return same;
   }
 
   /** The one end of every update: the scan's pose, the stamp for the next dt, the info. */
@@ -268,6 +325,7 @@ export class GridSlam implements SlamEngine {
     info.loopClosures = this.closures.accepted;
     info.rejectedClosures = this.closures.rejected;
     info.segment = this.submaps.segment;
+    info.odometryError = { translation: this.predictor.error.rateT, rotation: this.predictor.error.rateR };
     info.elapsedMs = performance.now() - u.t0;
     return { pose: this.pose(), map: this.map, info };
   }

@@ -9,6 +9,12 @@ export interface SearchWindow {
   angular: number;
 }
 
+/** Prior weights pulling Gauss-Newton toward the prediction [1/m²], [1/rad²] (matcher cost units). */
+export interface PriorWeights {
+  translation: number;
+  rotation: number;
+}
+
 export interface MatchGrid {
   resolution: number;
   originX: number;

@@ -1,23 +1,28 @@
 /**
- * GridSlam's match stage: aligns a scan with the older active submap, starting from the
- * prediction.
+ * GridSlam's match stage: aligns a scan with the older active submap; the scan decides between
+ * the predict stage's hypotheses.
  *
- *  - tracking: Gauss-Newton from the prediction alone when odometry put it in the right basin
- *    (the quick path); else a coarse correlative search over a window, then Gauss-Newton on
- *    the coarse and the fine grid, with priors pulling toward the prediction; one retry over
- *    a wider window, trusting the prediction less, when that scores badly;
- *  - relocalising (after an odometry jump, or when lost): branch and bound over a wide window.
+ *  - tracking: Gauss-Newton from the first hypothesis alone when it is a plausible odometry
+ *    prediction in the right basin (the quick path); else, for each hypothesis, a coarse
+ *    correlative search over its window, then Gauss-Newton on the coarse and the fine grid with
+ *    its prior; the best score wins, a near tie goes to the more likely hypothesis. One retry
+ *    over a wider window, trusting the prediction less, when even the best scores badly;
+ *  - relocalising (when lost, or when no hypothesis matched): branch and bound over a wide
+ *    window, accepted only when the match is verified like a loop closure (most points on walls,
+ *    well constrained, no second peak) and scores clearly better than every hypothesis.
  *
  * Then `judgeMatch` says whether the result may go into the map, and `LostDetector` counts
  * the rejected scans in a row.
  */
-import { compose, type Pose2 } from '../../core/pose.js';
-import { branchAndBound, Precomputation } from './branch-and-bound.js';
+import { angleDiff } from '../../core/angle.js';
+import type { Pose2 } from '../../core/pose.js';
+import { Precomputation } from './branch-and-bound.js';
 import { correlativeSearch } from './correlative-search.js';
 import { gaussNewtonMatch } from './gauss-newton-matcher.js';
-import type { MatchGrid, SearchWindow } from './match-grid.js';
+import { verifyClosure } from './loop-closure.js';
+import type { MatchGrid, PriorWeights, SearchWindow } from './match-grid.js';
 import type { GridSlamParams } from './params.js';
-import type { OdometryStep } from './predict.js';
+import type { Hypothesis, HypothesisKind, OdometryStep } from './predict.js';
 import { COARSE, UNKNOWN_MATCH_PROB, type ProbabilityGrid } from './probability-grid.js';
 import { subsample } from './scan-points.js';
 import type { Submap } from './submap.js';
@@ -44,6 +49,11 @@ export type MatchParams = Pick<
   | 'minMatchScore'
   | 'minOverlap'
   | 'closureMinScore'
+  | 'closureMinHitShare'
+  | 'closureMinOverlap'
+  | 'closureMinConstraint'
+  | 'closureAmbiguityRatio'
+  | 'closureExclusion'
 >;
 
 export interface MatchResult {
@@ -54,13 +64,13 @@ export interface MatchResult {
   overlap: number;
   /** Gauss-Newton from the prediction sufficed (no correlative search). */
   quick: boolean;
+  /** The hypothesis the match started from ('wide-search': relocalisation, to be confirmed by the next scan). */
+  from?: HypothesisKind | 'wide-search';
+  /** How well the map pins each direction of the pose ((1/N) JᵀJ of the map term, local frame, row-major 3×3). */
+  information?: Float64Array;
 }
 
-/** Prior weights pulling Gauss-Newton toward the prediction [1/m²], [1/rad²] (matcher cost units). */
-export interface PriorWeights {
-  translation: number;
-  rotation: number;
-}
+export type { PriorWeights } from './match-grid.js';
 
 export interface LocalMatchOptions {
   predicted: Pose2;
@@ -71,13 +81,14 @@ export interface LocalMatchOptions {
 }
 
 export interface MatchRequest {
-  /** The predict stage's pose for this scan. */
-  predicted: Pose2;
-  /** The previous scan's pose (the local frame), for relocalising around it after a jump. */
+  /** The predict stage's hypotheses, most likely first. */
+  hypotheses: Hypothesis[];
+  /** The previous scan's pose (the local frame): relocalisation also searches around it. */
   local: Pose2;
-  step: OdometryStep;
   /** The engine is lost (LostDetector): relocalise instead of tracking. */
   lost: boolean;
+  /** The odometry step was implausible: if no hypothesis matches, search wide at once. */
+  implausible: boolean;
 }
 
 export interface MatchOutcome {
@@ -113,8 +124,17 @@ const RETRY_WIDEN = 2.5;
 const RETRY_MAX_ANGULAR = Math.PI / 2;
 /** The retry trusts the prediction this much less (it was off by more than the window). */
 const RETRY_PRIOR_SHARE = 0.1;
-/** Relocalisation after a jump or when lost: half-window [m], and any heading. */
+/** Relocalisation when lost or when nothing matched: half-window [m], and any heading. */
 const RELOCALIZE_WINDOW: SearchWindow = { linear: 2, angular: Math.PI };
+/** A relocalisation must beat every tracked hypothesis by this much score: else the next scans decide. */
+const RELOCALIZE_MARGIN = 0.15;
+/** Scores within this of each other are a tie: the more likely hypothesis (earlier) wins. */
+const HYPOTHESIS_TIE = 0.03;
+/**
+ * A hypothesis whose pose lies within this share of an already searched one's window adds
+ * nothing: that search covered it.
+ */
+const COVERED_SHARE = 0.3;
 
 /** The matcher's two views of a live submap grid: coarse (for correlative search) and fine. */
 export function matchFields(g: ProbabilityGrid): { coarse: MatchGrid; fine: MatchGrid } {
@@ -155,7 +175,7 @@ export function matchLocal(g: ProbabilityGrid, pts: Float64Array, o: LocalMatchO
     const gq = gaussNewtonMatch(fine, pts, predicted, gn);
     const moved = Math.hypot(gq.pose.x - predicted.x, gq.pose.y - predicted.y);
     if (gq.knownScore >= P.quickMatchScore && gq.overlap >= QUICK_MIN_OVERLAP && moved < P.quickMaxCorrection && Math.abs(gq.pose.theta - predicted.theta) < P.quickMaxCorrectionAngle) {
-      return { pose: gq.pose, score: gq.knownScore, overlap: gq.overlap, quick: true };
+      return { pose: gq.pose, score: gq.knownScore, overlap: gq.overlap, quick: true, information: gq.information };
     }
   }
   const few = subsample(pts, CORRELATIVE_POINTS);
@@ -167,50 +187,142 @@ export function matchLocal(g: ProbabilityGrid, pts: Float64Array, o: LocalMatchO
   const cs = correlativeSearch(coarse, few, predicted, { window: o.window, linearStep, angularStep, tieBreak: P.correlativeTieBreak });
   const gc = gaussNewtonMatch(coarse, pts, cs.pose, gn);
   const gf = gaussNewtonMatch(fine, pts, gc.pose, gn);
-  return { pose: gf.pose, score: gf.knownScore, overlap: gf.overlap, quick: false };
+  return { pose: gf.pose, score: gf.knownScore, overlap: gf.overlap, quick: false, information: gf.information };
 }
 
-/** Wide search (branch and bound) around `centre` in the submap, for jumps and when lost. */
-export function relocalize(target: Submap, pts: Float64Array, centre: Pose2, P: MatchParams): MatchResult | null {
+/**
+ * Wide search around each centre (branch and bound, then the loop-closure checks: most points on
+ * walls and on seen cells, a well-constrained match, no second peak of similar score elsewhere).
+ * The first centre that verifies wins; null when none does.
+ */
+export function relocalize(target: Submap, pts: Float64Array, centres: Pose2[], P: MatchParams): MatchResult | null {
   if (!target.grid || pts.length < 2 * MIN_MATCH_POINTS) return null;
-  const pc = new Precomputation(target.bytes());
-  const hit = branchAndBound(pc, subsample(pts, CLOSURE_POINTS), centre, { window: RELOCALIZE_WINDOW, minScore: P.closureMinScore });
-  if (!hit) return null;
-  const { fine } = matchFields(target.grid);
-  const gn = { prior: hit.pose, translationWeight: P.priorTranslationWeight, rotationWeight: P.priorRotationWeight, iterations: P.gaussNewtonIterations };
-  const gf = gaussNewtonMatch(fine, pts, hit.pose, gn);
-  if (gf.score < P.closureMinScore) return null;
-  return { pose: gf.pose, score: gf.knownScore, overlap: gf.overlap, quick: false };
+  const matcher = { precomp: new Precomputation(target.bytes()), field: matchFields(target.grid).fine };
+  const few = subsample(pts, CLOSURE_POINTS);
+  for (const centre of centres) {
+    const v = verifyClosure(matcher, few, centre, RELOCALIZE_WINDOW, P);
+    if (!v.accepted) continue;
+    const gn = { prior: v.pose, translationWeight: P.priorTranslationWeight, rotationWeight: P.priorRotationWeight, iterations: P.gaussNewtonIterations };
+    const gf = gaussNewtonMatch(matchFields(target.grid).fine, pts, v.pose, gn);
+    return { pose: gf.pose, score: gf.knownScore, overlap: gf.overlap, quick: false, from: 'wide-search', information: gf.information };
+  }
+  return null;
 }
 
-/** The whole stage: relocalise or track the points (robot frame, packed) against the target submap. */
+function covered(h: Hypothesis, searched: Hypothesis[]): boolean {
+  return searched.some(
+    (s) => Math.hypot(h.pose.x - s.pose.x, h.pose.y - s.pose.y) <= COVERED_SHARE * s.window.linear && Math.abs(angleDiff(h.pose.theta, s.pose.theta)) <= COVERED_SHARE * s.window.angular,
+  );
+}
+
+/**
+ * Which of two results is better: one on enough seen map beats one looking into new space
+ * (little overlap says nothing about where the scan is); else the higher score, by more than a
+ * tie (a near tie goes to `a`, the more likely hypothesis).
+ */
+function better(b: MatchResult, a: MatchResult | null, P: MatchParams): boolean {
+  if (!a) return true;
+  const aSeen = a.overlap >= P.minOverlap;
+  const bSeen = b.overlap >= P.minOverlap;
+  if (aSeen !== bSeen) return bSeen;
+  return bSeen && b.score > a.score + HYPOTHESIS_TIE;
+}
+
+/**
+ * Tracking: each hypothesis searched in its window (the first may take the quick path); the best
+ * result wins (see better).
+ */
+function track(grid: ProbabilityGrid, pts: Float64Array, hypotheses: Hypothesis[], P: MatchParams): { best: MatchResult | null; bestOf: Hypothesis | null; quick: boolean } {
+  let best: MatchResult | null = null;
+  let bestOf: Hypothesis | null = null;
+  const searched: Hypothesis[] = [];
+  for (const h of hypotheses) {
+    if (covered(h, searched)) continue;
+    const r = matchLocal(grid, pts, { predicted: h.pose, window: h.window, prior: h.prior, tryQuick: searched.length === 0 && h.tryQuick }, P);
+    searched.push(h);
+    if (r?.quick) return { best: { ...r, from: h.kind }, bestOf: h, quick: true };
+    if (r && better(r, best, P)) {
+      best = { ...r, from: h.kind };
+      bestOf = h;
+    }
+  }
+  return { best, bestOf, quick: false };
+}
+
+/** The whole stage: track the points (robot frame, packed) against the target submap, or relocalise. */
 export function matchScan(target: Submap, pts: Float64Array, req: MatchRequest, P: MatchParams): MatchOutcome {
-  const { step } = req;
-  if (step.jumped || req.lost) {
-    // After a jump: where odometry says (unscaled), else where the robot was; when lost: the prediction.
-    const centres = step.jumped && step.delta ? [compose(req.local, step.delta), req.local] : [req.predicted];
-    let result: MatchResult | null = null;
-    for (const c of centres) {
-      result = relocalize(target, pts, c, P);
-      if (result) break;
+  const grid = target.grid!;
+  let best: MatchResult | null = null;
+  let quick = false;
+  let note: string | undefined;
+  // Lost: only a wide search's place, moved by odometry, is worth tracking (the next scan confirms it).
+  const hypotheses = req.lost ? req.hypotheses.filter((h) => h.kind === 'relocalised') : req.hypotheses;
+  if (hypotheses.length > 0) {
+    const t = track(grid, pts, hypotheses, P);
+    best = t.best;
+    quick = t.quick;
+    const h = t.bestOf;
+    if (!req.lost && best && h && best.overlap >= P.minOverlap && best.score < P.minMatchScore) {
+      // Every hypothesis was off by more than its window (a slip): one retry over a wider one, trusting it less.
+      const wide = { linear: h.window.linear * RETRY_WIDEN, angular: Math.min(RETRY_MAX_ANGULAR, h.window.angular * RETRY_WIDEN) };
+      const weak = { translation: h.prior.translation * RETRY_PRIOR_SHARE, rotation: h.prior.rotation * RETRY_PRIOR_SHARE };
+      const retry = matchLocal(grid, pts, { predicted: h.pose, window: wide, prior: weak, tryQuick: false }, P);
+      if (retry && retry.score > best.score) {
+        best = { ...retry, from: h.kind };
+        if (retry.score >= P.minMatchScore) note = 'matched on a wider search (odometry off by more than the window)';
+      }
     }
-    return { result, quick: false, note: result ? `re-localised in the map (score ${result.score.toFixed(2)})` : undefined };
+    if (best?.from === 'relocalised' && best.score >= P.minMatchScore) note ??= `re-localised in the map (score ${best.score.toFixed(2)}, confirmed by a second scan)`;
+    else if (best && best.from !== 'odometry' && best.score >= P.minMatchScore) note ??= `matched from the ${best.from} hypothesis`;
   }
-  const window = step.useOdom ? { linear: P.searchLinear, angular: P.searchAngular } : { linear: P.searchLinearNoOdom, angular: P.searchAngularNoOdom };
-  const prior = priorWeights(step, P);
-  const first = matchLocal(target.grid!, pts, { predicted: req.predicted, window, prior, tryQuick: step.useOdom }, P);
-  const out: MatchOutcome = { result: first, quick: first?.quick ?? false };
-  if (first && first.overlap >= P.minOverlap && first.score < P.minMatchScore) {
-    // Odometry can be off by more than the window (a slip): one retry over a wider one, trusting it less.
-    const wide = { linear: window.linear * RETRY_WIDEN, angular: Math.min(RETRY_MAX_ANGULAR, window.angular * RETRY_WIDEN) };
-    const weak = { translation: prior.translation * RETRY_PRIOR_SHARE, rotation: prior.rotation * RETRY_PRIOR_SHARE };
-    const retry = matchLocal(target.grid!, pts, { predicted: req.predicted, window: wide, prior: weak, tryQuick: false }, P);
-    if (retry && retry.score > first.score) {
-      out.result = retry;
-      if (retry.score >= P.minMatchScore) out.note = 'matched on a wider search (odometry off by more than the window)';
+  const seen = best !== null && best.overlap >= P.minOverlap;
+  // When lost, only a match on seen map counts: looking into new space says nothing of where the robot is.
+  const good = best !== null && (seen ? best.score >= P.minMatchScore : !req.lost);
+  if (req.lost && !good) best = null;
+  if (!good && (req.lost || req.implausible)) {
+    const centres = [...req.hypotheses.map((h) => h.pose), req.local];
+    const r = relocalize(target, pts, centres, P);
+    if (r && r.score >= (best?.score ?? 0) + RELOCALIZE_MARGIN) {
+      return { result: r, quick: false, note: `a wide search found a verified place (score ${r.score.toFixed(2)}): the next scan must confirm it` };
     }
   }
-  return out;
+  return { result: best, quick, note };
+}
+
+/** The weaker translation direction counts in a residual only when pinned at least this share of the stronger. */
+const PINNED_SHARE = 0.3;
+/** A whisper of a prior keeps the prior-free refinement regular along a corridor's free axis. */
+const FREE_PRIOR_WEIGHT = 1e-3;
+const FREE_ITERATIONS = 4;
+
+/**
+ * How far an odometry prediction was from where the map alone puts the scan: translation along
+ * the directions the map pins (a corridor's axis does not count) [m], and rotation [rad]. The
+ * accepted match itself is pulled toward the prediction by the prior, which would make the
+ * odometry look better than it is and the prior stronger still; this refinement has no prior.
+ */
+export function odometryResidual(grid: ProbabilityGrid, pts: Float64Array, matched: Pose2, odomPose: Pose2, P: Pick<GridSlamParams, 'gaussNewtonIterations'>): { translation: number; rotation: number } {
+  const { fine } = matchFields(grid);
+  const iterations = Math.min(FREE_ITERATIONS, P.gaussNewtonIterations);
+  const g = gaussNewtonMatch(fine, pts, matched, { prior: matched, translationWeight: FREE_PRIOR_WEIGHT, rotationWeight: FREE_PRIOR_WEIGHT, iterations });
+  const dx = g.pose.x - odomPose.x;
+  const dy = g.pose.y - odomPose.y;
+  // Eigen-directions of the translation information: the best-pinned one always counts, the other
+  // only when the map pins it comparably (a corridor's axis is free: what the match did there is noise).
+  const a = g.information[0]!, b = g.information[1]!, d = g.information[4]!;
+  const half = Math.sqrt(Math.max(0, ((a - d) * (a - d)) / 4 + b * b));
+  const l1 = (a + d) / 2 + half;
+  const l2 = (a + d) / 2 - half;
+  let pinned = dx * dx + dy * dy;
+  if (l1 > 0 && l2 < PINNED_SHARE * l1) {
+    // v1 ∝ (b, l1 − a), or (1, 0) when b = 0 and a ≥ d.
+    let vx = b, vy = l1 - a;
+    if (Math.abs(vx) + Math.abs(vy) < 1e-12) [vx, vy] = a >= d ? [1, 0] : [0, 1];
+    const n = Math.hypot(vx, vy);
+    const along = (dx * vx + dy * vy) / n;
+    pinned = along * along;
+  }
+  return { translation: Math.sqrt(pinned), rotation: Math.abs(angleDiff(g.pose.theta, odomPose.theta)) };
 }
 
 export interface MatchVerdict {
@@ -235,6 +347,12 @@ export class LostDetector {
   matched(): void {
     this.failures = 0;
     this.lost = false;
+  }
+
+  /** Something other than a failed match says the tracked pose cannot be trusted (a kidnap). */
+  suspect(lostAfter: number): void {
+    this.lost = true;
+    this.failures = Math.max(this.failures, lostAfter);
   }
 
   /**

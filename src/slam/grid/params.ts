@@ -27,6 +27,9 @@ export interface GridSlamParams {
   /** Half-width of the per-scan correlative search window with odometry [m] and [rad]. */
   searchLinear: number;
   searchAngular: number;
+  /** The window grows with the learnt odometry error (3 σ) up to these [m], [rad]. */
+  searchLinearMax: number;
+  searchAngularMax: number;
   /** The same without odometry (constant-velocity prediction only). */
   searchLinearNoOdom: number;
   searchAngularNoOdom: number;
@@ -53,7 +56,13 @@ export interface GridSlamParams {
   odomCalibrationDecay: number;
   odomCalibrationMax: number;
   odomPriorSigmaBase: number;
+  /** Initial odometry error per unit of motion (metres + radians); then learnt online, see odomErrorDecay. */
   odomPriorSigmaPerMetre: number;
+  /**
+   * Memory of the online odometry-error estimate, per confidently matched step (1 = never learn):
+   * the prior's weight and the search window follow how wrong the odometry has been lately.
+   */
+  odomErrorDecay: number;
   odomPriorMaxWeight: number;
   /** The same without odometry (constant velocity is a weaker guess). */
   priorTranslationWeightNoOdom: number;
@@ -154,6 +163,9 @@ export const DEFAULT_GRID_SLAM_PARAMS: Readonly<GridSlamParams> = Object.freeze(
   // Wheel odometry of a small robot drifts by cm and a few degrees per scan at most.
   searchLinear: 0.3,
   searchAngular: (25 * Math.PI) / 180,
+  // A base that turns 10 % wrong with noisy rotation (bench faults, turn) errs by ~20° on a 1 m, 30° step.
+  searchLinearMax: 1.2,
+  searchAngularMax: (75 * Math.PI) / 180,
   // Without wheels: the robot's top speed (0.3 m/s) and a fast spin (~3 rad/s) over one 5 Hz scan.
   searchLinearNoOdom: 0.4,
   searchAngularNoOdom: (40 * Math.PI) / 180,
@@ -181,6 +193,9 @@ export const DEFAULT_GRID_SLAM_PARAMS: Readonly<GridSlamParams> = Object.freeze(
   // Wheel odometry: ~2 mm of jitter plus ~5 % of the motion (`rumbo log corrupt` defaults, sim `motion`).
   odomPriorSigmaBase: 0.002,
   odomPriorSigmaPerMetre: 0.05,
+  // ~100 matched steps: enough to tell the rate from matching noise, short enough that a wheel that
+  // starts slipping is noticed within a minute.
+  odomErrorDecay: 0.99,
   // Caps the pull at ~10× the map's own curvature (~5–20 per m² in cost units): a stationary robot
   // stays put, yet a slip still shows as a bad score.
   odomPriorMaxWeight: 100,

@@ -15,6 +15,11 @@ export interface PoseEdge {
   /** Diagonal information (1/σ²) for x, y [1/m²] and θ [1/rad²]. */
   infoXY: number;
   infoTheta: number;
+  /**
+   * Full information of the error (row-major 3×3, error frame: `to`'s predicted pose), replacing
+   * the diagonal one: a scan match pins a corridor's walls but not its axis.
+   */
+  info?: Float64Array;
   /** Huber threshold on the whitened error (in σ); 0 = plain least squares. */
   huber: number;
   kind: 'odom' | 'loop' | 'weak';
@@ -86,7 +91,7 @@ export class PoseGraph {
 
   /** Robust cost of one edge and its IRLS weight. */
   private robust(e: PoseEdge, err: Float64Array): { cost: number; weight: number } {
-    const chi2 = e.infoXY * (err[0]! * err[0]! + err[1]! * err[1]!) + e.infoTheta * err[2]! * err[2]!;
+    const chi2 = e.info ? quadratic(e.info, err) : e.infoXY * (err[0]! * err[0]! + err[1]! * err[1]!) + e.infoTheta * err[2]! * err[2]!;
     if (e.huber > 0) {
       const r = Math.sqrt(chi2);
       if (r > e.huber) return { cost: 2 * e.huber * r - e.huber * e.huber, weight: e.huber / r };
@@ -149,6 +154,7 @@ export class PoseGraph {
     const A = new Float64Array(9);
     const B = new Float64Array(9);
     const blk = new Float64Array(9);
+    const om = new Float64Array(9);
     for (const e of this.edges) {
       if (!e.enabled) continue;
       const a = this.poses[e.from]!;
@@ -156,15 +162,21 @@ export class PoseGraph {
       this.edgeError(e, err);
       const { weight } = this.robust(e, err);
       edgeJacobians(a, b, e.z, A, B);
-      const w0 = e.infoXY * weight;
-      const w2 = e.infoTheta * weight;
-      const om = [w0, w0, w2];
+      // Ω (weighted): the edge's full information, or its diagonal.
+      if (e.info) for (let k = 0; k < 9; k++) om[k] = e.info[k]! * weight;
+      else {
+        om.fill(0);
+        om[0] = om[4] = e.infoXY * weight;
+        om[8] = e.infoTheta * weight;
+      }
       // Hessian blocks JᵀΩJ and gradient JᵀΩe.
+      const full = e.info !== undefined;
       const addJtJ = (P: Float64Array, Q: Float64Array): void => {
         for (let r = 0; r < 3; r++)
           for (let c = 0; c < 3; c++) {
             let s = 0;
-            for (let k = 0; k < 3; k++) s += P[3 * k + r]! * om[k]! * Q[3 * k + c]!;
+            if (full) for (let k = 0; k < 3; k++) for (let l = 0; l < 3; l++) s += P[3 * k + r]! * om[3 * k + l]! * Q[3 * l + c]!;
+            else for (let k = 0; k < 3; k++) s += P[3 * k + r]! * om[4 * k]! * Q[3 * k + c]!;
             blk[3 * r + c] = s;
           }
       };
@@ -177,7 +189,7 @@ export class PoseGraph {
       for (const [node, J] of [[e.from, A], [e.to, B]] as const) {
         let g0 = 0, g1 = 0, g2 = 0;
         for (let k = 0; k < 3; k++) {
-          const we = om[k]! * err[k]!;
+          const we = om[3 * k]! * err[0]! + om[3 * k + 1]! * err[1]! + om[3 * k + 2]! * err[2]!;
           g0 += J[3 * k]! * we;
           g1 += J[3 * k + 1]! * we;
           g2 += J[3 * k + 2]! * we;
@@ -213,6 +225,13 @@ export class PoseGraph {
     }
     return maxStep;
   }
+}
+
+/** eᵀ Ω e for a row-major 3×3 Ω. */
+function quadratic(om: Float64Array, e: Float64Array): number {
+  let s = 0;
+  for (let r = 0; r < 3; r++) for (let c = 0; c < 3; c++) s += e[r]! * om[3 * r + c]! * e[c]!;
+  return s;
 }
 
 /** A = ∂e/∂x_a, B = ∂e/∂x_b (row-major 3×3) of the error of measurement z between poses a and b. */

@@ -27,12 +27,62 @@ export interface TrajectoryNode {
 export type NewNode = Omit<TrajectoryNode, 'submaps'>;
 
 /**
+ * How the step to a new node is known, when not by scans that odometry confirmed: the scans alone
+ * decided ('scan-only': odometry overruled, frozen or implausible), or the robot was found again
+ * after being lost ('relocalised'). Such an edge carries only what the map pinned (`information`:
+ * the last match's, local frame; a corridor's axis stays free), so a loop closure that disagrees
+ * can move it; a relocalised one also gives way under a Huber kernel and is no path for graph
+ * distances (closures after it search their widest window).
+ */
+export interface StepDoubt {
+  kind: 'scan-only' | 'relocalised';
+  information: Float64Array | null;
+}
+
+/**
  * Information [1/m²], [1/rad²] of the edge joining a new map segment to the old one: enough to
  * keep the graph connected (solvable) while letting either side move freely.
  */
 const WEAK_EDGE_INFO = 1e-4;
+/** A doubtful step's least-pinned direction keeps at least this σ [m] (the graph stays solvable). */
+const DOUBT_MAX_SIGMA = 2;
+/** Without a match to say what is pinned, a doubtful step is known to this σ [m] in every direction. */
+const DOUBT_BLIND_SIGMA = 0.5;
 
-export type NodeParams = Pick<GridSlamParams, 'odomSigmaXY' | 'odomSigmaTheta' | 'nodeDistance' | 'nodeAngle' | 'nodeTime'>;
+export type NodeParams = Pick<GridSlamParams, 'odomSigmaXY' | 'odomSigmaTheta' | 'nodeDistance' | 'nodeAngle' | 'nodeTime' | 'huberDelta'>;
+
+/**
+ * The information of a doubtful step in the edge's error frame (the new node's): the match's
+ * translation information rotated into the node's frame and scaled so its best-pinned direction
+ * has σ = odomSigmaXY, its worst at most DOUBT_MAX_SIGMA; rotation as a plain odometry edge.
+ */
+export function doubtInformation(doubt: StepDoubt, theta: number, P: NodeParams): Float64Array {
+  const out = new Float64Array(9);
+  out[8] = 1 / (P.odomSigmaTheta * P.odomSigmaTheta);
+  const H = doubt.information;
+  const strong = 1 / (P.odomSigmaXY * P.odomSigmaXY);
+  const floor = 1 / (DOUBT_MAX_SIGMA * DOUBT_MAX_SIGMA);
+  if (!H) {
+    out[0] = out[4] = 1 / (DOUBT_BLIND_SIGMA * DOUBT_BLIND_SIGMA);
+    return out;
+  }
+  // R(θ)ᵀ H_xy R(θ): the local-frame translation information seen from the node's own axes.
+  const c = Math.cos(theta), s = Math.sin(theta);
+  const a = H[0]!, b = H[1]!, d = H[4]!;
+  const xx = c * c * a + 2 * c * s * b + s * s * d;
+  const yy = s * s * a - 2 * c * s * b + c * c * d;
+  const xy = -c * s * a + (c * c - s * s) * b + c * s * d;
+  const maxEigen = (xx + yy) / 2 + Math.sqrt(Math.max(0, ((xx - yy) * (xx - yy)) / 4 + xy * xy));
+  if (!(maxEigen > 0)) {
+    out[0] = out[4] = floor;
+    return out;
+  }
+  const k = strong / maxEigen;
+  out[0] = Math.max(floor, k * xx);
+  out[4] = Math.max(floor, k * yy);
+  out[1] = out[3] = k * xy;
+  return out;
+}
 
 /** A node is made after this much motion from the last one, or time (Cartographer's motion filter). */
 export function nodeDue(last: TrajectoryNode, local: Pose2, stamp: number, P: NodeParams): boolean {
@@ -63,7 +113,7 @@ export class Trajectory {
    * Appends a node (and its scan) after the last one, placed in the graph by the local-frame
    * step from it: an odometry edge within a segment, a weak edge into a new one. Returns its id.
    */
-  addNode(n: NewNode): number {
+  addNode(n: NewNode, doubt: StepDoubt | null = null): number {
     const P = this.P;
     const id = this.nodes.length;
     const prev = id > 0 ? this.nodes[id - 1]! : null;
@@ -78,10 +128,11 @@ export class Trajectory {
         z,
         infoXY: sameSegment ? 1 / (P.odomSigmaXY * P.odomSigmaXY) : WEAK_EDGE_INFO,
         infoTheta: sameSegment ? 1 / (P.odomSigmaTheta * P.odomSigmaTheta) : WEAK_EDGE_INFO,
-        huber: 0,
+        ...(sameSegment && doubt ? { info: doubtInformation(doubt, n.local.theta, P) } : {}),
+        huber: sameSegment && doubt?.kind === 'relocalised' ? P.huberDelta : 0,
         kind: sameSegment ? 'odom' : 'weak',
       });
-      this.link(edge);
+      if (!(doubt?.kind === 'relocalised')) this.link(edge);
     }
     this.nodes.push({ ...n, local: { ...n.local }, submaps: [] });
     this.scanNode.push(id);

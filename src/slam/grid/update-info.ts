@@ -25,6 +25,10 @@ export interface GridSlamInfo extends SlamInfo {
   /** Online odometry calibration applied to this scan's prediction: distance and turn factors (1 = none yet). */
   odometryScale: number;
   odometryTurnScale: number;
+  /** The hypothesis the accepted match started from ('none' without a match; see predict.ts). */
+  hypothesis: string;
+  /** Learnt odometry error per unit of motion (m + rad): translation [m], rotation [rad]. */
+  odometryError: { translation: number; rotation: number };
 }
 
 /** One update in progress: the prepared scan, the info being filled in, and its notes and warnings. */
@@ -59,6 +63,8 @@ export function startRecord(stamp: number, scan: PreparedScan, segment: number, 
     optimizeMs: 0,
     odometryScale: 1,
     odometryTurnScale: 1,
+    hypothesis: 'none',
+    odometryError: { translation: 0, rotation: 0 },
   };
   return { stamp, scan, t0, info, notes: [], warnings: [] };
 }
