@@ -82,7 +82,7 @@ export interface Hypothesis {
 /** Shortest time span [s] over which odometry speed is judged for jumps. */
 const JUMP_MIN_DT = 0.2;
 /**
- * An odometry step this many times longer (and turning more) than the longest trusted step of
+ * An odometry step this many times longer (or turning more) than the longest trusted step of
  * late, plus a margin [m], [rad], is implausible: a 4-scan stall's catch-up is ~5 steps in one.
  */
 const STEP_RATIO_LIMIT = 3;
@@ -201,7 +201,7 @@ export class MotionPredictor {
       const fast = dt >= 0 && (d / span > P.jumpSpeed || turn / span > P.jumpAngularSpeed);
       // Without a history of steps, a step this long is no wheel's (with one, "unlike" judges).
       const long = this.recentStep === 0 && d > P.jumpDistance;
-      const unlike = this.recentStep > 0 && d > STEP_RATIO_LIMIT * this.recentStep + STEP_MARGIN && turn > STEP_RATIO_LIMIT * this.recentTurn + TURN_MARGIN;
+      const unlike = this.recentStep > 0 && (d > STEP_RATIO_LIMIT * this.recentStep + STEP_MARGIN || turn > STEP_RATIO_LIMIT * this.recentTurn + TURN_MARGIN);
       if (fast || long || unlike) {
         step.jumped = true;
         step.warning = `odometry step of ${d.toFixed(2)} m, ${((delta.theta * 180) / Math.PI).toFixed(0)}° in ${dt.toFixed(2)} s is not plausible (stalled link catching up, robot picked up, or wheels slipping): the scan decides`;
@@ -249,7 +249,8 @@ export class MotionPredictor {
     const a = this.anchor;
     let sinceAnchor: Hypothesis | null = null;
     if (a && (step.frozen || step.jumped)) a.doubted = true;
-    if (a && a.doubted && a.age > 0 && a.age <= MAX_ANCHOR_AGE) {
+    // Age 1: set at the previous scan, the same place as the odometry hypothesis.
+    if (a && a.doubted && a.age > 1 && a.age <= MAX_ANCHOR_AGE) {
       const sinceOdom = between(a.odom, step.odom);
       sinceAnchor = { kind: 'since-anchor', pose: compose(a.local, sinceOdom), window: this.error.window(sinceOdom), prior: this.error.prior(sinceOdom), tryQuick: false };
     }

@@ -4,7 +4,7 @@ import { Rng } from '../../../src/core/rng.js';
 import { insertScan } from '../../../src/slam/grid/insert-scan.js';
 import { judgeMatch, LostDetector, matchLocal, matchScan, priorWeights, type MatchResult } from '../../../src/slam/grid/match.js';
 import { DEFAULT_GRID_SLAM_PARAMS as P } from '../../../src/slam/grid/params.js';
-import type { OdometryStep } from '../../../src/slam/grid/predict.js';
+import type { Hypothesis, OdometryStep } from '../../../src/slam/grid/predict.js';
 import { prepareScan } from '../../../src/slam/grid/scan-points.js';
 import { Submap } from '../../../src/slam/grid/submap.js';
 import { castScan, clutteredRoom, type Wall } from './synthetic.js';
@@ -31,7 +31,14 @@ function expectNear(p: Pose2, q: Pose2, metres: number, radians: number): void {
   expect(angleErr(p.theta, q.theta)).toBeLessThan(radians);
 }
 
-const odomStep = (delta: Pose2 | null, jumped = false): OdometryStep => ({ useOdom: delta !== null, delta, jumped, dt: 0.2 });
+const odomStep = (delta: Pose2 | null, jumped = false): OdometryStep => ({ useOdom: delta !== null, delta, jumped, frozen: false, dt: 0.2, odom: delta, gap: false });
+const hyp = (pose: Pose2, kind: Hypothesis['kind'] = 'odometry', prior = priorWeights(odomStep({ x: 1, y: 0, theta: 0.5 }), P)): Hypothesis => ({
+  kind,
+  pose,
+  window: { linear: P.searchLinear, angular: P.searchAngular },
+  prior,
+  tryQuick: kind === 'odometry',
+});
 
 describe('GridSlam match stage', () => {
   const rng = new Rng(21);
@@ -61,26 +68,41 @@ describe('GridSlam match stage', () => {
     expectNear(full.pose, r.pose, 0.01, 0.01);
   });
 
-  it('relocalises after an odometry jump: around where odometry says, then where the robot was', () => {
+  it('after an implausible step that no hypothesis explains, a wide search finds the place, for the next scan to confirm', () => {
     const local = { x: truth.x - 0.9, y: truth.y + 0.7, theta: truth.theta + 1.5 }; // far outside any tracking window
-    const delta = { x: 5, y: 0, theta: 0 }; // the jump itself says nothing useful
-    const out = matchScan(submap, pts, { predicted: local, local, step: odomStep(delta, true), lost: false }, P);
-    expect(out.result).not.toBeNull();
-    expect(out.quick).toBe(false);
-    expect(out.note).toMatch(/re-localised in the map/);
+    const out = matchScan(submap, pts, { hypotheses: [hyp(local, 'constant-velocity', weak)], local, lost: false, implausible: true }, P);
+    expect(out.result?.from).toBe('wide-search');
+    expect(out.note).toMatch(/wide search found a verified place .*next scan must confirm/);
     expectNear(out.result!.pose, truth, 0.02, 0.02);
+    // A plausible step that fails is only rejected: the next scans decide.
+    const plain = matchScan(submap, pts, { hypotheses: [hyp(local, 'odometry', weak)], local, lost: false, implausible: false }, P);
+    expect(plain.result?.from).not.toBe('wide-search');
+    expect(judgeMatch(plain.result, P).accepted).toBe(false);
   });
 
-  it('tracks with the odometry window when not lost, and relocalises when lost', () => {
+  it('lets the scan decide between hypotheses: the one in the right basin wins, a near tie goes to the first', () => {
+    const stayed = compose(truth, { x: -0.6, y: 0.4, theta: -0.4 }); // frozen odometry: where the robot was
+    const moving = compose(truth, { x: 0.04, y: -0.03, theta: 0.02 }); // constant velocity: about right
+    const out = matchScan(submap, pts, { hypotheses: [hyp(stayed), hyp(moving, 'constant-velocity', weak)], local: stayed, lost: false, implausible: false }, P);
+    expect(out.result?.from).toBe('constant-velocity');
+    expect(out.note).toMatch(/constant-velocity hypothesis/);
+    expectNear(out.result!.pose, truth, 0.01, 0.01);
+    // Both in the basin: the same pose, credited to the first.
+    const both = matchScan(submap, pts, { hypotheses: [hyp(moving), hyp(compose(moving, { x: 0.01, y: 0, theta: 0 }), 'constant-velocity', weak)], local: moving, lost: false, implausible: false }, P);
+    expect(both.result?.from).toBe('odometry');
+  });
+
+  it('when lost, tracks only a wide search\'s place moved by odometry (the confirmation), else searches wide again', () => {
     const predicted = compose(truth, { x: 0.05, y: 0.05, theta: 0.05 });
-    // After a long step (1 m, 0.5 rad) the odometry prior is weak: the map decides.
-    const long = odomStep({ x: 1, y: 0, theta: 0.5 });
-    const tracked = matchScan(submap, pts, { predicted, local: truth, step: long, lost: false }, P);
+    const tracked = matchScan(submap, pts, { hypotheses: [hyp(predicted)], local: truth, lost: false, implausible: false }, P);
     expect(tracked.note).toBeUndefined();
     expectNear(tracked.result!.pose, truth, 0.01, 0.01);
-    const lost = matchScan(submap, pts, { predicted, local: truth, step: long, lost: true }, P);
-    expect(lost.note).toMatch(/re-localised/);
-    expectNear(lost.result!.pose, truth, 0.02, 0.02);
+    const lost = matchScan(submap, pts, { hypotheses: [hyp(predicted)], local: truth, lost: true, implausible: false }, P);
+    expect(lost.result?.from).toBe('wide-search');
+    const confirmed = matchScan(submap, pts, { hypotheses: [hyp(predicted), hyp(predicted, 'relocalised')], local: truth, lost: true, implausible: false }, P);
+    expect(confirmed.result?.from).toBe('relocalised');
+    expect(confirmed.note).toMatch(/re-localised in the map .*confirmed by a second scan/);
+    expectNear(confirmed.result!.pose, truth, 0.01, 0.01);
   });
 
   it('retries over a wider window, trusting odometry less, when the prediction is off by more than the window', () => {
@@ -89,7 +111,7 @@ describe('GridSlam match stage', () => {
     const long = odomStep({ x: 1, y: 0, theta: 0.5 });
     const first = matchLocal(submap.grid!, pts, { predicted, window, prior: priorWeights(long, P), tryQuick: true }, P)!;
     expect(judgeMatch(first, P).accepted).toBe(false);
-    const out = matchScan(submap, pts, { predicted, local: truth, step: long, lost: false }, P);
+    const out = matchScan(submap, pts, { hypotheses: [hyp(predicted)], local: truth, lost: false, implausible: false }, P);
     expect(out.note).toMatch(/wider search/);
     expect(judgeMatch(out.result, P).accepted).toBe(true);
     expectNear(out.result!.pose, truth, 0.03, 0.02);

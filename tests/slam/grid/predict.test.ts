@@ -40,7 +40,7 @@ describe('GridSlam predict stage', () => {
     const far = new MotionPredictor(P);
     const stepFar = feed(far, [odom(0, 0), odom(5, P.jumpDistance + 0.5)]);
     expect(stepFar.jumped).toBe(true);
-    expect(stepFar.warning).toMatch(/odometry jump detected \(2\.50 m/);
+    expect(stepFar.warning).toMatch(/odometry step of 2\.50 m, 0° in 5\.00 s is not plausible/);
     const local = { x: 1, y: 1, theta: 0.3 };
     // A jump predicts no motion: relocalisation searches around the odometry and the last pose.
     expectPose(far.predict(local, stepFar).pose, local);
@@ -68,12 +68,16 @@ describe('GridSlam predict stage', () => {
     // No motion seen yet: stays put.
     expectPose(pred.predict(local, step).pose, local);
     // A matched step of 6 cm and 0.02 rad over 0.2 s: 0.3 m/s, 0.1 rad/s.
-    pred.moved({ x: 0.06, y: 0, theta: 0.02 }, 0.2, true);
+    pred.trusted({ x: 0, y: 0, theta: 0 }, { x: 0.06, y: 0, theta: 0.02 }, { ...step, dt: 0.2 }, null);
     const next = feed(pred, [odom(0.5, 0)]);
     expect(next.dt).toBeCloseTo(0.3, 12);
     expectPose(pred.predict(local, next).pose, compose(local, { x: 0.09, y: 0, theta: 0.03 }));
+    // Without odometry the hypotheses are constant velocity (per second here: the stamps are sane), then standing still.
+    const hyps = pred.hypotheses(local, next);
+    expect(hyps.map((h) => h.kind)).toEqual(['constant-velocity', 'stationary']);
+    expectPose(hyps[0]!.pose, compose(local, { x: 0.09, y: 0, theta: 0.03 }));
     // A kept prediction (untrusted) stops the constant-velocity guess.
-    pred.moved({ x: 0.05, y: 0, theta: 0 }, 0.2, false);
+    pred.untrusted();
     expectPose(pred.predict(local, next).pose, local);
   });
 
@@ -100,5 +104,73 @@ describe('GridSlam predict stage', () => {
     expect(s.turnScale).toBeCloseTo(1 / 1.03, 9);
     expect(cal.scales(0.01)).toEqual({ scale: 0.99, turnScale: 0.99 }); // clamped to 1 ± max
     expect(cal.scales(0)).toEqual({ scale: 1, turnScale: 1 }); // max 0 = off
+  });
+
+  it('a stall: frozen odometry offers constant velocity next to it; the catch-up offers the motion since odometry last agreed', () => {
+    const pred = new MotionPredictor(P);
+    // The robot drives 8 cm per scan; odometry agrees for 10 scans...
+    let local: Pose2 = { x: 0, y: 0, theta: 0 };
+    let o: Pose2 = { x: 0, y: 0, theta: 0 };
+    const stepOf = { x: 0.08, y: 0, theta: 0.05 };
+    let t = 0;
+    pred.endScan(pred.observe({ stamp: t, pose: o }, t).dt);
+    for (let k = 1; k <= 10; k++) {
+      t += 0.2;
+      o = compose(o, stepOf);
+      const st = pred.observe({ stamp: t, pose: o }, t);
+      const next = compose(local, stepOf);
+      pred.trusted(local, next, st, { translation: 0.002, rotation: 0.002 });
+      local = next;
+      pred.endScan(t);
+    }
+    const anchorPose = local;
+    // ...then freezes for 4 scans while the robot keeps going (tracked by constant velocity).
+    for (let k = 0; k < 4; k++) {
+      t += 0.2;
+      const st = pred.observe({ stamp: t, pose: o }, t);
+      expect(st.frozen).toBe(true);
+      const h = pred.hypotheses(local, st);
+      expect(h.map((x) => x.kind)).toEqual(k === 0 ? ['odometry', 'constant-velocity'] : ['odometry', 'since-anchor', 'constant-velocity']);
+      expectPose(h.find((x) => x.kind === 'constant-velocity')!.pose, compose(local, stepOf));
+      const next = compose(local, stepOf);
+      pred.trusted(local, next, st, null);
+      local = next;
+      pred.endScan(t);
+    }
+    // The catch-up: 5 steps in one (0.4 m, 14°) in 0.2 s, far beyond the steps of late: implausible.
+    t += 0.2;
+    for (let k = 0; k < 5; k++) o = compose(o, stepOf);
+    const st = pred.observe({ stamp: t, pose: o }, t);
+    expect(st.jumped).toBe(true);
+    expect(st.warning).toMatch(/not plausible .*the scan decides/);
+    const h = pred.hypotheses(local, st);
+    expect(h[0]!.kind).toBe('since-anchor');
+    // Since the anchor: 5 steps from where odometry last agreed = where the robot really is.
+    let truth = anchorPose;
+    for (let k = 0; k < 5; k++) truth = compose(truth, stepOf);
+    expectPose(h[0]!.pose, truth);
+    // The raw catch-up applied to the tracked pose would count the stall's motion twice.
+    const odo = h.find((x) => x.kind === 'odometry')!;
+    expect(Math.hypot(odo.pose.x - truth.x, odo.pose.y - truth.y)).toBeGreaterThan(0.25);
+    expect(odo.prior.translation).toBe(P.priorTranslationWeightNoOdom);
+  });
+
+  it('learns a base that turns badly: the rotation prior weakens and the window widens; good odometry is never believed better than configured', () => {
+    const bad = new MotionPredictor(P);
+    const good = new MotionPredictor(P);
+    const step = { x: 0.5, y: 0, theta: 0.3 };
+    const base = bad.error.prior(step);
+    for (let k = 0; k < 300; k++) {
+      // Rotation errs by ~0.2 rad per unit of motion (0.8 m + rad here), alternating in sign; translation is fine.
+      bad.error.learn(step, { translation: 0.01, rotation: (k % 2 ? 1 : -1) * 0.16 });
+      good.error.learn(step, { translation: 0.0005, rotation: 0.0005 });
+    }
+    expect(bad.error.rateR).toBeGreaterThan(0.15);
+    expect(bad.error.rateT).toBe(P.odomPriorSigmaPerMetre);
+    expect(bad.error.prior(step).rotation).toBeLessThan(base.rotation / 5);
+    expect(bad.error.prior(step).translation).toBe(base.translation);
+    expect(bad.error.window(step).angular).toBeGreaterThan(P.searchAngular);
+    expect(good.error.rateR).toBe(P.odomPriorSigmaPerMetre);
+    expect(good.error.prior(step)).toEqual(base);
   });
 });
