@@ -2,12 +2,12 @@
  * `rumbo bench faults [--datasets aces,intel,freiburg-079] [--profiles none,stall,…] [--seeds 1,2,3]
  *  [--engines seed,grid] [--dir DIR] [--summary]`
  *
- * Issue 10's table: every odometry-fault profile of `rumbo log corrupt --faults` on every shared
+ * Every odometry-fault profile of `rumbo log corrupt --faults` on every shared
  * dataset and several seeds, scored for the log's odometry, SeedSlam and GridSlam (local and
  * revisit relative errors after Kümmerle et al. 2009, ATE) with the time per scan. The logs are
  * made in-process by the same command a user runs (left in --dir, so any row can be re-checked:
  * `rumbo slam --log DIR/<row>.log --engine grid --out p.tsv && rumbo eval --log DIR/<row>.log --est p.tsv`).
- * Prints figures and the rows that miss issue 10's targets; never passes or fails.
+ * Prints figures and the rows that miss the targets; never passes or fails.
  */
 import { mkdirSync } from 'node:fs';
 import { join } from 'node:path';
@@ -18,7 +18,7 @@ import { FAULT_PROFILE_NAMES, type FaultProfileName } from '../src/sim/odometry-
 import { createSlam, type SlamName } from '../src/slam/index.js';
 import { DATASET_DIR, DATASETS, loadLog, odometryScore, runEngine, type Dataset } from './_grid-common.js';
 
-/** Issue 10's "done when" for GridSlam: mean local and revisit errors. */
+/** The targets for GridSlam on faulty odometry (docs/grid-slam.md): mean local and revisit errors. */
 const TARGET = { localM: 0.03, localDeg: 0.5, revisitM: 0.1, revisitDeg: 1.0 };
 
 interface Row {
@@ -59,7 +59,16 @@ function misses(r: Row, odo: TrajectoryScore): string[] {
   return out;
 }
 
-export async function run(args: string[]): Promise<void> {
+interface Options {
+  datasets: Dataset[];
+  profiles: FaultProfileName[];
+  engines: SlamName[];
+  seeds: number[];
+  dir: string;
+  summary: boolean;
+}
+
+function parse(args: string[]): Options {
   const { values } = parseArgs({
     args,
     options: {
@@ -72,58 +81,48 @@ export async function run(args: string[]): Promise<void> {
     },
     strict: true,
   });
-  const datasets = list(values.datasets!, DATASETS, 'dataset');
-  const profiles = list(values.profiles!, FAULT_PROFILE_NAMES, 'profile');
-  const engines = list(values.engines!, ['seed', 'grid'] as const, 'engine') as SlamName[];
   const seeds = values.seeds!.split(',').map((x) => {
     const n = Number(x);
     if (!Number.isInteger(n)) throw new Error(`--seeds: expected whole numbers, got '${x}'`);
     return n;
   });
-  mkdirSync(values.dir!, { recursive: true });
-  const header = [
-    '| dataset | faults | seed | trajectory | local [m] | local [°] | revisit [m] | revisit [°] | ATE [m] | time per scan |',
-    '|---|---|---|---|---|---|---|---|---|---|',
-  ];
-  if (!values.summary) process.stdout.write(header.join('\n') + '\n');
-  const all: Row[] = [];
-  const missed: string[] = [];
-  for (const dataset of datasets) {
-    for (const profile of profiles) {
-      for (const seed of seeds) {
-        const path = join(values.dir!, `${dataset}-${profile}-seed${seed}.log`);
-        const code = await logCommand(['corrupt', '--in', join(DATASET_DIR, `${dataset}-corrected.log.gz`), '--out', path, '--seed', String(seed), '--faults', profile]);
-        if (code !== 0) throw new Error(`rumbo log corrupt failed for ${path}`);
-        const log = await loadLog(path, dataset);
-        const odo = odometryScore(log);
-        const rows: Row[] = [{ dataset, profile, seed, who: 'odometry', s: odo, msPerScan: 0, realTime: 0 }];
-        for (const e of engines) {
-          const r = runEngine(createSlam(e), log);
-          rows.push({
-            dataset,
-            profile,
-            seed,
-            who: e === 'grid' ? 'GridSlam' : 'SeedSlam',
-            s: r.score,
-            msPerScan: (1000 * r.seconds) / log.scans.length,
-            realTime: log.duration / r.seconds,
-          });
-        }
-        for (const r of rows) {
-          all.push(r);
-          if (!values.summary) process.stdout.write(fmt(r) + '\n');
-          if (r.who === 'odometry') continue;
-          const m = misses(r, odo);
-          if (m.length) missed.push(`${dataset} ${profile} seed ${seed} ${r.who}: ${m.join(', ')}`);
-        }
-      }
-    }
+  return {
+    datasets: list(values.datasets!, DATASETS, 'dataset'),
+    profiles: list(values.profiles!, FAULT_PROFILE_NAMES, 'profile'),
+    engines: list(values.engines!, ['seed', 'grid'] as const, 'engine') as SlamName[],
+    seeds,
+    dir: values.dir!,
+    summary: values.summary!,
+  };
+}
+
+const HEADER = [
+  '| dataset | faults | seed | trajectory | local [m] | local [°] | revisit [m] | revisit [°] | ATE [m] | time per scan |',
+  '|---|---|---|---|---|---|---|---|---|---|',
+];
+
+const engineLabel = (e: SlamName): string => (e === 'grid' ? 'GridSlam' : 'SeedSlam');
+
+/** One log: made by `rumbo log corrupt --faults`, scored for odometry and each engine. */
+async function runOne(o: Options, dataset: Dataset, profile: FaultProfileName, seed: number): Promise<Row[]> {
+  const path = join(o.dir, `${dataset}-${profile}-seed${seed}.log`);
+  const code = await logCommand(['corrupt', '--in', join(DATASET_DIR, `${dataset}-corrected.log.gz`), '--out', path, '--seed', String(seed), '--faults', profile, '--quiet']);
+  if (code !== 0) throw new Error(`rumbo log corrupt failed for ${path}`);
+  const log = await loadLog(path, dataset);
+  const rows: Row[] = [{ dataset, profile, seed, who: 'odometry', s: odometryScore(log), msPerScan: 0, realTime: 0 }];
+  for (const e of o.engines) {
+    const r = runEngine(createSlam(e), log);
+    rows.push({ dataset, profile, seed, who: engineLabel(e), s: r.score, msPerScan: (1000 * r.seconds) / log.scans.length, realTime: log.duration / r.seconds });
   }
-  // Mean over seeds per dataset × profile × trajectory: the table for docs/grid-slam.md.
-  process.stdout.write('\nmean over seeds ' + seeds.join(',') + ':\n' + header.map((h) => h.replace('| seed ', '').replace('|---|---|---|', '|---|---|')).join('\n') + '\n');
-  for (const dataset of datasets) {
-    for (const profile of profiles) {
-      for (const who of ['odometry', ...engines.map((e) => (e === 'grid' ? 'GridSlam' : 'SeedSlam'))]) {
+  return rows;
+}
+
+/** Mean over seeds per dataset × profile × trajectory: the table for docs/grid-slam.md. */
+function printMeans(o: Options, all: Row[]): void {
+  process.stdout.write('\nmean over seeds ' + o.seeds.join(',') + ':\n' + HEADER.map((h) => h.replace('| seed ', '').replace('|---|---|---|', '|---|---|')).join('\n') + '\n');
+  for (const dataset of o.datasets) {
+    for (const profile of o.profiles) {
+      for (const who of ['odometry', ...o.engines.map(engineLabel)]) {
         const rs = all.filter((r) => r.dataset === dataset && r.profile === profile && r.who === who);
         const m = (f: (s: TrajectoryScore) => number): number => rs.reduce((a, r) => a + f(r.s), 0) / rs.length;
         const ms = rs.reduce((a, r) => a + r.msPerScan, 0) / rs.length;
@@ -135,8 +134,31 @@ export async function run(args: string[]): Promise<void> {
       }
     }
   }
+}
+
+export async function run(args: string[]): Promise<void> {
+  const o = parse(args);
+  mkdirSync(o.dir, { recursive: true });
+  if (!o.summary) process.stdout.write(HEADER.join('\n') + '\n');
+  const all: Row[] = [];
+  const missed: string[] = [];
+  for (const dataset of o.datasets) {
+    for (const profile of o.profiles) {
+      for (const seed of o.seeds) {
+        const rows = await runOne(o, dataset, profile, seed);
+        const odo = rows[0]!.s;
+        for (const r of rows) {
+          all.push(r);
+          if (!o.summary) process.stdout.write(fmt(r) + '\n');
+          const m = r.who === 'odometry' ? [] : misses(r, odo);
+          if (m.length) missed.push(`${dataset} ${profile} seed ${seed} ${r.who}: ${m.join(', ')}`);
+        }
+      }
+    }
+  }
+  printMeans(o, all);
   process.stdout.write(
-    `\ntargets (issue 10): GridSlam local ≤ ${TARGET.localM} m and ≤ ${TARGET.localDeg}°, revisit ≤ ${TARGET.revisitM} m and ≤ ${TARGET.revisitDeg}° (means, each seed); ` +
+    `\ntargets: GridSlam local ≤ ${TARGET.localM} m and ≤ ${TARGET.localDeg}°, revisit ≤ ${TARGET.revisitM} m and ≤ ${TARGET.revisitDeg}° (means, each seed); ` +
       `SeedSlam and GridSlam revisit and ATE never worse than odometry.\n`,
   );
   process.stdout.write(missed.length ? `${missed.length} run(s) miss a target:\n${missed.map((m) => '  ' + m).join('\n')}\n` : 'every run meets the targets\n');

@@ -210,12 +210,19 @@ export class OdometryFaultInjector {
    * or taken while the robot was carried). `sample.odom` is the odometry without these faults.
    */
   next(sample: OdometrySample): FaultedSample | null {
-    const p = this.params;
     const events: FaultEvent[] = [];
     let u = this.lastIn ? between(this.lastIn, sample.odom) : { ...IDENTITY };
     this.lastIn = { ...sample.odom };
+    const carried = this.kidnap(u, events);
+    if (carried === null) return null;
+    u = this.slip(carried, events);
+    this.stall(u, events);
+    return this.stream(sample, events);
+  }
 
-    // Kidnap: scans are lost while carried and the odometry sees none of the motion.
+  /** Kidnap: scans are lost while carried and the odometry sees none of the motion. Null while carried. */
+  private kidnap(u: Pose2, events: FaultEvent[]): Pose2 | null {
+    const p = this.params;
     if (this.kidnapped) {
       this.kidnapTravel += Math.hypot(u.x, u.y);
       this.kidnapScans++;
@@ -223,16 +230,21 @@ export class OdometryFaultInjector {
       this.kidnapped = false;
       events.push('put-down');
       this.counts['put-down']++;
-      u = { ...IDENTITY };
-    } else if (p.kidnapRate > 0 && this.rKidnap.chance(p.kidnapRate)) {
+      return { ...IDENTITY };
+    }
+    if (p.kidnapRate > 0 && this.rKidnap.chance(p.kidnapRate)) {
       this.kidnapped = true;
       this.kidnapTravel = Math.hypot(u.x, u.y);
       this.kidnapScans = 1;
       this.counts.kidnap++;
       return null;
     }
+    return u;
+  }
 
-    // Slip burst: an error added to each increment while it lasts.
+  /** Slip burst: an error added to each increment while it lasts. */
+  private slip(u: Pose2, events: FaultEvent[]): Pose2 {
+    const p = this.params;
     if (this.slipLeft === 0 && p.slipRate > 0 && this.rSlip.chance(p.slipRate)) {
       this.slipLeft = this.rSlip.int(p.slipMinScans, p.slipMaxScans);
       const size = p.slipDistance * this.rSlip.uniform(0.25, 1);
@@ -249,13 +261,15 @@ export class OdometryFaultInjector {
       }
       this.counts[this.slipKind]++;
     }
-    if (this.slipLeft > 0) {
-      u = compose(u, this.slipError);
-      this.slipLeft--;
-      events.push(this.slipKind);
-    }
+    if (this.slipLeft === 0) return u;
+    this.slipLeft--;
+    events.push(this.slipKind);
+    return compose(u, this.slipError);
+  }
 
-    // Stall and catch-up.
+  /** Stall and catch-up: the report holds while the motion is kept back, then all of it at once. */
+  private stall(u: Pose2, events: FaultEvent[]): void {
+    const p = this.params;
     if (this.stallLeft > 0) {
       this.held = compose(this.held, u);
       this.stallLeft--;
@@ -275,8 +289,11 @@ export class OdometryFaultInjector {
     } else {
       this.reported = compose(this.reported, u);
     }
+  }
 
-    // Scan stream: lost, repeated, mis-stamped.
+  /** Scan stream: lost, repeated, mis-stamped. */
+  private stream(sample: OdometrySample, events: FaultEvent[]): FaultedSample | null {
+    const p = this.params;
     const drop = p.dropRate > 0 && this.rStream.chance(p.dropRate);
     const repeat = p.repeatRate > 0 && this.rStream.chance(p.repeatRate);
     if (drop) {

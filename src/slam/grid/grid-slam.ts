@@ -175,16 +175,16 @@ export class GridSlam implements SlamEngine {
       this.noteDoubt('relocalised', null);
       u.warnings.push(`odometry did not move across a gap of ${step.dt.toFixed(1)} s while the robot had been moving (picked up?): this step is held loosely`);
     }
-    if (repeated) {
-      // A laser driver re-sent the last revolution: its ranges say nothing about this moment.
-      this.advance(likely);
-      this.predictor.untrusted();
-      u.notes.push(`repeated scan (same ranges as the last one): not matched nor inserted, kept ${kept}`);
-    } else if (u.scan.match.length < 2 * MIN_SCAN_RETURNS) {
+    if (u.scan.match.length < 2 * MIN_SCAN_RETURNS) {
       // Too few returns to say anything (open space, sensor blinded): keep the prediction.
       this.advance(likely);
       this.predictor.untrusted();
       u.notes.push(`only ${u.scan.match.length / 2} returns: scan not matched nor inserted, kept ${kept}`);
+    } else if (repeated) {
+      // A laser driver re-sent the last revolution: its ranges say nothing about this moment.
+      this.advance(likely);
+      this.predictor.untrusted();
+      u.notes.push(`repeated scan (same ranges as the last one): not matched nor inserted, kept ${kept}`);
     } else if (!target) {
       // A fresh segment (after being lost for good) starts from this scan.
       this.advance(likely);

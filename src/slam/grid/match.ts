@@ -267,9 +267,11 @@ export function matchScan(target: Submap, pts: Float64Array, req: MatchRequest, 
       const wide = { linear: h.window.linear * RETRY_WIDEN, angular: Math.min(RETRY_MAX_ANGULAR, h.window.angular * RETRY_WIDEN) };
       const weak = { translation: h.prior.translation * RETRY_PRIOR_SHARE, rotation: h.prior.rotation * RETRY_PRIOR_SHARE };
       const retry = matchLocal(grid, pts, { predicted: h.pose, window: wide, prior: weak, tryQuick: false }, P);
-      if (retry && retry.score > best.score) {
+      // After an implausible step nothing anchors a wide search: only a clearly good match counts.
+      const needed = req.implausible ? P.quickMatchScore : P.minMatchScore;
+      if (retry && retry.score > best.score && retry.score >= needed && retry.overlap >= P.minOverlap) {
         best = { ...retry, from: h.kind };
-        if (retry.score >= P.minMatchScore) note = 'matched on a wider search (odometry off by more than the window)';
+        note = 'matched on a wider search (odometry off by more than the window)';
       }
     }
     if (best?.from === 'relocalised' && best.score >= P.minMatchScore) note ??= `re-localised in the map (score ${best.score.toFixed(2)}, confirmed by a second scan)`;

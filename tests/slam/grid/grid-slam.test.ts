@@ -189,7 +189,7 @@ describe('GridSlam engine', () => {
       const u = slam.update(castScan(room, path[k]!, { sigma: 0.01, rng, stamp: k * 0.2 }), { stamp: k * 0.2, pose: o });
       if (u.info.warning) warned += u.info.warning;
     }
-    expect(warned).toMatch(/odometry jump/);
+    expect(warned).toMatch(/odometry step of .* is not plausible/);
     const traj = slam.trajectory();
     expect(ate(traj, path)).toBeLessThan(0.03);
     const g = slam.map.grid();

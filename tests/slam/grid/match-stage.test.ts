@@ -70,7 +70,7 @@ describe('GridSlam match stage', () => {
 
   it('after an implausible step that no hypothesis explains, a wide search finds the place, for the next scan to confirm', () => {
     const local = { x: truth.x - 0.9, y: truth.y + 0.7, theta: truth.theta + 1.5 }; // far outside any tracking window
-    const out = matchScan(submap, pts, { hypotheses: [hyp(local, 'constant-velocity', weak)], local, lost: false, implausible: true }, P);
+    const out = matchScan(submap, pts, { hypotheses: [hyp(local, 'odometry', weak)], local, lost: false, implausible: true }, P);
     expect(out.result?.from).toBe('wide-search');
     expect(out.note).toMatch(/wide search found a verified place .*next scan must confirm/);
     expectNear(out.result!.pose, truth, 0.02, 0.02);
