@@ -122,6 +122,8 @@ const CORRELATIVE_ANGLE_STEP_MAX = (2 * Math.PI) / 180;
 const RETRY_WIDEN = 2.5;
 /** The retry's angular half-window stops at a quarter turn (beyond, symmetric rooms alias). */
 const RETRY_MAX_ANGULAR = Math.PI / 2;
+/** A retry's result counts from this score (true retries on the shared logs score 0.74–0.94). */
+const RETRY_MIN_SCORE = 0.7;
 /** The retry trusts the prediction this much less (it was off by more than the window). */
 const RETRY_PRIOR_SHARE = 0.1;
 /** Relocalisation when lost or when nothing matched: half-window [m], and any heading. */
@@ -267,8 +269,9 @@ export function matchScan(target: Submap, pts: Float64Array, req: MatchRequest, 
       const wide = { linear: h.window.linear * RETRY_WIDEN, angular: Math.min(RETRY_MAX_ANGULAR, h.window.angular * RETRY_WIDEN) };
       const weak = { translation: h.prior.translation * RETRY_PRIOR_SHARE, rotation: h.prior.rotation * RETRY_PRIOR_SHARE };
       const retry = matchLocal(grid, pts, { predicted: h.pose, window: wide, prior: weak, tryQuick: false }, P);
-      // After an implausible step nothing anchors a wide search: only a clearly good match counts.
-      const needed = req.implausible ? P.quickMatchScore : P.minMatchScore;
+      // A wide, loosely anchored search finds something passable almost anywhere (0.57 in a cluttered
+      // room 1 m off): it must match well, and clearly well after an implausible step.
+      const needed = req.implausible ? P.quickMatchScore : Math.max(P.minMatchScore, RETRY_MIN_SCORE);
       if (retry && retry.score > best.score && retry.score >= needed && retry.overlap >= P.minOverlap) {
         best = { ...retry, from: h.kind };
         note = 'matched on a wider search (odometry off by more than the window)';
