@@ -125,12 +125,13 @@ export class PoseCorrector {
    * Corrects `predicted` (the odometry prediction) given the odometry motion since the last scan:
    * distance motionM, turn turnRad, and the heading of travel in the map frame.
    */
-  correct(scan: Scan, f: ScanFeatures, index: SegmentIndex, predicted: Pose2, motionM: number, turnRad: number, travelHeading = predicted.theta): CorrectionResult {
+  correct(scan: Scan, f: ScanFeatures, index: SegmentIndex, predicted: Pose2, motionM: number, turnRad: number, travelHeading = predicted.theta, rotationShare = 1): CorrectionResult {
     const p = this.p;
     let prior: PosePrior | undefined;
     if (p.priorEnabled) {
       const along = p.priorBaseM + p.priorPerM * motionM;
-      const sth = p.priorBaseRad + p.priorPerRad * Math.abs(turnRad) + p.priorRadPerM * motionM;
+      // rotationShare: how much worse than configured the odometry's rotation has been lately (≥ 1).
+      const sth = p.priorBaseRad + rotationShare * (p.priorPerRad * Math.abs(turnRad) + p.priorRadPerM * motionM);
       // Sideways, a wheel can't slip: only the heading error swings the motion (≈ σθ·d/2).
       const across = p.priorBaseM + p.priorAcrossPerM * motionM + (sth * motionM) / 2;
       prior = anisotropicPrior(predicted.x, predicted.y, predicted.theta, travelHeading, along, across, sth);
@@ -176,7 +177,7 @@ export class PoseCorrector {
     const pose = { x: A, y: B, theta: wrapAngle(T) };
     const dxy = Math.hypot(A - predicted.x, B - predicted.y);
     const dth = Math.abs(wrapAngle(T - predicted.theta));
-    if (!(dxy <= p.maxCorrectionM) || !(dth <= p.maxCorrectionRad)) {
+    if (!(dxy <= p.maxCorrectionM) || !(dth <= p.maxCorrectionRad * rotationShare)) {
       return {
         pose: predicted, ok: false, matched, iterations, meanSquaredResidual: NaN,
         note: `correction beyond bound (${dxy.toFixed(2)} m, ${((dth * 180) / Math.PI).toFixed(1)}°): kept odometry`,

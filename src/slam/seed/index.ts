@@ -11,9 +11,39 @@ import { LineMap, type AssociationKind } from './line-map.js';
 import { resolveSeedParams, type SeedSlamParams } from './params.js';
 import { LineMapRaster } from './rasterize.js';
 import { SegmentIndex } from './segment-index.js';
+import { isFinitePose, OdometryGuard, type OdometryStep } from '../odometry-guard.js';
+import { ErrorRate } from '../error-rate.js';
 
 /** Below this motion [m] the direction of travel is undefined: the heading of a turn in place is the robot's. */
 const STILL_M = 1e-6;
+/** A later candidate must fit this much better than the earlier (more likely) one to win. */
+const CANDIDATE_TIE = 0.1;
+/** Odometry's rotation this much worse than configured: corrections also start from other headings, these many σ off. */
+const ROTATION_SPREAD_SHARE = 1.5;
+const ROTATION_SPREAD_SIGMAS = [-1.5, 1.5];
+/** Memory of the odometry's rotation error, per corrected step (~100 steps, as GridSlam's). */
+const ROTATION_ERROR_DECAY = 0.99;
+
+/** A prediction to correct from, and the motion from the last pose that the odometry prior weighs. */
+interface Prediction {
+  kind: 'odometry' | 'since-anchor' | 'constant-velocity' | 'stationary';
+  predicted: Pose2;
+  motion: number;
+  turn: number;
+  heading: number;
+  /** The raw odometry increment (for the calibration), when the prediction is odometry's. */
+  raw: Pose2 | null;
+}
+
+interface Corrected {
+  pose: Pose2;
+  from: Prediction['kind'];
+  corrected: boolean;
+  note?: string;
+  matched: number;
+  iterations: number;
+  indexMs: number;
+}
 
 export { DEFAULT_SEED_SLAM, resolveSeedParams, type SeedSlamParams } from './params.js';
 export { LineMap, DEFAULT_LINE_MAP, type MapSegment, type LineMapParams, type AssociationKind } from './line-map.js';
@@ -83,6 +113,9 @@ export class SeedSlam implements SlamEngine {
   private readonly poses: Pose2[] = [];
   private readonly raster: LineMapRaster;
   private readonly calibration: OdometryCalibration;
+  private readonly guard: OdometryGuard;
+  /** How wrong odometry's rotation has been lately (error-rate.ts), from the corrections of plausible steps. */
+  private readonly rotationError: ErrorRate;
   private lastKeyframe: Pose2 | null = null;
   private gridCache: { version: number; grid: OccupancyGrid } | null = null;
   private mapVersion = 0;
@@ -96,6 +129,8 @@ export class SeedSlam implements SlamEngine {
     this.index = new SegmentIndex(this.params.indexCellM, this.params.gateStartM);
     this.corrector = new PoseCorrector(this.params);
     this.calibration = new OdometryCalibration(this.params);
+    this.rotationError = new ErrorRate(this.params.priorPerRad, this.params.predictionGuard ? ROTATION_ERROR_DECAY : 1, this.params.priorBaseRad);
+    this.guard = new OdometryGuard({ odometry: 'use', jumpSpeed: this.params.jumpSpeed, jumpAngularSpeed: this.params.jumpAngularSpeed, jumpDistance: this.params.jumpDistance });
     this.raster = new LineMapRaster(this.params.gridResolutionM, this.params.features.maxRangeM);
     const version = (): number => this.mapVersion;
     this.map = {
@@ -130,47 +165,122 @@ export class SeedSlam implements SlamEngine {
     const p = this.params;
     const ft: FeatureTimings = { clusteringMs: 0, fitMs: 0 };
     const features = extractFeatures(scan, p.features, ft);
-    let predicted: Pose2;
-    let motion = 0, turn = 0, heading = 0;
-    let raw: Pose2 | null = null;
-    if (this.lastOdom === null) {
-      predicted = { ...odometry.pose };
-    } else {
-      raw = between(this.lastOdom, odometry.pose);
-      const d = this.calibration.apply(raw);
-      motion = Math.hypot(d.x, d.y);
-      turn = d.theta;
-      predicted = compose(this.current, d);
-      heading = this.current.theta + (motion > STILL_M ? Math.atan2(d.y, d.x) : 0);
-    }
-    this.lastOdom = { ...odometry.pose };
-
+    const step = this.guard.observe(odometry, scan.stamp);
+    const odo = this.predictByOdometry(odometry);
     const t1 = performance.now();
-    let pose = predicted;
-    let corrected = false;
-    let note: string | undefined;
-    let matched = 0, iterations = 0, indexMs = 0;
-    if (this.lineMap.segments.length === 0) {
-      note = this.poses.length === 0 ? 'first scan: map started at the odometry pose' : 'empty map: kept odometry';
-    } else if (features.segments.length === 0) {
-      note = 'no wall segments in this scan: kept odometry';
-    } else {
-      const ti = performance.now();
-      if (this.indexVersion !== this.lineMap.version) {
-        this.index.rebuild(this.lineMap.segments);
-        this.indexVersion = this.lineMap.version;
-      }
-      indexMs = performance.now() - ti;
-      const r = this.corrector.correct(scan, features, this.index, predicted, motion, turn, heading);
-      pose = r.pose;
-      corrected = r.ok;
-      note = r.note;
-      matched = r.matched;
-      iterations = r.iterations;
-    }
+    const c = this.correctStage(scan, features, this.candidates(step, odo));
     const t2 = performance.now();
+    const association = this.extendMap(features, c.pose);
+    const t3 = performance.now();
 
-    // Map extension with the scan's segments placed by the (corrected) pose (thesis 6.3).
+    const fromOdometry = c.from === 'odometry' && !step.jumped && !step.frozen;
+    if (odo.raw && c.corrected && fromOdometry) {
+      this.calibration.learn(odo.raw, between(this.current, c.pose));
+      this.rotationError.learn(odo.motion + Math.abs(odo.turn), Math.abs(wrapAngle(c.pose.theta - odo.predicted.theta)));
+    }
+    if (c.corrected) this.guard.trusted(this.current, c.pose, step, fromOdometry);
+    else this.guard.untrusted();
+    this.guard.endScan(scan.stamp);
+    this.current = c.pose;
+    this.poses.push({ ...c.pose });
+    this.maybeKeyframe(scan, c.pose);
+    const pose = c.pose;
+    const predicted = odo.predicted;
+    const info: SeedSlamInfo = {
+      corrected: c.corrected,
+      elapsedMs: performance.now() - t0,
+      features,
+      predicted,
+      correction: { dx: pose.x - predicted.x, dy: pose.y - predicted.y, dtheta: wrapAngle(pose.theta - predicted.theta) },
+      matched: c.matched,
+      iterations: c.iterations,
+      association,
+      odometryScale: { trans: this.calibration.trans, rot: this.calibration.rot },
+      timings: { clusteringMs: ft.clusteringMs, fitMs: ft.fitMs, correctionMs: t2 - t1, indexMs: c.indexMs, associationMs: t3 - t2 },
+      mapSegments: this.lineMap.segments.length,
+    };
+    const notes = [c.note, c.from !== 'odometry' && c.corrected ? `corrected from the ${c.from} prediction` : undefined, step.warning].filter((x) => x);
+    if (notes.length) info.note = notes.join('; ');
+    this.lastScan = { scan: { ...scan, ranges: scan.ranges.slice() }, features };
+    return { pose: { ...pose }, map: this.map, info };
+  }
+
+  /** The odometry prediction (thesis 6.4), with the learnt scale; the last pose when odometry is unusable. */
+  private predictByOdometry(odometry: Odometry): Prediction {
+    const ok = odometry && odometry.pose && isFinitePose(odometry.pose);
+    if (!ok) return { kind: 'stationary', predicted: { ...this.current }, motion: 0, turn: 0, heading: this.current.theta, raw: null };
+    if (this.lastOdom === null) {
+      // The map frame is the first odometry pose's (thesis 4.2); odometry that arrives late starts where the robot is.
+      this.lastOdom = { ...odometry.pose };
+      const at = this.poses.length === 0 ? { ...odometry.pose } : { ...this.current };
+      return { kind: 'odometry', predicted: at, motion: 0, turn: 0, heading: at.theta, raw: null };
+    }
+    const raw = between(this.lastOdom, odometry.pose);
+    this.lastOdom = { ...odometry.pose };
+    const d = this.calibration.apply(raw);
+    const motion = Math.hypot(d.x, d.y);
+    const heading = this.current.theta + (motion > STILL_M ? Math.atan2(d.y, d.x) : 0);
+    return { kind: 'odometry', predicted: compose(this.current, d), motion, turn: d.theta, heading, raw };
+  }
+
+  /**
+   * Where to correct from: the odometry prediction, and — with the guard, when odometry froze or
+   * its step is implausible — the motion since odometry last agreed and constant velocity
+   * (odometry-guard.ts); the implausible odometry itself goes last.
+   */
+  private candidates(step: OdometryStep, odo: Prediction): Prediction[] {
+    if (!this.params.predictionGuard || this.poses.length === 0) return [odo];
+    const out: Prediction[] = [];
+    const from = (kind: Prediction['kind'], pose: Pose2): Prediction => {
+      const d = between(this.current, pose);
+      const motion = Math.hypot(d.x, d.y);
+      return { kind, predicted: pose, motion, turn: d.theta, heading: this.current.theta + (motion > STILL_M ? Math.atan2(d.y, d.x) : 0), raw: null };
+    };
+    const doubtful = step.jumped || step.frozen || odo.kind !== 'odometry';
+    if (!step.jumped) out.push(odo);
+    // A base that turns badly: Newton from the odometry heading may start outside the basin (and the
+    // association gates); start also from headings a few σ to either side.
+    const share = this.rotationError.share;
+    if (!step.jumped && odo.kind === 'odometry' && share > ROTATION_SPREAD_SHARE) {
+      const p = this.params;
+      const sth = p.priorBaseRad + share * (p.priorPerRad * Math.abs(odo.turn) + p.priorRadPerM * odo.motion);
+      for (const k of ROTATION_SPREAD_SIGMAS) out.push({ ...odo, predicted: { ...odo.predicted, theta: wrapAngle(odo.predicted.theta + k * sth) } });
+    }
+    const since = this.guard.sinceAnchor(step);
+    if (since) out.push(from('since-anchor', since.pose));
+    if (doubtful) out.push(from('constant-velocity', this.guard.constantVelocity(this.current, step.dt)));
+    if (step.jumped) out.push(odo);
+    return out;
+  }
+
+  /** Pose correction (thesis 6.4) from each candidate; the best fit wins (more matched points, then lower residual). */
+  private correctStage(scan: Scan, features: ScanFeatures, cands: Prediction[]): Corrected {
+    const first = cands[0]!;
+    const kept = (note: string): Corrected => ({ pose: first.predicted, from: first.kind, corrected: false, note, matched: 0, iterations: 0, indexMs: 0 });
+    if (this.lineMap.segments.length === 0) return kept(this.poses.length === 0 ? 'first scan: map started at the odometry pose' : 'empty map: kept odometry');
+    if (features.segments.length === 0) return kept('no wall segments in this scan: kept odometry');
+    const ti = performance.now();
+    if (this.indexVersion !== this.lineMap.version) {
+      this.index.rebuild(this.lineMap.segments);
+      this.indexVersion = this.lineMap.version;
+    }
+    const indexMs = performance.now() - ti;
+    let best: Corrected | null = null;
+    let bestFit = Infinity;
+    for (const c of cands) {
+      const r = this.corrector.correct(scan, features, this.index, c.predicted, c.motion, c.turn, c.heading, this.rotationError.share);
+      // Fit: residual per matched point, over the number matched (twice the matches at the same residual fit twice as well).
+      const fit = r.ok ? r.meanSquaredResidual / Math.max(1, r.matched) : Infinity;
+      if (!best || fit < bestFit * (1 - CANDIDATE_TIE)) {
+        best = { pose: r.pose, from: c.kind, corrected: r.ok, note: r.note, matched: r.matched, iterations: r.iterations, indexMs };
+        bestFit = fit;
+      }
+    }
+    return best!;
+  }
+
+  /** Map extension with the scan's segments placed by the (corrected) pose (thesis 6.3). */
+  private extendMap(features: ScanFeatures, pose: Pose2): Record<AssociationKind, number> {
     const association: Record<AssociationKind, number> = { extended: 0, 'added-disjoint': 0, 'added-new': 0 };
     const c = Math.cos(pose.theta), s = Math.sin(pose.theta);
     for (const seg of features.segments) {
@@ -182,28 +292,7 @@ export class SeedSlam implements SlamEngine {
       association[res.kind]++;
     }
     if (features.segments.length) this.mapVersion++;
-    const t3 = performance.now();
-
-    if (raw && corrected) this.calibration.learn(raw, between(this.current, pose));
-    this.current = pose;
-    this.poses.push({ ...pose });
-    this.maybeKeyframe(scan, pose);
-    const info: SeedSlamInfo = {
-      corrected,
-      elapsedMs: performance.now() - t0,
-      features,
-      predicted,
-      correction: { dx: pose.x - predicted.x, dy: pose.y - predicted.y, dtheta: wrapAngle(pose.theta - predicted.theta) },
-      matched,
-      iterations,
-      association,
-      odometryScale: { trans: this.calibration.trans, rot: this.calibration.rot },
-      timings: { clusteringMs: ft.clusteringMs, fitMs: ft.fitMs, correctionMs: t2 - t1, indexMs, associationMs: t3 - t2 },
-      mapSegments: this.lineMap.segments.length,
-    };
-    if (note !== undefined) info.note = note;
-    this.lastScan = { scan: { ...scan, ranges: scan.ranges.slice() }, features };
-    return { pose: { ...pose }, map: this.map, info };
+    return association;
   }
 
   private maybeKeyframe(scan: Scan, pose: Pose2): void {

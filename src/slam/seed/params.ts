@@ -57,6 +57,17 @@ export interface SeedSlamParams {
   calibrationMaxError: number;
   /** Bucket size of the segment index [m]. */
   indexCellM: number;
+  /**
+   * Guard on the prediction (odometry-guard.ts): when odometry is frozen or its step implausible
+   * (a stalled link catching up, a pick-up), also correct from the motion since odometry last
+   * agreed and from constant velocity, and keep the best fit. false = the thesis's literal
+   * "predict by odometry".
+   */
+  predictionGuard: boolean;
+  /** The guard's idea of impossible odometry: faster than this [m/s], [rad/s]; longer before any history [m]. */
+  jumpSpeed: number;
+  jumpAngularSpeed: number;
+  jumpDistance: number;
   /** Occupancy grid export. */
   gridResolutionM: number;
   /** Mark free space along the beams of keyframe scans (else only walls and unknown). */
@@ -97,6 +108,11 @@ export const DEFAULT_SEED_SLAM: Readonly<SeedSlamParams> = Object.freeze({
   calibrationForgetting: 0.995, // remembers the last ~200 scans
   calibrationMaxError: 0.2, // a 20 % wheel error is a broken robot, not a calibration
   indexCellM: 1.0,
+  predictionGuard: true,
+  // The same bounds as GridSlam's: no wheel of these robots (0.3 m/s) or datasets (~1 m/s) goes faster.
+  jumpSpeed: 3,
+  jumpAngularSpeed: 8,
+  jumpDistance: 2,
   gridResolutionM: 0.05,
   gridFreeSpace: true,
   keyframeDistanceM: 0.25,
