@@ -21,7 +21,8 @@ import type { Segment } from '../../core/segment.js';
 import type { OccupancyGrid, Odometry, Scan } from '../../core/types.js';
 import { LoopCloser, type ClosureStats } from './closures.js';
 import { MapRenderer, type PlacedSubmap } from './map-render.js';
-import { CLOSURE_POINTS, judgeMatch, LostDetector, matchScan, odometryResidual, type MatchResult } from './match.js';
+import { CLOSURE_POINTS, judgeMatch, LostDetector, matchScan, type MatchResult } from './match.js';
+import { odometryResidual } from './map-opinion.js';
 import { OptimizeSchedule, optimizeAndPrune } from './optimize.js';
 import { resolveGridSlamParams, type GridSlamParams } from './params.js';
 import type { PoseEdge } from './pose-graph.js';
@@ -77,6 +78,8 @@ export class GridSlam implements SlamEngine {
   private pathLength = 0;
   /** The last scan's ranges, to recognise a repeated revolution. */
   private lastRanges: Float32Array | null = null;
+  /** Whether the last scan had odometry (a change is worth a note). */
+  private hadOdometry: boolean | null = null;
   /** How the motion since the last node is known, when odometry did not confirm it (see StepDoubt). */
   private doubt: StepDoubt | null = null;
 
@@ -106,6 +109,10 @@ export class GridSlam implements SlamEngine {
     const step = this.predictor.observe(odometry, scan.stamp);
     const repeated = this.isRepeat(scan);
     u.info.mode = step.useOdom ? 'odometry' : 'scan-only';
+    if (this.hadOdometry !== step.useOdom && (!step.useOdom || this.hadOdometry !== null)) {
+      u.notes.push(step.useOdom ? 'odometry is back: predicting by it again' : 'no odometry (absent, not a number, or it never moved): tracking by scans alone');
+    }
+    this.hadOdometry = step.useOdom;
     if (step.warning) u.warnings.push(step.warning);
     if (this.traj.nodes.length === 0) {
       // The map frame starts at the robot (thesis 4.2).

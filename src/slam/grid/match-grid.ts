@@ -3,6 +3,8 @@
  * or an upper bound of it) on a regular grid. Cell (ix, iy) covers world
  * [originX + ix·res, …); its value is taken at the cell centre for interpolation.
  */
+import type { Pose2 } from '../../core/pose.js';
+
 /** Half-widths of a pose search window around a prediction: translation [m], rotation [rad]. */
 export interface SearchWindow {
   linear: number;
@@ -79,4 +81,23 @@ export function meanScore(g: MatchGrid, pts: Float64Array, x: number, y: number,
     sum += sampleBilinear(g, x + c * px - s * py, y + s * px + c * py, tmp);
   }
   return n > 0 ? sum / n : 0;
+}
+
+export interface MatchResult {
+  pose: Pose2;
+  /** Share of the points on observed cells that touch walls (GaussNewtonResult.knownScore). */
+  score: number;
+  /** Share of the points that fell on observed cells. */
+  overlap: number;
+  /** Gauss-Newton from the prediction sufficed (no correlative search). */
+  quick: boolean;
+  /**
+   * The hypothesis the match started from (predict.ts's HypothesisKind), or 'wide-search' for a
+   * relocalisation that the next scan must confirm.
+   */
+  from?: string;
+  /** How well the map pins each direction of the pose ((1/N) JᵀJ of the map term, local frame, row-major 3×3). */
+  information?: Float64Array;
+  /** Where the correlative search put the scan before any prior pulled it (the map's own answer). */
+  mapOnly?: Pose2;
 }

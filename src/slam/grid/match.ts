@@ -20,10 +20,13 @@ import { Precomputation } from './branch-and-bound.js';
 import { correlativeSearch } from './correlative-search.js';
 import { gaussNewtonMatch } from './gauss-newton-matcher.js';
 import { verifyClosure } from './loop-closure.js';
-import type { MatchGrid, PriorWeights, SearchWindow } from './match-grid.js';
+import { robustPrior } from './map-opinion.js';
+import { matchFields } from './probability-grid.js';
+export { matchFields } from './probability-grid.js';
+import type { PriorWeights, SearchWindow } from './match-grid.js';
 import type { GridSlamParams } from './params.js';
-import type { Hypothesis, HypothesisKind, OdometryStep } from './predict.js';
-import { COARSE, UNKNOWN_MATCH_PROB, type ProbabilityGrid } from './probability-grid.js';
+import type { Hypothesis, OdometryStep } from './predict.js';
+import type { ProbabilityGrid } from './probability-grid.js';
 import { subsample } from './scan-points.js';
 import type { Submap } from './submap.js';
 
@@ -56,19 +59,8 @@ export type MatchParams = Pick<
   | 'closureExclusion'
 >;
 
-export interface MatchResult {
-  pose: Pose2;
-  /** Share of the points on observed cells that touch walls (GaussNewtonResult.knownScore). */
-  score: number;
-  /** Share of the points that fell on observed cells. */
-  overlap: number;
-  /** Gauss-Newton from the prediction sufficed (no correlative search). */
-  quick: boolean;
-  /** The hypothesis the match started from ('wide-search': relocalisation, to be confirmed by the next scan). */
-  from?: HypothesisKind | 'wide-search';
-  /** How well the map pins each direction of the pose ((1/N) JᵀJ of the map term, local frame, row-major 3×3). */
-  information?: Float64Array;
-}
+export type { MatchResult } from './match-grid.js';
+import type { MatchResult } from './match-grid.js';
 
 export type { PriorWeights } from './match-grid.js';
 
@@ -138,20 +130,6 @@ const HYPOTHESIS_TIE = 0.03;
  */
 const COVERED_SHARE = 0.3;
 
-/** The matcher's two views of a live submap grid: coarse (for correlative search) and fine. */
-export function matchFields(g: ProbabilityGrid): { coarse: MatchGrid; fine: MatchGrid } {
-  const coarse: MatchGrid = {
-    resolution: g.resolution * COARSE,
-    originX: g.originX,
-    originY: g.originY,
-    width: g.coarseWidth,
-    height: g.coarseHeight,
-    values: g.coarse,
-    outside: UNKNOWN_MATCH_PROB,
-  };
-  const fine: MatchGrid = { resolution: g.resolution, originX: g.originX, originY: g.originY, width: g.width, height: g.height, values: g.prob, outside: UNKNOWN_MATCH_PROB, seen: g.logOdds };
-  return { coarse, fine };
-}
 
 /**
  * The odometry prior is as strong as odometry is good for this step: a few millimetres when the
@@ -189,7 +167,7 @@ export function matchLocal(g: ProbabilityGrid, pts: Float64Array, o: LocalMatchO
   const cs = correlativeSearch(coarse, few, predicted, { window: o.window, linearStep, angularStep, tieBreak: P.correlativeTieBreak });
   const gc = gaussNewtonMatch(coarse, pts, cs.pose, gn);
   const gf = gaussNewtonMatch(fine, pts, gc.pose, gn);
-  return { pose: gf.pose, score: gf.knownScore, overlap: gf.overlap, quick: false, information: gf.information };
+  return { pose: gf.pose, score: gf.knownScore, overlap: gf.overlap, quick: false, information: gf.information, mapOnly: cs.pose };
 }
 
 /**
@@ -261,7 +239,7 @@ export function matchScan(target: Submap, pts: Float64Array, req: MatchRequest, 
   const hypotheses = req.lost ? req.hypotheses.filter((h) => h.kind === 'relocalised') : req.hypotheses;
   if (hypotheses.length > 0) {
     const t = track(grid, pts, hypotheses, P);
-    best = t.best;
+    best = t.best && t.bestOf ? robustPrior(grid, pts, t.best, t.bestOf, P) : t.best;
     quick = t.quick;
     const h = t.bestOf;
     if (!req.lost && best && h && best.overlap >= P.minOverlap && best.score < P.minMatchScore) {
@@ -292,42 +270,6 @@ export function matchScan(target: Submap, pts: Float64Array, req: MatchRequest, 
     }
   }
   return { result: best, quick, note };
-}
-
-/** The weaker translation direction counts in a residual only when pinned at least this share of the stronger. */
-const PINNED_SHARE = 0.3;
-/** A whisper of a prior keeps the prior-free refinement regular along a corridor's free axis. */
-const FREE_PRIOR_WEIGHT = 1e-3;
-const FREE_ITERATIONS = 4;
-
-/**
- * How far an odometry prediction was from where the map alone puts the scan: translation along
- * the directions the map pins (a corridor's axis does not count) [m], and rotation [rad]. The
- * accepted match itself is pulled toward the prediction by the prior, which would make the
- * odometry look better than it is and the prior stronger still; this refinement has no prior.
- */
-export function odometryResidual(grid: ProbabilityGrid, pts: Float64Array, matched: Pose2, odomPose: Pose2, P: Pick<GridSlamParams, 'gaussNewtonIterations'>): { translation: number; rotation: number } {
-  const { fine } = matchFields(grid);
-  const iterations = Math.min(FREE_ITERATIONS, P.gaussNewtonIterations);
-  const g = gaussNewtonMatch(fine, pts, matched, { prior: matched, translationWeight: FREE_PRIOR_WEIGHT, rotationWeight: FREE_PRIOR_WEIGHT, iterations });
-  const dx = g.pose.x - odomPose.x;
-  const dy = g.pose.y - odomPose.y;
-  // Eigen-directions of the translation information: the best-pinned one always counts, the other
-  // only when the map pins it comparably (a corridor's axis is free: what the match did there is noise).
-  const a = g.information[0]!, b = g.information[1]!, d = g.information[4]!;
-  const half = Math.sqrt(Math.max(0, ((a - d) * (a - d)) / 4 + b * b));
-  const l1 = (a + d) / 2 + half;
-  const l2 = (a + d) / 2 - half;
-  let pinned = dx * dx + dy * dy;
-  if (l1 > 0 && l2 < PINNED_SHARE * l1) {
-    // v1 ∝ (b, l1 − a), or (1, 0) when b = 0 and a ≥ d.
-    let vx = b, vy = l1 - a;
-    if (Math.abs(vx) + Math.abs(vy) < 1e-12) [vx, vy] = a >= d ? [1, 0] : [0, 1];
-    const n = Math.hypot(vx, vy);
-    const along = (dx * vx + dy * vy) / n;
-    pinned = along * along;
-  }
-  return { translation: Math.sqrt(pinned), rotation: Math.abs(angleDiff(g.pose.theta, odomPose.theta)) };
 }
 
 export interface MatchVerdict {

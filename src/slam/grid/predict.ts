@@ -22,7 +22,7 @@
 import { between, compose, type Pose2 } from '../../core/pose.js';
 import type { Odometry } from '../../core/types.js';
 import type { PriorWeights, SearchWindow } from './match-grid.js';
-import { OdometryErrorModel, type OdometryErrorParams } from './odometry-error.js';
+import { OdometryErrorModel, type OdometryErrorParams, type StepSigma } from './odometry-error.js';
 import { OdometryGuard, type OdometryStep } from '../odometry-guard.js';
 import type { GridSlamParams } from './params.js';
 
@@ -60,6 +60,8 @@ export interface Hypothesis {
   prior: PriorWeights;
   /** Gauss-Newton from here alone may confirm it (a plausible odometry prediction). */
   tryQuick: boolean;
+  /** Expected error of the prediction [m], [rad] when its prior is a real belief (odometry); absent for weak guesses. */
+  sigma?: StepSigma;
 }
 
 /**
@@ -154,10 +156,11 @@ export class MotionPredictor {
       window: this.error.window(d),
       prior: step.jumped ? weak : this.error.prior(d),
       tryQuick: !step.jumped,
+      ...(step.jumped ? {} : { sigma: this.error.sigma(d) }),
     };
     const since = this.guard.sinceAnchor(step);
     if (!step.jumped) out.push(odo);
-    if (since) out.push({ kind: 'since-anchor', pose: since.pose, window: this.error.window(since.motion), prior: this.error.prior(since.motion), tryQuick: false });
+    if (since) out.push({ kind: 'since-anchor', pose: since.pose, window: this.error.window(since.motion), prior: this.error.prior(since.motion), tryQuick: false, sigma: this.error.sigma(since.motion) });
     if (step.frozen || step.jumped) out.push(cvHyp);
     // Alternatives compete only where the odometry gives reason to doubt it: along a corridor's
     // axis every pose scores alike, and a match would wander if standing still were always a candidate.

@@ -17,6 +17,7 @@
  * as free (both 0) would give symmetric ridges, but loses track on the shared logs where walls
  * are seen once: the free-space evidence matters for matching.
  */
+import type { MatchGrid } from './match-grid.js';
 export const UNKNOWN_MATCH_PROB = 0.4;
 
 /** The matching field of an occupancy probability (the probability itself). */
@@ -155,4 +156,19 @@ export class ProbabilityGrid {
   get empty(): boolean {
     return this.maxIx < this.minIx;
   }
+}
+
+/** The matcher's two views of a live submap grid: coarse (for correlative search) and fine. */
+export function matchFields(g: ProbabilityGrid): { coarse: MatchGrid; fine: MatchGrid } {
+  const coarse: MatchGrid = {
+    resolution: g.resolution * COARSE,
+    originX: g.originX,
+    originY: g.originY,
+    width: g.coarseWidth,
+    height: g.coarseHeight,
+    values: g.coarse,
+    outside: UNKNOWN_MATCH_PROB,
+  };
+  const fine: MatchGrid = { resolution: g.resolution, originX: g.originX, originY: g.originY, width: g.width, height: g.height, values: g.prob, outside: UNKNOWN_MATCH_PROB, seen: g.logOdds };
+  return { coarse, fine };
 }

@@ -21,6 +21,8 @@ const CANDIDATE_TIE = 0.1;
 /** Odometry's rotation this much worse than configured: corrections also start from other headings, these many σ off. */
 const ROTATION_SPREAD_SHARE = 1.5;
 const ROTATION_SPREAD_SIGMAS = [-1.5, 1.5];
+/** The fallback headings lie at least this far to either side [rad]: about the association gate. */
+const FALLBACK_MIN_SPREAD = (15 * Math.PI) / 180;
 /** Memory of the odometry's rotation error, per corrected step (~100 steps, as GridSlam's). */
 const ROTATION_ERROR_DECAY = 0.99;
 
@@ -114,6 +116,8 @@ export class SeedSlam implements SlamEngine {
   private readonly raster: LineMapRaster;
   private readonly calibration: OdometryCalibration;
   private readonly guard: OdometryGuard;
+  /** Whether the last scan had odometry (a change is worth a note). */
+  private hadOdometry: boolean | null = null;
   /** How wrong odometry's rotation has been lately (error-rate.ts), from the corrections of plausible steps. */
   private readonly rotationError: ErrorRate;
   private lastKeyframe: Pose2 | null = null;
@@ -130,7 +134,7 @@ export class SeedSlam implements SlamEngine {
     this.corrector = new PoseCorrector(this.params);
     this.calibration = new OdometryCalibration(this.params);
     this.rotationError = new ErrorRate(this.params.priorPerRad, this.params.predictionGuard ? ROTATION_ERROR_DECAY : 1, this.params.priorBaseRad);
-    this.guard = new OdometryGuard({ odometry: 'use', jumpSpeed: this.params.jumpSpeed, jumpAngularSpeed: this.params.jumpAngularSpeed, jumpDistance: this.params.jumpDistance });
+    this.guard = new OdometryGuard({ odometry: 'auto', jumpSpeed: this.params.jumpSpeed, jumpAngularSpeed: this.params.jumpAngularSpeed, jumpDistance: this.params.jumpDistance });
     this.raster = new LineMapRaster(this.params.gridResolutionM, this.params.features.maxRangeM);
     const version = (): number => this.mapVersion;
     this.map = {
@@ -166,9 +170,16 @@ export class SeedSlam implements SlamEngine {
     const ft: FeatureTimings = { clusteringMs: 0, fitMs: 0 };
     const features = extractFeatures(scan, p.features, ft);
     const step = this.guard.observe(odometry, scan.stamp);
-    const odo = this.predictByOdometry(odometry);
+    const odo = step.useOdom || this.poses.length === 0 ? this.predictByOdometry(odometry) : this.predictByMotion(step);
+    const modeNote = this.modeNote(step.useOdom);
     const t1 = performance.now();
-    const c = this.correctStage(scan, features, this.candidates(step, odo));
+    let c = this.correctStage(scan, features, this.candidates(step, odo));
+    if (!c.corrected && p.predictionGuard && c.matched > 0) {
+      // Odometry led nowhere the map recognises (a slip beyond the gates): let the scan try where
+      // the robot was heading anyway, and headings to either side, before keeping odometry.
+      const second = this.correctStage(scan, features, this.fallbacks(step, odo));
+      if (second.corrected) c = second;
+    }
     const t2 = performance.now();
     const association = this.extendMap(features, c.pose);
     const t3 = performance.now();
@@ -199,10 +210,25 @@ export class SeedSlam implements SlamEngine {
       timings: { clusteringMs: ft.clusteringMs, fitMs: ft.fitMs, correctionMs: t2 - t1, indexMs: c.indexMs, associationMs: t3 - t2 },
       mapSegments: this.lineMap.segments.length,
     };
-    const notes = [c.note, c.from !== 'odometry' && c.corrected ? `corrected from the ${c.from} prediction` : undefined, step.warning].filter((x) => x);
+    const notes = [modeNote, c.note, c.from !== 'odometry' && c.corrected && step.useOdom ? `corrected from the ${c.from} prediction` : undefined, step.warning].filter((x) => x);
     if (notes.length) info.note = notes.join('; ');
     this.lastScan = { scan: { ...scan, ranges: scan.ranges.slice() }, features };
     return { pose: { ...pose }, map: this.map, info };
+  }
+
+  /** Without odometry (absent, not a number, never moved): constant velocity from the last corrections. */
+  private predictByMotion(step: OdometryStep): Prediction {
+    const predicted = this.guard.constantVelocity(this.current, step.dt);
+    const d = between(this.current, predicted);
+    const motion = Math.hypot(d.x, d.y);
+    return { kind: 'constant-velocity', predicted, motion, turn: d.theta, heading: this.current.theta + (motion > STILL_M ? Math.atan2(d.y, d.x) : 0), raw: null };
+  }
+
+  private modeNote(useOdom: boolean): string | undefined {
+    const changed = this.hadOdometry !== useOdom && (!useOdom || this.hadOdometry !== null);
+    this.hadOdometry = useOdom;
+    if (!changed) return undefined;
+    return useOdom ? 'odometry is back: predicting by it again' : 'no odometry (absent, not a number, or it never moved): correcting from constant velocity';
   }
 
   /** The odometry prediction (thesis 6.4), with the learnt scale; the last pose when odometry is unusable. */
@@ -237,6 +263,7 @@ export class SeedSlam implements SlamEngine {
       return { kind, predicted: pose, motion, turn: d.theta, heading: this.current.theta + (motion > STILL_M ? Math.atan2(d.y, d.x) : 0), raw: null };
     };
     const doubtful = step.jumped || step.frozen || odo.kind !== 'odometry';
+    if (!step.useOdom) return [odo, from('stationary', this.current)];
     if (!step.jumped) out.push(odo);
     // A base that turns badly: Newton from the odometry heading may start outside the basin (and the
     // association gates); start also from headings a few σ to either side.
@@ -250,6 +277,20 @@ export class SeedSlam implements SlamEngine {
     if (since) out.push(from('since-anchor', since.pose));
     if (doubtful) out.push(from('constant-velocity', this.guard.constantVelocity(this.current, step.dt)));
     if (step.jumped) out.push(odo);
+    return out;
+  }
+
+  /** After a failed correction: constant velocity, and the odometry prediction turned a few σ either way. */
+  private fallbacks(step: OdometryStep, odo: Prediction): Prediction[] {
+    const p = this.params;
+    const out: Prediction[] = [];
+    const cv = this.guard.constantVelocity(this.current, step.dt);
+    const d = between(this.current, cv);
+    const motion = Math.hypot(d.x, d.y);
+    out.push({ kind: 'constant-velocity', predicted: cv, motion, turn: d.theta, heading: this.current.theta + (motion > STILL_M ? Math.atan2(d.y, d.x) : 0), raw: null });
+    const sth = p.priorBaseRad + this.rotationError.share * (p.priorPerRad * Math.abs(odo.turn) + p.priorRadPerM * odo.motion);
+    const spread = Math.max(FALLBACK_MIN_SPREAD, ROTATION_SPREAD_SIGMAS[1]! * sth);
+    for (const k of [-1, 1]) out.push({ ...odo, predicted: { ...odo.predicted, theta: wrapAngle(odo.predicted.theta + k * spread) } });
     return out;
   }
 
