@@ -11,8 +11,7 @@ import { Rng } from '../../src/core/rng.js';
 import type { OccupancyGrid } from '../../src/core/types.js';
 import type { SlamEngine } from '../../src/core/contracts.js';
 import { localError } from '../../src/eval/index.js';
-import { GridSlam } from '../../src/slam/grid/index.js';
-import { SeedSlam } from '../../src/slam/seed/index.js';
+import { createSlam } from '../../src/slam/index.js';
 import { castScan, clutteredRoom, type Wall } from './grid/synthetic.js';
 
 const room = clutteredRoom();
@@ -127,13 +126,14 @@ describe('SLAM on faulty odometry', () => {
     expect(Math.hypot(dodge.x, dodge.y)).toBeGreaterThan(0.45);
     expect((Math.abs(dodge.theta) * 180) / Math.PI).toBeGreaterThan(80);
     for (let k = stall; k < stall + 4; k++) samples[k]!.odom = odom[stall - 1]!;
-    for (const engine of [new GridSlam(), new SeedSlam()]) {
+    for (const engine of [createSlam('grid'), createSlam('seed')]) {
       const r = run(engine, samples);
       const limit = engine.name === 'grid' ? 0.05 : 0.12;
       expect(worstError(r.est, r.truth), engine.name).toBeLessThan(limit);
-      expect(r.notes[stall + 4]).toMatch(/not plausible/);
+      // The frozen scans were held and the caught-up motion spread over them (fixed-lag smoothing).
+      for (let k = stall; k < stall + 4; k++) expect(r.notes[k]).toMatch(/held until it catches up/);
     }
-    const grid = new GridSlam();
+    const grid = createSlam('grid');
     run(grid, samples);
     expect(strayShare(grid.map.grid(), room, path[0]!)).toBeLessThan(0.02);
   });
@@ -150,13 +150,13 @@ describe('SLAM on faulty odometry', () => {
       faulty.push(compose(faulty[k - 1]!, step));
     }
     // 12 cm unreported in each burst: the estimate strays by less than that, and is back within 4 cm 10 scans later.
-    const grid = new GridSlam();
+    const grid = createSlam('grid');
     const r = run(grid, plain(path, faulty));
     expect(worstError(r.est, r.truth)).toBeLessThan(0.12);
     for (const after of [43, 103]) expect(worstError(r.est, r.truth, after, after + 20)).toBeLessThan(0.04);
     expect(strayShare(grid.map.grid(), room, path[0]!)).toBeLessThan(0.02);
     // SeedSlam has no relocalisation: a 60° phantom turn leaves it off, but far less than odometry.
-    const seed = run(new SeedSlam(), plain(path, faulty));
+    const seed = run(createSlam('seed'), plain(path, faulty));
     expect(worstError(seed.est, seed.truth)).toBeLessThan(worstError(faulty, path) / 2);
   });
 
@@ -166,9 +166,9 @@ describe('SLAM on faulty odometry', () => {
     const odom = noisyOdometry(path, 5, { trans: 0.05, rot: 0.25, turnScale: 1.1 });
     const odoLocal = localError(odom, path).rot.mean;
     expect(odoLocal).toBeGreaterThan(1);
-    const r = run(new GridSlam(), plain(path, odom));
+    const r = run(createSlam('grid'), plain(path, odom));
     expect(localError(r.est, r.truth).rot.mean).toBeLessThan(0.5);
-    const s = run(new SeedSlam(), plain(path, odom));
+    const s = run(createSlam('seed'), plain(path, odom));
     expect(localError(s.est, s.truth).rot.mean).toBeLessThan(odoLocal / 2);
   });
 
@@ -184,7 +184,7 @@ describe('SLAM on faulty odometry', () => {
       if (k % 11 === 3) s.stamp -= 0.25; // stamped before the previous scan
       samples.push(s);
     }
-    for (const engine of [new GridSlam(), new SeedSlam()]) {
+    for (const engine of [createSlam('grid'), createSlam('seed')]) {
       const r = run(engine, samples);
       expect(worstError(r.est, r.truth), engine.name).toBeLessThan(engine.name === 'grid' ? 0.05 : 0.1);
       if (engine.name === 'grid') expect(r.notes.filter((n) => /repeated scan/.test(n)).length).toBeGreaterThan(5);
@@ -199,7 +199,7 @@ describe('SLAM on faulty odometry', () => {
     const carried = between(odom[59]!, odom[80]!);
     expect(Math.hypot(carried.x, carried.y)).toBeGreaterThan(1);
     const fixed = samples.filter((_, k) => k < 60 || k >= 80).map((s, i, arr) => (i < 60 ? s : { ...s, odom: compose(arr[59]!.odom!, between(odom[80]!, s.odom!)) }));
-    const grid = new GridSlam();
+    const grid = createSlam('grid');
     const r = run(grid, fixed);
     expect(r.notes.join(' ')).toMatch(/re-localised/);
     expect(worstError(r.est, r.truth, 70)).toBeLessThan(0.05);
@@ -210,10 +210,10 @@ describe('SLAM on faulty odometry', () => {
     const path = tour(80);
     for (const odom of [{ x: 0, y: 0, theta: 0 }, { x: NaN, y: NaN, theta: NaN }]) {
       const samples = path.map((truth, k) => ({ stamp: k * 0.2, odom, truth, scanAt: truth }));
-      const g = run(new GridSlam(), samples);
+      const g = run(createSlam('grid'), samples);
       expect(g.notes.join(' ')).toMatch(/no odometry/);
       expect(worstError(g.est, g.truth)).toBeLessThan(0.08);
-      const s = run(new SeedSlam(), samples);
+      const s = run(createSlam('seed'), samples);
       for (const p of s.est) expect(Number.isFinite(p.x) && Number.isFinite(p.y) && Number.isFinite(p.theta)).toBe(true);
       expect(s.notes.join(' ')).toMatch(/no odometry/);
     }

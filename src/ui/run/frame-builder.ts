@@ -3,6 +3,7 @@ import type { SlamEngine } from '../../core/contracts.js';
 import type { Scan } from '../../core/types.js';
 import { extractFeatures, type ScanFeatures } from '../../slam/features/extract.js';
 import { SeedSlam } from '../../slam/seed/index.js';
+import { StallSmoother } from '../../slam/stall-smoother.js';
 import type { FeatureData, FrameMsg, Metrics, Outcome } from './protocol.js';
 
 /** The grid is re-sent at most this often [ms]: grid() may build an image of the whole map. */
@@ -17,7 +18,8 @@ export const LINES_PERIOD_MS = 100;
  * a replay seek shows an older scan than the engine's last).
  */
 export function scanFeatures(scan: Scan, slam: SlamEngine | null): ScanFeatures {
-  return (slam instanceof SeedSlam ? slam.featuresOf(scan) : null) ?? extractFeatures(scan);
+  const engine = slam instanceof StallSmoother ? slam.inner : slam;
+  return (engine instanceof SeedSlam ? engine.featuresOf(scan) : null) ?? extractFeatures(scan);
 }
 
 /** Features as plain arrays for the page (robot frame); the points are copied, so the engine's stay its own. */

@@ -1,0 +1,155 @@
+/**
+ * Odometry that stalls and then catches up (a serial link that stops for a second, a driver that
+ * drops messages) reports the same pose for a few scans while the robot moves, then the whole
+ * motion in one step. Any engine matching those scans must guess the motion the odometry did not
+ * report. The smoother does not guess: it holds the scans while the odometry is frozen and the
+ * scans say the robot moves, and when the odometry moves again it spreads the caught-up motion
+ * over the held scans in proportion to their time (as one would smooth the log by hand) and gives
+ * them to the engine in order, then the current one. Fixed-lag smoothing: the held scans' poses
+ * arrive up to MAX_HELD scans late; meanwhile the reported pose is extrapolated at constant
+ * velocity, and trajectory() has every scan.
+ *
+ * A frozen odometry with scans that do not change is a robot standing still, and odometry that
+ * never moved is no odometry: nothing is held.
+ * A hold longer than MAX_HELD scans is no stall: the scans go to the engine with the frozen
+ * odometry, and its own guard (odometry-guard.ts) decides.
+ */
+import type { SlamEngine, SlamMap, SlamUpdate } from '../core/contracts.js';
+import { between, compose, type Pose2 } from '../core/pose.js';
+import type { Odometry, Scan } from '../core/types.js';
+
+/** Longest stall smoothed [scans]: real link stalls last 1–6 scans; longer, the robot has stopped or the link is gone. */
+const MAX_HELD = 8;
+/** A beam "changed" when its range moved by more than this [m] (several σ of an LDS's noise at a few metres). */
+const BEAM_CHANGE = 0.05;
+/** The scans show motion when at least this share of the beams seen in both changed. */
+const MOVING_SHARE = 0.15;
+
+interface Held {
+  scan: Scan;
+  stamp: number;
+}
+
+function samePose(a: Pose2, b: Pose2): boolean {
+  return a.x === b.x && a.y === b.y && a.theta === b.theta;
+}
+
+/** Share of the beams, valid in both scans, whose range changed by more than BEAM_CHANGE. */
+export function changedShare(a: Scan, b: Scan): number {
+  if (a.ranges.length !== b.ranges.length) return 1;
+  let both = 0;
+  let changed = 0;
+  for (let i = 0; i < a.ranges.length; i++) {
+    const ra = a.ranges[i]!, rb = b.ranges[i]!;
+    if (!Number.isFinite(ra) || !Number.isFinite(rb)) continue;
+    both++;
+    if (Math.abs(ra - rb) > BEAM_CHANGE) changed++;
+  }
+  return both > 0 ? changed / both : 0;
+}
+
+/** Interpolates a motion: the fraction t of `m` along it (translation and turn alike). */
+function partOf(m: Pose2, t: number): Pose2 {
+  return { x: m.x * t, y: m.y * t, theta: m.theta * t };
+}
+
+export class StallSmoother implements SlamEngine {
+  readonly name: string;
+  private held: Held[] = [];
+  /** The odometry report the held scans share, and the last scan given to the engine or held. */
+  private frozenOdom: Pose2 | null = null;
+  private lastOdom: Pose2 | null = null;
+  private lastScan: Scan | null = null;
+  private lastStamp = NaN;
+  /** Odometry has moved at least once (odometry that never moves is no odometry: nothing to smooth). */
+  private sawMotion = false;
+  /** The engine's last two poses, for the constant-velocity pose reported while scans are held. */
+  private prevPose: Pose2 | null = null;
+  private lastPose: Pose2 | null = null;
+
+  constructor(readonly inner: SlamEngine) {
+    this.name = inner.name;
+  }
+
+  get map(): SlamMap {
+    return this.inner.map;
+  }
+
+  update(scan: Scan, odometry: Odometry): SlamUpdate {
+    const odom = odometry?.pose && Number.isFinite(odometry.pose.x) && Number.isFinite(odometry.pose.y) && Number.isFinite(odometry.pose.theta) ? odometry.pose : null;
+    const frozen = odom !== null && this.lastOdom !== null && samePose(odom, this.lastOdom);
+    if (odom !== null && this.lastOdom !== null && !frozen) this.sawMotion = true;
+    const moving = this.lastScan !== null && changedShare(this.lastScan, scan) >= MOVING_SHARE;
+    this.lastScan = scan;
+    if (frozen && this.sawMotion && (moving || this.held.length > 0) && this.held.length < MAX_HELD) {
+      if (this.held.length === 0) this.frozenOdom = { ...odom };
+      this.held.push({ scan, stamp: scan.stamp });
+      return this.holding(scan);
+    }
+    if (this.held.length > 0) {
+      if (frozen) this.release(null, scan.stamp); // held too long: a stop, not a stall
+      else this.release(odom, scan.stamp);
+    }
+    if (odom) this.lastOdom = { ...odom };
+    return this.pass(scan, odometry);
+  }
+
+  pose(): Pose2 {
+    return this.inner.pose();
+  }
+
+  trajectory(): Pose2[] {
+    // Scans still held at the end keep the last pose: the odometry never said where they went.
+    const t = this.inner.trajectory();
+    const last = t[t.length - 1] ?? { x: 0, y: 0, theta: 0 };
+    for (let i = 0; i < this.held.length; i++) t.push({ ...last });
+    return t;
+  }
+
+  private pass(scan: Scan, odometry: Odometry): SlamUpdate {
+    const u = this.inner.update(scan, odometry);
+    this.prevPose = this.lastPose;
+    this.lastPose = { ...u.pose };
+    this.lastStamp = scan.stamp;
+    return u;
+  }
+
+  /**
+   * Gives the held scans to the engine: with the caught-up motion spread over them by time when
+   * the odometry moved again (`now`), else with the frozen odometry.
+   */
+  private release(now: Pose2 | null, nowStamp: number): void {
+    const from = this.frozenOdom!;
+    const held = this.held;
+    this.held = [];
+    const motion = now ? between(from, now) : null;
+    const t0 = this.lastStamp;
+    const span = nowStamp - t0;
+    held.forEach((h, i) => {
+      // By time when the stamps allow, else evenly by scan.
+      const byTime = Number.isFinite(t0) && span > 0 && h.stamp > t0 && h.stamp < nowStamp;
+      const t = byTime ? (h.stamp - t0) / span : (i + 1) / (held.length + 1);
+      const pose = motion ? compose(from, partOf(motion, t)) : from;
+      this.pass(h.scan, { stamp: h.stamp, pose });
+    });
+  }
+
+  /** The reply for a held scan: where constant velocity puts the robot, with why. */
+  private holding(scan: Scan): SlamUpdate {
+    const base = this.lastPose ?? this.inner.pose();
+    const step = this.prevPose && this.lastPose ? between(this.prevPose, this.lastPose) : { x: 0, y: 0, theta: 0 };
+    let pose = base;
+    for (let i = 0; i < this.held.length; i++) pose = compose(pose, step);
+    return {
+      pose,
+      map: this.inner.map,
+      info: {
+        corrected: false,
+        elapsedMs: 0,
+        note: `odometry frozen while the scans move (${this.held.length} scan(s)): held until it catches up, pose extrapolated`,
+        held: this.held.length,
+        stamp: scan.stamp,
+      },
+    };
+  }
+}
