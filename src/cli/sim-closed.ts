@@ -15,6 +15,9 @@ import { Progress } from './progress.js';
 import { openMcapOutput } from './run-mcap.js';
 import { stepOfFrame } from '../io/mcap/run-writer.js';
 import { loadSceneOption } from './scene-arg.js';
+import { FAULT_ARG_OPTIONS, parseFaultOptions } from './fault-options.js';
+import { Rng } from '../core/rng.js';
+import { driftNoise, hasFaults } from '../sim/odometry-faults.js';
 import { createCarmenFileWriter } from '../io/carmen/node.js';
 import type { CarmenRecord } from '../io/carmen/types.js';
 import type { OutcomeKind } from '../pilot/frame.js';
@@ -33,6 +36,9 @@ export const SIM_EXIT_CODES: Record<OutcomeKind, number> = {
 };
 const OUTCOMES = Object.keys(SIM_EXIT_CODES) as OutcomeKind[];
 
+/** Salt of the turn-error sign's draw (its own stream: the seed's other draws stay as they are). */
+const TURN_SIGN_SALT = 0x2545f491;
+
 export type ClosedLoopResult = Omit<MissionResult, 'trueTrajectory'>;
 
 export async function runClosedLoop(args: string[]): Promise<number> {
@@ -48,6 +54,7 @@ export async function runClosedLoop(args: string[]): Promise<number> {
     log: { type: 'string' },
     mcap: { type: 'string' },
     allow: { type: 'string' },
+    ...FAULT_ARG_OPTIONS,
     ...QUIET_OPTION,
   });
   if (values.help) {
@@ -64,6 +71,14 @@ export async function runClosedLoop(args: string[]): Promise<number> {
   const seed = numberOption(values.seed, 'seed', loaded.scene.seed, { integer: true, min: 0, max: 0xffffffff });
   const maxSeconds = numberOption(values['max-seconds'], 'max-seconds', 600, { above: 0 });
   const quiet = values.quiet ?? false;
+  const faults = parseFaultOptions(values);
+  if (faults.summary) {
+    // Drift faults change the odometry noise model; the seeded sign of the turn error comes from the run's seed.
+    const turnSign = new Rng((seed ^ TURN_SIGN_SALT) >>> 0).chance(0.5) ? 1 : -1;
+    const d = driftNoise(loaded.scene.noise.odometry, faults.drift, turnSign);
+    if (d.switched) loaded.notes.push(`odometry noise model '${loaded.scene.noise.odometry.model}' replaced by 'motion' (the drift faults act on it)`);
+    loaded.scene = { ...loaded.scene, noise: { ...loaded.scene.noise, odometry: d.noise } };
+  }
 
   const sink = carmenSink(values.log);
   const log = sink?.log;
@@ -85,6 +100,7 @@ export async function runClosedLoop(args: string[]): Promise<number> {
     slam,
     seed,
     maxSeconds,
+    ...(hasFaults(faults.faults) ? { faults: faults.faults } : {}),
     ...(log ? { log } : {}),
     onStep: (f, map) => {
       progress.update(f.time, `goal ${f.metrics.goalDistanceM.toFixed(1)} m away`);

@@ -1,5 +1,6 @@
 /** The usage of `rumbo sim`, both loops (each command module exports its HELP: src/cli/commands/sim.ts re-exports this). */
 import { SCENARIO_NAMES } from '../scene/scenarios.js';
+import { FAULT_HELP } from './fault-options.js';
 
 /** Both usages; in a module of its own so `rumbo help sim` needs neither implementation loaded. */
 export const HELP = `usage: rumbo sim --scene <file|preset|scenario|map.yaml> [options]     (closed loop: SLAM + planner to the goal)
@@ -19,6 +20,8 @@ closed loop:
                      /map (at most once per simulated second, less often for a big map), /plan, /slam/pose, /ground_truth/pose, /goal
   --allow LIST       outcomes that also exit 0, e.g. --allow unreachable,timeout
   --quiet, -q        no progress line on stderr
+  --faults P[,P…] and the per-fault flags below: what the robot reports (odometry, scans, stamps)
+                     gets the faults of real hardware; the truth and the physics do not
   exit code: 0 reached, 3 unreachable, 4 timeout, 5 collision, 6 stopped, 7 disconnected,
              2 bad input or usage, 1 internal error
 
@@ -27,5 +30,7 @@ open loop:
   --seed N  --max-seconds T (the last command's t)  --start x,y,theta  --out  --log  --motion-distortion
   --allow collision  --quiet, -q
   exit code: 0 ran to the end, 5 collision (0 with --allow collision), 2 bad input
+
+closed-loop ${FAULT_HELP}
 
 Progress (simulated seconds of --max-seconds, rate, time left) goes to stderr.`;

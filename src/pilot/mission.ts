@@ -10,6 +10,7 @@ import type { CarmenRecord } from '../io/carmen/types.js';
 import type { Scene } from '../scene/types.js';
 import { absoluteTrajectoryError } from '../eval/ate.js';
 import { createPlanner, type PlannerName } from '../planner/index.js';
+import type { FaultCounts, OdometryFaultParams } from '../sim/odometry-faults.js';
 import { SimRobot } from '../sim/sim-robot.js';
 import { createSlam, SLAM_NAMES, type SlamName } from '../slam/index.js';
 import type { OutcomeKind, PilotFrame } from './frame.js';
@@ -44,6 +45,8 @@ export interface MissionOptions {
   stopOnCollision?: boolean;
   /** Skip the shortest-path reference (saves a few ms). */
   skipShortest?: boolean;
+  /** Faults of real hardware on the robot's reports (SimRobotOptions.faults). */
+  faults?: Partial<OdometryFaultParams>;
 }
 
 export interface MissionResult {
@@ -63,6 +66,8 @@ export interface MissionResult {
   ateRmseM: number;
   odometryAteRmseM: number;
   steps: number;
+  /** What the hardware faults did (only with `faults`). */
+  faultCounts?: FaultCounts;
   safetyInterventions: number;
   slamMsMean: number;
   /** True trajectory in the WORLD frame (x, y per step), for pictures. */
@@ -76,7 +81,7 @@ function now(): number {
 export async function runMission(scene: Scene, o: MissionOptions): Promise<MissionResult> {
   const t0 = now();
   const seed = o.seed ?? scene.seed;
-  const robot = new SimRobot(scene, { seed });
+  const robot = new SimRobot(scene, { seed, ...(o.faults ? { faults: o.faults } : {}) });
   const mapFromWorld = inverse(scene.start);
   const slam =
     o.slam === 'oracle'
@@ -138,6 +143,7 @@ export async function runMission(scene: Scene, o: MissionOptions): Promise<Missi
     ateRmseM: ate.rmse,
     odometryAteRmseM: odoAte.rmse,
     steps: last.metrics.steps,
+    ...(robot.faultCounts ? { faultCounts: { ...robot.faultCounts } } : {}),
     safetyInterventions: last.metrics.safetyInterventions,
     slamMsMean: last.metrics.slamMsMean,
     trueTrajectory,

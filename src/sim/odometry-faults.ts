@@ -20,6 +20,7 @@
  *
  * Every class draws from its own seeded stream, so enabling one leaves the others' events alone.
  */
+import { DEFAULT_ODOMETRY_NOISE, type OdometryNoise } from '../core/params.js';
 import { between, compose, type Pose2 } from '../core/pose.js';
 import { Rng } from '../core/rng.js';
 
@@ -81,6 +82,22 @@ export interface DriftFaults {
   rotationNoiseRatio?: number;
   /** Turn scale error magnitude: every rotation is scaled by 1 ± this (the sign is seeded). */
   turnScaleError?: number;
+}
+
+/**
+ * The simulator's odometry noise with a profile's drift faults on it: rotation noise per radian
+ * turned becomes `rotationNoiseRatio` × the translation noise per metre, and the believed wheel
+ * base is off so that every turn is scaled by 1 + turnSign·turnScaleError. They act on the motion
+ * model; any other model becomes the motion model with its defaults first (`switched`).
+ */
+export function driftNoise(noise: OdometryNoise, drift: DriftFaults, turnSign: 1 | -1): { noise: OdometryNoise; switched: boolean } {
+  if (drift.rotationNoiseRatio === undefined && drift.turnScaleError === undefined) return { noise, switched: false };
+  const switched = noise.model !== 'motion';
+  const out: OdometryNoise = switched ? { ...DEFAULT_ODOMETRY_NOISE } : { ...noise };
+  if (drift.rotationNoiseRatio !== undefined) out.alpha1 = drift.rotationNoiseRatio * out.alpha3;
+  // A turn integrates (dr − dl)/base: a base believed (1 + b) times too long scales it by 1/(1 + b).
+  if (drift.turnScaleError !== undefined) out.baseBias = 1 / (1 + turnSign * drift.turnScaleError) - 1;
+  return { noise: out, switched };
 }
 
 export interface FaultProfile {
@@ -211,6 +228,8 @@ export class OdometryFaultInjector {
    */
   next(sample: OdometrySample): FaultedSample | null {
     const events: FaultEvent[] = [];
+    // The report starts where the odometry starts: without a fault it is the odometry itself.
+    if (!this.lastIn) this.reported = { ...sample.odom };
     let u = this.lastIn ? between(this.lastIn, sample.odom) : { ...IDENTITY };
     this.lastIn = { ...sample.odom };
     const carried = this.kidnap(u, events);
