@@ -48,9 +48,22 @@ export function changedShare(a: Scan, b: Scan): number {
   return both > 0 ? changed / both : 0;
 }
 
-/** Interpolates a motion: the fraction t of `m` along it (translation and turn alike). */
-function partOf(m: Pose2, t: number): Pose2 {
-  return { x: m.x * t, y: m.y * t, theta: m.theta * t };
+/**
+ * The fraction t of motion `m` along the constant-twist path through it (the SE(2) geodesic: a
+ * circular arc, sideways drift included), not the chord: a stall over a turn hides a curve.
+ */
+export function partOf(m: Pose2, t: number): Pose2 {
+  const w = m.theta;
+  // V(w) maps a body twist (vx, vy) over unit time to the displacement; V⁻¹ recovers the twist.
+  const a = Math.abs(w) < 1e-9 ? 1 - (w * w) / 6 : Math.sin(w) / w;
+  const b = Math.abs(w) < 1e-9 ? w / 2 : (1 - Math.cos(w)) / w;
+  const det = a * a + b * b;
+  const vx = (a * m.x + b * m.y) / det;
+  const vy = (-b * m.x + a * m.y) / det;
+  const wt = w * t;
+  const at = Math.abs(wt) < 1e-9 ? 1 - (wt * wt) / 6 : Math.sin(wt) / wt;
+  const bt = Math.abs(wt) < 1e-9 ? wt / 2 : (1 - Math.cos(wt)) / wt;
+  return { x: t * (at * vx - bt * vy), y: t * (bt * vx + at * vy), theta: wt };
 }
 
 export class StallSmoother implements SlamEngine {
