@@ -55,6 +55,8 @@ export async function loadLog(path: string, name = path): Promise<LoadedLog> {
 export interface RunResult {
   score: TrajectoryScore;
   seconds: number;
+  /** CPU time of this process over the run [s]: on a busy machine, what one core of its own would take. */
+  cpuSeconds: number;
   peakRssMB: number;
   corrected: number;
   info: Record<string, unknown>;
@@ -68,6 +70,7 @@ export function runEngine(engine: SlamEngine, log: LoadedLog, onScan?: (i: numbe
   let info: Record<string, unknown> = {};
   const elapsedMs: number[] = [];
   const t0 = performance.now();
+  const c0 = process.cpuUsage();
   for (let i = 0; i < log.scans.length; i++) {
     const u = engine.update(log.scans[i]!, log.odometry[i]!);
     elapsedMs.push(u.info.elapsedMs);
@@ -78,8 +81,10 @@ export function runEngine(engine: SlamEngine, log: LoadedLog, onScan?: (i: numbe
   }
   const traj = engine.trajectory();
   const seconds = (performance.now() - t0) / 1000;
+  const c = process.cpuUsage(c0);
+  const cpuSeconds = (c.user + c.system) / 1e6;
   peak = Math.max(peak, process.memoryUsage().rss);
-  return { score: scoreTrajectory(traj, log.truth), seconds, peakRssMB: peak / 2 ** 20, corrected, info, elapsedMs };
+  return { score: scoreTrajectory(traj, log.truth), seconds, cpuSeconds, peakRssMB: peak / 2 ** 20, corrected, info, elapsedMs };
 }
 
 export function odometryScore(log: LoadedLog): TrajectoryScore {

@@ -1,5 +1,5 @@
 /**
- * `rumbo bench faults [--datasets aces,intel,freiburg-079] [--profiles none,stall,…] [--seeds 1,2,3]
+ * `rumbo bench faults [--datasets aces,intel,freiburg-079,sim-long] [--profiles none,stall,…] [--seeds 1,2,3]
  *  [--engines seed,grid] [--dir DIR] [--summary]`
  *
  * Every odometry-fault profile of `rumbo log corrupt --faults` on every shared
@@ -14,21 +14,79 @@ import { join } from 'node:path';
 import { parseArgs } from 'node:util';
 import type { TrajectoryScore } from '../src/eval/index.js';
 import { run as logCommand } from '../src/cli/commands/log.js';
-import { FAULT_PROFILE_NAMES, type FaultProfileName } from '../src/sim/odometry-faults.js';
+import { FAULT_PROFILE_NAMES, FAULT_PROFILES, driftNoise, type FaultProfileName } from '../src/sim/odometry-faults.js';
+import { createCarmenFileWriter } from '../src/io/carmen/node.js';
+import { runMission } from '../src/pilot/mission.js';
+import { makeScene } from '../src/scene/defaults.js';
+import type { Scene } from '../src/scene/types.js';
 import { createSlam, type SlamName } from '../src/slam/index.js';
 import { DATASET_DIR, DATASETS, loadLog, odometryScore, runEngine, type Dataset } from './_grid-common.js';
 
 /** The targets for GridSlam on faulty odometry (docs/grid-slam.md): mean local and revisit errors. */
 const TARGET = { localM: 0.03, localDeg: 0.5, revisitM: 0.1, revisitDeg: 1.0 };
 
+/**
+ * The long-range log the shared datasets lack: a 36 × 20 m hall with partitions and pillars seen
+ * by a 361-beam laser reaching 40 m at 5 Hz (the class of the issue's SICK log: more beams, ten
+ * times the LDS's reach, so every scan inserts and matches far more cells).
+ */
+export const LONG_RANGE = 'sim-long';
+type BenchDataset = Dataset | typeof LONG_RANGE;
+const BENCH_DATASETS: readonly BenchDataset[] = [...DATASETS, LONG_RANGE];
+
+function longRangeScene(): Scene {
+  const W = 36, H = 20;
+  const walls: [number, number, number, number][] = [
+    [0, 0, W, 0], [W, 0, W, H], [W, H, 0, H], [0, H, 0, 0],
+    // A wall down the middle from the west end: the way to the goal goes round its east end
+    // and comes back on the other side, about a metre from the way out (revisits, loop closure).
+    [0, 10, 30, 10],
+    // Partitions half across each lane: the far walls come and go behind them.
+    [15, 0, 15, 5], [15, H, 15, 15],
+  ];
+  // Pillars: 0.4 m squares.
+  for (const cx of [6, 12, 21, 27]) for (const cy of [3.5, 16.5]) walls.push([cx - 0.2, cy - 0.2, cx + 0.2, cy - 0.2], [cx + 0.2, cy - 0.2, cx + 0.2, cy + 0.2], [cx + 0.2, cy + 0.2, cx - 0.2, cy + 0.2], [cx - 0.2, cy + 0.2, cx - 0.2, cy - 0.2]);
+  return makeScene({
+    name: 'Long-range hall',
+    walls,
+    start: { x: 2, y: 6, theta: 0 },
+    goal: { x: 2, y: 14 },
+    lidar: { beams: 361, rangeMax: 40, rateHz: 5 },
+  });
+}
+
+/** A run through the hall with the true pose driving (so the route is the same for every profile), its reports faulted, as a CARMEN log. */
+async function longRangeLog(path: string, profile: FaultProfileName, seed: number): Promise<void> {
+  let scene = longRangeScene();
+  const p = FAULT_PROFILES[profile];
+  scene = { ...scene, noise: { ...scene.noise, odometry: driftNoise(scene.noise.odometry, p.drift, seed % 2 ? 1 : -1).noise } };
+  const writer = createCarmenFileWriter(path);
+  let pending: Promise<void> = Promise.resolve();
+  const r = await runMission(scene, {
+    planner: 'grid',
+    slam: 'oracle',
+    seed,
+    faults: p.faults,
+    maxSeconds: 600,
+    skipShortest: true,
+    log: (rec) => {
+      pending = pending.then(() => writer.write(rec));
+    },
+  });
+  await pending;
+  await writer.close();
+  if (r.outcome !== 'reached') throw new Error(`long-range run ${profile} seed ${seed}: ${r.outcome} (${r.reason})`);
+}
+
 interface Row {
-  dataset: Dataset;
+  dataset: BenchDataset;
   profile: FaultProfileName;
   seed: number;
   who: string;
   s: TrajectoryScore;
   msPerScan: number;
   realTime: number;
+  peakMB?: number;
 }
 
 function fmt(r: Row): string {
@@ -60,7 +118,7 @@ function misses(r: Row, odo: TrajectoryScore): string[] {
 }
 
 interface Options {
-  datasets: Dataset[];
+  datasets: BenchDataset[];
   profiles: FaultProfileName[];
   engines: SlamName[];
   seeds: number[];
@@ -72,7 +130,7 @@ function parse(args: string[]): Options {
   const { values } = parseArgs({
     args,
     options: {
-      datasets: { type: 'string', default: DATASETS.join(',') },
+      datasets: { type: 'string', default: BENCH_DATASETS.join(',') },
       profiles: { type: 'string', default: FAULT_PROFILE_NAMES.join(',') },
       seeds: { type: 'string', default: '1,2,3' },
       engines: { type: 'string', default: 'seed,grid' },
@@ -87,7 +145,7 @@ function parse(args: string[]): Options {
     return n;
   });
   return {
-    datasets: list(values.datasets!, DATASETS, 'dataset'),
+    datasets: list(values.datasets!, BENCH_DATASETS, 'dataset'),
     profiles: list(values.profiles!, FAULT_PROFILE_NAMES, 'profile'),
     engines: list(values.engines!, ['seed', 'grid'] as const, 'engine') as SlamName[],
     seeds,
@@ -97,22 +155,26 @@ function parse(args: string[]): Options {
 }
 
 const HEADER = [
-  '| dataset | faults | seed | trajectory | local [m] | local [°] | revisit [m] | revisit [°] | ATE [m] | time per scan |',
+  '| dataset | faults | seed | trajectory | local [m] | local [°] | revisit [m] | revisit [°] | ATE [m] | CPU time per scan (× real time) |',
   '|---|---|---|---|---|---|---|---|---|---|',
 ];
 
 const engineLabel = (e: SlamName): string => (e === 'grid' ? 'GridSlam' : 'SeedSlam');
 
 /** One log: made by `rumbo log corrupt --faults`, scored for odometry and each engine. */
-async function runOne(o: Options, dataset: Dataset, profile: FaultProfileName, seed: number): Promise<Row[]> {
+async function runOne(o: Options, dataset: BenchDataset, profile: FaultProfileName, seed: number): Promise<Row[]> {
   const path = join(o.dir, `${dataset}-${profile}-seed${seed}.log`);
-  const code = await logCommand(['corrupt', '--in', join(DATASET_DIR, `${dataset}-corrected.log.gz`), '--out', path, '--seed', String(seed), '--faults', profile, '--quiet']);
-  if (code !== 0) throw new Error(`rumbo log corrupt failed for ${path}`);
+  if (dataset === LONG_RANGE) await longRangeLog(path, profile, seed);
+  else {
+    const code = await logCommand(['corrupt', '--in', join(DATASET_DIR, `${dataset}-corrected.log.gz`), '--out', path, '--seed', String(seed), '--faults', profile, '--quiet']);
+    if (code !== 0) throw new Error(`rumbo log corrupt failed for ${path}`);
+  }
   const log = await loadLog(path, dataset);
   const rows: Row[] = [{ dataset, profile, seed, who: 'odometry', s: odometryScore(log), msPerScan: 0, realTime: 0 }];
   for (const e of o.engines) {
     const r = runEngine(createSlam(e), log);
-    rows.push({ dataset, profile, seed, who: engineLabel(e), s: r.score, msPerScan: (1000 * r.seconds) / log.scans.length, realTime: log.duration / r.seconds });
+    // CPU time, not wall time: the machine is shared, and the target is one core's throughput.
+    rows.push({ dataset, profile, seed, who: engineLabel(e), s: r.score, msPerScan: (1000 * r.cpuSeconds) / log.scans.length, realTime: log.duration / r.cpuSeconds, peakMB: r.peakRssMB });
   }
   return rows;
 }
@@ -161,5 +223,7 @@ export async function run(args: string[]): Promise<void> {
     `\ntargets: GridSlam local ≤ ${TARGET.localM} m and ≤ ${TARGET.localDeg}°, revisit ≤ ${TARGET.revisitM} m and ≤ ${TARGET.revisitDeg}° (means, each seed); ` +
       `SeedSlam and GridSlam revisit and ATE never worse than odometry.\n`,
   );
+  const peak = Math.max(0, ...all.map((r) => r.peakMB ?? 0));
+  process.stdout.write(`peak RSS of the bench process: ${peak.toFixed(0)} MB\n`);
   process.stdout.write(missed.length ? `${missed.length} run(s) miss a target:\n${missed.map((m) => '  ' + m).join('\n')}\n` : 'every run meets the targets\n');
 }
