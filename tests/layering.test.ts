@@ -4,10 +4,11 @@
  * folder its own folder may import, and no chain of imports may come back to where it
  * started.
  */
-import { readdirSync, readFileSync, statSync } from 'node:fs';
-import { dirname, join, relative, resolve } from 'node:path';
+import { readFileSync } from 'node:fs';
+import { dirname, relative, resolve } from 'node:path';
 import ts from 'typescript';
 import { describe, expect, it } from 'vitest';
+import { sourceFiles } from './source-files.js';
 
 const SRC = resolve(__dirname, '..', 'src');
 
@@ -34,16 +35,6 @@ const FILE_EXCEPTIONS: Record<string, readonly string[]> = {
 
 /** Node-only modules (they read files): only the command line may import them, so the web app never bundles node:fs. */
 const NODE_ONLY = /^io\/.*(^|\/)(node|load-node)\.ts$/;
-
-function sourceFiles(dir: string): string[] {
-  const out: string[] = [];
-  for (const f of readdirSync(dir)) {
-    const p = join(dir, f);
-    if (statSync(p).isDirectory()) out.push(...sourceFiles(p));
-    else if (p.endsWith('.ts')) out.push(p);
-  }
-  return out;
-}
 
 /** Every module specifier a file refers to, whatever the kind of reference. */
 export function moduleSpecifiers(fileName: string, text: string): string[] {

@@ -2,24 +2,15 @@
  * Size rules for the code a newcomer must read (src/ and bench/): no file over 400 lines,
  * no function over 80. Tests and e2e scenarios are exempt (a table of cases reads fine long).
  */
-import { readdirSync, readFileSync, statSync } from 'node:fs';
+import { readFileSync } from 'node:fs';
 import { join, relative, resolve } from 'node:path';
 import ts from 'typescript';
 import { describe, expect, it } from 'vitest';
+import { sourceFiles } from './source-files.js';
 
 const ROOT = resolve(__dirname, '..');
 const MAX_FILE_LINES = 400;
 const MAX_FUNCTION_LINES = 80;
-
-function sourceFiles(dir: string): string[] {
-  const out: string[] = [];
-  for (const f of readdirSync(dir)) {
-    const p = join(dir, f);
-    if (statSync(p).isDirectory()) out.push(...sourceFiles(p));
-    else if (p.endsWith('.ts')) out.push(p);
-  }
-  return out;
-}
 
 /** "file" for a file over the line limit, "file name" for each function over its limit. */
 export function oversized(fileName: string, text: string, maxFile = MAX_FILE_LINES, maxFunction = MAX_FUNCTION_LINES): string[] {
