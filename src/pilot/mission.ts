@@ -10,6 +10,7 @@ import type { CarmenRecord } from '../io/carmen/types.js';
 import type { Scene } from '../scene/types.js';
 import { absoluteTrajectoryError } from '../eval/ate.js';
 import { createPlanner, type PlannerName } from '../planner/index.js';
+import type { FaultCounts, OdometryFaultParams } from '../sim/odometry-faults.js';
 import { SimRobot } from '../sim/sim-robot.js';
 import { createSlam, SLAM_NAMES, type SlamName } from '../slam/index.js';
 import type { OutcomeKind, PilotFrame } from './frame.js';
@@ -46,6 +47,8 @@ export interface MissionOptions {
   skipShortest?: boolean;
   /** Cast each LDS beam from the pose at its own time (the head spins while the robot moves; SimulatorOptions). */
   motionDistortion?: boolean;
+  /** Faults of real hardware on the robot's reports (SimRobotOptions.faults). */
+  faults?: Partial<OdometryFaultParams>;
 }
 
 /**
@@ -71,6 +74,8 @@ export interface MissionResult {
   ateRmseM: number;
   odometryAteRmseM: number;
   steps: number;
+  /** What the hardware faults did (only with `faults`). */
+  faultCounts?: FaultCounts;
   safetyInterventions: number;
   /** Mean wall time of a SLAM update [ms] (a measurement: see WALL_CLOCK_FIELDS). */
   slamMsMean: number;
@@ -85,7 +90,11 @@ function now(): number {
 export async function runMission(scene: Scene, o: MissionOptions): Promise<MissionResult> {
   const t0 = now();
   const seed = o.seed ?? scene.seed;
-  const robot = new SimRobot(scene, { seed, ...(o.motionDistortion !== undefined ? { motionDistortion: o.motionDistortion } : {}) });
+  const robot = new SimRobot(scene, {
+    seed,
+    ...(o.motionDistortion !== undefined ? { motionDistortion: o.motionDistortion } : {}),
+    ...(o.faults ? { faults: o.faults } : {}),
+  });
   const mapFromWorld = inverse(scene.start);
   const slam =
     o.slam === 'oracle'
@@ -147,6 +156,7 @@ export async function runMission(scene: Scene, o: MissionOptions): Promise<Missi
     ateRmseM: ate.rmse,
     odometryAteRmseM: odoAte.rmse,
     steps: last.metrics.steps,
+    ...(robot.faultCounts ? { faultCounts: { ...robot.faultCounts } } : {}),
     safetyInterventions: last.metrics.safetyInterventions,
     slamMsMean: last.metrics.slamMsMean,
     trueTrajectory,
