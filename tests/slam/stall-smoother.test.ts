@@ -1,7 +1,9 @@
 import { describe, expect, it } from 'vitest';
 import { integrateArc } from '../../src/core/drive.js';
-import { compose } from '../../src/core/pose.js';
-import { partOf } from '../../src/slam/stall-smoother.js';
+import type { SlamEngine, SlamMap, SlamUpdate } from '../../src/core/contracts.js';
+import { compose, type Pose2 } from '../../src/core/pose.js';
+import type { Odometry, Scan } from '../../src/core/types.js';
+import { partOf, StallSmoother } from '../../src/slam/stall-smoother.js';
 
 const I = () => ({ x: 0, y: 0, theta: 0 });
 
@@ -29,5 +31,62 @@ describe('StallSmoother interpolation of a caught-up motion', () => {
     const whole = compose(half, half);
     expect(Math.hypot(whole.x - m.x, whole.y - m.y)).toBeLessThan(1e-9);
     expect(whole.theta).toBeCloseTo(m.theta, 12);
+  });
+});
+
+/** An engine that records the odometry it is given, to see what the smoother hands on. */
+class Recorder implements SlamEngine {
+  readonly name = 'recorder';
+  readonly got: Pose2[] = [];
+  readonly map = { grid: () => null } as unknown as SlamMap;
+  update(scan: Scan, odometry: Odometry): SlamUpdate {
+    this.got.push({ ...odometry.pose });
+    return { pose: { ...odometry.pose }, map: this.map, info: { corrected: false, elapsedMs: 0, stamp: scan.stamp } } as unknown as SlamUpdate;
+  }
+  pose(): Pose2 {
+    return this.got.at(-1) ?? I();
+  }
+  trajectory(): Pose2[] {
+    return this.got.map((p) => ({ ...p }));
+  }
+}
+
+/** A scan whose ranges change with k (the robot moves), 0.2 s apart. */
+function scanAt(k: number): Scan {
+  const ranges = new Float32Array(90);
+  for (let i = 0; i < ranges.length; i++) ranges[i] = 2 + 0.3 * Math.sin(i * 0.2 + k * 0.9);
+  return { stamp: 0.2 * k, angleMin: 0, angleIncrement: (2 * Math.PI) / 90, rangeMin: 0.1, rangeMax: 6, ranges };
+}
+
+function feed(odoms: Pose2[]): Pose2[] {
+  const inner = new Recorder();
+  const s = new StallSmoother(inner);
+  odoms.forEach((p, k) => s.update(scanAt(k), { stamp: 0.2 * k, pose: p }));
+  return inner.got;
+}
+
+describe('StallSmoother on what real links do', () => {
+  const straight = (k: number) => ({ x: 0.1 * k, y: 0, theta: 0 });
+
+  it('a stall of 3 scans and its catch-up: the held scans get the motion spread over them', () => {
+    const odoms = [0, 1, 2, 3, 4, 4, 4, 4, 8, 9].map((k) => straight(k));
+    const got = feed(odoms);
+    expect(got.length).toBe(10);
+    for (let k = 5; k <= 7; k++) expect(got[k]!.x).toBeCloseTo(0.1 * k, 6);
+  });
+
+  it('a pick-up (the odometry misses one scan, then ordinary steps) is no catch-up: nothing is invented', () => {
+    // Scan 5 reports no motion (set down after being carried); scan 6 moves an ordinary step.
+    const odoms = [0, 1, 2, 3, 4, 4, 5, 6].map((k) => straight(k));
+    const got = feed(odoms);
+    expect(got.length).toBe(8);
+    // The held scan keeps the frozen odometry rather than half of the next ordinary step.
+    expect(got[5]!.x).toBeCloseTo(0.4, 9);
+    expect(got[6]!.x).toBeCloseTo(0.5, 9);
+  });
+
+  it('odometry that never moved is no odometry: nothing is held', () => {
+    const got = feed(Array.from({ length: 6 }, () => I()));
+    expect(got.length).toBe(6);
   });
 });

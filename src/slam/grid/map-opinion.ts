@@ -12,7 +12,7 @@ import type { ProbabilityGrid } from './probability-grid.js';
 import type { MatchResult } from './match-grid.js';
 import { matchFields } from './probability-grid.js';
 
-type OpinionParams = Pick<GridSlamParams, 'gaussNewtonIterations' | 'minMatchScore' | 'minOverlap' | 'priorTranslationWeightNoOdom' | 'priorRotationWeightNoOdom'>;
+type OpinionParams = Pick<GridSlamParams, 'gaussNewtonIterations' | 'minMatchScore' | 'minOverlap' | 'priorTranslationWeightNoOdom' | 'priorRotationWeightNoOdom' | 'searchLinear' | 'searchAngular'>;
 
 /** The weaker translation direction counts in a residual only when pinned at least this share of the stronger. */
 const PINNED_SHARE = 0.3;
@@ -85,6 +85,9 @@ export function robustPrior(grid: ProbabilityGrid, pts: Float64Array, r: MatchRe
   const outT = e.translation > Math.max(ROBUST_PRIOR_SIGMAS * h.sigma.translation, ROBUST_MIN_TRANSLATION);
   const outR = e.rotation > Math.max(ROBUST_PRIOR_SIGMAS * h.sigma.rotation, ROBUST_MIN_ROTATION);
   if (!outT && !outR) return r;
+  // A refinement stays within the ordinary search window: a map answer further off than that
+  // re-places the robot, and that is what the verified wide search is for.
+  if (e.translation > P.searchLinear || e.rotation > P.searchAngular) return r;
   // An outlier of the odometry, not a noisy reading of it: only a guess's weak pull stays.
   const gn = {
     prior: h.pose,
