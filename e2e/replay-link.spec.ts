@@ -14,6 +14,8 @@ test('a shared link plays to the same outcome at the same simulated second, at a
   const hash = `#${encodeRun({ scene, settings: { slam: 'grid', planner: 'grid' } })}`;
   // As fast as the machine goes, and paced to 16× real time: the page's wall clock differs, the run must not.
   for (const speed of ['max', '16×']) {
+    // A fresh page each time: going to the same URL again would keep the last run's outcome on screen.
+    await page.goto('about:blank');
     await page.goto(`/${hash}`);
     await page.waitForFunction(() => (window as unknown as RumboWindow).rumbo !== undefined);
     await page.getByText(speed, { exact: true }).click();
