@@ -1,4 +1,5 @@
 import { readFileSync } from 'node:fs';
+import { describeFsError } from '../io/files/node.js';
 import { CliError } from './errors.js';
 
 /**
@@ -80,8 +81,9 @@ export async function main(argv: string[]): Promise<number> {
       process.stderr.write(`rumbo ${name}: ${err.message.replace(/\s*\n\s*/g, ' ')} (see 'rumbo help ${name}')\n`);
       return 2;
     }
-    if (err.code === 'ENOENT' && err.path) {
-      process.stderr.write(`rumbo ${name}: ${err.path}: no such file\n`);
+    // A file the command could not open, read or write, whichever: one line naming it.
+    if (typeof err.code === 'string' && err.path) {
+      process.stderr.write(`rumbo ${name}: ${err.path}: ${describeFsError(err)}\n`);
       return 2;
     }
     process.stderr.write(`rumbo ${name}: internal error: ${err.stack ?? String(e)}\n`);

@@ -53,3 +53,10 @@ export function loadSceneOption(arg: string, o: { start?: Pose2; goal?: Point2; 
   if (!r.ok) throw new CliError(`${arg} with --start/--goal: ${r.errors.slice(0, 2).map(formatSceneError).join('; ')}`);
   return { scene: r.scene, source: loaded.source, notes: [] };
 }
+
+/** The scene file (and a map's image) as inputs no output may overwrite. */
+export function sceneInputs(scene: string): { option: string; path: string }[] {
+  const out = [{ option: '--scene', path: scene }];
+  if (/\.ya?ml$/i.test(scene)) out.push({ option: '--scene (its image)', path: scene.replace(/\.ya?ml$/i, '.pgm') });
+  return out;
+}

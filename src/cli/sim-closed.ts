@@ -6,15 +6,17 @@
  * to --out); --log writes the run as a CARMEN log with TRUEPOS, --mcap as MCAP for Foxglove.
  * The exit code says the outcome (SIM_EXIT_CODES), so scripts can test for `reached`.
  */
-import { writeFileSync } from 'node:fs';
 import type { SlamMap } from '../core/contracts.js';
+import { MAX_SIM_SECONDS } from '../core/limits.js';
 import { HELP } from './sim-help.js';
 import { CliError } from './errors.js';
 import { choiceListOption, choiceOption, numberOption, parseOptions, pointOption, poseOption, QUIET_OPTION } from './options.js';
 import { Progress } from './progress.js';
-import { openMcapOutput } from './run-mcap.js';
+import { checkMcapName, openMcapOutput } from './run-mcap.js';
+import { checkOutputs, commitOutputs, OutputBatch, pathArgs, writeOutput } from './output.js';
+import { describeFsError } from '../io/files/node.js';
 import { stepOfFrame } from '../io/mcap/run-writer.js';
-import { loadSceneOption } from './scene-arg.js';
+import { loadSceneOption, sceneInputs } from './scene-arg.js';
 import { createCarmenFileWriter } from '../io/carmen/node.js';
 import type { CarmenRecord } from '../io/carmen/types.js';
 import type { OutcomeKind } from '../pilot/frame.js';
@@ -55,6 +57,8 @@ export async function runClosedLoop(args: string[]): Promise<number> {
     return 0;
   }
   if (!values.scene) throw new CliError('--scene <file|preset|scenario|map.yaml> is required');
+  checkMcapName(values.mcap);
+  checkOutputs(pathArgs(values, ['out', 'log', 'mcap']), sceneInputs(values.scene));
   const planner = choiceOption(values.planner, 'planner', PLANNER_NAMES, 'grid');
   const slam = choiceOption(values.slam, 'slam', MISSION_SLAM_NAMES, 'grid');
   const allowed = new Set<OutcomeKind>(['reached', ...choiceListOption(values.allow, 'allow', OUTCOMES)]);
@@ -62,17 +66,41 @@ export async function runClosedLoop(args: string[]): Promise<number> {
   const goal = pointOption(values.goal, 'goal');
   const loaded = loadSceneOption(values.scene, { scenarios: true, ...(start ? { start } : {}), ...(goal ? { goal } : {}) });
   const seed = numberOption(values.seed, 'seed', loaded.scene.seed, { integer: true, min: 0, max: 0xffffffff });
-  const maxSeconds = numberOption(values['max-seconds'], 'max-seconds', 600, { above: 0 });
+  const maxSeconds = numberOption(values['max-seconds'], 'max-seconds', 600, { above: 0, max: MAX_SIM_SECONDS });
   const quiet = values.quiet ?? false;
+  const batch = new OutputBatch();
+  try {
+    const r = await closedLoop({ loaded, planner, slam, seed, maxSeconds, quiet, batch, ...(values.log ? { log: values.log } : {}), ...(values.mcap ? { mcap: values.mcap } : {}) });
+    return report({ ...r, scene: loaded.source }, values.out, allowed, quiet, batch);
+  } catch (e) {
+    batch.abort();
+    throw e;
+  }
+}
 
-  const sink = carmenSink(values.log);
+interface ClosedLoopRun {
+  loaded: ReturnType<typeof loadSceneOption>;
+  planner: PlannerName;
+  slam: (typeof MISSION_SLAM_NAMES)[number];
+  seed: number;
+  maxSeconds: number;
+  quiet: boolean;
+  batch: OutputBatch;
+  log?: string;
+  mcap?: string;
+}
+
+/** The mission, with its log and MCAP written into the batch (put in place by report()). */
+async function closedLoop(o: ClosedLoopRun): Promise<Omit<MissionResult, 'trueTrajectory'>> {
+  const { loaded, planner, slam, seed, maxSeconds, quiet } = o;
+  const sink = carmenSink(o.log, o.batch);
   const log = sink?.log;
   if (log) {
     log({ type: 'COMMENT', text: `rumbo sim closed loop: scene ${loaded.source} (${loaded.scene.name}), planner ${planner}, slam ${slam}, seed ${seed}` });
     log({ type: 'COMMENT', text: 'ODOM = noisy odometry (odom frame = start pose), TRUEPOS = true pose (scene world frame)' });
   }
-  const mcap = values.mcap
-    ? await openMcapOutput(values.mcap, { metadata: { scene: loaded.source, sceneName: loaded.scene.name, planner, slam, seed: String(seed) } })
+  const mcap = o.mcap
+    ? await openMcapOutput(o.mcap, o.batch, { metadata: { scene: loaded.source, sceneName: loaded.scene.name, planner, slam, seed: String(seed) } })
     : null;
   if (!quiet) {
     for (const note of loaded.notes) process.stderr.write(`rumbo sim: ${note}\n`);
@@ -81,7 +109,7 @@ export async function runClosedLoop(args: string[]): Promise<number> {
   const progress = new Progress({ label: 'rumbo sim', unit: 's simulated', total: maxSeconds, quiet, rate: (x) => `${x.toFixed(1)}× real time` });
   let lastMap: SlamMap | null = null;
   const r = await runMission(loaded.scene, {
-    planner: planner as PlannerName,
+    planner,
     slam,
     seed,
     maxSeconds,
@@ -97,16 +125,16 @@ export async function runClosedLoop(args: string[]): Promise<number> {
   await sink?.close();
   if (mcap) {
     const counts = await mcap.close(lastMap ?? undefined);
-    if (!quiet) process.stderr.write(`rumbo sim: MCAP → ${values.mcap} (${counts.scan} scans, ${counts.map} maps, ${counts.plan} paths)\n`);
+    if (!quiet) process.stderr.write(`rumbo sim: MCAP → ${o.mcap} (${counts.scan} scans, ${counts.map} maps, ${counts.plan} paths)\n`);
   }
   const { trueTrajectory: _t, ...rest } = r;
-  return report({ ...rest, scene: loaded.source }, values.out, allowed, quiet);
+  return rest;
 }
 
 /** A CARMEN log file for the run: the recorder's sink is synchronous, so the writes are chained to keep their order. */
-function carmenSink(path: string | undefined): { log: (rec: CarmenRecord) => void; close(): Promise<void> } | null {
+function carmenSink(path: string | undefined, batch: OutputBatch): { log: (rec: CarmenRecord) => void; close(): Promise<void> } | null {
   if (!path) return null;
-  const writer = createCarmenFileWriter(path);
+  const writer = createCarmenFileWriter(path, batch);
   let pending: Promise<void> = Promise.resolve();
   return {
     log: (rec) => {
@@ -117,23 +145,18 @@ function carmenSink(path: string | undefined): { log: (rec: CarmenRecord) => voi
         await pending;
         await writer.close();
       } catch (e) {
-        const err = e as NodeJS.ErrnoException;
-        throw new CliError(`${path}: cannot write the log (${err.code ?? err.message})`);
+        throw new CliError(`${path}: cannot write the log (${describeFsError(e)})`);
       }
     },
   };
 }
 
-/** The result JSON (to `out`, else stdout), the outcome's line, and its exit code. */
-function report(result: ClosedLoopResult, out: string | undefined, allowed: Set<OutcomeKind>, quiet: boolean): number {
+/** The result JSON (to `out`, else stdout), every output put in place, the outcome's line, and its exit code. */
+function report(result: ClosedLoopResult, out: string | undefined, allowed: Set<OutcomeKind>, quiet: boolean, batch: OutputBatch): number {
   const text = JSON.stringify(result, null, 2) + '\n';
-  if (out) {
-    try {
-      writeFileSync(out, text);
-    } catch (e) {
-      throw new CliError(`${out}: cannot write the result (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`);
-    }
-  } else process.stdout.write(text);
+  if (out) writeOutput(out, text, 'the result', batch);
+  commitOutputs(batch);
+  if (!out) process.stdout.write(text);
   const code = allowed.has(result.outcome) ? 0 : SIM_EXIT_CODES[result.outcome];
   if (!quiet || code !== 0) {
     process.stderr.write(

@@ -8,12 +8,12 @@
  * CARMEN log (ODOM = noisy odometry, ROBOTLASER1 = the LDS scans, TRUEPOS = true pose in the
  * scene's world frame), one of each per LDS revolution, so a simulated run is a dataset.
  */
-import { readFileSync, writeFileSync } from 'node:fs';
+import { MAX_SCENE_FILE_BYTES, MAX_SIM_SECONDS } from '../core/limits.js';
 import { HELP } from './sim-help.js';
 import { CliError } from './errors.js';
 import { choiceListOption, numberOption, parseOptions, poseOption, QUIET_OPTION } from './options.js';
 import { Progress } from './progress.js';
-import { loadSceneOption } from './scene-arg.js';
+import { loadSceneOption, sceneInputs } from './scene-arg.js';
 import { parseJsonText } from '../io/scene/parse.js';
 import { Simulator } from '../sim/simulator.js';
 import { wheelsToTwist } from '../core/drive.js';
@@ -22,6 +22,8 @@ import type { Pose2 } from '../core/pose.js';
 import type { CarmenRecord } from '../io/carmen/types.js';
 import { robotStepRecords } from '../io/carmen/robot-records.js';
 import { createCarmenFileWriter, type CarmenFileWriter } from '../io/carmen/node.js';
+import { describeFsError, FileReadError, readBoundedFile } from '../io/files/node.js';
+import { checkOutputs, commitOutputs, OutputBatch, pathArgs, writeOutput } from './output.js';
 
 export interface TimedCommand extends DriveCommand {
   /** From this time on [s]. */
@@ -49,6 +51,7 @@ export function parseCommands(text: string, file: string): TimedCommand[] {
     };
     const t = num('t');
     if (t < 0) throw new CliError(`${file}: [${i}].t: must not be negative`);
+    if (t > MAX_SIM_SECONDS) throw new CliError(`${file}: [${i}].t: ${t} s is later than a run may last (${MAX_SIM_SECONDS} s)`);
     const prev = out[out.length - 1];
     if (prev && t < prev.t) throw new CliError(`${file}: [${i}].t: times must not decrease (${t} after ${prev.t})`);
     out.push({ t, left: num('left'), right: num('right') });
@@ -125,6 +128,7 @@ export async function runOpenLoop(args: string[]): Promise<number> {
   }
   if (!values.scene) throw new CliError('--scene <file|preset> is required');
   if (!values.commands) throw new CliError('--commands <file.json> is required');
+  checkOutputs(pathArgs(values, ['out', 'log']), [...sceneInputs(values.scene), { option: '--commands', path: values.commands }]);
 
   const allowCollision = choiceListOption(values.allow, 'allow', ['collision'] as const).length > 0;
   const start = poseOption(values.start, 'start');
@@ -133,18 +137,40 @@ export async function runOpenLoop(args: string[]): Promise<number> {
   if (!quiet) for (const note of loaded.notes) process.stderr.write(`rumbo sim: ${note}\n`);
   let cmdText: string;
   try {
-    cmdText = readFileSync(values.commands, 'utf8');
+    cmdText = readBoundedFile(values.commands, MAX_SCENE_FILE_BYTES, 'a commands file').toString('utf8');
   } catch (e) {
-    const code = (e as NodeJS.ErrnoException).code;
-    throw new CliError(`${values.commands}: ${code === 'ENOENT' ? 'no such file' : (e as Error).message}`);
+    if (e instanceof FileReadError) throw new CliError(e.message);
+    throw e;
   }
   const commands = parseCommands(cmdText, values.commands);
 
   const seed = numberOption(values.seed, 'seed', loaded.scene.seed, { integer: true, min: 0, max: 0xffffffff });
-  const maxSeconds = numberOption(values['max-seconds'], 'max-seconds', commands[commands.length - 1]!.t, { min: 0 });
+  const maxSeconds = numberOption(values['max-seconds'], 'max-seconds', commands[commands.length - 1]!.t, { min: 0, max: MAX_SIM_SECONDS });
 
-  const log: CarmenFileWriter | null = values.log ? createCarmenFileWriter(values.log) : null;
-  const sim = new Simulator(loaded.scene, { seed, motionDistortion: values['motion-distortion'] ?? false });
+  const batch = new OutputBatch();
+  try {
+    return await openLoop(loaded, commands, { seed, maxSeconds, quiet, batch, motionDistortion: values['motion-distortion'] ?? false, allowCollision, ...(values.log ? { log: values.log } : {}), ...(values.out ? { out: values.out } : {}) });
+  } catch (e) {
+    batch.abort();
+    throw e;
+  }
+}
+
+interface OpenLoopRun {
+  seed: number;
+  maxSeconds: number;
+  quiet: boolean;
+  batch: OutputBatch;
+  motionDistortion: boolean;
+  allowCollision: boolean;
+  log?: string;
+  out?: string;
+}
+
+async function openLoop(loaded: ReturnType<typeof loadSceneOption>, commands: TimedCommand[], o: OpenLoopRun): Promise<number> {
+  const { seed, maxSeconds, quiet } = o;
+  const log: CarmenFileWriter | null = o.log ? createCarmenFileWriter(o.log, o.batch) : null;
+  const sim = new Simulator(loaded.scene, { seed, motionDistortion: o.motionDistortion });
   const t0 = performance.now();
   const progress = new Progress({ label: 'rumbo sim', unit: 's simulated', total: maxSeconds, quiet, rate: (x) => `${x.toFixed(1)}× real time` });
   let revs: number;
@@ -159,7 +185,7 @@ export async function runOpenLoop(args: string[]): Promise<number> {
     if (log) await log.close();
   } catch (e) {
     const err = e as NodeJS.ErrnoException;
-    if (err.code && values.log) throw new CliError(`${values.log}: cannot write the log (${err.code})`);
+    if (err.code && o.log) throw new CliError(`${o.log}: cannot write the log (${describeFsError(e)})`);
     throw e;
   }
   progress.finish();
@@ -179,19 +205,15 @@ export async function runOpenLoop(args: string[]): Promise<number> {
     finalOdometryPose: sim.odometryPose,
     wheelSteps: sim.wheelSteps,
   };
-  return report(result, values.out, allowCollision, quiet);
+  return report(result, o.out, o.allowCollision, quiet, o.batch);
 }
 
-/** The result JSON (to `out`, else stdout), its line on stderr, and the exit code. */
-function report(result: OpenLoopResult, out: string | undefined, allowCollision: boolean, quiet: boolean): number {
+/** The result JSON (to `out`, else stdout), every output put in place, its line on stderr, and the exit code. */
+function report(result: OpenLoopResult, out: string | undefined, allowCollision: boolean, quiet: boolean, batch: OutputBatch): number {
   const text = JSON.stringify(result, null, 2) + '\n';
-  if (out) {
-    try {
-      writeFileSync(out, text);
-    } catch (e) {
-      throw new CliError(`${out}: cannot write the result (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`);
-    }
-  } else process.stdout.write(text);
+  if (out) writeOutput(out, text, 'the result', batch);
+  commitOutputs(batch);
+  if (!out) process.stdout.write(text);
   const code = result.outcome === 'collision' && !allowCollision ? 5 : 0;
   // With the result on stdout, stderr stays empty unless something went wrong.
   if ((!quiet && out) || code !== 0) {

@@ -33,7 +33,7 @@ export function parsePosesTsv(text: string): StampedPose[] {
     if (parts.length !== 5) throw new Error(`line ${k + 1}: expected 5 fields (index stamp x y theta), got ${parts.length}`);
     const v = parts.map((p, i) => {
       const x = Number(p);
-      if (!Number.isFinite(x)) throw new Error(`line ${k + 1}: field '${names[i]}': expected a number, got '${p}'`);
+      if (!Number.isFinite(x)) throw new Error(`line ${k + 1}: field '${names[i]}': expected a ${/^[+-]?(nan|inf(inity)?)$/i.test(p) ? 'finite ' : ''}number, got '${p.slice(0, 30)}'`);
       return x;
     });
     out.push({ index: v[0]!, stamp: v[1]!, pose: { x: v[2]!, y: v[3]!, theta: v[4]! } });

@@ -2,6 +2,8 @@ import type { SlamEngine } from '../core/contracts.js';
 import { SeedSlam } from './seed/index.js';
 import { GridSlam } from './grid/index.js';
 
+export { SlamParamError } from './params-check.js';
+
 export type SlamName = 'seed' | 'grid';
 export const SLAM_NAMES: readonly SlamName[] = ['seed', 'grid'];
 

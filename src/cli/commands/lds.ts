@@ -1,5 +1,7 @@
-import { readFileSync, writeFileSync } from 'node:fs';
+import { MAX_CAPTURE_BYTES } from '../../core/limits.js';
+import { FileReadError, readBoundedFile } from '../../io/files/node.js';
 import { CliError } from '../errors.js';
+import { checkOutputs, writeOutput } from '../output.js';
 import { parseOptions } from '../options.js';
 import { decodeCapture } from '../../serial/xv11/capture.js';
 import type { Revolution } from '../../serial/xv11/revolution.js';
@@ -35,8 +37,15 @@ export async function run(args: string[]): Promise<number> {
   if (direction !== 'cw' && direction !== 'ccw') throw new CliError(`--direction: expected cw or ccw, got '${direction}'`);
   const yawDeg = Number(values['mount-yaw']);
   if (!Number.isFinite(yawDeg)) throw new CliError(`--mount-yaw: expected degrees, got '${values['mount-yaw']}'`);
+  if (values.scans !== undefined) checkOutputs([{ option: '--scans', path: values.scans }], file === '-' ? [] : [{ option: '<capture>', path: file }]);
 
-  const bytes = file === '-' ? new Uint8Array(readFileSync(0)) : new Uint8Array(readFileSync(file));
+  let bytes: Uint8Array;
+  try {
+    bytes = new Uint8Array(readBoundedFile(file, MAX_CAPTURE_BYTES, 'an LDS capture'));
+  } catch (e) {
+    if (e instanceof FileReadError) throw new CliError(e.message);
+    throw e;
+  }
   const lines: string[] = [];
   const onRev = values.scans
     ? (rev: Revolution): void => {
@@ -56,7 +65,7 @@ export async function run(args: string[]): Promise<number> {
       }
     : undefined;
   const sum = decodeCapture(bytes, onRev, { direction, mountYaw: (yawDeg * Math.PI) / 180 });
-  if (values.scans) writeFileSync(values.scans, lines.length ? lines.join('\n') + '\n' : '');
+  if (values.scans) writeOutput(values.scans, lines.length ? lines.join('\n') + '\n' : '', 'the scans');
 
   const out = process.stdout;
   out.write(`${file}: ${sum.bytes} bytes\n`);

@@ -1,17 +1,16 @@
-import { existsSync, statSync, writeFileSync } from 'node:fs';
 import { Rng } from '../../core/rng.js';
 import { CliError } from '../errors.js';
-import { CarmenParseError } from '../../io/carmen/parse.js';
 import { DEFAULT_CORRUPT, OdometryCorrupter } from '../../io/carmen/corrupt.js';
-import { createCarmenFileWriter, openCarmenFile, readCarmenFileEntries } from '../../io/carmen/node.js';
-import { readCarmenEntries } from '../../io/carmen/reader.js';
+import { createCarmenFileWriter } from '../../io/carmen/node.js';
 import { collectLogTrajectories } from '../../io/carmen/trajectory.js';
 import { formatTum } from '../../io/tum/index.js';
 import { formatPosesTsv } from '../../eval/poses-tsv.js';
 import { choiceOption, numberOption, parseOptions, QUIET_OPTION } from '../options.js';
-import { countBytes, Progress } from '../progress.js';
+import { Progress } from '../progress.js';
+import { LENIENT_HELP, LENIENT_OPTION, LogInput } from '../log-input.js';
+import { checkOutputs, writeOutput } from '../output.js';
 
-const CORRUPT_HELP = `usage: rumbo log corrupt --in <log[.gz]> --out <log[.gz]> [--seed N] [noise options] [--quiet]
+const CORRUPT_HELP = `usage: rumbo log corrupt --in <log[.gz]> --out <log[.gz]> [--seed N] [noise options] [--lenient] [--quiet]
 
 Turns a corrected CARMEN log (laser poses = reference trajectory) into one whose laser poses
 drift like a real robot's odometry. The reference poses are kept as TRUEPOS lines (one after
@@ -23,9 +22,11 @@ Each motion between scans (distance d [m], turn Δθ [rad]) gets Gaussian noise,
   --bias-base B    every rotation scaled by 1+B (wheel base error)                (default ${DEFAULT_CORRUPT.biasBase})
   --seed N         random seed; the same log and seed give the same output       (default 1)
   --quiet, -q      no progress line on stderr
-The output is gzipped when its name ends in .gz.`;
+  ${LENIENT_HELP.replace(/\n/g, '\n  ')}
+The output is gzipped when its name ends in .gz; it appears only when the whole input was read
+(a failure leaves an existing --out as it was), and never over --in.`;
 
-const POSES_HELP = `usage: rumbo log poses --in <log[.gz]> [--which truth|odometry] [--format tum|tsv] [--out file]
+const POSES_HELP = `usage: rumbo log poses --in <log[.gz]> [--which truth|odometry] [--format tum|tsv] [--out file] [--lenient]
 
 Writes one of the log's trajectories, one pose per front-laser scan in log order:
   --which truth     the TRUEPOS lines ('rumbo log corrupt' and 'rumbo sim --log' write them; default)
@@ -40,8 +41,11 @@ ${CORRUPT_HELP}
 
 ${POSES_HELP}`;
 
-function num(v: string | undefined, name: string, fallback: number): number {
-  return numberOption(v, name, fallback);
+/** Noise σ's are shares of the motion (1 = 100 %); biases relative errors like the scene's odometry noise. */
+const NOISE = { min: 0, max: 1 };
+const BIAS = { min: -0.49, max: 0.49 };
+function num(v: string | undefined, name: string, fallback: number, rule = NOISE): number {
+  return numberOption(v, name, fallback, rule);
 }
 
 async function corrupt(args: string[]): Promise<number> {
@@ -53,6 +57,7 @@ async function corrupt(args: string[]): Promise<number> {
     rot: { type: 'string' },
     'bias-radius': { type: 'string' },
     'bias-base': { type: 'string' },
+    ...LENIENT_OPTION,
     ...QUIET_OPTION,
   });
   if (values.help) {
@@ -61,23 +66,22 @@ async function corrupt(args: string[]): Promise<number> {
   }
   if (!values.in) throw new CliError('--in <log> is required');
   if (!values.out) throw new CliError('--out <log> is required');
-  if (!existsSync(values.in)) throw new CliError(`${values.in}: no such file`);
+  checkOutputs([{ option: '--out', path: values.out }], [{ option: '--in', path: values.in }]);
   const seed = numberOption(values.seed, 'seed', 1, { integer: true });
   const options = {
     trans: num(values.trans, 'trans', DEFAULT_CORRUPT.trans),
     rot: num(values.rot, 'rot', DEFAULT_CORRUPT.rot),
-    biasRadius: num(values['bias-radius'], 'bias-radius', DEFAULT_CORRUPT.biasRadius),
-    biasBase: num(values['bias-base'], 'bias-base', DEFAULT_CORRUPT.biasBase),
+    biasRadius: num(values['bias-radius'], 'bias-radius', DEFAULT_CORRUPT.biasRadius, BIAS),
+    biasBase: num(values['bias-base'], 'bias-base', DEFAULT_CORRUPT.biasBase, BIAS),
   };
   const corrupter = new OdometryCorrupter(new Rng(seed), options);
+  let bytes = 0;
+  const input = new LogInput(values.in, { lenient: values.lenient ?? false, onBytes: (n) => (bytes += n) });
   const writer = createCarmenFileWriter(values.out);
   let wroteHeader = false;
-  const progress = new Progress({ label: 'log corrupt', unit: 'bytes', total: statSync(values.in).size, quiet: values.quiet ?? false });
-  let bytes = 0;
-  const inPath = values.in;
-  const counted = () => countBytes(openCarmenFile(inPath), (n) => (bytes += n));
+  const progress = new Progress({ label: 'log corrupt', unit: 'bytes', total: input.size, quiet: values.quiet ?? false });
   try {
-    for await (const { line, record } of readCarmenEntries(counted())) {
+    for await (const { line, record } of input.entries()) {
       progress.update(bytes, `${corrupter.scans} scans`);
       if (!wroteHeader && record.type !== 'COMMENT') {
         await writer.write({
@@ -95,9 +99,9 @@ async function corrupt(args: string[]): Promise<number> {
       for (const r of out) await writer.write(r);
     }
     for (const r of corrupter.finish()) await writer.write(r);
+    for (const w of input.finish()) process.stderr.write(`rumbo log: ${w}\n`);
   } catch (e) {
-    await writer.close().catch(() => undefined);
-    if (e instanceof CarmenParseError) throw new CliError(`${values.in}: ${e.message}`);
+    await writer.abort();
     throw e;
   }
   await writer.close();
@@ -111,21 +115,25 @@ async function poses(args: string[]): Promise<number> {
     out: { type: 'string' },
     which: { type: 'string' },
     format: { type: 'string' },
+    ...LENIENT_OPTION,
   });
   if (values.help) {
     process.stdout.write(POSES_HELP + '\n');
     return 0;
   }
   if (!values.in) throw new CliError('--in <log> is required');
-  if (!existsSync(values.in)) throw new CliError(`${values.in}: no such file`);
+  if (values.out !== undefined) checkOutputs([{ option: '--out', path: values.out }], [{ option: '--in', path: values.in }]);
   const which = choiceOption(values.which, 'which', ['truth', 'odometry'] as const, 'truth');
   const format = choiceOption(values.format, 'format', ['tum', 'tsv'] as const, 'tum');
+  const input = new LogInput(values.in, { lenient: values.lenient ?? false });
   let log;
   try {
-    log = await collectLogTrajectories(readCarmenFileEntries(values.in));
+    log = await collectLogTrajectories(input.entries());
   } catch (e) {
+    if (e instanceof CliError) throw e;
     throw new CliError(`${values.in}: ${(e as Error).message}`);
   }
+  for (const w of input.finish()) process.stderr.write(`rumbo log: ${w}\n`);
   const traj = which === 'truth' ? log.truth : log.odometry;
   if (!traj) throw new CliError(`${values.in}: no TRUEPOS lines (logs from 'rumbo log corrupt' and 'rumbo sim --log' have them)`);
   const text =
@@ -135,7 +143,7 @@ async function poses(args: string[]): Promise<number> {
           [`rumbo log poses --which ${which} from ${values.in}`],
         )
       : formatPosesTsv(traj.map((pose, i) => ({ index: i, stamp: log.stamps[i]!, pose })));
-  if (values.out) writeFileSync(values.out, text);
+  if (values.out) writeOutput(values.out, text, 'the poses');
   else process.stdout.write(text);
   return 0;
 }

@@ -1,26 +1,30 @@
-import { existsSync, statSync, writeFileSync } from 'node:fs';
 import type { SlamEngine } from '../../core/contracts.js';
 import type { Pose2 } from '../../core/pose.js';
 import { compose, inverse } from '../../core/pose.js';
 import type { Scan } from '../../core/types.js';
 import { CliError } from '../errors.js';
 import { choiceOption, numberOption, parseOptions, QUIET_OPTION } from '../options.js';
-import { countBytes, Progress } from '../progress.js';
-import { openMcapOutput, type McapOutput } from '../run-mcap.js';
-import { CarmenParseError } from '../../io/carmen/parse.js';
-import { openCarmenFile } from '../../io/carmen/node.js';
-import { readCarmenEntries } from '../../io/carmen/reader.js';
+import { LENIENT_HELP, LENIENT_OPTION, LogInput } from '../log-input.js';
+import { checkOutputs, commitOutputs, OutputBatch, pathArgs, writeOutput } from '../output.js';
+import { Progress } from '../progress.js';
+import { checkMcapName, openMcapOutput, type McapOutput } from '../run-mcap.js';
 import { DEFAULT_CARMEN_SCAN, laserRecordToScan } from '../../io/carmen/scan.js';
 import { MAX_TRUEPOS_GAP_S } from '../../io/carmen/trajectory.js';
-import { writeMapServerFiles } from '../../io/map/node.js';
+import { mapImagePath, writeMapServerFiles } from '../../io/map/node.js';
 import { formatTum } from '../../io/tum/index.js';
 import { formatPoseLine, POSES_TSV_HEADER } from '../../eval/poses-tsv.js';
-import { createSlam, SLAM_NAMES, type SlamName } from '../../slam/index.js';
+import { createSlam, SLAM_NAMES, SlamParamError, type SlamName } from '../../slam/index.js';
 
 const FORMATS = ['tsv', 'tum'] as const;
 
+/** The help's --params examples, one per engine (tests run both). */
+export const SEED_PARAMS_EXAMPLE = '{"reassociations":3,"features":{"splitThresholdM":0.08}}';
+export const GRID_PARAMS_EXAMPLE = '{"resolution":0.1,"submapScans":40}';
+/** Characters of --params: the engines have ~100 parameters, not megabytes of them. */
+const MAX_PARAMS_CHARS = 100_000;
+
 export const HELP = `usage: rumbo slam --log <log[.gz]> [--engine seed|grid] [--out poses] [--format tsv|tum]
-                  [--map out.yaml] [--mcap out.mcap] [--max-range M] [--params JSON] [--quiet]
+                  [--map out.yaml] [--mcap out.mcap] [--max-range M] [--params JSON] [--lenient] [--quiet]
 
 Runs SLAM over the front-laser scans (FLASER / ROBOTLASER1) of a CARMEN log, in log order.
 The laser poses in the log are the odometry; TRUEPOS lines never reach the SLAM.
@@ -38,8 +42,13 @@ The laser poses in the log are the odometry; TRUEPOS lines never reach the SLAM.
              and /ground_truth/pose when the log has TRUEPOS lines (in the map frame: the first
              true pose is put on its scan's estimate)
 --max-range  ranges at or beyond this [m] are no return (default ${DEFAULT_CARMEN_SCAN.maxRange}; ACES logs use 50)
---params     JSON object of engine parameters, e.g. '{"maxIterations":10}'
+--params     JSON object of engine parameters (names and ranges in docs/limits.md; unknown names and
+             values out of range are refused), e.g.
+               --engine seed --params '${SEED_PARAMS_EXAMPLE}'
+               --engine grid --params '${GRID_PARAMS_EXAMPLE}'
+${LENIENT_HELP}
 --quiet, -q  no progress line on stderr (errors still print)
+The outputs appear only when the whole log was read: a failure leaves existing files as they were.
 Progress (bytes of the log read, rate, time left) goes to stderr.`;
 
 /** A scan step waiting for the TRUEPOS that follows it in the log (MCAP output only). */
@@ -58,6 +67,7 @@ interface SlamArgs {
   maxRange: number;
   params: Record<string, unknown>;
   quiet: boolean;
+  lenient: boolean;
   out?: string;
   map?: string;
   mcap?: string;
@@ -74,16 +84,17 @@ function parseSlamArgs(args: string[]): SlamArgs | null {
     mcap: { type: 'string' },
     'max-range': { type: 'string' },
     params: { type: 'string' },
+    ...LENIENT_OPTION,
     ...QUIET_OPTION,
   });
   if (values.help) return null;
   if (!values.log) throw new CliError('--log <file> is required');
-  if (!existsSync(values.log)) throw new CliError(`${values.log}: no such file`);
   const engine = choiceOption(values.engine, 'engine', SLAM_NAMES, 'seed') as SlamName;
   const format = choiceOption(values.format, 'format', FORMATS, 'tsv');
   const maxRange = numberOption(values['max-range'], 'max-range', DEFAULT_CARMEN_SCAN.maxRange, { above: 0 });
   let params: Record<string, unknown> = {};
   if (values.params !== undefined) {
+    if (values.params.length > MAX_PARAMS_CHARS) throw new CliError(`--params: ${values.params.length} characters, more than ${MAX_PARAMS_CHARS}`);
     try {
       const p: unknown = JSON.parse(values.params);
       if (typeof p !== 'object' || p === null || Array.isArray(p)) throw new Error('not an object');
@@ -93,6 +104,10 @@ function parseSlamArgs(args: string[]): SlamArgs | null {
     }
   }
   if (values.map !== undefined && !/\.ya?ml$/i.test(values.map)) throw new CliError(`--map: expected a .yaml file name, got '${values.map}'`);
+  checkMcapName(values.mcap);
+  const outputs = pathArgs(values, ['out', 'map', 'mcap']);
+  if (values.map !== undefined) outputs.push({ option: '--map (its image)', path: mapImagePath(values.map) });
+  checkOutputs(outputs, [{ option: '--log', path: values.log }]);
   return {
     log: values.log,
     engine,
@@ -100,20 +115,23 @@ function parseSlamArgs(args: string[]): SlamArgs | null {
     maxRange,
     params,
     quiet: values.quiet ?? false,
+    lenient: values.lenient ?? false,
     ...(values.out !== undefined ? { out: values.out } : {}),
     ...(values.map !== undefined ? { map: values.map } : {}),
     ...(values.mcap !== undefined ? { mcap: values.mcap } : {}),
   };
 }
 
+const finitePose = (p: Pose2): boolean => Number.isFinite(p.x) && Number.isFinite(p.y) && Number.isFinite(p.theta);
+
 /** Every laser record of the log through the engine (and into the MCAP, with its true pose when the log has one). */
 async function slamOverLog(a: SlamArgs, slam: SlamEngine, mcap: McapOutput | null): Promise<{ stamps: number[]; poses: Pose2[]; corrected: number }> {
   const stamps: number[] = [];
   const poses: Pose2[] = [];
   let corrected = 0;
-  const progress = new Progress({ label: `slam ${a.engine}`, unit: 'bytes', total: statSync(a.log).size, quiet: a.quiet });
   let bytes = 0;
-  const counted = () => countBytes(openCarmenFile(a.log), (n) => (bytes += n));
+  const input = new LogInput(a.log, { lenient: a.lenient, onBytes: (n) => (bytes += n) });
+  const progress = new Progress({ label: `slam ${a.engine}`, unit: 'bytes', total: input.size, quiet: a.quiet });
   // MCAP truth: TRUEPOS follows its scan, so a step waits for the next record.
   let pending: PendingStep | null = null;
   let truthAnchor: Pose2 | null = null;
@@ -121,8 +139,7 @@ async function slamOverLog(a: SlamArgs, slam: SlamEngine, mcap: McapOutput | nul
     if (pending && mcap) mcap.step(pending, slam.map);
     pending = null;
   };
-  try {
-    for await (const { line, record } of readCarmenEntries(counted())) {
+  for await (const { line, record } of input.entries()) {
       if (record.type === 'TRUEPOS') {
         if (mcap && pending && Math.abs(record.stamp - pending.stamp) <= MAX_TRUEPOS_GAP_S) {
           // Anchored so the first true pose is the first estimate (as the Pilot does with worldFromMap).
@@ -138,21 +155,34 @@ async function slamOverLog(a: SlamArgs, slam: SlamEngine, mcap: McapOutput | nul
       try {
         u = slam.update(scan, odometry);
       } catch (e) {
-        throw new CliError(`${a.log}: line ${line}: ${a.engine} SLAM failed on this scan: ${(e as Error).message}`);
+        throw new CliError(`${a.log}: line ${line}: ${a.engine} SLAM failed on this scan: ${(e as Error).message}`, 1);
       }
+      if (!finitePose(u.pose)) throw new CliError(`${a.log}: line ${line}: ${a.engine} SLAM produced a non-finite pose on this scan (an internal error: please report it)`, 1);
       stamps.push(scan.stamp);
       poses.push({ ...u.pose });
       if (u.info.corrected) corrected++;
       if (mcap) pending = { stamp: scan.stamp, scan, odometry: { ...odometry.pose }, pose: { ...u.pose } };
       progress.update(bytes, `${poses.length} scans`);
-    }
-    flush();
-  } catch (e) {
-    if (e instanceof CarmenParseError) throw new CliError(`${a.log}: ${e.message}`);
-    throw e;
   }
+  flush();
   progress.finish();
+  for (const w of input.finish()) process.stderr.write(`rumbo slam: ${w}\n`);
   return { stamps, poses, corrected };
+}
+
+/** The engine, its parameters checked (an out-of-range or unknown one is one line naming it). */
+function makeEngine(a: SlamArgs): SlamEngine {
+  try {
+    return createSlam(a.engine, a.params);
+  } catch (e) {
+    if (e instanceof SlamParamError) throw new CliError(`--params: ${e.message} (see 'rumbo help slam')`);
+    throw new CliError(`--engine ${a.engine}: ${(e as Error).message}`);
+  }
+}
+
+function posesText(a: SlamArgs, stamps: number[], final: Pose2[]): string {
+  if (a.format === 'tum') return formatTum(final.map((p, i) => ({ stamp: stamps[i]!, pose: p })), [`rumbo slam --engine ${a.engine} over ${a.log}`]);
+  return [POSES_TSV_HEADER, ...final.map((p, i) => formatPoseLine(i, stamps[i]!, p))].join('\n') + '\n';
 }
 
 export async function run(args: string[]): Promise<number> {
@@ -162,39 +192,31 @@ export async function run(args: string[]): Promise<number> {
     return 0;
   }
   const { engine: engineName, quiet } = a;
-  let slam;
+  const slam = makeEngine(a);
+  const batch = new OutputBatch();
   try {
-    slam = createSlam(engineName, a.params);
+    const mcap: McapOutput | null = a.mcap ? await openMcapOutput(a.mcap, batch, { metadata: { source: a.log, engine: engineName } }) : null;
+    const t0 = performance.now();
+    const { stamps, poses, corrected } = await slamOverLog(a, slam, mcap);
+    const traj = slam.trajectory();
+    const final = traj.length === poses.length ? traj : poses;
+    const text = posesText(a, stamps, final);
+    if (a.out) writeOutput(a.out, text, 'the poses', batch);
+    const pgm = a.map ? writeMapServerFiles(a.map, slam.map.grid(), batch) : '';
+    const counts = mcap ? await mcap.close(slam.map) : null;
+    commitOutputs(batch);
+    if (!a.out) process.stdout.write(text);
+    if (!quiet) {
+      if (a.map) process.stderr.write(`slam ${engineName}: map → ${a.map}, ${pgm}\n`);
+      if (counts) process.stderr.write(`slam ${engineName}: MCAP → ${a.mcap} (${counts.scan} scans, ${counts.map} maps${counts.truth ? `, ${counts.truth} true poses` : ''})\n`);
+      const ms = performance.now() - t0;
+      process.stderr.write(
+        `slam ${engineName}: ${poses.length} scans in ${(ms / 1000).toFixed(1)} s (${(ms / Math.max(1, poses.length)).toFixed(2)} ms/scan), corrected ${corrected}/${poses.length}${a.out ? ` → ${a.out}` : ''}\n`,
+      );
+    }
+    return 0;
   } catch (e) {
-    throw new CliError(`--engine ${engineName}: ${(e as Error).message}`);
+    batch.abort();
+    throw e;
   }
-  const mcap: McapOutput | null = a.mcap ? await openMcapOutput(a.mcap, { metadata: { source: a.log, engine: engineName } }) : null;
-  const t0 = performance.now();
-  const { stamps, poses, corrected } = await slamOverLog(a, slam, mcap);
-  const traj = slam.trajectory();
-  const final = traj.length === poses.length ? traj : poses;
-  const text =
-    a.format === 'tum'
-      ? formatTum(
-          final.map((p, i) => ({ stamp: stamps[i]!, pose: p })),
-          [`rumbo slam --engine ${engineName} over ${a.log}`],
-        )
-      : [POSES_TSV_HEADER, ...final.map((p, i) => formatPoseLine(i, stamps[i]!, p))].join('\n') + '\n';
-  if (a.out) writeFileSync(a.out, text);
-  else process.stdout.write(text);
-  if (a.map) {
-    const pgm = writeMapServerFiles(a.map, slam.map.grid());
-    if (!quiet) process.stderr.write(`slam ${engineName}: map → ${a.map}, ${pgm}\n`);
-  }
-  if (mcap) {
-    const counts = await mcap.close(slam.map);
-    if (!quiet) process.stderr.write(`slam ${engineName}: MCAP → ${a.mcap} (${counts.scan} scans, ${counts.map} maps${counts.truth ? `, ${counts.truth} true poses` : ''})\n`);
-  }
-  const ms = performance.now() - t0;
-  if (!quiet) {
-    process.stderr.write(
-      `slam ${engineName}: ${poses.length} scans in ${(ms / 1000).toFixed(1)} s (${(ms / Math.max(1, poses.length)).toFixed(2)} ms/scan), corrected ${corrected}/${poses.length}${a.out ? ` → ${a.out}` : ''}\n`,
-    );
-  }
-  return 0;
 }

@@ -5,7 +5,26 @@ import type { CarmenRecord, CarmenStampInfo } from './types.js';
  * Writes CARMEN log lines (the inverse of parseCarmenLine). Doubles print in JavaScript's
  * shortest round-trip form; ranges and remissions (Float32) in the fewest digits that read back
  * to the same float32, so a read → write → read round trip is exact.
+ *
+ * Text that comes from users (a scene name in a comment, a PARAM value, a host) can never make
+ * a second line or shift a field: line breaks and other control characters in a comment or a
+ * PARAM value are written as `\n`-style escapes (tabs stay), whitespace inside a single-token field as `_`.
  */
+
+/** One line's worth of free text: line breaks and other control characters (not tabs) escaped. */
+export function escapeLogText(text: string): string {
+  return text.replace(/[\x00-\x08\x0a-\x1f\x7f]/g, (c) => {
+    if (c === '\n') return '\\n';
+    if (c === '\r') return '\\r';
+    return `\\u${c.charCodeAt(0).toString(16).padStart(4, '0')}`;
+  });
+}
+
+/** A single whitespace-free token (a host, a PARAM name, an unknown record's field). */
+function token(text: string): string {
+  const t = escapeLogText(text).replace(/\s/g, '_');
+  return t === '' ? '_' : t;
+}
 
 function num(v: number): string {
   if (Number.isNaN(v)) return 'nan';
@@ -34,20 +53,20 @@ function pose(p: Pose2): string {
 }
 
 function stamps(s: CarmenStampInfo): string {
-  return `${num(s.stamp)} ${s.host === '' ? 'nohost' : s.host} ${num(s.loggerStamp)}`;
+  return `${num(s.stamp)} ${s.host === '' ? 'nohost' : token(s.host)} ${num(s.loggerStamp)}`;
 }
 
 /** One record as one log line, without the newline. */
 export function formatCarmenRecord(rec: CarmenRecord): string {
   switch (rec.type) {
     case 'COMMENT':
-      return rec.text === '' ? '#' : `# ${rec.text}`;
+      return rec.text === '' ? '#' : `# ${escapeLogText(rec.text)}`;
     case 'OTHER':
-      return rec.fields.length ? `${rec.name} ${rec.fields.join(' ')}` : rec.name;
-    case 'PARAM':
-      return rec.stamp === undefined
-        ? `PARAM ${rec.name} ${rec.value}`
-        : `PARAM ${rec.name} ${rec.value} ${stamps({ stamp: rec.stamp, host: rec.host ?? '', loggerStamp: rec.loggerStamp ?? rec.stamp })}`;
+      return rec.fields.length ? `${token(rec.name)} ${rec.fields.map(token).join(' ')}` : token(rec.name);
+    case 'PARAM': {
+      const head = `PARAM ${token(rec.name)} ${escapeLogText(rec.value) || '_'}`;
+      return rec.stamp === undefined ? head : `${head} ${stamps({ stamp: rec.stamp, host: rec.host ?? '', loggerStamp: rec.loggerStamp ?? rec.stamp })}`;
+    }
     case 'ODOM':
       return `ODOM ${pose(rec.pose)} ${num(rec.tv)} ${num(rec.rv)} ${num(rec.accel)} ${stamps(rec)}`;
     case 'TRUEPOS':

@@ -1,6 +1,7 @@
 /**
  * Node-only adapters for CARMEN logs: open a file as a byte stream for the pure reader, and a
  * writer that gzips when the file name ends in .gz. The browser uses File.stream() instead.
+ * The writer is atomic (src/io/files/node.ts): the file appears, whole, at close().
  */
 import { createReadStream, createWriteStream } from 'node:fs';
 import { once } from 'node:events';
@@ -9,6 +10,7 @@ import type { Writable } from 'node:stream';
 import { readCarmen, readCarmenEntries, type CarmenEntry, type ReadCarmenOptions } from './reader.js';
 import { formatCarmenRecord } from './format.js';
 import type { CarmenRecord } from './types.js';
+import { AtomicFile, type OutputBatch } from '../files/node.js';
 
 export function openCarmenFile(path: string): AsyncIterable<Uint8Array> {
   return createReadStream(path, { highWaterMark: 1 << 20 });
@@ -24,12 +26,20 @@ export function readCarmenFileEntries(path: string, options: ReadCarmenOptions =
 
 export interface CarmenFileWriter {
   write(rec: CarmenRecord): Promise<void>;
+  /** Finishes the file and puts it in place of `path`. */
   close(): Promise<void>;
+  /** Drops what was written: `path` keeps what it held. */
+  abort(): Promise<void>;
 }
 
-/** Writes records to `path` (gzipped when it ends in .gz), respecting back-pressure. */
-export function createCarmenFileWriter(path: string): CarmenFileWriter {
-  const file = createWriteStream(path);
+/**
+ * Writes records to `path` (gzipped when it ends in .gz), respecting back-pressure, through a
+ * temporary file beside it that close() renames onto it (or, given a batch, that the batch's
+ * commit renames with the command's other outputs).
+ */
+export function createCarmenFileWriter(path: string, batch?: OutputBatch): CarmenFileWriter {
+  const target = batch ? batch.add(path) : new AtomicFile(path);
+  const file = createWriteStream(target.tmpPath);
   const sink: Writable = path.endsWith('.gz') ? createGzip() : file;
   if (sink !== file) sink.pipe(file);
   const failed: Error[] = [];
@@ -48,10 +58,22 @@ export function createCarmenFileWriter(path: string): CarmenFileWriter {
       if (buf.length >= 256) await flush();
     },
     async close() {
-      await flush();
-      sink.end();
-      await once(file, 'close');
-      if (failed[0]) throw failed[0];
+      try {
+        await flush();
+        sink.end();
+        if (!file.closed) await once(file, 'close');
+        if (failed[0]) throw failed[0];
+        if (!batch) target.commit();
+      } catch (e) {
+        target.abort();
+        throw e;
+      }
+    },
+    async abort() {
+      sink.destroy();
+      file.destroy();
+      if (!file.closed) await once(file, 'close').catch(() => undefined);
+      target.abort();
     },
   };
 }

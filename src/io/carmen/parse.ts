@@ -1,3 +1,4 @@
+import { LIDAR_BEAMS } from '../../core/limits.js';
 import type { Pose2 } from '../../core/pose.js';
 import type { CarmenError, CarmenRecord, CarmenStampInfo } from './types.js';
 
@@ -14,6 +15,9 @@ import type { CarmenError, CarmenRecord, CarmenStampInfo } from './types.js';
  * Lines starting with '#' are comments; any other message kind (NEFF, SYNC, …) is kept as OTHER.
  * The trailing host and logger timestamp may be missing in old logs: host is then '' and the
  * logger timestamp equals the ipc timestamp. The ipc timestamp itself is required.
+ * Every number must be finite: a nan or inf pose, stamp or range (which some loggers print) is
+ * refused with its line and field, so it never reaches SLAM (`rumbo slam --lenient` skips such
+ * lines instead). Reading counts are at most LIDAR_BEAMS.max (src/core/limits.ts).
  */
 
 /** A parse failure carrying where it happened; its message reads `line 12: FLASER: field 'x': expected a number`. */
@@ -63,11 +67,12 @@ class Fields {
   number(field: string): number {
     const t = this.token(field);
     const v = parseNumber(t);
-    if (v === undefined) this.fail(field, `expected a number, got '${t}'`);
+    if (v === undefined) this.fail(field, `expected a number, got '${clip(t)}'`);
+    if (!Number.isFinite(v)) this.fail(field, `expected a finite number, got '${clip(t)}'`);
     return v;
   }
 
-  count(field: string, max = 100_000): number {
+  count(field: string, max = LIDAR_BEAMS.max): number {
     const v = this.number(field);
     if (!Number.isInteger(v) || v < 0 || v > max) this.fail(field, `expected a count 0..${max}, got '${this.tokens[this.i - 1]}'`);
     return v;
@@ -79,7 +84,8 @@ class Fields {
     for (let k = 0; k < n; k++) {
       const t = this.tokens[this.i++]!;
       const v = parseNumber(t);
-      if (v === undefined) this.fail(`${field}[${k}]`, `expected a number, got '${t}'`);
+      if (v === undefined) this.fail(`${field}[${k}]`, `expected a number, got '${clip(t)}'`);
+      if (!Number.isFinite(v)) this.fail(`${field}[${k}]`, `expected a finite number, got '${clip(t)}'`);
       out[k] = v;
     }
     return out;
@@ -98,8 +104,14 @@ class Fields {
   }
 
   end(): void {
-    if (this.remaining > 0) this.fail(`extra[0]`, `unexpected extra fields from '${this.tokens[this.i]}' (${this.remaining} too many)`);
+    if (this.remaining > 0) this.fail(`extra[0]`, `unexpected extra fields from '${clip(this.tokens[this.i]!)}' (${this.remaining} too many)`);
   }
+}
+
+/** A token as quoted in a message: a line of garbage must still give a one-line message. */
+function clip(t: string): string {
+  const s = t.length > 40 ? `${t.slice(0, 40)}…` : t;
+  return s.replace(/[\x00-\x1f\x7f]/g, '?');
 }
 
 /** Numbers as CARMEN writes them, plus nan/inf that some loggers emit. */
@@ -189,7 +201,7 @@ export function parseCarmenLine(text: string, lineNo: number): CarmenRecord | nu
     }
     default:
       if (!/^[A-Za-z_][A-Za-z0-9_]*$/.test(kind)) {
-        throw new CarmenParseError({ line: lineNo, field: 'message_name', message: `not a CARMEN message name: '${kind.slice(0, 40)}'` });
+        throw new CarmenParseError({ line: lineNo, field: 'message_name', message: `not a CARMEN message name: '${clip(kind)}'` });
       }
       return { type: 'OTHER', name: kind, fields: tokens.slice(1) };
   }

@@ -1,4 +1,5 @@
 import { Gunzip } from 'fflate';
+import { MAX_INFLATE_RATIO, MAX_LOG_LINE_CHARS, MIN_INFLATE_CHECK_BYTES } from '../../core/limits.js';
 import { CarmenParseError, parseCarmenLine } from './parse.js';
 import type { CarmenError, CarmenRecord } from './types.js';
 
@@ -7,6 +8,12 @@ import type { CarmenError, CarmenRecord } from './types.js';
  * browser's File.stream()) or any (async) iterable of Uint8Array, without holding the file in
  * memory. Gzip is detected by its magic bytes (1f 8b) and inflated on the fly with fflate,
  * which runs the same in Node, browsers and workers.
+ *
+ * Work and memory stay in proportion to the file, whatever it holds (src/core/limits.ts): the
+ * gzip data is inflated a slice at a time and refused once it has inflated more than
+ * MAX_INFLATE_RATIO times the compressed bytes read (past MIN_INFLATE_CHECK_BYTES); a line
+ * longer than MAX_LOG_LINE_CHARS is refused as soon as it is; blank lines cost no more than a
+ * byte scan. Damaged or cut gzip data is a CarmenStreamError naming the line it reached.
  */
 
 export type ByteSource = AsyncIterable<Uint8Array> | Iterable<Uint8Array> | ReadableStream<Uint8Array>;
@@ -41,11 +48,62 @@ async function* chunksOf(source: ByteSource): AsyncGenerator<Uint8Array> {
   for await (const c of source as AsyncIterable<Uint8Array>) yield c;
 }
 
+/**
+ * The file itself is not a log: damaged gzip data, a line too long, an inflation like a
+ * compression bomb's. A CarmenParseError (so callers report it the same way), but never
+ * skipped by `onError`: nothing after it can be trusted.
+ */
+export class CarmenStreamError extends CarmenParseError {
+  constructor(line: number, message: string) {
+    super({ line, message });
+    this.name = 'CarmenStreamError';
+  }
+}
+
+/** Compressed bytes handed to the inflater at a time: at most ~1000× this comes out of one push. */
+const INFLATE_SLICE = 64 * 1024;
+
+/** Counts inflated and compressed bytes and refuses an inflation no log has. */
+class InflateGuard {
+  compressed = 0;
+  inflated = 0;
+  /** Line reached so far (for messages): set by the line splitter. */
+  line = 0;
+
+  check(): void {
+    if (this.inflated > MIN_INFLATE_CHECK_BYTES && this.inflated > MAX_INFLATE_RATIO * this.compressed) {
+      throw new CarmenStreamError(
+        this.line + 1,
+        `the gzip data inflates more than ${MAX_INFLATE_RATIO}× (${this.compressed} bytes → ${this.inflated} so far); CARMEN logs inflate 4–6×, so this is not one (gunzip it first if it is)`,
+      );
+    }
+  }
+}
+
+function gzipFailure(guard: InflateGuard, e: unknown, final: boolean): CarmenStreamError {
+  const why = (e as Error).message || String(e);
+  const cut = final || /unexpected EOF/i.test(why);
+  return new CarmenStreamError(
+    guard.line + 1,
+    cut ? 'the gzip data ends early (the file was cut short: an interrupted download or copy?)' : `the gzip data is damaged (${why})`,
+  );
+}
+
 /** Byte chunks with gzip undone when the stream starts with the gzip magic bytes. */
-export async function* maybeGunzip(source: ByteSource): AsyncGenerator<Uint8Array> {
+export async function* maybeGunzip(source: ByteSource, guard = new InflateGuard()): AsyncGenerator<Uint8Array> {
   let gz: Gunzip | null = null;
   let out: Uint8Array[] = [];
   let head: Uint8Array | null = new Uint8Array(0); // bytes held until the magic can be checked
+  const push = (slice: Uint8Array, final: boolean): void => {
+    try {
+      gz!.push(slice, final);
+    } catch (e) {
+      throw gzipFailure(guard, e, final);
+    }
+    guard.compressed += slice.length;
+    for (const o of out) guard.inflated += o.length;
+    guard.check();
+  };
   for await (const c of chunksOf(source)) {
     let chunk = c;
     if (chunk.length === 0) continue;
@@ -65,40 +123,51 @@ export async function* maybeGunzip(source: ByteSource): AsyncGenerator<Uint8Arra
       yield chunk;
       continue;
     }
-    gz.push(chunk, false);
-    if (out.length) {
-      const ready = out;
-      out = [];
-      yield* ready;
+    for (let i = 0; i < chunk.length; i += INFLATE_SLICE) {
+      push(chunk.subarray(i, Math.min(chunk.length, i + INFLATE_SLICE)), false);
+      if (out.length) {
+        const ready = out;
+        out = [];
+        yield* ready;
+      }
     }
   }
   if (head && head.length) yield head;
   if (gz) {
-    gz.push(new Uint8Array(0), true);
+    push(new Uint8Array(0), true);
     yield* out;
   }
 }
 
-/** Text lines (without the line break) with their 1-based numbers. */
+function lineTooLong(line: number): CarmenStreamError {
+  return new CarmenStreamError(line, `longer than ${MAX_LOG_LINE_CHARS} characters without a line break: not a CARMEN log line (a binary file?)`);
+}
+
+/** Text lines (without the line break) with their 1-based numbers; blank lines are counted, not yielded. */
 export async function* carmenLines(source: ByteSource): AsyncGenerator<{ line: number; text: string }> {
   const decoder = new TextDecoder('utf-8');
+  const guard = new InflateGuard();
   let rest = '';
   let line = 0;
-  for await (const chunk of maybeGunzip(source)) {
+  for await (const chunk of maybeGunzip(source, guard)) {
     const text = rest + decoder.decode(chunk, { stream: true });
     let start = 0;
     for (;;) {
       const nl = text.indexOf('\n', start);
       if (nl < 0) break;
       line++;
+      if (nl - start > MAX_LOG_LINE_CHARS) throw lineTooLong(line);
       const end = nl > start && text.charCodeAt(nl - 1) === 13 ? nl - 1 : nl;
-      yield { line, text: text.slice(start, end) };
+      if (end > start) yield { line, text: text.slice(start, end) };
       start = nl + 1;
     }
+    guard.line = line;
     rest = text.slice(start);
+    if (rest.length > MAX_LOG_LINE_CHARS) throw lineTooLong(line + 1);
   }
   rest += decoder.decode();
-  if (rest !== '') yield { line: line + 1, text: rest.endsWith('\r') ? rest.slice(0, -1) : rest };
+  if (rest.length > MAX_LOG_LINE_CHARS) throw lineTooLong(line + 1);
+  if (rest !== '' && rest !== '\r') yield { line: line + 1, text: rest.endsWith('\r') ? rest.slice(0, -1) : rest };
 }
 
 /** Every record with its line number, in log order (blank lines skipped). */

@@ -1,30 +1,47 @@
 /** Node file adapter for ROS map_server maps: `out.yaml` plus `out.pgm` beside it. */
-import { readFileSync, statSync, writeFileSync } from 'node:fs';
+import { writeFileSync } from 'node:fs';
 import { basename, dirname, isAbsolute, join } from 'node:path';
 import type { OccupancyGrid } from '../../core/types.js';
+import { AtomicFile, FileReadError, readBoundedFile, type OutputBatch } from '../files/node.js';
 import { sceneFromMap, type MapScene, type MapSceneOptions } from './scene-from-map.js';
 import { MapFormatError, mapServerToGrid, mapYaml, MAX_MAP_YAML_BYTES, MAX_PGM_BYTES, occupancyToPgm, parseMapYaml, parsePgm, type MapServerMeta, type Pgm } from './map-server.js';
 
-/** Writes `yamlPath` and the PGM next to it (same name, .pgm); returns the PGM path. */
-export function writeMapServerFiles(yamlPath: string, grid: OccupancyGrid): string {
-  const pgmName = basename(yamlPath).replace(/\.ya?ml$/i, '') + '.pgm';
-  const pgmPath = join(dirname(yamlPath), pgmName);
-  writeFileSync(pgmPath, occupancyToPgm(grid));
-  writeFileSync(yamlPath, mapYaml(grid, pgmName));
+/** The PGM written beside `yamlPath`: same name, .pgm. */
+export function mapImagePath(yamlPath: string): string {
+  return join(dirname(yamlPath), basename(yamlPath).replace(/\.ya?ml$/i, '') + '.pgm');
+}
+
+/**
+ * Writes `yamlPath` and the PGM next to it (same name, .pgm); returns the PGM path. Both go
+ * to temporary files first, so a failure leaves neither half written; given a batch, its
+ * commit puts them in place.
+ */
+export function writeMapServerFiles(yamlPath: string, grid: OccupancyGrid, batch?: OutputBatch): string {
+  const pgmPath = mapImagePath(yamlPath);
+  const pgm = batch ? batch.add(pgmPath) : new AtomicFile(pgmPath);
+  const yaml = batch ? batch.add(yamlPath) : new AtomicFile(yamlPath);
+  try {
+    writeFileSync(pgm.tmpPath, occupancyToPgm(grid));
+    writeFileSync(yaml.tmpPath, mapYaml(grid, basename(pgmPath)));
+    if (batch) return pgmPath;
+    pgm.commit();
+    yaml.commit();
+  } catch (e) {
+    pgm.abort();
+    yaml.abort();
+    throw e;
+  }
   return pgmPath;
 }
 
 
 function readBounded(path: string, max: number, what: string): Buffer {
-  let size: number;
   try {
-    size = statSync(path).size;
+    return readBoundedFile(path, max, `a ${what}`);
   } catch (e) {
-    const code = (e as NodeJS.ErrnoException).code;
-    throw new MapFormatError(`${path}: ${code === 'ENOENT' ? 'no such file' : (e as Error).message}`);
+    if (e instanceof FileReadError) throw new MapFormatError(e.message);
+    throw e;
   }
-  if (size > max) throw new MapFormatError(`${path}: ${size} bytes is too large for a ${what} (at most ${max})`);
-  return readFileSync(path);
 }
 
 /** Reads the YAML and its image; errors are MapFormatError `file: line N: …`. */

@@ -6,13 +6,21 @@
  */
 import { closeSync, openSync, writeSync } from 'node:fs';
 import type { IWritable } from '@mcap/core';
+import { AtomicFile, type OutputBatch } from '../files/node.js';
 
+/** The file appears, whole, at close(); abort() (or the process dying first) leaves `path` as it was. */
 export class McapFileSink implements IWritable {
   private pos = 0n;
   private fd: number | null;
+  private readonly file: AtomicFile;
 
-  constructor(readonly path: string) {
-    this.fd = openSync(path, 'w');
+  /** Given a batch, close() leaves the rename to the batch's commit. */
+  constructor(
+    readonly path: string,
+    private readonly batch?: OutputBatch,
+  ) {
+    this.file = batch ? batch.add(path) : new AtomicFile(path);
+    this.fd = openSync(this.file.tmpPath, 'w');
   }
 
   async write(buffer: Uint8Array): Promise<void> {
@@ -29,5 +37,12 @@ export class McapFileSink implements IWritable {
   close(): void {
     if (this.fd !== null) closeSync(this.fd);
     this.fd = null;
+    if (!this.batch) this.file.commit();
+  }
+
+  abort(): void {
+    if (this.fd !== null) closeSync(this.fd);
+    this.fd = null;
+    this.file.abort();
   }
 }

@@ -2,7 +2,8 @@
  * Node-only: a scene from a CLI argument that is either a preset name or a file path.
  * Kept apart from the pure parser so the browser bundle never imports node:fs.
  */
-import { readFileSync } from 'node:fs';
+import { MAX_SCENE_FILE_BYTES } from '../../core/limits.js';
+import { FileReadError, readBoundedFile } from '../files/node.js';
 import { getPreset, isPresetName, PRESET_NAMES } from '../../scene/presets.js';
 import type { Scene } from '../../scene/types.js';
 import { formatSceneError } from './errors.js';
@@ -24,11 +25,11 @@ export function loadSceneArg(arg: string): { scene: Scene; source: string } {
   if (isPresetName(arg)) return { scene: getPreset(arg)!, source: arg };
   let text: string;
   try {
-    text = readFileSync(arg, 'utf8');
+    text = readBoundedFile(arg, MAX_SCENE_FILE_BYTES, 'a scene file').toString('utf8');
   } catch (e) {
-    const code = (e as NodeJS.ErrnoException).code;
-    const why = code === 'ENOENT' ? 'no such file' : code === 'EISDIR' ? 'is a directory' : ((e as Error).message ?? String(e));
-    throw new SceneLoadError(`${arg}: ${why} (and not a preset: ${PRESET_NAMES.join(', ')})`);
+    if (!(e instanceof FileReadError)) throw e;
+    const hint = /: (no such file|is a directory)$/.test(e.message) ? ` (and not a preset: ${PRESET_NAMES.join(', ')})` : '';
+    throw new SceneLoadError(`${e.message}${hint}`);
   }
   const r = parseScene(text);
   if (!r.ok) {

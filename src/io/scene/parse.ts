@@ -21,18 +21,13 @@ import type { Point2, Pose2 } from '../../core/pose.js';
 import { pointSegmentDistance } from '../../core/segment.js';
 import { DEFAULT_SCENE_NAME, DEFAULT_SCENE_SEED, makeScene, SCENE_FORMAT, SCENE_VERSION } from '../../scene/defaults.js';
 import type { Scene, SceneRoom, Wall } from '../../scene/types.js';
+import { MAX_NAME_CHARS, MAX_ROOMS, MAX_SCENE_EXTENT_M, MAX_SCENE_FILE_BYTES, MAX_WALLS } from '../../core/limits.js';
 import type { SceneError, SceneResult } from './errors.js';
-/** More beams than this is a typo, not a sensor (and would cost memory per scan). */
-const MAX_BEAMS = 100_000;
+import { Checker, isObj, lidarNoiseRule, lidarRule, odometryNoiseRule, robotRule, type Obj } from './checker.js';
+
 const LIDAR_MODELS = ['none', 'seed', 'realistic'] as const;
 const ODOMETRY_MODELS = ['none', 'seed', 'motion'] as const;
 const TOP_FIELDS = ['format', 'version', 'name', 'walls', 'start', 'goal', 'robot', 'lidar', 'noise', 'seed', 'rooms'];
-
-type Obj = Record<string, unknown>;
-
-function isObj(v: unknown): v is Obj {
-  return typeof v === 'object' && v !== null && !Array.isArray(v);
-}
 
 /** Line and column (1-based) of a character offset. */
 function lineCol(text: string, pos: number): { line: number; column: number } {
@@ -52,6 +47,8 @@ export function parseJsonText(text: string): { ok: true; value: unknown } | { ok
   try {
     return { ok: true, value: JSON.parse(text) };
   } catch (e) {
+    // V8 parses nested arrays recursively: a deep enough nest overflows the stack, not the syntax.
+    if (!(e instanceof SyntaxError)) return { ok: false, error: { path: '', message: 'JSON nested too deeply to be a scene' } };
     const msg = (e as Error).message;
     const m = /at position (\d+)/.exec(msg);
     const pos = m ? Number(m[1]) : text.length;
@@ -59,84 +56,6 @@ export function parseJsonText(text: string): { ok: true; value: unknown } | { ok
     const what = msg.replace(/\s*in JSON at position \d+.*$/, '').replace(/^JSON\.parse: /, '');
     return { ok: false, error: { path: '', message: `JSON syntax error at line ${line}, column ${column}: ${what}` } };
   }
-}
-
-class Checker {
-  readonly errors: SceneError[] = [];
-
-  err(path: string, message: string): void {
-    this.errors.push({ path, message });
-  }
-
-  num(v: unknown, path: string): number | undefined {
-    if (typeof v !== 'number' || !Number.isFinite(v)) {
-      this.err(path, v === undefined ? 'missing' : 'expected a number');
-      return undefined;
-    }
-    return v;
-  }
-
-  /** Validates a partial override of `defaults`: known keys, numbers, per-key rule. */
-  params<T extends object>(
-    v: unknown,
-    path: string,
-    defaults: Readonly<T>,
-    rule: (key: string, value: number, path: string) => string | null,
-    special: Record<string, (value: unknown, path: string) => unknown> = {},
-  ): T {
-    const out = { ...defaults } as Record<string, unknown>;
-    if (v === undefined) return out as T;
-    if (!isObj(v)) {
-      this.err(path, 'expected an object');
-      return out as T;
-    }
-    for (const [k, val] of Object.entries(v)) {
-      const p = `${path}.${k}`;
-      if (!(k in defaults)) {
-        this.err(p, `unknown field (expected one of ${Object.keys(defaults).join(', ')})`);
-        continue;
-      }
-      const sp = special[k];
-      if (sp) {
-        const r = sp(val, p);
-        if (r !== undefined) out[k] = r;
-        continue;
-      }
-      const n = this.num(val, p);
-      if (n === undefined) continue;
-      const problem = rule(k, n, p);
-      if (problem) this.err(p, problem);
-      else out[k] = n;
-    }
-    return out as T;
-  }
-}
-
-const positive = (_k: string, v: number): string | null => (v > 0 ? null : 'must be positive');
-const nonNegative = (v: number): string | null => (v >= 0 ? null : 'must not be negative');
-const probability = (v: number): string | null => (v >= 0 && v <= 1 ? null : 'must be a probability in [0, 1]');
-
-function robotRule(k: string, v: number): string | null {
-  if (k === 'stepsPerRev' || k === 'microsteps') return Number.isInteger(v) && v > 0 ? null : 'must be a positive integer';
-  return positive(k, v);
-}
-
-function lidarRule(k: string, v: number): string | null {
-  if (k === 'beams') return Number.isInteger(v) && v > 0 && v <= MAX_BEAMS ? null : `must be an integer in 1..${MAX_BEAMS}`;
-  if (k === 'rateHz') return positive(k, v);
-  if (k === 'rangeMin') return nonNegative(v);
-  if (k === 'rangeMax') return positive(k, v);
-  return null; // mountYaw: any angle
-}
-
-function lidarNoiseRule(k: string, v: number): string | null {
-  if (k === 'dropout' || k === 'maxRangeProb') return probability(v);
-  return nonNegative(v);
-}
-
-function odometryNoiseRule(k: string, v: number): string | null {
-  if (k === 'radiusBias' || k === 'baseBias') return v > -0.5 && v < 0.5 ? null : 'must be a relative error in (−0.5, 0.5)';
-  return nonNegative(v);
 }
 
 function modelField(c: Checker, models: readonly string[]) {
@@ -164,6 +83,10 @@ function parseWalls(c: Checker, v: unknown): { walls: Wall[]; ok: boolean } {
     c.err('walls', 'expected an array of [x1, y1, x2, y2]');
     return { walls, ok: false };
   }
+  if (v.length > MAX_WALLS) {
+    c.err('walls', `${v.length} walls, more than rumbo takes (${MAX_WALLS})`);
+    return { walls, ok: false };
+  }
   let ok = true;
   v.forEach((w: unknown, i: number) => {
     const p = `walls[${i}]`;
@@ -174,7 +97,7 @@ function parseWalls(c: Checker, v: unknown): { walls: Wall[]; ok: boolean } {
     }
     const nums: number[] = [];
     w.forEach((x: unknown, k: number) => {
-      const n = c.num(x, `${p}[${k}]`);
+      const n = c.coordinate(x, `${p}[${k}]`);
       if (n === undefined) ok = false;
       else nums.push(n);
     });
@@ -200,8 +123,8 @@ function parsePoint(c: Checker, v: unknown, path: string, withTheta: boolean): P
     return undefined;
   }
   for (const k of Object.keys(v)) if (k !== 'x' && k !== 'y' && !(withTheta && k === 'theta')) c.err(`${path}.${k}`, 'unknown field');
-  const x = c.num(v.x, `${path}.x`);
-  const y = c.num(v.y, `${path}.y`);
+  const x = c.coordinate(v.x, `${path}.x`);
+  const y = c.coordinate(v.y, `${path}.y`);
   const theta = withTheta && v.theta !== undefined ? c.num(v.theta, `${path}.theta`) : 0;
   if (x === undefined || y === undefined || theta === undefined) return undefined;
   return { x, y, theta };
@@ -216,8 +139,9 @@ function parseHeader(c: Checker, o: Obj): string {
     else if (o.version !== SCENE_VERSION) c.err('', `version ${o.version} is not supported (this rumbo reads version ${SCENE_VERSION})`);
   }
   if (o.name === undefined) return DEFAULT_SCENE_NAME;
-  if (typeof o.name === 'string') return o.name;
-  c.err('name', 'expected a string');
+  if (typeof o.name === 'string' && o.name.length > MAX_NAME_CHARS) c.err('name', `${o.name.length} characters, more than ${MAX_NAME_CHARS}`);
+  else if (typeof o.name === 'string') return o.name;
+  else c.err('name', 'expected a string');
   return DEFAULT_SCENE_NAME;
 }
 
@@ -262,15 +186,20 @@ function parseRooms(c: Checker, v: unknown): SceneRoom[] | undefined {
     c.err('rooms', 'expected an array of { "name", "x", "y" }');
     return undefined;
   }
+  if (v.length > MAX_ROOMS) {
+    c.err('rooms', `${v.length} rooms, more than rumbo takes (${MAX_ROOMS})`);
+    return undefined;
+  }
   const rooms: SceneRoom[] = [];
   v.forEach((r: unknown, i: number) => {
     const p = `rooms[${i}]`;
     if (!isObj(r)) return c.err(p, 'expected { "name": string, "x": m, "y": m }');
     for (const k of Object.keys(r)) if (k !== 'name' && k !== 'x' && k !== 'y') c.err(`${p}.${k}`, 'unknown field');
     if (typeof r.name !== 'string') c.err(`${p}.name`, r.name === undefined ? 'missing' : 'expected a string');
-    const x = c.num(r.x, `${p}.x`);
-    const y = c.num(r.y, `${p}.y`);
-    if (typeof r.name === 'string' && x !== undefined && y !== undefined) rooms.push({ name: r.name, x, y });
+    else if (r.name.length > MAX_NAME_CHARS) c.err(`${p}.name`, `${r.name.length} characters, more than ${MAX_NAME_CHARS}`);
+    const x = c.coordinate(r.x, `${p}.x`);
+    const y = c.coordinate(r.y, `${p}.y`);
+    if (typeof r.name === 'string' && r.name.length <= MAX_NAME_CHARS && x !== undefined && y !== undefined) rooms.push({ name: r.name, x, y });
   });
   return rooms;
 }
@@ -289,12 +218,36 @@ function checkClearance(c: Checker, walls: Wall[], radius: number, start: Point2
 }
 
 /**
+ * The box holding the walls, the start and the goal must fit MAX_SCENE_EXTENT_M on a side:
+ * the grids the planners and the metrics build grow with it. False when it does not.
+ */
+function checkExtent(c: Checker, walls: Wall[], start: Point2, goal: Point2): boolean {
+  let minX = Math.min(start.x, goal.x);
+  let maxX = Math.max(start.x, goal.x);
+  let minY = Math.min(start.y, goal.y);
+  let maxY = Math.max(start.y, goal.y);
+  for (const w of walls) {
+    minX = Math.min(minX, w[0], w[2]);
+    maxX = Math.max(maxX, w[0], w[2]);
+    minY = Math.min(minY, w[1], w[3]);
+    maxY = Math.max(maxY, w[1], w[3]);
+  }
+  const w = maxX - minX;
+  const h = maxY - minY;
+  if (w <= MAX_SCENE_EXTENT_M && h <= MAX_SCENE_EXTENT_M) return true;
+  const m = (x: number): string => (x >= 100 ? x.toFixed(0) : x.toFixed(1));
+  c.err('', `the walls, start and goal span ${m(w)} m × ${m(h)} m; rumbo takes scenes up to ${MAX_SCENE_EXTENT_M} m on a side`);
+  return false;
+}
+
+/**
  * Parses and validates a rumbo-scene v1, from JSON text or an already parsed value, and
  * fills the defaults (src/scene/defaults.ts, the same ones scenes written in code get).
  */
 export function parseScene(input: string | unknown): SceneResult {
   let value: unknown = input;
   if (typeof input === 'string') {
+    if (input.length > MAX_SCENE_FILE_BYTES) return { ok: false, errors: [{ path: '', message: `${input.length} characters, more than a scene may have (${MAX_SCENE_FILE_BYTES})` }] };
     const j = parseJsonText(input);
     if (!j.ok) return { ok: false, errors: [j.error] };
     value = j.value;
@@ -308,8 +261,9 @@ export function parseScene(input: string | unknown): SceneResult {
   const { robot, robotOk, lidar, noise } = parseModels(c, value);
   const seed = parseSeed(c, value.seed);
   const rooms = parseRooms(c, value.rooms);
-  // Geometry checks need sound walls and robot size.
-  if (walls.ok && robotOk) checkClearance(c, walls.walls, robot.bodyRadius, start, goal);
+  // Geometry checks need sound walls and robot size; clearance, a scene that fits.
+  const fits = walls.ok && start !== undefined && goal !== undefined ? checkExtent(c, walls.walls, start, goal) : false;
+  if (fits && robotOk) checkClearance(c, walls.walls, robot.bodyRadius, start, goal);
   if (c.errors.length > 0 || !start || !goal) return { ok: false, errors: c.errors };
   return { ok: true, scene: makeScene({ name, walls: walls.walls, start, goal, robot, lidar, noise, seed, ...(rooms ? { rooms } : {}) }) };
 }

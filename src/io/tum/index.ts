@@ -28,7 +28,7 @@ export function formatTumLine(stamp: number, p: Pose2): string {
 }
 
 export function formatTum(poses: readonly TumPose[], comments: readonly string[] = []): string {
-  const head = [TUM_HEADER, ...comments.map((c) => `# ${c.replace(/\n/g, ' ')}`)];
+  const head = [TUM_HEADER, ...comments.map((c) => `# ${c.replace(/[\x00-\x08\x0a-\x1f\x7f]/g, ' ')}`)];
   return [...head, ...poses.map((p) => formatTumLine(p.stamp, p.pose))].join('\n') + '\n';
 }
 
@@ -48,7 +48,7 @@ export function parseTum(text: string): TumPose[] {
     if (parts.length !== 8) throw new Error(`line ${k + 1}: expected 8 fields (${FIELDS.join(' ')}), got ${parts.length}`);
     const v = parts.map((p, i) => {
       const x = Number(p);
-      if (!Number.isFinite(x)) throw new Error(`line ${k + 1}: field '${FIELDS[i]}': expected a number, got '${p.slice(0, 30)}'`);
+      if (!Number.isFinite(x)) throw new Error(`line ${k + 1}: field '${FIELDS[i]}': expected a ${/^[+-]?(nan|inf(inity)?)$/i.test(p) ? 'finite ' : ''}number, got '${p.slice(0, 30)}'`);
       return x;
     });
     const [stamp, x, y, , qx, qy, qz, qw] = v as [number, number, number, number, number, number, number, number];

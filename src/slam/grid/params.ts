@@ -3,6 +3,9 @@
  * Distances in metres, angles in radians, times in seconds.
  */
 
+import { checkedParams } from '../params-check.js';
+import { GRID_SLAM_PARAM_RULES } from './param-rules.js';
+
 export type OdometryMode = 'auto' | 'use' | 'ignore';
 
 export interface GridSlamParams {
@@ -248,23 +251,7 @@ export const DEFAULT_GRID_SLAM_PARAMS: Readonly<GridSlamParams> = Object.freeze(
   huberDelta: 3,
 });
 
-/** Merges user options over the defaults, rejecting unknown keys and non-numbers with a clear message. */
+/** Merges user options over the defaults; an unknown key or a value outside GRID_SLAM_PARAM_RULES throws SlamParamError. */
 export function resolveGridSlamParams(options: Record<string, unknown> = {}): GridSlamParams {
-  const out: GridSlamParams = { ...DEFAULT_GRID_SLAM_PARAMS };
-  const rec = out as unknown as Record<string, unknown>;
-  for (const [key, value] of Object.entries(options)) {
-    if (value === undefined) continue;
-    if (!(key in out)) throw new Error(`GridSlam: unknown option '${key}'`);
-    const def = rec[key];
-    if (typeof def === 'number') {
-      const v = typeof value === 'string' ? Number(value) : value;
-      if (typeof v !== 'number' || !Number.isFinite(v)) throw new Error(`GridSlam: option '${key}' must be a number, got ${String(value)}`);
-      rec[key] = v;
-    } else if (key === 'odometry') {
-      if (value !== 'auto' && value !== 'use' && value !== 'ignore')
-        throw new Error(`GridSlam: option 'odometry' must be auto|use|ignore, got ${String(value)}`);
-      rec[key] = value;
-    }
-  }
-  return out;
+  return checkedParams('grid SLAM', DEFAULT_GRID_SLAM_PARAMS, GRID_SLAM_PARAM_RULES, options);
 }

@@ -1,6 +1,8 @@
 import { DEFAULT_FEATURES, type FeatureParams } from '../features/extract.js';
 import type { ResidualKind } from './objective.js';
 import { DEFAULT_LINE_MAP, type LineMapParams } from './line-map.js';
+import { checkedParams } from '../params-check.js';
+import { SEED_SLAM_PARAM_RULES } from './param-rules.js';
 
 /** Every tunable of the seed SLAM, in one place (STYLE.md). Units in the names or comments. */
 export interface SeedSlamParams {
@@ -103,12 +105,10 @@ export const DEFAULT_SEED_SLAM: Readonly<SeedSlamParams> = Object.freeze({
   keyframeAngleRad: 0.15,
 });
 
-/** Merges user options (possibly partial, from JSON) over the defaults, nested objects included. */
+/**
+ * Merges user options (possibly partial, from JSON) over the defaults, nested objects included;
+ * an unknown key or a value outside SEED_SLAM_PARAM_RULES throws SlamParamError.
+ */
 export function resolveSeedParams(options: Record<string, unknown> = {}): SeedSlamParams {
-  const o = options as Partial<SeedSlamParams> & { features?: Partial<FeatureParams>; map?: Partial<LineMapParams> };
-  const features = { ...DEFAULT_FEATURES, ...(o.features ?? {}) };
-  if (o.features?.clustering) features.clustering = { ...DEFAULT_FEATURES.clustering, ...o.features.clustering };
-  const known = new Set(Object.keys(DEFAULT_SEED_SLAM));
-  for (const k of Object.keys(options)) if (!known.has(k)) throw new Error(`unknown seed SLAM parameter '${k}'`);
-  return { ...DEFAULT_SEED_SLAM, ...o, features, map: { ...DEFAULT_LINE_MAP, ...(o.map ?? {}) } };
+  return checkedParams('seed SLAM', DEFAULT_SEED_SLAM, SEED_SLAM_PARAM_RULES, options);
 }
