@@ -1,5 +1,6 @@
-import { defineConfig } from 'vite';
+import { defineConfig, type Plugin } from 'vite';
 import { VitePWA } from 'vite-plugin-pwa';
+import { contentSecurityPolicy } from './src/ui/csp.js';
 
 // RUMBO_NO_HMR=1: no hot reload (a dev server for e2e runs while others edit the same tree;
 // a reload in the middle of a test would restart the page).
@@ -17,6 +18,7 @@ export default defineConfig({
   // three.js alone is ~560 kB minified; it loads only when the 3D tab opens.
   build: { target: 'es2022', sourcemap: true, chunkSizeWarningLimit: 700 },
   plugins: [
+    csp(),
     // Installable and offline (a lab without network): a web app manifest and a Workbox
     // service worker that precaches the whole build (app, Pilot worker, lazy 3D chunk).
     // Only `vite build` gets it; the dev server (`npm start`) stays as it was.
@@ -53,3 +55,16 @@ export default defineConfig({
     }),
   ],
 });
+
+/**
+ * The Content-Security-Policy (src/ui/csp.ts says what it allows and why) as the first element
+ * of <head>, in the dev server and in the build: a meta policy works on any static host.
+ */
+function csp(): Plugin {
+  return {
+    name: 'rumbo-csp',
+    transformIndexHtml(_html, ctx) {
+      return [{ tag: 'meta', attrs: { 'http-equiv': 'Content-Security-Policy', content: contentSecurityPolicy(ctx.server !== undefined) }, injectTo: 'head-prepend' }];
+    },
+  };
+}

@@ -61,6 +61,10 @@ test('the build works from a sub-path, installs, and runs a mission offline', as
   test.setTimeout(240_000);
   await page.goto(origin + SUB_PATH);
   await expect(page.getByRole('status', { name: 'Outcome' })).toHaveText(/Ready|Paused/);
+  // The build's policy allows no inline style either (the dev server's CSS injection needs it).
+  const policy = await page.locator('meta[http-equiv="Content-Security-Policy"]').getAttribute('content');
+  expect(policy).toContain("style-src 'self';");
+  expect(policy).not.toContain('unsafe-inline');
   // Everything came from under the sub-path: the relative base works.
   expect(served.filter((p) => !p.startsWith(SUB_PATH))).toEqual([]);
   // Installable: a manifest with icons, and a service worker that has precached the build.

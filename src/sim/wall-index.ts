@@ -2,6 +2,11 @@
  * The walls of a world in a uniform-grid spatial index: every wall is registered in each
  * cell it crosses (compressed cell lists), so a query near a point, along a ray or over a
  * box tests only the walls of the cells it touches. src/sim/world.ts asks the questions.
+ *
+ * Its size follows the walls, not the box they span: at most CELLS_PER_WALL cells and
+ * REGISTRATIONS_PER_WALL registrations per wall (plus a small floor), the cell growing past
+ * DEFAULT_MAX_CELL when a few walls span a large box (four walls a kilometre apart get a
+ * 32 × 32 grid, not 500 × 500).
  */
 import type { Segment } from '../core/segment.js';
 
@@ -17,6 +22,10 @@ export interface WorldIndexOptions {
  */
 export const DEFAULT_MIN_CELL = 0.25;
 export const DEFAULT_MAX_CELL = 2;
+/** Cells and (cell, wall) registrations allowed per wall, and the floor for a handful of walls. */
+export const CELLS_PER_WALL = 16;
+export const REGISTRATIONS_PER_WALL = 64;
+const MIN_CELL_BUDGET = 1024;
 /** Margin around the walls' bounding box [m], so walls on the border sit inside cells. */
 const GRID_MARGIN = 0.5;
 /** Tolerance when registering walls in cells [m]: a hit exactly on a cell border must find the wall. */
@@ -47,10 +56,12 @@ export class WallIndex {
     let minY = Infinity;
     let maxX = -Infinity;
     let maxY = -Infinity;
+    let manhattan = 0;
     for (let i = 0; i < n; i++) {
       const w = walls[i]!;
       const a = Array.isArray(w) ? (w as readonly number[]) : [(w as Segment).x1, (w as Segment).y1, (w as Segment).x2, (w as Segment).y2];
       for (let k = 0; k < 4; k++) this.walls[4 * i + k] = a[k]!;
+      manhattan += Math.abs(a[2]! - a[0]!) + Math.abs(a[3]! - a[1]!);
       minX = Math.min(minX, a[0]!, a[2]!);
       maxX = Math.max(maxX, a[0]!, a[2]!);
       minY = Math.min(minY, a[1]!, a[3]!);
@@ -60,7 +71,7 @@ export class WallIndex {
       minX = minY = 0;
       maxX = maxY = 1;
     }
-    const cs = opts.cellSize ?? chooseCellSize(n, maxX - minX, maxY - minY);
+    const cs = opts.cellSize ?? chooseCellSize(n, maxX - minX, maxY - minY, manhattan);
     this.cellSize = cs;
     this.minX = minX - GRID_MARGIN;
     this.minY = minY - GRID_MARGIN;
@@ -175,11 +186,18 @@ export class WallIndex {
 
 /**
  * Cell edge from the wall density: about the mean spacing sqrt(area / walls), so a cell
- * holds a wall or two, within [DEFAULT_MIN_CELL, DEFAULT_MAX_CELL].
+ * holds a wall or two, within [DEFAULT_MIN_CELL, DEFAULT_MAX_CELL]; then no smaller than
+ * the budgets allow: cells ≤ CELLS_PER_WALL·n, and registrations (each wall crosses about
+ * its Manhattan length / cell + 1 cells) ≤ REGISTRATIONS_PER_WALL·n.
  */
-export function chooseCellSize(n: number, width: number, height: number): number {
+export function chooseCellSize(n: number, width: number, height: number, manhattan = 0): number {
   if (n === 0) return 1;
   const area = Math.max(width, 1) * Math.max(height, 1);
   const spacing = Math.sqrt(area / n);
-  return Math.min(DEFAULT_MAX_CELL, Math.max(DEFAULT_MIN_CELL, spacing));
+  const density = Math.min(DEFAULT_MAX_CELL, Math.max(DEFAULT_MIN_CELL, spacing));
+  // The grid adds GRID_MARGIN on every side (and a cell of rounding).
+  const gridArea = (width + 2 * GRID_MARGIN + DEFAULT_MAX_CELL) * (height + 2 * GRID_MARGIN + DEFAULT_MAX_CELL);
+  const byCells = Math.sqrt(gridArea / Math.max(MIN_CELL_BUDGET, CELLS_PER_WALL * n));
+  const byRegistrations = manhattan / Math.max(MIN_CELL_BUDGET, (REGISTRATIONS_PER_WALL - 1) * n);
+  return Math.max(density, byCells, byRegistrations);
 }

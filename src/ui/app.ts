@@ -54,7 +54,7 @@ export class App {
   readonly pilot = new PilotClient();
   readonly session: Session;
   readonly canvasView: CanvasView;
-  private readonly autosave = new Autosave(localStorageOrNull());
+  private readonly autosave = new Autosave(localStorageOrNull(), (m) => this.notify(m, 'warn'));
   private readonly toasts = byId('toasts');
   private readonly outcome = new OutcomeBadge(byId('outcome'));
   private readonly canvas = byId<HTMLCanvasElement>('canvas2d');
@@ -71,6 +71,7 @@ export class App {
 
   constructor() {
     const start = initialScene(location.hash, this.autosave.load());
+    if (start.clearAutosave) this.autosave.clear();
     if (start.problem) queueMicrotask(() => this.notify(start.problem!, 'error'));
     this.doc = new SceneDoc(start.scene);
     this.session = new Session(this.run, this.pilot, {

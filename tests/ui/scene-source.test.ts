@@ -25,8 +25,22 @@ describe('where the edited scene comes from', () => {
     expect(r.problem).toMatch(/^The link's scene was not loaded: walls\[0\]/);
     expect(r.scene).toEqual(office);
     expect(r.settings.slam).toBe('seed');
-    // A damaged autosave is dropped quietly.
-    expect(initialScene('', '{"scene": [oops')).toEqual({ scene: seedFloor, settings: { slam: 'grid', planner: 'grid' } });
+    // A damaged autosave is cleared, with a message saying so; the default loads.
+    const damagedSave = initialScene('', '{"scene": [oops');
+    expect(damagedSave.scene).toEqual(seedFloor);
+    expect(damagedSave.clearAutosave).toBe(true);
+    expect(damagedSave.problem).toMatch(/^The autosaved scene could not be opened and was cleared: it is not valid JSON/);
+    const beyond = initialScene('', autosaveText({ ...office, walls: [...office.walls, [1e18, 0, 1e18, 1]] }, { slam: 'grid', planner: 'grid' }));
+    expect(beyond.clearAutosave).toBe(true);
+    expect(beyond.problem).toMatch(/cleared: walls\[\d+\]\[0\]: 1000000000000000000 m is farther from the origin than rumbo takes/);
+  });
+
+  it('an autosave left mid-edit (the start on a wall) still opens: it is the user\'s work', () => {
+    const midEdit = { ...office, start: { x: office.walls[0]![0], y: office.walls[0]![1], theta: 0 } };
+    const r = initialScene('', autosaveText(midEdit, { slam: 'grid', planner: 'grid' }));
+    expect(r.problem).toBeUndefined();
+    expect(r.clearAutosave).toBeUndefined();
+    expect(r.scene.start).toEqual(midEdit.start);
   });
 
   it('settings outside the known choices fall back to the defaults', () => {

@@ -1,3 +1,4 @@
+import { MAX_APP_LOG_BYTES } from '../../src/core/limits.js';
 import { afterEach, beforeEach, describe, expect, it, vi } from 'vitest';
 import { getPreset } from '../../src/scene/presets.js';
 import type { Scene } from '../../src/scene/types.js';
@@ -47,7 +48,7 @@ function frame(running: boolean, scans: number): FrameMsg {
   };
 }
 
-const logFile = (name = 'aces.log') => ({ name, arrayBuffer: async () => new ArrayBuffer(8) });
+const logFile = (name = 'aces.log', size = 8) => ({ name, size, arrayBuffer: async () => new ArrayBuffer(size) });
 
 describe('Session: the page side of a simulated run', () => {
   it('sends the scene once, and again (resetting the run) only after an edit', () => {
@@ -188,6 +189,18 @@ describe('Session: a log replay', () => {
     expect(r.session.replay).toBeNull();
     expect(r.session.bar.open).toBe(false);
     expect(r.sent.at(-2)!.type).toBe('load');
+  });
+
+  it('a log larger than the app holds is refused before it is read, and nothing is sent', async () => {
+    const r = rig();
+    r.session.pushScene();
+    const n = r.sent.length;
+    let read = false;
+    await r.session.openLog({ name: 'huge.log.gz', size: MAX_APP_LOG_BYTES + 1, arrayBuffer: async () => ((read = true), new ArrayBuffer(0)) });
+    expect(read).toBe(false);
+    expect(r.sent).toHaveLength(n);
+    expect(r.notes.at(-1)!.message).toMatch(/^huge\.log\.gz: 536\.9 MB is too large for a log the app replays/);
+    expect(r.session.bar.open).toBe(false);
   });
 
   it('advances a whole number of scans per tick: 5 scans/s at 1×, 100 at most', () => {

@@ -13,6 +13,7 @@ import type { CarmenRecord, CarmenStampInfo } from './types.js';
 
 /** One line's worth of free text: line breaks and other control characters (not tabs) escaped. */
 export function escapeLogText(text: string): string {
+  // eslint-disable-next-line no-control-regex -- control characters are what is replaced
   return text.replace(/[\x00-\x08\x0a-\x1f\x7f]/g, (c) => {
     if (c === '\n') return '\\n';
     if (c === '\r') return '\\r';

@@ -111,6 +111,7 @@ class Fields {
 /** A token as quoted in a message: a line of garbage must still give a one-line message. */
 function clip(t: string): string {
   const s = t.length > 40 ? `${t.slice(0, 40)}…` : t;
+  // eslint-disable-next-line no-control-regex -- control characters are what is replaced
   return s.replace(/[\x00-\x1f\x7f]/g, '?');
 }
 

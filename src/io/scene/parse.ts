@@ -240,11 +240,19 @@ function checkExtent(c: Checker, walls: Wall[], start: Point2, goal: Point2): bo
   return false;
 }
 
+export interface ParseSceneOptions {
+  /**
+   * Check that the start and the goal leave the robot clear of every wall (default true).
+   * The app's autosave turns it off: a scene saved mid-edit is still the user's work.
+   */
+  clearance?: boolean;
+}
+
 /**
  * Parses and validates a rumbo-scene v1, from JSON text or an already parsed value, and
  * fills the defaults (src/scene/defaults.ts, the same ones scenes written in code get).
  */
-export function parseScene(input: string | unknown): SceneResult {
+export function parseScene(input: string | unknown, options: ParseSceneOptions = {}): SceneResult {
   let value: unknown = input;
   if (typeof input === 'string') {
     if (input.length > MAX_SCENE_FILE_BYTES) return { ok: false, errors: [{ path: '', message: `${input.length} characters, more than a scene may have (${MAX_SCENE_FILE_BYTES})` }] };
@@ -263,7 +271,7 @@ export function parseScene(input: string | unknown): SceneResult {
   const rooms = parseRooms(c, value.rooms);
   // Geometry checks need sound walls and robot size; clearance, a scene that fits.
   const fits = walls.ok && start !== undefined && goal !== undefined ? checkExtent(c, walls.walls, start, goal) : false;
-  if (fits && robotOk) checkClearance(c, walls.walls, robot.bodyRadius, start, goal);
+  if (fits && robotOk && options.clearance !== false) checkClearance(c, walls.walls, robot.bodyRadius, start, goal);
   if (c.errors.length > 0 || !start || !goal) return { ok: false, errors: c.errors };
   return { ok: true, scene: makeScene({ name, walls: walls.walls, start, goal, robot, lidar, noise, seed, ...(rooms ? { rooms } : {}) }) };
 }

@@ -28,6 +28,7 @@ export function formatTumLine(stamp: number, p: Pose2): string {
 }
 
 export function formatTum(poses: readonly TumPose[], comments: readonly string[] = []): string {
+  // eslint-disable-next-line no-control-regex -- control characters are what is replaced
   const head = [TUM_HEADER, ...comments.map((c) => `# ${c.replace(/[\x00-\x08\x0a-\x1f\x7f]/g, ' ')}`)];
   return [...head, ...poses.map((p) => formatTumLine(p.stamp, p.pose))].join('\n') + '\n';
 }

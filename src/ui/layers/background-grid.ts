@@ -13,6 +13,20 @@ export function gridStep(scalePxPerM: number): number {
   return GRID_STEPS_M[GRID_STEPS_M.length - 1]!;
 }
 
+/**
+ * The grid lines' positions k·step [m] from `min` to `max`, by whole-number index: an added
+ * step would stop advancing far from the origin (at 1e19 m, 1e19 + 100 === 1e19) and freeze
+ * the tab. At most `maxLines` (none when the view holds more: they would merge anyway).
+ */
+export function gridLines(min: number, max: number, step: number, maxLines: number): number[] {
+  const k0 = Math.ceil(min / step);
+  const k1 = Math.floor(max / step);
+  if (!Number.isFinite(k0) || !Number.isFinite(k1) || k1 - k0 + 1 > maxLines) return [];
+  const out: number[] = [];
+  for (let k = k0; k <= k1; k++) out.push(k * step);
+  return out;
+}
+
 /** The metric grid behind everything, with a major line every MAJOR_EVERY steps. */
 export const backgroundGridLayer: Layer2D = {
   id: 'grid-lines',
@@ -28,12 +42,14 @@ export const backgroundGridLayer: Layer2D = {
       ctx.beginPath();
       ctx.strokeStyle = major ? COLORS.gridMajor : COLORS.grid;
       const st = major ? step * MAJOR_EVERY : step;
-      for (let x = Math.ceil(v.minX / st) * st; x <= v.maxX; x += st) {
+      // Lines are ≥ MIN_GRID_SPACING_PX apart, so a canvas holds at most this many (plus the ends).
+      const most = Math.ceil(Math.max(view.width, view.height) / MIN_GRID_SPACING_PX) + 2;
+      for (const x of gridLines(v.minX, v.maxX, st, most)) {
         const sx = Math.round(view.toScreen(x, 0).x) + 0.5;
         ctx.moveTo(sx, 0);
         ctx.lineTo(sx, view.height);
       }
-      for (let y = Math.ceil(v.minY / st) * st; y <= v.maxY; y += st) {
+      for (const y of gridLines(v.minY, v.maxY, st, most)) {
         const sy = Math.round(view.toScreen(0, y).y) + 0.5;
         ctx.moveTo(0, sy);
         ctx.lineTo(view.width, sy);

@@ -1,4 +1,6 @@
+import { MAX_SCENE_FILE_BYTES } from '../../core/limits.js';
 import { download } from '../share/download.js';
+import { readTextFile } from '../shell/file-read.js';
 import type { ExportFile, Exporter } from '../share/exporters.js';
 import { byId } from './dom.js';
 
@@ -34,7 +36,7 @@ export class FilesPanel {
     imp.addEventListener('change', async () => {
       const f = imp.files?.[0];
       imp.value = '';
-      if (f) actions.importScene(await f.text(), f.name);
+      if (f) await this.importSceneFile(f);
     });
     byId('export-scene').addEventListener('click', () => save([actions.sceneFile()]));
     byId('share').addEventListener('click', () => actions.share());
@@ -46,6 +48,13 @@ export class FilesPanel {
       if (f) actions.openLog(f);
     });
     this.listenForDrops();
+  }
+
+  /** A scene file, its size checked before it is read (a dropped video is refused, not loaded into memory). */
+  private async importSceneFile(f: File): Promise<void> {
+    const r = await readTextFile(f, MAX_SCENE_FILE_BYTES, 'a scene file');
+    if (r.ok) this.actions.importScene(r.value, f.name);
+    else this.actions.notify(r.message, 'warn');
   }
 
   private buildExportMenu(exporters: readonly Exporter[]): void {
@@ -86,7 +95,7 @@ export class FilesPanel {
       hint.hidden = true;
       const f = e.dataTransfer?.files?.[0];
       if (!f) return;
-      if (fileKind(f.name) === 'scene') this.actions.importScene(await f.text(), f.name);
+      if (fileKind(f.name) === 'scene') await this.importSceneFile(f);
       else this.actions.openLog(f);
     });
   }

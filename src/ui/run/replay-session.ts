@@ -3,6 +3,7 @@ import type { SlamEngine } from '../../core/contracts.js';
 import type { Odometry, Scan } from '../../core/types.js';
 import { readCarmenEntries } from '../../io/carmen/reader.js';
 import { laserRecordToScan } from '../../io/carmen/scan.js';
+import { MAX_APP_LOG_READINGS } from '../../core/limits.js';
 import type { CarmenError } from '../../io/carmen/types.js';
 import { makeSlam } from './factories.js';
 import { FrameBuilder } from './frame-builder.js';
@@ -57,12 +58,16 @@ export class ReplaySession {
     }
     const errors: CarmenError[] = [];
     let lastTruth: Pose2 | undefined;
+    let readings = 0;
     await progress('load', 0, '', true);
     for await (const { record } of readCarmenEntries(chunks(), { onError: (e) => errors.push(e) })) {
       if (this.cancelled) return;
       if (record.type === 'TRUEPOS') lastTruth = record.truePose;
       else if (record.type === 'FLASER' || record.type === 'ROBOTLASER1') {
         const { scan, odometry } = laserRecordToScan(record);
+        // Every scan is kept for the timeline: the total is bounded, not the file.
+        readings += scan.ranges.length;
+        if (readings > MAX_APP_LOG_READINGS) throw new Error(`the log holds more than ${MAX_APP_LOG_READINGS} laser readings, more than the app keeps for its timeline; run it with 'rumbo slam'`);
         this.scans.push(scan);
         this.odoms.push(odometry);
         this.truths.push(lastTruth);

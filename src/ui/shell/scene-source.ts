@@ -34,8 +34,29 @@ export function readSettings(raw: Record<string, unknown> | undefined): RunSetti
 export interface InitialScene {
   scene: Scene;
   settings: RunSettings;
-  /** Why the link was not used, for the user. */
+  /** Why the link or the autosave was not used, for the user. */
   problem?: string;
+  /** The autosave could not be read: the caller clears it, so it does not fail again at every load. */
+  clearAutosave?: boolean;
+}
+
+/**
+ * The autosaved scene, or why it cannot be opened. It is the app's own state, not a foreign
+ * file: a scene left mid-edit (the start on a wall) still opens; what cannot be read at all
+ * (damaged JSON, a scene past the limits) is reported and cleared.
+ */
+function readAutosave(saved: string): { ok: true; scene: Scene; settings: RunSettings } | { ok: false; problem: string } {
+  let obj: unknown;
+  try {
+    obj = JSON.parse(saved);
+  } catch (e) {
+    return { ok: false, problem: `it is not valid JSON (${(e as Error).message.slice(0, 80)})` };
+  }
+  if (typeof obj !== 'object' || obj === null || !('scene' in obj)) return { ok: false, problem: 'it holds no scene' };
+  const o = obj as { scene: unknown; settings?: Record<string, unknown> };
+  const r = parseScene(o.scene, { clearance: false });
+  if (!r.ok) return { ok: false, problem: r.errors.slice(0, 2).map(formatSceneError).join('; ') };
+  return { ok: true, scene: r.scene, settings: readSettings(typeof o.settings === 'object' && o.settings !== null ? o.settings : undefined) };
 }
 
 /** The scene to open: a link in the address bar wins over the autosave, the autosave over the default preset. */
@@ -50,16 +71,16 @@ export function initialScene(hash: string, saved: string | null): InitialScene {
     problem = `The link was not loaded: ${fromHash.error}`;
   }
   const withProblem = (s: InitialScene): InitialScene => (problem === undefined ? s : { ...s, problem });
+  let clearAutosave = false;
   if (saved) {
-    try {
-      const obj = JSON.parse(saved) as { scene: unknown; settings?: Record<string, unknown> };
-      const r = parseScene(obj.scene);
-      if (r.ok) return withProblem({ scene: r.scene, settings: readSettings(obj.settings) });
-    } catch {
-      // A damaged autosave is dropped: the preset loads instead.
-    }
+    const a = readAutosave(saved);
+    if (a.ok) return withProblem({ scene: a.scene, settings: a.settings });
+    clearAutosave = true;
+    const msg = `The autosaved scene could not be opened and was cleared: ${a.problem}`;
+    problem = problem === undefined ? msg : `${problem}. ${msg}`;
   }
-  return withProblem({ scene: getPreset(DEFAULT_PRESET)!, settings: { ...DEFAULT_RUN_SETTINGS } });
+  const fallback = withProblem({ scene: getPreset(DEFAULT_PRESET)!, settings: { ...DEFAULT_RUN_SETTINGS } });
+  return clearAutosave ? { ...fallback, clearAutosave } : fallback;
 }
 
 /** What the autosave stores: the scene and the settings beside it. */

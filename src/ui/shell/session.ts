@@ -4,11 +4,13 @@
  * sends ToWorker messages and takes FromWorker ones; the panels show its state and call its
  * operations, and `host.changed()` tells them to look again.
  */
+import { MAX_APP_LOG_BYTES } from '../../core/limits.js';
 import type { DriveCommand } from '../../core/types.js';
 import type { RobotParams } from '../../core/params.js';
 import type { Scene } from '../../scene/types.js';
 import { DEFAULT_SPEED, type FromWorker, type RunSettings, type ToWorker } from '../run/protocol.js';
 import type { RunState } from '../run/run-state.js';
+import { tooLarge } from './file-read.js';
 
 /** The Pilot worker as the session uses it (PilotClient; tests record the messages). */
 export interface PilotPort {
@@ -188,7 +190,13 @@ export class Session {
   // ───────────────────────── log replay ─────────────────────────
 
   /** Reads a log file and hands it to the worker, which runs SLAM over it with progress. */
-  async openLog(file: { name: string; arrayBuffer(): Promise<ArrayBuffer> }): Promise<void> {
+  async openLog(file: { name: string; size: number; arrayBuffer(): Promise<ArrayBuffer> }): Promise<void> {
+    // The whole file is read into memory for the worker: its size is checked first.
+    const big = tooLarge(file, MAX_APP_LOG_BYTES, "a log the app replays (use 'rumbo slam' for larger ones)");
+    if (big) {
+      this.host.notify(big, 'error');
+      return;
+    }
     this.stopReplayTimer();
     this.setRunning(false);
     Object.assign(this.bar, { open: true, name: file.name, state: 'loading', progress: 0, phaseText: 'Reading 0%', seekable: false });
