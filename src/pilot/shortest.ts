@@ -7,9 +7,11 @@
  * The work follows the path, not the scene's bounding box: the walls are rasterised only in a
  * window around start and goal, which grows until it holds the ellipse of every point p with
  * |p − start| + |p − goal| ≤ the length found (no shorter path can leave it), or the whole
- * scene. A window larger than MAX_SHORTEST_CELLS at 5 cm is searched at a coarser cell (up to
- * MAX_SHORTEST_RESOLUTION); beyond that the reference is not computed (`ok: false`, said why).
- * Four walls a kilometre apart with the goal a metre away cost a few thousand cells.
+ * scene. When there is no path in a window, it grows only if both the start's and the goal's
+ * free regions reach its edge: an enclosed goal is known unreachable from the first window that
+ * holds its enclosure. A window larger than MAX_SHORTEST_CELLS at 5 cm is searched at a coarser
+ * cell (up to MAX_SHORTEST_RESOLUTION); beyond that the reference is not computed (`ok: false`,
+ * said why). Four walls a kilometre apart with the goal a metre away cost a few thousand cells.
  */
 import type { Point2, Pose2 } from '../core/pose.js';
 import { inverse } from '../core/pose.js';
@@ -17,6 +19,7 @@ import { DEFAULT_ROBOT, type RobotParams } from '../core/params.js';
 import type { OccupancyGrid } from '../core/types.js';
 import type { Scene, Wall } from '../scene/types.js';
 import { DEFAULT_GRID_PLANNER } from '../planner/grid.js';
+import type { CostMap } from '../planner/inflation.js';
 import { planPath, type PlanQuery, type PlanResult } from '../planner/plan-path.js';
 
 export interface ShortestOptions {
@@ -33,8 +36,8 @@ export const DEFAULT_SHORTEST: Readonly<ShortestOptions> = Object.freeze({
   resolution: 0.05,
 });
 
-/** Cells of the largest window searched (~50 bytes each through raster, inflation and A*: 200 MB). */
-export const MAX_SHORTEST_CELLS = 4_000_000;
+/** Cells of the largest window searched (~50 bytes each through raster, inflation and A*: 100 MB). */
+export const MAX_SHORTEST_CELLS = 2_000_000;
 /** Coarsest cell the reference is computed at [m]: a 0.6 m door still has free cells at 20 cm. */
 export const MAX_SHORTEST_RESOLUTION = 0.2;
 /** Room around the walls' box (as the planner's map padding) [m]. */
@@ -147,6 +150,39 @@ function tooLarge(box: Box, q: PlanQuery): PlanResult {
   return { ok: false, code: 'no-path', reason, expanded: 0, costMap };
 }
 
+/**
+ * Whether the open cells reachable from p (8-connected, as A* moves) stay off the grid's
+ * border: then nothing outside the window can connect p to anything.
+ */
+function enclosed(cm: CostMap, p: Point2): boolean {
+  const { width: W, height: H, resolution: res, originX, originY } = cm.grid;
+  const cx = Math.floor((p.x - originX) / res);
+  const cy = Math.floor((p.y - originY) / res);
+  if (cx < 0 || cy < 0 || cx >= W || cy >= H) return false;
+  const open = (i: number): boolean => Number.isFinite(cm.cost[i]!);
+  const start = cy * W + cx;
+  // A start or goal on a blocked cell is planPath's own answer (start-/goal-blocked), not this one.
+  if (!open(start)) return false;
+  const seen = new Uint8Array(W * H);
+  const stack = [start];
+  seen[start] = 1;
+  while (stack.length > 0) {
+    const i = stack.pop()!;
+    const x = i % W;
+    const y = (i - x) / W;
+    if (x === 0 || y === 0 || x === W - 1 || y === H - 1) return false;
+    for (let dy = -1; dy <= 1; dy++)
+      for (let dx = -1; dx <= 1; dx++) {
+        const j = i + dy * W + dx;
+        if (!seen[j] && open(j)) {
+          seen[j] = 1;
+          stack.push(j);
+        }
+      }
+  }
+  return true;
+}
+
 /** Shortest path in the scene's WORLD frame from `start` to `goal` (defaults: the scene's). */
 export function shortestPath(scene: Scene, o: Partial<ShortestOptions> = {}, start: Pose2 = scene.start, goal: Point2 = scene.goal): PlanResult {
   const opts = { ...DEFAULT_SHORTEST, robot: scene.robot, ...o };
@@ -163,6 +199,7 @@ export function shortestPath(scene: Scene, o: Partial<ShortestOptions> = {}, sta
     const r = planPath(rasterizeBox(scene.walls, grow(box, reach), res), start, goal, q);
     const whole = contains(box, sceneBox);
     if (whole || (!r.ok && r.code !== 'no-path')) return r;
+    if (!r.ok && (enclosed(r.costMap, start) || enclosed(r.costMap, goal))) return r;
     const needed = r.ok ? ellipseBox(start, goal, r.lengthM * 1.02 + 2 * res) : grow(box, Math.max(box.maxX - box.minX, box.maxY - box.minY) / 2);
     if (r.ok && contains(box, needed)) return r;
     // At least 1.5× larger each round, so the rounds cost a geometric series of the last one.

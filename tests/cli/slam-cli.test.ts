@@ -78,7 +78,7 @@ describe('rumbo log corrupt → slam → eval', () => {
     for (const args of [['slam', '--log', bad, '--out', join(dir, 'x.tsv')], ['log', 'corrupt', '--in', bad, '--out', join(dir, 'x.log')]]) {
       const r = rumbo(...args);
       expect(r.code).toBe(2);
-      expect(r.stderr.trim()).toMatch(new RegExp(`bad.log: line 3: FLASER: field 'range\\[2\\]': expected a number, got 'x'$`));
+      expect(r.stderr.trim()).toMatch(new RegExp(`bad.log: line 3: FLASER: field 'range\\[2\\]': expected a number, got 'x' \\(--lenient skips such lines\\)$`));
     }
   }, 60_000);
 
@@ -99,7 +99,7 @@ describe('rumbo log corrupt → slam → eval', () => {
     expect(r.stderr.trim()).toBe("rumbo slam: --engine: expected one of seed, grid, got 'magic'");
     const c = rumbo('log', 'corrupt', '--in', join(dir, 'room.log'), '--out', join(dir, 'y.log'), '--trans', 'lots');
     expect(c.code).toBe(2);
-    expect(c.stderr.trim()).toBe("rumbo log: --trans: expected a number, got 'lots'");
+    expect(c.stderr.trim()).toBe("rumbo log: --trans: expected a number in 0..1, got 'lots'");
   }, 60_000);
 
   it('writes TUM for evo (--format tum), eval reads it like the TSV, log poses writes the reference', () => {

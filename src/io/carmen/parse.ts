@@ -1,4 +1,4 @@
-import { LIDAR_BEAMS } from '../../core/limits.js';
+import { LIDAR_BEAMS, MAX_COORDINATE_M } from '../../core/limits.js';
 import type { Pose2 } from '../../core/pose.js';
 import type { CarmenError, CarmenRecord, CarmenStampInfo } from './types.js';
 
@@ -17,7 +17,8 @@ import type { CarmenError, CarmenRecord, CarmenStampInfo } from './types.js';
  * logger timestamp equals the ipc timestamp. The ipc timestamp itself is required.
  * Every number must be finite: a nan or inf pose, stamp or range (which some loggers print) is
  * refused with its line and field, so it never reaches SLAM (`rumbo slam --lenient` skips such
- * lines instead). Reading counts are at most LIDAR_BEAMS.max (src/core/limits.ts).
+ * lines instead). Poses lie within ±MAX_COORDINATE_M and reading counts are at most
+ * LIDAR_BEAMS.max (src/core/limits.ts): a SLAM map grows with the poses it is given.
  */
 
 /** A parse failure carrying where it happened; its message reads `line 12: FLASER: field 'x': expected a number`. */
@@ -85,14 +86,22 @@ class Fields {
       const t = this.tokens[this.i++]!;
       const v = parseNumber(t);
       if (v === undefined) this.fail(`${field}[${k}]`, `expected a number, got '${clip(t)}'`);
-      if (!Number.isFinite(v)) this.fail(`${field}[${k}]`, `expected a finite number, got '${clip(t)}'`);
+      // Readings are float32: 1e300 is a finite double but an infinite reading.
+      if (!Number.isFinite(Math.fround(v))) this.fail(`${field}[${k}]`, `expected a finite number, got '${clip(t)}'`);
       out[k] = v;
     }
     return out;
   }
 
+  /** A position [m]: finite and within ±MAX_COORDINATE_M, like a scene's (SLAM maps grow with them). */
+  coordinate(field: string): number {
+    const v = this.number(field);
+    if (Math.abs(v) > MAX_COORDINATE_M) this.fail(field, `${v} m is farther from the origin than rumbo takes (±${MAX_COORDINATE_M} m)`);
+    return v;
+  }
+
   pose(prefix: string): Pose2 {
-    return { x: this.number(`${prefix}x`), y: this.number(`${prefix}y`), theta: this.number(`${prefix}theta`) };
+    return { x: this.coordinate(`${prefix}x`), y: this.coordinate(`${prefix}y`), theta: this.number(`${prefix}theta`) };
   }
 
   stamps(): CarmenStampInfo {

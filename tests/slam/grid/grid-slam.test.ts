@@ -82,7 +82,7 @@ describe('GridSlam engine', () => {
 
   it('is what createSlam("grid") builds, and rejects unknown options clearly', () => {
     expect(createSlam('grid').name).toBe('grid');
-    expect(() => new GridSlam({ resolutoin: 0.05 })).toThrow(/unknown option 'resolutoin'/);
+    expect(() => new GridSlam({ resolutoin: 0.05 })).toThrow(/unknown grid SLAM parameter 'resolutoin' \(did you mean 'resolution'\?\)/);
     expect(() => new GridSlam({ resolution: 'fine' })).toThrow(/'resolution' must be a number/);
   });
 
