@@ -36,6 +36,11 @@ export function usage(): string {
 }
 
 export async function main(argv: string[]): Promise<number> {
+  // `rumbo log poses … | head`: the reader has what it wanted; stop quietly, not with a trace.
+  process.stdout.on('error', (e: NodeJS.ErrnoException) => {
+    if (e.code === 'EPIPE') process.exit(0);
+    throw e;
+  });
   const [name, ...rest] = argv;
   if (name === '--version' || name === '-V') {
     process.stdout.write(`rumbo ${version()}\n`);

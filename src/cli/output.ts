@@ -7,8 +7,8 @@
  * src/io/*\/node.ts) go through src/io/files/node.ts's AtomicFile: a temporary file beside the
  * target, renamed onto it only when the command succeeded.
  */
-import { accessSync, constants, existsSync, statSync, type Stats } from 'node:fs';
-import { dirname, resolve } from 'node:path';
+import { accessSync, closeSync, constants, existsSync, openSync, rmSync, statSync, type Stats } from 'node:fs';
+import { basename, dirname, join, resolve } from 'node:path';
 import { describeFsError, OutputBatch, writeFileAtomic } from '../io/files/node.js';
 
 export { OutputBatch };
@@ -50,6 +50,15 @@ function unwritable(path: string): string | null {
     if (st) accessSync(path, constants.W_OK);
   } catch (e) {
     return `cannot be written (${describeFsError(e)})`;
+  }
+  // The writers create a temporary file beside the target: try that now, not after the work
+  // (permissions can say yes where the file system says no: read-only mounts, /proc).
+  const probe = join(dir, `.${basename(path)}.${process.pid}.probe.tmp`);
+  try {
+    closeSync(openSync(probe, 'wx'));
+    rmSync(probe, { force: true });
+  } catch (e) {
+    return `cannot create a file in ${dirname(path)} (${describeFsError(e)})`;
   }
   return null;
 }

@@ -4,6 +4,10 @@
  * log-odds occupancy grid from that pose. It isolates the planners from SLAM error in
  * tests and benchmarks ("what the planner does with a perfect localisation"). Never for
  * a real robot: it has no truth to read.
+ *
+ * The grid covers what the scans have reached (grown by GROW_MARGIN_M at a time, within the
+ * bounds it is given), not the whole bounds from the start: four walls a kilometre apart are
+ * 4·10⁸ cells at 5 cm, the few rooms the robot sees a few hundred thousand.
  */
 import type { SlamEngine, SlamMap, SlamUpdate } from '../core/contracts.js';
 import { transformPointsInPlace, type Pose2 } from '../core/pose.js';
@@ -18,11 +22,14 @@ export interface OracleSlamOptions {
   resolution: number;
 }
 
+/** Room added around the scans when the grid grows [m]: a few LDS ranges, so it grows rarely. */
+const GROW_MARGIN_M = 8;
+
 export class OracleSlam implements SlamEngine {
   readonly name = 'oracle';
   readonly map: SlamMap;
-  private readonly g: OccupancyGrid;
-  private readonly logOdds: Float32Array;
+  private g: OccupancyGrid;
+  private logOdds: Float32Array;
   private current: Pose2 = { x: 0, y: 0, theta: 0 };
   private readonly poses: Pose2[] = [];
   private ver = 0;
@@ -30,32 +37,73 @@ export class OracleSlam implements SlamEngine {
   /** truePose: the robot's true pose in the map frame at the scan just delivered. */
   constructor(
     private readonly truePose: (odometry: Odometry) => Pose2,
-    o: OracleSlamOptions,
+    private readonly o: OracleSlamOptions,
   ) {
-    const w = Math.ceil((o.maxX - o.minX) / o.resolution);
-    const h = Math.ceil((o.maxY - o.minY) / o.resolution);
-    this.g = { resolution: o.resolution, originX: o.minX, originY: o.minY, width: w, height: h, data: new Int8Array(w * h).fill(-1) };
-    this.logOdds = new Float32Array(w * h);
-    const g = this.g;
+    this.g = { resolution: o.resolution, originX: o.minX, originY: o.minY, width: 0, height: 0, data: new Int8Array(0) };
+    this.logOdds = new Float32Array(0);
     const version = (): number => this.ver;
     this.map = {
       lines: () => [],
-      grid: () => g,
+      grid: () => this.g,
       get version() {
         return version();
       },
     };
   }
 
+  /** Grows the grid to hold [x0, x1] × [y0, y1] (clipped to the bounds), on the bounds' cell lattice, keeping its cells. */
+  private ensure(x0: number, y0: number, x1: number, y1: number): void {
+    const { o, g } = this;
+    const res = o.resolution;
+    const maxW = Math.ceil((o.maxX - o.minX) / res);
+    const maxH = Math.ceil((o.maxY - o.minY) / res);
+    const cell = (v: number, min: number, n: number): number => Math.max(0, Math.min(n, Math.floor((v - min) / res)));
+    const c0 = cell(x0, o.minX, maxW);
+    const r0 = cell(y0, o.minY, maxH);
+    const c1 = cell(x1, o.minX, maxW - 1) + 1;
+    const r1 = cell(y1, o.minY, maxH - 1) + 1;
+    const gc0 = Math.round((g.originX - o.minX) / res);
+    const gr0 = Math.round((g.originY - o.minY) / res);
+    if (g.width > 0 && c0 >= gc0 && r0 >= gr0 && c1 <= gc0 + g.width && r1 <= gr0 + g.height) return;
+    const m = Math.ceil(GROW_MARGIN_M / res);
+    const nc0 = Math.max(0, Math.min(c0 - m, g.width > 0 ? gc0 : Infinity));
+    const nr0 = Math.max(0, Math.min(r0 - m, g.width > 0 ? gr0 : Infinity));
+    const nc1 = Math.min(maxW, Math.max(c1 + m, g.width > 0 ? gc0 + g.width : 0));
+    const nr1 = Math.min(maxH, Math.max(r1 + m, g.width > 0 ? gr0 + g.height : 0));
+    const w = nc1 - nc0;
+    const h = nr1 - nr0;
+    const data = new Int8Array(w * h).fill(-1);
+    const lo = new Float32Array(w * h);
+    for (let r = 0; r < g.height; r++) {
+      const from = r * g.width;
+      const to = (gr0 - nr0 + r) * w + (gc0 - nc0);
+      data.set(g.data.subarray(from, from + g.width), to);
+      lo.set(this.logOdds.subarray(from, from + g.width), to);
+    }
+    this.g = { resolution: res, originX: o.minX + nc0 * res, originY: o.minY + nr0 * res, width: w, height: h, data };
+    this.logOdds = lo;
+  }
+
   update(scan: Scan, odometry: Odometry): SlamUpdate {
     const p = this.truePose(odometry);
     this.current = { ...p };
     this.poses.push(this.current);
+    const hits = transformPointsInPlace(p, scanToPoints(scan));
+    let x0 = p.x;
+    let y0 = p.y;
+    let x1 = p.x;
+    let y1 = p.y;
+    for (let i = 0; i < hits.length; i += 2) {
+      x0 = Math.min(x0, hits[i]!);
+      x1 = Math.max(x1, hits[i]!);
+      y0 = Math.min(y0, hits[i + 1]!);
+      y1 = Math.max(y1, hits[i + 1]!);
+    }
+    this.ensure(x0, y0, x1, y1);
     const g = this.g;
     const res = g.resolution;
     const cx0 = Math.floor((p.x - g.originX) / res);
     const cy0 = Math.floor((p.y - g.originY) / res);
-    const hits = transformPointsInPlace(p, scanToPoints(scan));
     for (let i = 0; i < hits.length; i += 2) {
       const cx1 = Math.floor((hits[i]! - g.originX) / res);
       const cy1 = Math.floor((hits[i + 1]! - g.originY) / res);

@@ -183,19 +183,17 @@ function enclosed(cm: CostMap, p: Point2): boolean {
   return true;
 }
 
-/** Shortest path in the scene's WORLD frame from `start` to `goal` (defaults: the scene's). */
-export function shortestPath(scene: Scene, o: Partial<ShortestOptions> = {}, start: Pose2 = scene.start, goal: Point2 = scene.goal): PlanResult {
-  const opts = { ...DEFAULT_SHORTEST, robot: scene.robot, ...o };
-  const blocked = opts.robot.bodyRadius + opts.margin;
+/** The windowed search (see the file's comment) for a disc of clearance `blocked` [m]. */
+function windowed(scene: Scene, start: Point2, goal: Point2, blocked: number, resolution: number): PlanResult {
   const sceneBox = grow(boxOf([start, goal], scene.walls), SCENE_PADDING);
   // Walls just outside the window still inflate cells inside it.
-  const reach = blocked + 2 * opts.resolution;
+  const reach = blocked + 2 * resolution;
   let box = clip(grow(boxOf([start, goal], []), 1 + 2 * blocked), sceneBox);
   for (;;) {
     const area = (box.maxX - box.minX + 2 * reach) * (box.maxY - box.minY + 2 * reach);
-    const res = Math.max(opts.resolution, Math.sqrt(area / MAX_SHORTEST_CELLS));
+    const res = Math.max(resolution, Math.sqrt(area / MAX_SHORTEST_CELLS));
     const q = query(blocked, res);
-    if (res > Math.max(opts.resolution, MAX_SHORTEST_RESOLUTION)) return tooLarge(box, q);
+    if (res > Math.max(resolution, MAX_SHORTEST_RESOLUTION)) return tooLarge(box, q);
     const r = planPath(rasterizeBox(scene.walls, grow(box, reach), res), start, goal, q);
     const whole = contains(box, sceneBox);
     if (whole || (!r.ok && r.code !== 'no-path')) return r;
@@ -207,6 +205,12 @@ export function shortestPath(scene: Scene, o: Partial<ShortestOptions> = {}, sta
     const h = box.maxY - box.minY;
     box = clip({ minX: Math.min(needed.minX, box.minX - w / 4), minY: Math.min(needed.minY, box.minY - h / 4), maxX: Math.max(needed.maxX, box.maxX + w / 4), maxY: Math.max(needed.maxY, box.maxY + h / 4) }, sceneBox);
   }
+}
+
+/** Shortest path in the scene's WORLD frame from `start` to `goal` (defaults: the scene's). */
+export function shortestPath(scene: Scene, o: Partial<ShortestOptions> = {}, start: Pose2 = scene.start, goal: Point2 = scene.goal): PlanResult {
+  const opts = { ...DEFAULT_SHORTEST, robot: scene.robot, ...o };
+  return windowed(scene, start, goal, opts.robot.bodyRadius + opts.margin, opts.resolution);
 }
 
 /** The same, with the scene's map-frame walls (map = inverse(scene.start) ⊕ world). */
