@@ -2,7 +2,7 @@
  * A small PNG renderer for runs (Node only, pngjs): the scene's walls, start and goal,
  * room labels as dots, and any number of trajectories in colour. World frame, +y up.
  */
-import { writeFileSync } from 'node:fs';
+import { writeFileAtomic } from '../../src/io/files/node.js';
 import { PNG } from 'pngjs';
 import type { Point2 } from '../../src/core/pose.js';
 import type { Scene } from '../../src/scene/types.js';
@@ -54,5 +54,5 @@ export function renderRun(scene: Scene, layers: Layer[], file: string, pxPerM = 
   dot(sx, sy, 0.15 * pxPerM, [40, 160, 40]);
   const [gx, gy] = px(scene.goal.x, scene.goal.y);
   dot(gx, gy, 0.12 * pxPerM, [220, 30, 30]);
-  writeFileSync(file, PNG.sync.write(png));
+  writeFileAtomic(file, PNG.sync.write(png));
 }

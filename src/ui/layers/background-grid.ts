@@ -14,16 +14,17 @@ export function gridStep(scalePxPerM: number): number {
 }
 
 /**
- * The grid lines' positions k·step [m] from `min` to `max`, by whole-number index: an added
- * step would stop advancing far from the origin (at 1e19 m, 1e19 + 100 === 1e19) and freeze
- * the tab. At most `maxLines` (none when the view holds more: they would merge anyway).
+ * The grid lines' positions k·step [m] from `min` to `max`, counted by a bounded index: an
+ * added step stops advancing far from the origin (at 1e19 m, 1e19 + 100 === 1e19) and would
+ * freeze the tab. At most `maxLines` (none when the view holds more: they would merge anyway).
  */
 export function gridLines(min: number, max: number, step: number, maxLines: number): number[] {
   const k0 = Math.ceil(min / step);
-  const k1 = Math.floor(max / step);
-  if (!Number.isFinite(k0) || !Number.isFinite(k1) || k1 - k0 + 1 > maxLines) return [];
+  const n = Math.floor(max / step) - k0 + 1;
+  if (!Number.isFinite(n) || n > maxLines) return [];
+  // Counted by i, not by k: far out, k + 1 === k too.
   const out: number[] = [];
-  for (let k = k0; k <= k1; k++) out.push(k * step);
+  for (let i = 0; i < n; i++) out.push((k0 + i) * step);
   return out;
 }
 
