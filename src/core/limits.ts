@@ -89,7 +89,7 @@ export const MAX_LOG_LINE_CHARS = 1024 * 1024;
  * is refused in a second instead of read for minutes.
  */
 export const MAX_INFLATE_RATIO = 200;
-export const MIN_INFLATE_CHECK_BYTES = 64 * 1024 * 1024;
+export const MIN_INFLATE_CHECK_BYTES = 16 * 1024 * 1024;
 /** A log opened in the app, which holds the file and every scan for the timeline [bytes]. */
 export const MAX_APP_LOG_BYTES = 512 * 1024 * 1024;
 /** Laser readings the app holds for a replayed log (scans × beams): 200 MB of ranges. */
