@@ -30,7 +30,7 @@ describe.each([
       if ('oneOf' in rule) continue;
       const opt = (v: unknown): Record<string, unknown> => p.split('.').reduceRight<unknown>((acc, k) => ({ [k]: acc }), v) as Record<string, unknown>;
       const bad = [rule.max + Math.max(1, Math.abs(rule.max)), 'x', null, ...(rule.min > -Infinity ? [rule.min - Math.max(1, Math.abs(rule.min))] : []), ...(rule.integer ? [rule.min + 0.5] : [])];
-      for (const b of bad) expect(() => checkedParams(engine, defaults, rules, opt(b)), `${p} = ${String(b)}`).toThrow(SlamParamError);
+      for (const b of bad) expect(() => checkedParams<object>(engine, defaults, rules, opt(b)), `${p} = ${String(b)}`).toThrow(SlamParamError);
     }
   });
 });

@@ -39,6 +39,8 @@ export function describeFsError(e: unknown): string {
       return 'no space left on the device';
     case 'EROFS':
       return 'read-only file system';
+    case 'EEXIST':
+      return 'already exists';
     default:
       return code ?? (e as Error).message ?? String(e);
   }
