@@ -10,6 +10,7 @@ import * as limits from '../src/core/limits.js';
 import * as map from '../src/io/map/map-server.js';
 import * as shortest from '../src/pilot/shortest.js';
 import * as index from '../src/sim/wall-index.js';
+import * as planning from '../src/planner/planning-grid.js';
 
 const page = readFileSync(join(import.meta.dirname, '..', 'docs', 'limits.md'), 'utf8');
 const rows = page.split('\n').filter((l) => l.startsWith('| '));
@@ -27,6 +28,7 @@ const documented: [string, Record<string, unknown>, string[]][] = [
   ['src/io/map/map-server.ts', map, ['MAX_MAP_YAML_BYTES', 'MAX_PGM_PIXELS', 'MAX_PGM_SIDE', 'MAX_PGM_BYTES']],
   ['src/pilot/shortest.ts', shortest, ['MAX_SHORTEST_CELLS', 'MAX_SHORTEST_RESOLUTION']],
   ['src/sim/wall-index.ts', index, ['CELLS_PER_WALL', 'REGISTRATIONS_PER_WALL']],
+  ['src/planner/planning-grid.ts', planning, ['MAX_PLANNING_CELLS', 'BEYOND_MAP_M']],
 ];
 
 describe('docs/limits.md', () => {

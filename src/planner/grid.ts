@@ -109,6 +109,8 @@ const TIGHT_MARGIN_SHARE = 0.2;
 const PREFERRED_BAND_SHARE = 0.6;
 /** A scan return within the body radius plus this share of the margin of the path ahead blocks it. */
 const BLOCKING_MARGIN_SHARE = 0.5;
+/** Replan when a path ending at a waypoint toward a far goal is this close to its end [m] (pure pursuit's lookahead is 0.35 m). */
+const WAYPOINT_REPLAN_M = 3;
 /** The robot counts as next to a blocked goal within goalApproachRadius plus this [m] (pure pursuit stops short). */
 const NEAR_GOAL_SLACK = 0.2;
 
@@ -124,6 +126,8 @@ export class GridPlanner implements Planner {
   private noPathConfirm: number;
   /** The current path ends near, not at, a goal the map shows blocked. */
   private approaching = false;
+  /** The path ends at a waypoint toward a goal beyond the planning grid. */
+  private towardGoal = false;
   private lastGoalReason = '';
   private lastGridMs = 0;
   private goalBlockedSince: number | null = null;
@@ -144,6 +148,7 @@ export class GridPlanner implements Planner {
     this.planTime = -Infinity;
     this.noPathSince = null;
     this.approaching = false;
+    this.towardGoal = false;
     this.goalBlockedSince = null;
   }
 
@@ -178,6 +183,12 @@ export class GridPlanner implements Planner {
     if (!this.path) why = this.replans === 0 ? 'first plan' : time - this.planTime >= RETRY_PERIOD ? 'retry' : '';
     else if (this.planVersion !== input.map.version && time - this.planTime >= this.replanPeriod()) why = 'map changed';
     else if (time - this.planTime >= MIN_REPLAN_GAP && this.pathBlocked(pose, input.scan)) why = 'path blocked';
+    if (!why && this.path && this.towardGoal && time - this.planTime >= MIN_REPLAN_GAP) {
+      // The plan ends at a waypoint short of a far goal: extend it before the robot gets there
+      // (with nothing in sensor range the map, and so the plan, would never change).
+      const end = this.path[this.path.length - 1]!;
+      if (Math.hypot(end.x - pose.x, end.y - pose.y) <= WAYPOINT_REPLAN_M) why = 'waypoint ahead';
+    }
     if (!why && this.path) {
       const pp = purePursuit(pose, this.path, this.segment, o.robot, o.follower);
       if (pp.crossTrack > o.maxCrossTrack && time - this.planTime >= MIN_REPLAN_GAP) why = 'off the path';
@@ -262,6 +273,7 @@ export class GridPlanner implements Planner {
         r = { ok: false, code: 'goal-blocked', reason: this.lastGoalReason, expanded: r.expanded, costMap: r.costMap };
       }
     } else this.goalBlockedSince = null;
+    this.towardGoal = r.ok && r.towardGoal;
     if (r.ok) {
       this.path = r.path;
       this.segment = 0;

@@ -8,8 +8,20 @@ import type { OccupancyGrid } from '../core/types.js';
 import { aStar } from './a-star.js';
 import { inflate, type CostMap, type InflationOptions } from './inflation.js';
 import { nearestCell } from './nearest-cell.js';
-import { OCCUPIED, cellIndex, toPlanningGrid, type PlanningGridOptions } from './planning-grid.js';
+import { OCCUPIED, cellIndex, toPlanningGrid, type PlanningGrid, type PlanningGridOptions } from './planning-grid.js';
 import { pathLength, shortcutPath } from './shortcut.js';
+
+/** How far from a waypoint toward a goal beyond the window an open cell may be taken instead [m]. */
+const BEYOND_SLACK_M = 5;
+
+/** The point of the grid nearest to p, half a cell in from its edge. */
+function nearestInside(g: PlanningGrid, p: Point2): Point2 {
+  const h = g.resolution / 2;
+  return {
+    x: Math.min(Math.max(p.x, g.originX + h), g.originX + g.width * g.resolution - h),
+    y: Math.min(Math.max(p.y, g.originY + h), g.originY + g.height * g.resolution - h),
+  };
+}
 
 export interface PlanQuery {
   inflation: InflationOptions;
@@ -21,7 +33,16 @@ export interface PlanQuery {
 }
 
 export type PlanResult =
-  | { ok: true; path: Point2[]; lengthM: number; expanded: number; costMap: CostMap; goalMovedM: number }
+  | {
+      ok: true;
+      path: Point2[];
+      lengthM: number;
+      expanded: number;
+      costMap: CostMap;
+      goalMovedM: number;
+      /** The goal lies beyond the grid (PlanningGridOptions.maxCells): the path ends at a waypoint toward it. */
+      towardGoal: boolean;
+    }
   | { ok: false; code: 'start-blocked' | 'goal-blocked' | 'no-path'; reason: string; expanded: number; costMap: CostMap };
 
 /**
@@ -43,8 +64,14 @@ export function planPath(map: OccupancyGrid, start: Point2, goal: Point2, q: Pla
   const H = pg.height;
   const res = pg.resolution;
   const si = cellIndex(pg, start);
-  const gi = cellIndex(pg, goal);
   const fmt = (p: Point2): string => `(${p.x.toFixed(2)}, ${p.y.toFixed(2)})`;
+  // A goal outside the grid (cropped to q.grid.maxCells): plan to its nearest point inside,
+  // one cell in from the edge; replans move the window along with the robot.
+  const gi0 = cellIndex(pg, goal);
+  const beyond = gi0 < 0;
+  const gi = beyond ? cellIndex(pg, nearestInside(pg, goal)) : gi0;
+  const windowNote = (): string =>
+    `within the ${(W * res).toFixed(0)} m × ${(H * res).toFixed(0)} m planning window toward the goal ${fmt(goal)}, ${Math.hypot(goal.x - start.x, goal.y - start.y).toFixed(0)} m away`;
 
   // The start may sit inside the inflated band (noise, or the robot was put there): step
   // out through cells that are not themselves obstacles.
@@ -56,7 +83,12 @@ export function planPath(map: OccupancyGrid, start: Point2, goal: Point2, q: Pla
   }
   let target = gi;
   let goalMovedM = 0;
-  if (!Number.isFinite(cost[gi]!)) {
+  if (!Number.isFinite(cost[gi]!) && beyond) {
+    // Not the goal but a waypoint toward it: any open cell near it will do.
+    const moved = nearestCell(W, H, gi, (i) => Number.isFinite(cost[i]!), () => true, Math.ceil(BEYOND_SLACK_M / res));
+    if (!moved) return { ok: false, code: 'no-path', reason: `no open cell ${windowNote()}`, expanded: 0, costMap: cm };
+    target = moved[moved.length - 1]!;
+  } else if (!Number.isFinite(cost[gi]!)) {
     const slackSteps = Math.max(1, Math.ceil(q.goalSlack / res));
     const moved = nearestCell(W, H, gi, (i) => Number.isFinite(cost[i]!), () => true, slackSteps);
     if (!moved) {
@@ -72,7 +104,9 @@ export function planPath(map: OccupancyGrid, start: Point2, goal: Point2, q: Pla
     return {
       ok: false,
       code: 'no-path',
-      reason: `no path through free or unknown space from ${fmt(start)} to the goal ${fmt(goal)} (searched ${r.expanded} cells of ${res} m)`,
+      reason: beyond
+        ? `no path through free or unknown space from ${fmt(start)} ${windowNote()} (searched ${r.expanded} cells of ${res} m)`
+        : `no path through free or unknown space from ${fmt(start)} to the goal ${fmt(goal)} (searched ${r.expanded} cells of ${res} m)`,
       expanded: r.expanded,
       costMap: cm,
     };
@@ -81,6 +115,6 @@ export function planPath(map: OccupancyGrid, start: Point2, goal: Point2, q: Pla
   const path = shortcutPath(cm, cells, q.preferredClearance);
   // Start exactly at the robot and end exactly at the goal when the goal cell itself is open.
   path[0] = { x: start.x, y: start.y };
-  if (target === gi) path[path.length - 1] = { x: goal.x, y: goal.y };
-  return { ok: true, path, lengthM: pathLength(path), expanded: r.expanded, costMap: cm, goalMovedM };
+  if (target === gi && !beyond) path[path.length - 1] = { x: goal.x, y: goal.y };
+  return { ok: true, path, lengthM: pathLength(path), expanded: r.expanded, costMap: cm, goalMovedM, towardGoal: beyond };
 }

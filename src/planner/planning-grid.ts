@@ -32,7 +32,23 @@ export interface PlanningGridOptions {
   freeThreshold: number;
   /** Unknown border added around the map, pose and goal [m]. */
   padding: number;
+  /**
+   * Most cells of one planning grid. A goal far beyond the map (a kilometre away across an
+   * unexplored scene) would otherwise make every replan allocate and search the whole
+   * box between them at 10 cm; past this the grid is a window around the first included point
+   * (the robot), and the planner plans toward the goal's nearest point inside it
+   * (plan-path.ts). Absent: no limit (the reference path bounds its own window).
+   */
+  maxCells?: number;
 }
+
+/**
+ * Cells of the grid planner's grid: 100 m × 100 m at 10 cm (~20 ms of inflation and A* per
+ * replan). Every preset and scenario fits whole; a goal beyond it is planned toward through
+ * the known map and BEYOND_MAP_M of unknown space, a map larger than it through a window
+ * this size around the robot.
+ */
+export const MAX_PLANNING_CELLS = 1_000_000;
 
 export const DEFAULT_PLANNING_GRID: Readonly<PlanningGridOptions> = Object.freeze({
   // 5 cm is the SLAM grid's own cell; planning at 10 cm keeps A* and the distance transform
@@ -43,6 +59,7 @@ export const DEFAULT_PLANNING_GRID: Readonly<PlanningGridOptions> = Object.freez
   freeThreshold: 20,
   // Room for a path around the known map's edge, so the planner can explore beyond it.
   padding: 1.5,
+  maxCells: MAX_PLANNING_CELLS,
 });
 
 /**
@@ -65,16 +82,43 @@ export function toPlanningGrid(
     maxX = -Infinity;
     maxY = -Infinity;
   }
-  for (const p of include) {
+  const grow = (p: Point2): void => {
     minX = Math.min(minX, p.x);
     minY = Math.min(minY, p.y);
     maxX = Math.max(maxX, p.x);
     maxY = Math.max(maxY, p.y);
+  };
+  const map0 = { minX, minY, maxX, maxY };
+  for (const p of include) grow(p);
+  const pad = options.padding;
+  const maxCells = options.maxCells ?? Infinity;
+  const centre = include[0];
+  if (centre && (maxX - minX + 2 * pad) * (maxY - minY + 2 * pad) > maxCells * res * res) {
+    // A goal far beyond what is known: plan over the map and the robot, and only
+    // BEYOND_MAP_M into the unknown toward the goal (A* through unknown space at its premium
+    // would otherwise search a wide cone of it on every replan).
+    [minX, minY, maxX, maxY] = [map0.minX, map0.minY, map0.maxX, map0.maxY];
+    grow(centre);
+    const reach = { minX: minX - BEYOND_MAP_M, minY: minY - BEYOND_MAP_M, maxX: maxX + BEYOND_MAP_M, maxY: maxY + BEYOND_MAP_M };
+    for (const p of include.slice(1)) grow({ x: Math.min(Math.max(p.x, reach.minX), reach.maxX), y: Math.min(Math.max(p.y, reach.minY), reach.maxY) });
   }
-  minX -= options.padding;
-  minY -= options.padding;
-  maxX += options.padding;
-  maxY += options.padding;
+  minX -= pad;
+  minY -= pad;
+  maxX += pad;
+  maxY += pad;
+  if (centre && (maxX - minX) * (maxY - minY) > maxCells * res * res) {
+    // Still too large (a map bigger than the budget): a window around the robot. A long
+    // narrow map keeps its length; a wide one becomes a square.
+    const area = maxCells * res * res;
+    const side = Math.sqrt(area);
+    let w = maxX - minX;
+    let h = maxY - minY;
+    if (w <= side) h = area / w;
+    else if (h <= side) w = area / h;
+    else w = h = side;
+    [minX, maxX] = cropAround(centre.x, minX, maxX, w);
+    [minY, maxY] = cropAround(centre.y, minY, maxY, h);
+  }
   // Align planning cells to the map's cells so that resampling is a clean max-pool.
   const ax = map.originX;
   const ay = map.originY;
@@ -103,6 +147,16 @@ export function toPlanningGrid(
     }
   }
   return { resolution: res, originX, originY, width, height, state };
+}
+
+/** How far past the map (and the robot) the grid reaches toward a goal beyond the cell budget [m]. */
+export const BEYOND_MAP_M = 10;
+
+/** [lo, hi] cut to `len` around c, staying inside [lo, hi] (c is inside it). */
+function cropAround(c: number, lo: number, hi: number, len: number): [number, number] {
+  if (hi - lo <= len) return [lo, hi];
+  const a = Math.min(Math.max(c - len / 2, lo), hi - len);
+  return [a, a + len];
 }
 
 /** Index of the cell containing p, or -1 outside the grid. */

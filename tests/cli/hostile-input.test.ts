@@ -98,12 +98,20 @@ describe('unbounded work from tiny input', () => {
     refused(await rumbo('sim', '--scene', 'mhz.json', '--commands', 'cmds.json', '--max-seconds', '30'), /lidar\.rateHz: must be a number in 1\.\.50 Hz/);
   }, 120_000);
 
-  it('a 500 m box with the goal a metre away runs to the goal (the reference path and the oracle map follow the robot, not the box)', async () => {
+  it('a 500 m box with the goal a metre away runs to the goal (the reference path and the oracle map follow the robot, not the box); a goal across a 998 m box is driven toward', async () => {
     const r = await rumbo('sim', '--scene', write('box500.json', scene({}, 250)), '--slam', 'oracle', '-q');
     expect(r.code, r.stderr).toBe(0);
     const out = JSON.parse(r.stdout) as { outcome: string; shortestPathM: number };
     expect(out.outcome).toBe('reached');
     expect(out.shortestPathM).toBeCloseTo(Math.SQRT2, 2);
+    // Corner to corner of a 998 m box: the grid planner plans through a window that moves with
+    // the robot (it used to allocate and search the whole box at 10 cm on every replan).
+    const far = scene({ start: { x: -498, y: -498 }, goal: { x: 498, y: 498 } }, 499);
+    const t = await rumbo('sim', '--scene', write('far.json', far), '--max-seconds', '60', '-q');
+    expect(t.code, t.stderr).toBe(4);
+    const to = JSON.parse(t.stdout) as { outcome: string; finalGoalDistanceM: number; shortestPathM: number | null };
+    expect(to.outcome).toBe('timeout');
+    expect(996 * Math.SQRT2 - to.finalGoalDistanceM).toBeGreaterThan(12);
   }, 120_000);
 
   it('logs: a gzip of zeros, a gzip bomb of newlines, a cut gzip (slam and log corrupt)', async () => {

@@ -1,12 +1,13 @@
 import { describe, expect, it } from 'vitest';
 import type { SlamMap } from '../../src/core/contracts.js';
 import { DEFAULT_ROBOT } from '../../src/core/params.js';
-import type { Pose2 } from '../../src/core/pose.js';
+import type { Point2, Pose2 } from '../../src/core/pose.js';
 import type { OccupancyGrid, Scan } from '../../src/core/types.js';
 import { GridPlanner } from '../../src/planner/grid.js';
 import { purePursuit } from '../../src/planner/pure-pursuit.js';
 import { limitAcceleration, twistToWheels } from '../../src/core/drive.js';
 import { boxGrid } from './grids.js';
+import { DEFAULT_PLANNING_GRID, toPlanningGrid } from '../../src/planner/planning-grid.js';
 
 const emptyScan: Scan = { stamp: 0, angleMin: 0, angleIncrement: Math.PI / 180, rangeMin: 0.15, rangeMax: 6, ranges: new Float32Array(360).fill(NaN) };
 const mapOf = (g: OccupancyGrid, version = 1): SlamMap => ({ lines: () => [], grid: () => g, version });
@@ -93,3 +94,47 @@ describe('path following within the wheel limits', () => {
     expect(maxDev).toBeLessThan(0.2);
   });
 });
+
+describe('a goal far beyond the map (a kilometre across an unexplored scene)', () => {
+  const far = { x: 990, y: 990 };
+  it('plans on a grid within the cell budget, toward the goal, and keeps extending the plan while nothing changes', () => {
+    // A 10 m room open to the east and nothing else known.
+    const g = boxGrid(10, 10, 0.05, [], 0);
+    for (let y = 60; y < 140; y++) g.data[y * g.width + g.width - 1] = 0;
+    const pg = toPlanningGrid(g, [{ x: 5, y: 5 }, far], DEFAULT_PLANNING_GRID);
+    expect(pg.width * pg.height).toBeLessThanOrEqual(DEFAULT_PLANNING_GRID.maxCells! + pg.width + pg.height + 1);
+    const p = new GridPlanner();
+    let pose: Pose2 = { x: 5, y: 5, theta: 0 };
+    let out = p.step({ pose, map: mapOf(g), scan: emptyScan, goal: far, time: 0 });
+    expect(out.kind).toBe('drive');
+    if (out.kind !== 'drive') return;
+    const first = out.path!;
+    const end = first[first.length - 1]!;
+    // A waypoint past the room toward the goal, leaving through the opening.
+    expect(Math.hypot(far.x - end.x, far.y - end.y)).toBeLessThan(Math.hypot(far.x - 5, far.y - 5) - 5);
+    expect(first.some((q, k) => k > 0 && first[k - 1]!.x < 10 && q.x >= 9.9 && q.y > 3 && q.y < 7)).toBe(true);
+    // The map never changes (nothing in range): walking the plan must still bring new plans
+    // that lead on, not stop at the first waypoint.
+    let path: Point2[] = [];
+    let next = 1;
+    for (let t = 0; t < 200; t += 0.2) {
+      out = p.step({ pose, map: mapOf(g), scan: emptyScan, goal: far, time: t });
+      if (out.kind !== 'drive' || !out.path) break;
+      if (out.path !== path) [path, next] = [out.path, 1];
+      // 0.2 s at 1 m/s along the path, vertex by vertex: a stand-in for driving.
+      let left = 0.2;
+      while (left > 1e-9 && next < path.length) {
+        const q = path[next]!;
+        const d = Math.hypot(q.x - pose.x, q.y - pose.y);
+        const u = Math.min(1, left / Math.max(d, 1e-9));
+        pose = { x: pose.x + (q.x - pose.x) * u, y: pose.y + (q.y - pose.y) * u, theta: Math.atan2(q.y - pose.y, q.x - pose.x) };
+        left -= d * u;
+        if (u === 1) next++;
+      }
+    }
+    expect(out.kind).toBe('drive');
+    // 200 s at 1 m/s, nearly all of it toward the goal.
+    expect(Math.hypot(far.x - 5, far.y - 5) - Math.hypot(far.x - pose.x, far.y - pose.y)).toBeGreaterThan(150);
+  });
+});
+
