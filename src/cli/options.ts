@@ -54,6 +54,7 @@ function describe(rule: NumberRule): string {
   const what = rule.integer ? 'an integer' : 'a number';
   if (rule.above !== undefined && rule.above === 0 && rule.max === undefined) return rule.integer ? 'a positive integer' : 'a positive number';
   if (rule.min !== undefined && rule.max !== undefined) return `${what} in ${rule.min}..${rule.max}`;
+  if (rule.above !== undefined && rule.max !== undefined) return `${what} > ${rule.above} and at most ${rule.max}`;
   if (rule.min !== undefined) return `${what} ≥ ${rule.min}`;
   if (rule.above !== undefined) return `${what} > ${rule.above}`;
   return what;
