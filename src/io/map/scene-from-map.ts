@@ -20,6 +20,7 @@ import { DEFAULT_ROBOT } from '../../core/params.js';
 import type { OccupancyGrid } from '../../core/types.js';
 import { distanceTransform } from '../../core/distance-transform.js';
 import { parseScene } from '../scene/parse.js';
+import { MAX_WALLS } from '../../core/limits.js';
 import type { Scene } from '../../scene/types.js';
 import { formatSceneError } from '../scene/errors.js';
 import { MapFormatError, type MapServerMeta } from './map-server.js';
@@ -105,6 +106,10 @@ export function sceneFromMap(grid: OccupancyGrid, o: MapSceneOptions = {}, where
     const b = toWorld(x2, y2);
     return [a.x, a.y, b.x, b.y] as [number, number, number, number];
   });
+  // Before the clearance pass: a speckled map is refused for what the user can change.
+  if (walls.length > MAX_WALLS) {
+    throw new MapFormatError(`${where}: its occupied cells trace into ${walls.length} walls, more than rumbo takes (${MAX_WALLS}); crop the map or lower its resolution`);
+  }
 
   // Clearance of every cell [m]: distance to the nearest not-free cell's edge. Off the
   // map counts as not free, so the grid gets a one-cell not-free border first.
