@@ -17,6 +17,9 @@ import { checkOutputs, commitOutputs, OutputBatch, pathArgs, writeOutput } from 
 import { describeFsError } from '../io/files/node.js';
 import { stepOfFrame } from '../io/mcap/run-writer.js';
 import { loadSceneOption, sceneInputs } from './scene-arg.js';
+import { FAULT_ARG_OPTIONS, parseFaultOptions } from './fault-options.js';
+import { Rng } from '../core/rng.js';
+import { driftNoise, hasFaults, type OdometryFaultParams } from '../sim/odometry-faults.js';
 import { createCarmenFileWriter } from '../io/carmen/node.js';
 import type { CarmenRecord } from '../io/carmen/types.js';
 import type { OutcomeKind } from '../pilot/frame.js';
@@ -35,6 +38,9 @@ export const SIM_EXIT_CODES: Record<OutcomeKind, number> = {
 };
 const OUTCOMES = Object.keys(SIM_EXIT_CODES) as OutcomeKind[];
 
+/** Salt of the turn-error sign's draw (its own stream: the seed's other draws stay as they are). */
+const TURN_SIGN_SALT = 0x2545f491;
+
 export type ClosedLoopResult = Omit<MissionResult, 'trueTrajectory'>;
 
 export async function runClosedLoop(args: string[]): Promise<number> {
@@ -50,6 +56,7 @@ export async function runClosedLoop(args: string[]): Promise<number> {
     log: { type: 'string' },
     mcap: { type: 'string' },
     allow: { type: 'string' },
+    ...FAULT_ARG_OPTIONS,
     ...QUIET_OPTION,
   });
   if (values.help) {
@@ -68,9 +75,17 @@ export async function runClosedLoop(args: string[]): Promise<number> {
   const seed = numberOption(values.seed, 'seed', loaded.scene.seed, { integer: true, min: 0, max: 0xffffffff });
   const maxSeconds = numberOption(values['max-seconds'], 'max-seconds', 600, { above: 0, max: MAX_SIM_SECONDS });
   const quiet = values.quiet ?? false;
+  const faults = parseFaultOptions(values);
+  if (faults.summary) {
+    // Drift faults change the odometry noise model; the seeded sign of the turn error comes from the run's seed.
+    const turnSign = new Rng((seed ^ TURN_SIGN_SALT) >>> 0).chance(0.5) ? 1 : -1;
+    const d = driftNoise(loaded.scene.noise.odometry, faults.drift, turnSign);
+    if (d.switched) loaded.notes.push(`odometry noise model '${loaded.scene.noise.odometry.model}' replaced by 'motion' (the drift faults act on it)`);
+    loaded.scene = { ...loaded.scene, noise: { ...loaded.scene.noise, odometry: d.noise } };
+  }
   const batch = new OutputBatch();
   try {
-    const r = await closedLoop({ loaded, planner, slam, seed, maxSeconds, quiet, batch, ...(values.log ? { log: values.log } : {}), ...(values.mcap ? { mcap: values.mcap } : {}) });
+    const r = await closedLoop({ loaded, planner, slam, seed, maxSeconds, quiet, batch, ...(hasFaults(faults.faults) ? { faults: faults.faults } : {}), ...(values.log ? { log: values.log } : {}), ...(values.mcap ? { mcap: values.mcap } : {}) });
     return report({ ...r, scene: loaded.source }, values.out, allowed, quiet, batch);
   } catch (e) {
     batch.abort();
@@ -86,6 +101,7 @@ interface ClosedLoopRun {
   maxSeconds: number;
   quiet: boolean;
   batch: OutputBatch;
+  faults?: Partial<OdometryFaultParams>;
   log?: string;
   mcap?: string;
 }
@@ -113,6 +129,7 @@ async function closedLoop(o: ClosedLoopRun): Promise<Omit<MissionResult, 'trueTr
     slam,
     seed,
     maxSeconds,
+    ...(o.faults ? { faults: o.faults } : {}),
     ...(log ? { log } : {}),
     onStep: (f, map) => {
       progress.update(f.time, `goal ${f.metrics.goalDistanceM.toFixed(1)} m away`);
