@@ -62,6 +62,28 @@ function range(v: string, flag: string): [number, number] {
   return [lo, m[2] === undefined ? lo : Number(m[2])];
 }
 
+/** The flag of each parameter a flag sets, so a message names what the user typed. */
+const FLAG_OF: Partial<Record<keyof OdometryFaultParams, string>> = {
+  stallRate: 'stall-rate',
+  slipRate: 'slip-rate',
+  slipDistance: 'slip-distance',
+  repeatRate: 'repeat-rate',
+  dropRate: 'drop-rate',
+  stampJitter: 'stamp-jitter',
+  stampBackRate: 'stamp-back-rate',
+  kidnapRate: 'kidnap-rate',
+  kidnapDistance: 'kidnap-distance',
+  stallMinScans: 'stall-scans',
+  slipMinScans: 'slip-scans',
+};
+
+/** validateFaults' message with parameter names as flags ("stallRate: …" → "--stall-rate: …"). */
+function flagNames(message: string): string {
+  return message
+    .replace(/\b(stall|slip)MinScans\/\1MaxScans\b/g, (_m, k: string) => `--${k}-scans`)
+    .replace(/\b[a-z]+[A-Z][A-Za-z]*\b/g, (k) => (FLAG_OF[k as keyof OdometryFaultParams] ? `--${FLAG_OF[k as keyof OdometryFaultParams]}` : k));
+}
+
 export interface ParsedFaults {
   profiles: FaultProfileName[];
   faults: OdometryFaultParams;
@@ -97,7 +119,7 @@ export function parseFaultOptions(values: Values): ParsedFaults {
   if (values['stall-scans'] !== undefined) [faults.stallMinScans, faults.stallMaxScans] = range(values['stall-scans'], 'stall-scans');
   if (values['slip-scans'] !== undefined) [faults.slipMinScans, faults.slipMaxScans] = range(values['slip-scans'], 'slip-scans');
   const bad = validateFaults(faults);
-  if (bad) throw new CliError(`fault options: ${bad}`);
+  if (bad) throw new CliError(`fault options: ${flagNames(bad)}`);
   const parts: string[] = [];
   if (profiles.length) parts.push(`--faults ${profiles.join(',')}`);
   for (const flag of Object.keys(FAULT_ARG_OPTIONS) as (keyof Values)[]) {

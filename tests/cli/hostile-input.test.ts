@@ -94,6 +94,7 @@ describe('unbounded work from tiny input', () => {
     ];
     const runs = await Promise.all(cases.map(([s]) => rumbo('sim', '--scene', s, '--max-seconds', '30', '-q')));
     runs.forEach((r, i) => refused(r, cases[i]![1]));
+    refused(await rumbo('sim', '--scene', 'seed-floor', '--max-seconds', '1e300', '-q'), /--max-seconds: expected a number > 0 and at most 86400, got '1e300'$/);
     // Open loop reads the same scene the same way.
     refused(await rumbo('sim', '--scene', 'mhz.json', '--commands', 'cmds.json', '--max-seconds', '30'), /lidar\.rateHz: must be a number in 1\.\.50 Hz/);
   }, 120_000);
@@ -160,12 +161,19 @@ describe('lost data', () => {
     write('x.clf', corrected);
     write('keep.clf', 'precious\n');
     write('bad.clf', `${corrected}\nFLASER 3 1 2 zz 0 0 0 0 0 0 1 h 1\n`);
-    const [same, bad, slamSame] = await Promise.all([
+    const [same, bad, slamSame, sameFaults, badFaults, allLost] = await Promise.all([
       rumbo('log', 'corrupt', '--in', 'x.clf', '--out', 'x.clf', '-q'),
       rumbo('log', 'corrupt', '--in', 'bad.clf', '--out', 'keep.clf', '-q'),
       rumbo('slam', '--log', 'x.clf', '--out', './x.clf', '-q'),
+      rumbo('log', 'corrupt', '--in', 'x.clf', '--out', 'x.clf', '--faults', 'real', '-q'),
+      rumbo('log', 'corrupt', '--in', 'bad.clf', '--out', 'keep.clf', '--faults', 'real', '-q'),
+      rumbo('log', 'corrupt', '--in', 'x.clf', '--out', 'keep.clf', '--drop-rate', '0.99', '-q'),
     ]);
     refused(same, /--out x\.clf is the same file as --in x\.clf: rumbo never writes over its input/);
+    refused(sameFaults, /--out x\.clf is the same file as --in x\.clf/);
+    refused(badFaults, /bad\.clf: line \d+: FLASER: field 'range\[2\]'/);
+    // A log no reader takes is not written either.
+    refused(allLost, /x\.clf: the faults lost every scan \(\d+ of \d+\); lower --drop-rate or --kidnap-rate$/);
     refused(slamSame, /--out \.\/x\.clf is the same file as --log x\.clf/);
     expect(readFileSync(join(dir, 'x.clf'), 'utf8')).toBe(corrected);
     refused(bad, /bad\.clf: line \d+: FLASER: field 'range\[2\]': expected a number, got 'zz'/);

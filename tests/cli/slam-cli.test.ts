@@ -188,9 +188,9 @@ describe('rumbo log corrupt → slam → eval', () => {
     expect(r.stderr.trim()).toBe("rumbo log: --faults: unknown profile 'gremlins' (have: none, stall, slip, turn, stream, kidnap, real)");
     const s = rumbo('log', 'corrupt', '--in', join(dir, 'room.log'), '--out', join(dir, 'z.log'), '--stall-rate', '2');
     expect(s.code).toBe(2);
-    expect(s.stderr.trim()).toBe('rumbo log: fault options: stallRate: expected a probability in [0, 1], got 2');
+    expect(s.stderr.trim()).toBe('rumbo log: fault options: --stall-rate: expected a probability in [0, 1], got 2');
     const t = rumbo('log', 'corrupt', '--in', join(dir, 'room.log'), '--out', join(dir, 'z.log'), '--stall-scans', '6-2');
     expect(t.code).toBe(2);
-    expect(t.stderr).toMatch(/stallMinScans\/stallMaxScans: expected whole numbers/);
+    expect(t.stderr).toMatch(/fault options: --stall-scans: expected whole numbers/);
   }, 60_000);
 });

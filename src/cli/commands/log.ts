@@ -31,7 +31,7 @@ ${FAULT_HELP}
 Lost scans (dropped, kidnap) are not written, nor their TRUEPOS; 'rumbo eval' scores the rest.
   ${LENIENT_HELP.replace(/\n/g, '\n  ')}
 The output is gzipped when its name ends in .gz; it appears only when the whole input was read
-(a failure leaves an existing --out as it was), and never over --in.`;
+and a scan is left (a failure leaves an existing --out as it was), and never over --in.`;
 
 const POSES_HELP = `usage: rumbo log poses --in <log[.gz]> [--which truth|odometry] [--format tum|tsv] [--out file] [--lenient]
 
@@ -142,6 +142,8 @@ async function corruptFile(inPath: string, lenient: boolean, outPath: string, co
     }
     for (const r of corrupter.finish()) await writer.write(r);
     for (const w of input.finish()) process.stderr.write(`rumbo log: ${w}\n`);
+    // A log with no scan is refused by every reader: do not write one.
+    if (corrupter.scans === 0) throw new CliError(`${inPath}: the faults lost every scan (${corrupter.dropped} of ${corrupter.dropped}); lower --drop-rate or --kidnap-rate`);
   } catch (e) {
     await writer.abort();
     throw e;
