@@ -62,15 +62,8 @@ export const DEFAULT_PLANNING_GRID: Readonly<PlanningGridOptions> = Object.freez
   maxCells: MAX_PLANNING_CELLS,
 });
 
-/**
- * Resamples `map` to the planning grid. A planning cell is OCCUPIED if any map cell in it is,
- * else FREE if any is free, else UNKNOWN: obstacles are never lost by resampling.
- */
-export function toPlanningGrid(
-  map: OccupancyGrid,
-  include: readonly Point2[],
-  options: PlanningGridOptions = DEFAULT_PLANNING_GRID,
-): PlanningGrid {
+/** The box the planning grid covers (see toPlanningGrid and PlanningGridOptions.maxCells). */
+function planningBox(map: OccupancyGrid, include: readonly Point2[], options: PlanningGridOptions): { minX: number; minY: number; maxX: number; maxY: number } {
   const res = options.resolution;
   let minX = map.originX;
   let minY = map.originY;
@@ -119,6 +112,20 @@ export function toPlanningGrid(
     [minX, maxX] = cropAround(centre.x, minX, maxX, w);
     [minY, maxY] = cropAround(centre.y, minY, maxY, h);
   }
+  return { minX, minY, maxX, maxY };
+}
+
+/**
+ * Resamples `map` to the planning grid. A planning cell is OCCUPIED if any map cell in it is,
+ * else FREE if any is free, else UNKNOWN: obstacles are never lost by resampling.
+ */
+export function toPlanningGrid(
+  map: OccupancyGrid,
+  include: readonly Point2[],
+  options: PlanningGridOptions = DEFAULT_PLANNING_GRID,
+): PlanningGrid {
+  const res = options.resolution;
+  const { minX, minY, maxX, maxY } = planningBox(map, include, options);
   // Align planning cells to the map's cells so that resampling is a clean max-pool.
   const ax = map.originX;
   const ay = map.originY;

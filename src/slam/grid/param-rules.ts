@@ -28,6 +28,10 @@ export const GRID_SLAM_PARAM_RULES: ParamRules = {
   searchAngular: ANGLE,
   searchLinearNoOdom: { min: 0, max: 5 },
   searchAngularNoOdom: ANGLE,
+  // The learnt-error window's caps: at most the search's own range (one scan's work).
+  searchLinearMax: { min: 0, max: 5 },
+  searchAngularMax: ANGLE,
+  odomErrorDecay: SHARE,
   gaussNewtonIterations: count(0, 100),
   priorTranslationWeight: WEIGHT,
   priorRotationWeight: WEIGHT,

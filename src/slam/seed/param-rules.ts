@@ -52,4 +52,8 @@ export const SEED_SLAM_PARAM_RULES: ParamRules = {
   gridResolutionM: { min: 0.02, max: 1 },
   keyframeDistanceM: { min: 0, max: 100 },
   keyframeAngleRad: { min: 0, max: 2 * PI },
+  // The prediction guard's idea of impossible odometry: as GridSlam's.
+  jumpSpeed: { min: 0.01, max: 1000 },
+  jumpAngularSpeed: { min: 0.01, max: 1000 },
+  jumpDistance: { min: 0.01, max: 10_000 },
 };
