@@ -3,6 +3,8 @@ import { SeedSlam } from './seed/index.js';
 import { GridSlam } from './grid/index.js';
 import { StallSmoother } from './stall-smoother.js';
 
+export { SlamParamError } from './params-check.js';
+
 export type SlamName = 'seed' | 'grid';
 export const SLAM_NAMES: readonly SlamName[] = ['seed', 'grid'];
 

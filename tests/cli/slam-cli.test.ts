@@ -78,7 +78,7 @@ describe('rumbo log corrupt → slam → eval', () => {
     for (const args of [['slam', '--log', bad, '--out', join(dir, 'x.tsv')], ['log', 'corrupt', '--in', bad, '--out', join(dir, 'x.log')]]) {
       const r = rumbo(...args);
       expect(r.code).toBe(2);
-      expect(r.stderr.trim()).toMatch(new RegExp(`bad.log: line 3: FLASER: field 'range\\[2\\]': expected a number, got 'x'$`));
+      expect(r.stderr.trim()).toMatch(new RegExp(`bad.log: line 3: FLASER: field 'range\\[2\\]': expected a number, got 'x' \\(--lenient skips such lines\\)$`));
     }
   }, 60_000);
 
@@ -99,7 +99,7 @@ describe('rumbo log corrupt → slam → eval', () => {
     expect(r.stderr.trim()).toBe("rumbo slam: --engine: expected one of seed, grid, got 'magic'");
     const c = rumbo('log', 'corrupt', '--in', join(dir, 'room.log'), '--out', join(dir, 'y.log'), '--trans', 'lots');
     expect(c.code).toBe(2);
-    expect(c.stderr.trim()).toBe("rumbo log: --trans: expected a number, got 'lots'");
+    expect(c.stderr.trim()).toBe("rumbo log: --trans: expected a number in 0..1, got 'lots'");
   }, 60_000);
 
   it('writes TUM for evo (--format tum), eval reads it like the TSV, log poses writes the reference', () => {
@@ -188,9 +188,9 @@ describe('rumbo log corrupt → slam → eval', () => {
     expect(r.stderr.trim()).toBe("rumbo log: --faults: unknown profile 'gremlins' (have: none, stall, slip, turn, stream, kidnap, real)");
     const s = rumbo('log', 'corrupt', '--in', join(dir, 'room.log'), '--out', join(dir, 'z.log'), '--stall-rate', '2');
     expect(s.code).toBe(2);
-    expect(s.stderr.trim()).toBe('rumbo log: fault options: stallRate: expected a probability in [0, 1], got 2');
+    expect(s.stderr.trim()).toBe('rumbo log: fault options: --stall-rate: expected a probability in [0, 1], got 2');
     const t = rumbo('log', 'corrupt', '--in', join(dir, 'room.log'), '--out', join(dir, 'z.log'), '--stall-scans', '6-2');
     expect(t.code).toBe(2);
-    expect(t.stderr).toMatch(/stallMinScans\/stallMaxScans: expected whole numbers/);
+    expect(t.stderr).toMatch(/fault options: --stall-scans: expected whole numbers/);
   }, 60_000);
 });
