@@ -53,6 +53,8 @@ const KEEP_ROUTE_RATIO = 1.2;
 const KEEP_ROUTE_SLACK = 0.3;
 /** Narrow places settled in one plan at most (each settle repeats the look search). */
 const MAX_SETTLES_PER_PLAN = 8;
+/** Replan when a path ending at a waypoint toward a far goal is this close to its end [m] (pure pursuit's lookahead is 0.35 m). */
+const WAYPOINT_REPLAN_M = 3;
 
 export class GridPlanner implements Planner {
   readonly name = 'grid';
@@ -77,6 +79,8 @@ export class GridPlanner implements Planner {
   private readonly recent: RecentScans;
   private readonly settled = new SettledPassages();
   private readonly goalWait: GoalWait;
+  /** The path ends at a waypoint toward a goal beyond the planning grid. */
+  private towardGoal = false;
   private replans = 0;
   private lastNote = '';
   /** Work counters for benchmarks: time in map.grid() and in planning [ms] (measured, never acted on), plans made, cells. */
@@ -100,6 +104,7 @@ export class GridPlanner implements Planner {
     this.noPathSince = null;
     this.lookedScans = 0;
     this.goalWait.reset();
+    this.towardGoal = false;
   }
 
   /** The current plan in the map frame (for views), or null. */
@@ -157,6 +162,12 @@ export class GridPlanner implements Planner {
     if (this.pinch && this.lookedScans >= o.lookScans && since >= MIN_REPLAN_GAP) return 'looked at the narrow place';
     if (this.planVersion !== input.map.version && since >= (this.narrow ? NARROW_REPLAN_PERIOD : this.replanPeriod())) return 'map changed';
     if (since < MIN_REPLAN_GAP) return '';
+    if (this.towardGoal) {
+      // The plan ends at a waypoint short of a far goal: extend it before the robot gets there
+      // (with nothing in sensor range the map, and so the plan, would never change).
+      const end = this.path[this.path.length - 1]!;
+      if (Math.hypot(end.x - pose.x, end.y - pose.y) <= WAYPOINT_REPLAN_M) return 'waypoint ahead';
+    }
     const rad = o.robot.bodyRadius + Math.min(o.tightMargin, o.margin) * 0.5;
     if (pathBlocked(pose, input.scan, this.path, this.segment, rad, o.blockedLookahead)) return 'path blocked';
     const pp = purePursuit(pose, this.path, this.segment, o.robot, o.follower);
@@ -232,6 +243,7 @@ export class GridPlanner implements Planner {
       return;
     }
     const g = this.goalWait.judge(r, input, () => searchTiersNearGoal(prep, input, q, this.settled, o.goalApproachRadius, o.lookBackoff));
+    this.towardGoal = r.ok && r.result.towardGoal;
     if (g.ok) {
       const moved = this.pinch === null || g.pinch === undefined || Math.hypot(g.pinch.at.x - this.pinch.at.x, g.pinch.at.y - this.pinch.at.y) > o.settleRadius;
       if (moved) this.lookedScans = 0;

@@ -41,7 +41,23 @@ export interface PlanningGridOptions {
   freeThreshold: number;
   /** Unknown border added around the map, pose and goal [m]. */
   padding: number;
+  /**
+   * Most cells of one planning grid. A goal far beyond the map (a kilometre away across an
+   * unexplored scene) would otherwise make every replan allocate and search the whole
+   * box between them at 5 cm; past this the grid is a window around the first included point
+   * (the robot), and the planner plans toward the goal's nearest point inside it
+   * (plan-path.ts). Absent: no limit (the reference path bounds its own window).
+   */
+  maxCells?: number;
 }
+
+/**
+ * Cells of the grid planner's grid: 50 m × 50 m at its 5 cm cell (tens of ms of clearance and A* per
+ * replan). Every preset and scenario fits whole; a goal beyond it is planned toward through
+ * the known map and BEYOND_MAP_M of unknown space, a map larger than it through a window
+ * this size around the robot.
+ */
+export const MAX_PLANNING_CELLS = 1_000_000;
 
 export const DEFAULT_PLANNING_GRID: Readonly<PlanningGridOptions> = Object.freeze({
   // The SLAM grids' own 5 cm cell: resampling to 10 cm cost a 0.6 m door up to 0.2 m of its
@@ -52,10 +68,53 @@ export const DEFAULT_PLANNING_GRID: Readonly<PlanningGridOptions> = Object.freez
   freeThreshold: 20,
   // Room for a path around the known map's edge, so the planner can explore beyond it.
   padding: 1.5,
+  maxCells: MAX_PLANNING_CELLS,
 });
 
-/** A planning grid larger than this many cells plans at twice the cell (a building-size map stays a few tens of MB per plan). */
-const MAX_PLANNING_CELLS = 4_000_000;
+/** The box the planning grid covers (see toPlanningGrid and PlanningGridOptions.maxCells), for cells of `res`. */
+function planningBox(map: OccupancyGrid, include: readonly Point2[], options: PlanningGridOptions, res: number): { minX: number; minY: number; maxX: number; maxY: number } {
+  // The known part of the map: a map's array may carry metres of unknown margin (a line map's
+  // free layer grows 4 m at a time), and every planning cell costs in every search.
+  let { minX, minY, maxX, maxY } = knownBounds(map);
+  const grow = (p: Point2): void => {
+    minX = Math.min(minX, p.x);
+    minY = Math.min(minY, p.y);
+    maxX = Math.max(maxX, p.x);
+    maxY = Math.max(maxY, p.y);
+  };
+  const map0 = { minX, minY, maxX, maxY };
+  for (const p of include) grow(p);
+  const pad = options.padding;
+  const maxCells = options.maxCells ?? Infinity;
+  const centre = include[0];
+  if (centre && (maxX - minX + 2 * pad) * (maxY - minY + 2 * pad) > maxCells * res * res) {
+    // A goal far beyond what is known: plan over the map and the robot, and only
+    // BEYOND_MAP_M into the unknown toward the goal (A* through unknown space at its premium
+    // would otherwise search a wide cone of it on every replan).
+    [minX, minY, maxX, maxY] = [map0.minX, map0.minY, map0.maxX, map0.maxY];
+    grow(centre);
+    const reach = { minX: minX - BEYOND_MAP_M, minY: minY - BEYOND_MAP_M, maxX: maxX + BEYOND_MAP_M, maxY: maxY + BEYOND_MAP_M };
+    for (const p of include.slice(1)) grow({ x: Math.min(Math.max(p.x, reach.minX), reach.maxX), y: Math.min(Math.max(p.y, reach.minY), reach.maxY) });
+  }
+  minX -= pad;
+  minY -= pad;
+  maxX += pad;
+  maxY += pad;
+  if (centre && (maxX - minX) * (maxY - minY) > maxCells * res * res) {
+    // Still too large (a map bigger than the budget): a window around the robot. A long
+    // narrow map keeps its length; a wide one becomes a square.
+    const area = maxCells * res * res;
+    const side = Math.sqrt(area);
+    let w = maxX - minX;
+    let h = maxY - minY;
+    if (w <= side) h = area / w;
+    else if (h <= side) w = area / h;
+    else w = h = side;
+    [minX, maxX] = cropAround(centre.x, minX, maxX, w);
+    [minY, maxY] = cropAround(centre.y, minY, maxY, h);
+  }
+  return { minX, minY, maxX, maxY };
+}
 
 /**
  * Resamples `map` to the planning grid. A planning cell is OCCUPIED if any map cell in it is,
@@ -67,24 +126,11 @@ export function toPlanningGrid(
   include: readonly Point2[],
   options: PlanningGridOptions = DEFAULT_PLANNING_GRID,
 ): PlanningGrid {
-  let res = map.width > 0 ? Math.max(options.resolution, map.resolution) : options.resolution;
-  // The known part of the map: a map's array may carry metres of unknown margin (a line map's
-  // free layer grows 4 m at a time), and every planning cell costs in every search.
-  let { minX, minY, maxX, maxY } = knownBounds(map);
-  for (const p of include) {
-    minX = Math.min(minX, p.x);
-    minY = Math.min(minY, p.y);
-    maxX = Math.max(maxX, p.x);
-    maxY = Math.max(maxY, p.y);
-  }
-  minX -= options.padding;
-  minY -= options.padding;
-  maxX += options.padding;
-  maxY += options.padding;
+  const res = map.width > 0 ? Math.max(options.resolution, map.resolution) : options.resolution;
+  const { minX, minY, maxX, maxY } = planningBox(map, include, options, res);
   // Align planning cells to the map's cells so that resampling is a clean max-pool.
   const ax = map.originX;
   const ay = map.originY;
-  while (((maxX - minX) / res) * ((maxY - minY) / res) > MAX_PLANNING_CELLS) res *= 2;
   const originX = ax + Math.floor((minX - ax) / res) * res;
   const originY = ay + Math.floor((minY - ay) / res) * res;
   const width = Math.max(1, Math.ceil((maxX - originX) / res));
@@ -136,6 +182,16 @@ function knownBounds(map: OccupancyGrid): { minX: number; minY: number; maxX: nu
   if (x1 < 0) return { minX: Infinity, minY: Infinity, maxX: -Infinity, maxY: -Infinity };
   const r = map.resolution;
   return { minX: map.originX + x0 * r, minY: map.originY + y0 * r, maxX: map.originX + (x1 + 1) * r, maxY: map.originY + (y1 + 1) * r };
+}
+
+/** How far past the map (and the robot) the grid reaches toward a goal beyond the cell budget [m]. */
+export const BEYOND_MAP_M = 10;
+
+/** [lo, hi] cut to `len` around c, staying inside [lo, hi] (c is inside it). */
+function cropAround(c: number, lo: number, hi: number, len: number): [number, number] {
+  if (hi - lo <= len) return [lo, hi];
+  const a = Math.min(Math.max(c - len / 2, lo), hi - len);
+  return [a, a + len];
 }
 
 /** Index of the cell containing p, or -1 outside the grid. */
