@@ -45,9 +45,17 @@ export interface MissionOptions {
   stopOnCollision?: boolean;
   /** Skip the shortest-path reference (saves a few ms). */
   skipShortest?: boolean;
+  /** Cast each LDS beam from the pose at its own time (the head spins while the robot moves; SimulatorOptions). */
+  motionDistortion?: boolean;
   /** Faults of real hardware on the robot's reports (SimRobotOptions.faults). */
   faults?: Partial<OdometryFaultParams>;
 }
+
+/**
+ * The only fields of a MissionResult measured on the wall clock. Everything else replays
+ * exactly from the scene and the seed, on any machine, however slow (tests/pilot/replay.test.ts).
+ */
+export const WALL_CLOCK_FIELDS = ['wallSeconds', 'slamMsMean'] as const;
 
 export interface MissionResult {
   scene: string;
@@ -69,6 +77,7 @@ export interface MissionResult {
   /** What the hardware faults did (only with `faults`). */
   faultCounts?: FaultCounts;
   safetyInterventions: number;
+  /** Mean wall time of a SLAM update [ms] (a measurement: see WALL_CLOCK_FIELDS). */
   slamMsMean: number;
   /** True trajectory in the WORLD frame (x, y per step), for pictures. */
   trueTrajectory: Point2[];
@@ -81,7 +90,11 @@ function now(): number {
 export async function runMission(scene: Scene, o: MissionOptions): Promise<MissionResult> {
   const t0 = now();
   const seed = o.seed ?? scene.seed;
-  const robot = new SimRobot(scene, { seed, ...(o.faults ? { faults: o.faults } : {}) });
+  const robot = new SimRobot(scene, {
+    seed,
+    ...(o.motionDistortion !== undefined ? { motionDistortion: o.motionDistortion } : {}),
+    ...(o.faults ? { faults: o.faults } : {}),
+  });
   const mapFromWorld = inverse(scene.start);
   const slam =
     o.slam === 'oracle'

@@ -1,8 +1,9 @@
 /**
  * The reference for path efficiency: the shortest collision-free path on the TRUE map
  * (the scene's walls rasterised), with the same inflation the grid planner uses (body
- * radius + margin) and no proximity or unknown costs. Any-angle (A* + shortcutting), so
- * within a few per cent of the true shortest path of a disc of that radius.
+ * radius + margin; the tight margin where only a narrow passage leads to the goal) and no
+ * proximity or unknown costs. Any-angle (A* + shortcutting), so within a few per cent of the
+ * true shortest path of a disc of that radius.
  *
  * The work follows the path, not the scene's bounding box: the walls are rasterised only in a
  * window around start and goal, which grows until it holds the ellipse of every point p with
@@ -25,6 +26,8 @@ import { planPath, type PlanQuery, type PlanResult } from '../planner/plan-path.
 export interface ShortestOptions {
   robot: RobotParams;
   margin: number;
+  /** Tried when no path keeps `margin`: the planner's tight margin (a passage narrower than comfortable). */
+  tightMargin: number;
   /** Cell edge of the true-map raster and of the search [m]. */
   resolution: number;
 }
@@ -32,7 +35,8 @@ export interface ShortestOptions {
 export const DEFAULT_SHORTEST: Readonly<ShortestOptions> = Object.freeze({
   robot: DEFAULT_ROBOT,
   margin: DEFAULT_GRID_PLANNER.margin,
-  // Finer than the planner's 10 cm so the reference is not penalised by the raster.
+  tightMargin: DEFAULT_GRID_PLANNER.tightMargin,
+  // The planner's own cell: the reference is neither helped nor penalised by the raster.
   resolution: 0.05,
 });
 
@@ -144,8 +148,8 @@ function query(blocked: number, res: number): PlanQuery {
 function tooLarge(box: Box, q: PlanQuery): PlanResult {
   const w = (box.maxX - box.minX).toFixed(0);
   const h = (box.maxY - box.minY).toFixed(0);
-  const grid = { resolution: MAX_SHORTEST_RESOLUTION, originX: box.minX, originY: box.minY, width: 0, height: 0, state: new Uint8Array(0) };
-  const costMap = { grid, clearance: new Float32Array(0), cost: new Float32Array(0), options: q.inflation };
+  const grid = { resolution: MAX_SHORTEST_RESOLUTION, originX: box.minX, originY: box.minY, width: 0, height: 0, state: new Uint8Array(0), points: new Map() };
+  const costMap: CostMap = { grid, clearance: new Float32Array(0), cost: new Float32Array(0), relaxed: new Uint8Array(0), options: q.inflation };
   const reason = `the reference path was not computed: its search window grew to ${w} m × ${h} m, more than ${MAX_SHORTEST_CELLS} cells of ${MAX_SHORTEST_RESOLUTION} m`;
   return { ok: false, code: 'no-path', reason, expanded: 0, costMap };
 }
@@ -210,7 +214,8 @@ function windowed(scene: Scene, start: Point2, goal: Point2, blocked: number, re
 /** Shortest path in the scene's WORLD frame from `start` to `goal` (defaults: the scene's). */
 export function shortestPath(scene: Scene, o: Partial<ShortestOptions> = {}, start: Pose2 = scene.start, goal: Point2 = scene.goal): PlanResult {
   const opts = { ...DEFAULT_SHORTEST, robot: scene.robot, ...o };
-  return windowed(scene, start, goal, opts.robot.bodyRadius + opts.margin, opts.resolution);
+  const r = windowed(scene, start, goal, opts.robot.bodyRadius + opts.margin, opts.resolution);
+  return r.ok || r.code !== 'no-path' ? r : windowed(scene, start, goal, opts.robot.bodyRadius + opts.tightMargin, opts.resolution);
 }
 
 /** The same, with the scene's map-frame walls (map = inverse(scene.start) ⊕ world). */

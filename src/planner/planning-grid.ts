@@ -2,7 +2,10 @@
  * The grid the planner searches: the SLAM occupancy grid resampled to the planning
  * resolution and padded with unknown space so that the pose, the goal and a border
  * around them always lie inside. Cells are free, unknown or occupied (trinary, like
- * ROS map_server's thresholds).
+ * ROS map_server's thresholds). An occupied cell stands for an obstacle at its centre,
+ * unless `points` holds where in the cell the obstacle really is (the returns of recent
+ * scans, src/planner/evidence.ts): clearance is measured to those points, so a gap keeps
+ * its width to within the scans' own precision rather than a cell's.
  */
 import type { Point2 } from '../core/pose.js';
 import type { OccupancyGrid } from '../core/types.js';
@@ -21,6 +24,12 @@ export interface PlanningGrid {
   height: number;
   /** FREE | UNKNOWN | OCCUPIED per cell, row-major. */
   state: Uint8Array;
+  /**
+   * Obstacle points [x0, y0, x1, y1, …] (map frame) of occupied cells whose obstacle is known
+   * more precisely than "somewhere near the centre": cell index → points in that cell
+   * (addObstaclePoint keeps eight, repeated when fewer).
+   */
+  points: Map<number, number[]>;
 }
 
 export interface PlanningGridOptions {
@@ -35,7 +44,7 @@ export interface PlanningGridOptions {
   /**
    * Most cells of one planning grid. A goal far beyond the map (a kilometre away across an
    * unexplored scene) would otherwise make every replan allocate and search the whole
-   * box between them at 10 cm; past this the grid is a window around the first included point
+   * box between them at 5 cm; past this the grid is a window around the first included point
    * (the robot), and the planner plans toward the goal's nearest point inside it
    * (plan-path.ts). Absent: no limit (the reference path bounds its own window).
    */
@@ -43,7 +52,7 @@ export interface PlanningGridOptions {
 }
 
 /**
- * Cells of the grid planner's grid: 100 m × 100 m at 10 cm (~20 ms of inflation and A* per
+ * Cells of the grid planner's grid: 50 m × 50 m at its 5 cm cell (tens of ms of clearance and A* per
  * replan). Every preset and scenario fits whole; a goal beyond it is planned toward through
  * the known map and BEYOND_MAP_M of unknown space, a map larger than it through a window
  * this size around the robot.
@@ -51,9 +60,9 @@ export interface PlanningGridOptions {
 export const MAX_PLANNING_CELLS = 1_000_000;
 
 export const DEFAULT_PLANNING_GRID: Readonly<PlanningGridOptions> = Object.freeze({
-  // 5 cm is the SLAM grid's own cell; planning at 10 cm keeps A* and the distance transform
-  // 4× cheaper and still resolves a 0.8 m door into eight cells.
-  resolution: 0.1,
+  // The SLAM grids' own 5 cm cell: resampling to 10 cm cost a 0.6 m door up to 0.2 m of its
+  // width (max-pooling plus the cell lattice), enough to close it for a 0.3 m robot.
+  resolution: 0.05,
   // ROS map_server's trinary defaults (occupied_thresh 0.65, free_thresh 0.196).
   occupiedThreshold: 65,
   freeThreshold: 20,
@@ -62,19 +71,11 @@ export const DEFAULT_PLANNING_GRID: Readonly<PlanningGridOptions> = Object.freez
   maxCells: MAX_PLANNING_CELLS,
 });
 
-/** The box the planning grid covers (see toPlanningGrid and PlanningGridOptions.maxCells). */
-function planningBox(map: OccupancyGrid, include: readonly Point2[], options: PlanningGridOptions): { minX: number; minY: number; maxX: number; maxY: number } {
-  const res = options.resolution;
-  let minX = map.originX;
-  let minY = map.originY;
-  let maxX = map.originX + map.width * map.resolution;
-  let maxY = map.originY + map.height * map.resolution;
-  if (map.width === 0 || map.height === 0) {
-    minX = Infinity;
-    minY = Infinity;
-    maxX = -Infinity;
-    maxY = -Infinity;
-  }
+/** The box the planning grid covers (see toPlanningGrid and PlanningGridOptions.maxCells), for cells of `res`. */
+function planningBox(map: OccupancyGrid, include: readonly Point2[], options: PlanningGridOptions, res: number): { minX: number; minY: number; maxX: number; maxY: number } {
+  // The known part of the map: a map's array may carry metres of unknown margin (a line map's
+  // free layer grows 4 m at a time), and every planning cell costs in every search.
+  let { minX, minY, maxX, maxY } = knownBounds(map);
   const grow = (p: Point2): void => {
     minX = Math.min(minX, p.x);
     minY = Math.min(minY, p.y);
@@ -117,15 +118,16 @@ function planningBox(map: OccupancyGrid, include: readonly Point2[], options: Pl
 
 /**
  * Resamples `map` to the planning grid. A planning cell is OCCUPIED if any map cell in it is,
- * else FREE if any is free, else UNKNOWN: obstacles are never lost by resampling.
+ * else FREE if any is free, else UNKNOWN: obstacles are never lost by resampling. The cell is
+ * never finer than the map's (a finer lattice would leave holes between the map's cells).
  */
 export function toPlanningGrid(
   map: OccupancyGrid,
   include: readonly Point2[],
   options: PlanningGridOptions = DEFAULT_PLANNING_GRID,
 ): PlanningGrid {
-  const res = options.resolution;
-  const { minX, minY, maxX, maxY } = planningBox(map, include, options);
+  const res = map.width > 0 ? Math.max(options.resolution, map.resolution) : options.resolution;
+  const { minX, minY, maxX, maxY } = planningBox(map, include, options, res);
   // Align planning cells to the map's cells so that resampling is a clean max-pool.
   const ax = map.originX;
   const ay = map.originY;
@@ -153,7 +155,33 @@ export function toPlanningGrid(
       else if (v < freeT && state[i] === UNKNOWN) state[i] = FREE;
     }
   }
-  return { resolution: res, originX, originY, width, height, state };
+  return { resolution: res, originX, originY, width, height, state, points: new Map() };
+}
+
+/** The bounding box [m] of the map's known cells (all infinite when it has none). */
+function knownBounds(map: OccupancyGrid): { minX: number; minY: number; maxX: number; maxY: number } {
+  let x0 = map.width;
+  let y0 = map.height;
+  let x1 = -1;
+  let y1 = -1;
+  for (let y = 0; y < map.height; y++) {
+    const row = y * map.width;
+    let first = -1;
+    let last = -1;
+    for (let x = 0; x < map.width; x++) {
+      if (map.data[row + x]! < 0) continue;
+      if (first < 0) first = x;
+      last = x;
+    }
+    if (first < 0) continue;
+    if (first < x0) x0 = first;
+    if (last > x1) x1 = last;
+    if (y < y0) y0 = y;
+    y1 = y;
+  }
+  if (x1 < 0) return { minX: Infinity, minY: Infinity, maxX: -Infinity, maxY: -Infinity };
+  const r = map.resolution;
+  return { minX: map.originX + x0 * r, minY: map.originY + y0 * r, maxX: map.originX + (x1 + 1) * r, maxY: map.originY + (y1 + 1) * r };
 }
 
 /** How far past the map (and the robot) the grid reaches toward a goal beyond the cell budget [m]. */
@@ -172,6 +200,36 @@ export function cellIndex(g: PlanningGrid, p: Point2): number {
   const cy = Math.floor((p.y - g.originY) / g.resolution);
   if (cx < 0 || cy < 0 || cx >= g.width || cy >= g.height) return -1;
   return cy * g.width + cx;
+}
+
+/** Directions in which addObstaclePoint keeps a cell's extreme point: ±x, ±y and both diagonals. */
+const EXTREME_DIRS = [1, 0, -1, 0, 0, 1, 0, -1, 1, 1, -1, -1, 1, -1, -1, 1];
+
+/**
+ * Marks the cell containing (x, y) occupied with an obstacle exactly there; false outside the
+ * grid. A cell keeps, of the points it is given, the farthest in each of eight directions
+ * (EXTREME_DIRS): the nearest of them to anything outside the cell is within a few millimetres
+ * of the nearest of all (at 5 cm cells, at most 5 cm · (1 − cos 22.5°) = 4 mm).
+ */
+export function addObstaclePoint(g: PlanningGrid, x: number, y: number): boolean {
+  const i = cellIndex(g, { x, y });
+  if (i < 0) return false;
+  if (g.state[i] !== OCCUPIED) g.points.delete(i);
+  g.state[i] = OCCUPIED;
+  const e = g.points.get(i);
+  if (!e) {
+    g.points.set(i, [x, y, x, y, x, y, x, y, x, y, x, y, x, y, x, y]);
+    return true;
+  }
+  for (let k = 0; k < 16; k += 2) {
+    const dx = EXTREME_DIRS[k]!;
+    const dy = EXTREME_DIRS[k + 1]!;
+    if (x * dx + y * dy > e[k]! * dx + e[k + 1]! * dy) {
+      e[k] = x;
+      e[k + 1] = y;
+    }
+  }
+  return true;
 }
 
 /** Centre of cell i [m]. */
