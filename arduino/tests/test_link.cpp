@@ -58,6 +58,43 @@ TEST(cobs_vectors) {
   }
 }
 
+TEST(cobs_block_boundaries) {
+  // Each buffer is followed by a non-zero byte the decoder must not read (n excludes it).
+  uint8_t dec[300];
+  const uint8_t exact[] = {0x03, 0x11, 0x22, 0x55};
+  CHECK_EQ(cobsDecode(exact, 3, dec), 2);
+  const uint8_t overrun[] = {0x04, 0x11, 0x22, 0x55};
+  CHECK_EQ(cobsDecode(overrun, 3, dec), -1);
+  const uint8_t second[] = {0x02, 0x07, 0x03, 0x01, 0x55};
+  CHECK_EQ(cobsDecode(second, 4, dec), -1);
+  const uint8_t lone[] = {0x02, 0x55};
+  CHECK_EQ(cobsDecode(lone, 1, dec), -1);
+  const uint8_t zero[] = {0x03, 0x11, 0x00};
+  CHECK_EQ(cobsDecode(zero, 3, dec), -1);
+  uint8_t full[257];
+  full[0] = 0xFF;
+  for (int i = 1; i < 256; i++) full[i] = static_cast<uint8_t>(i);
+  full[256] = 0x55;
+  CHECK_EQ(cobsDecode(full, 255, dec), 254);
+  CHECK_EQ(cobsDecode(full, 254, dec), -1);
+}
+
+TEST(stream_rejects_a_block_one_byte_short_after_a_longer_frame) {
+  // A longer frame first leaves non-zero bytes in the receive buffer past the short one's end.
+  Collected c;
+  LinkDecoder d(collect, &c);
+  std::vector<uint8_t> echo;
+  for (auto& line : vectorLines("msg"))
+    if (field(line, "name") == "echo") echo = fromHex(field(line, "frame"));
+  CHECK(echo.size() > 10);
+  d.push(echo.data(), echo.size());
+  const uint8_t bad[] = {0x04, 0x01, 0x02, 0x00, 0x02, 0x07, 0x03, 0x01, 0x00};
+  d.push(bad, sizeof bad);
+  CHECK_EQ(c.msgs.size(), 1u);
+  CHECK_EQ(d.stats.cobsErrors, 2u);
+  CHECK_EQ(d.stats.errors(), 2u);
+}
+
 TEST(message_vectors_decode_and_reencode_byte_for_byte) {
   auto v = vectorLines("msg");
   CHECK(v.size() >= 9);

@@ -63,6 +63,10 @@ const rejects: [string, string, Uint8Array][] = [
   ['reject-type', 'message', Uint8Array.from([...cobsEncode(badType), 0])],
   ['reject-length', 'message', Uint8Array.from([...cobsEncode(badLength), 0])],
   ['reject-cobs', 'cobs', Uint8Array.from([0x05, 0x01, 0x02, 0x00])],
+  // A code byte that points exactly one byte past the end of the frame (code 4, two data bytes).
+  ['reject-cobs-overrun-by-one', 'cobs', Uint8Array.from([0x04, 0x01, 0x02, 0x00])],
+  // The same one byte past the end of a second block.
+  ['reject-cobs-second-block-overrun', 'cobs', Uint8Array.from([0x02, 0x07, 0x03, 0x01, 0x00])],
   ['reject-oversize', 'oversize', Uint8Array.from([...new Array(300).fill(0x42), 0])],
 ];
 for (const [name, reason, bytes] of rejects) lines.push(JSON.stringify({ name, kind: 'reject', reason, frame: hex(Uint8Array.from([...bytes, ...good])) }));
