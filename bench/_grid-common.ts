@@ -13,10 +13,11 @@ import { scoreTrajectory, type TrajectoryScore } from '../src/eval/index.js';
 import { readCarmenFile, readCarmenFileEntries } from '../src/io/carmen/node.js';
 import { laserRecordToScan } from '../src/io/carmen/scan.js';
 import { collectLogTrajectories } from '../src/io/carmen/trajectory.js';
+import { sharedDir } from './lib/shared-data.js';
 
 export const DATASETS = ['aces', 'intel', 'freiburg-079'] as const;
 export type Dataset = (typeof DATASETS)[number];
-export const DATASET_DIR = '/work/shared/datasets';
+export const DATASET_DIR = join(sharedDir(), 'datasets');
 
 export interface LoadedLog {
   name: string;

@@ -13,8 +13,7 @@
  */
 import { existsSync, mkdirSync } from 'node:fs';
 import { tmpdir } from 'node:os';
-import { dirname, join } from 'node:path';
-import { fileURLToPath } from 'node:url';
+import { join } from 'node:path';
 import { parseArgs } from 'node:util';
 import type { Point2, Pose2 } from '../src/core/pose.js';
 import { Rng } from '../src/core/rng.js';
@@ -27,8 +26,8 @@ import type { CarmenRecord } from '../src/io/carmen/types.js';
 import { getPreset } from '../src/scene/presets.js';
 import { SimRobot } from '../src/sim/sim-robot.js';
 import { createSlam } from '../src/slam/index.js';
+import { sharedDir } from './lib/shared-data.js';
 
-const repo = join(dirname(fileURLToPath(import.meta.url)), '..');
 
 async function writeLog(path: string, records: Iterable<CarmenRecord> | AsyncIterable<CarmenRecord>): Promise<void> {
   const w = createCarmenFileWriter(path);
@@ -140,7 +139,7 @@ export async function run(args: string[]): Promise<void> {
     args,
     options: {
       'out-dir': { type: 'string', default: join(tmpdir(), 'rumbo-seed-table') },
-      datasets: { type: 'string', default: join(repo, '..', 'shared', 'datasets') },
+      datasets: { type: 'string', default: join(sharedDir(), 'datasets') },
       seed: { type: 'string', default: '1' },
       'tour-seconds': { type: 'string', default: '300' },
       'skip-tour': { type: 'boolean', default: false },

@@ -10,8 +10,6 @@
  * Target: SeedSlam ≤ 1 ms median per scan. Figures only; nothing passes or fails.
  */
 import { existsSync } from 'node:fs';
-import { dirname, join } from 'node:path';
-import { fileURLToPath } from 'node:url';
 import { parseArgs } from 'node:util';
 import type { SlamEngine, SlamUpdate } from '../src/core/contracts.js';
 import type { Point2, Pose2 } from '../src/core/pose.js';
@@ -23,8 +21,8 @@ import { Pilot, worldToMap } from '../src/pilot/pilot.js';
 import { createPlanner } from '../src/planner/index.js';
 import { SimRobot } from '../src/sim/sim-robot.js';
 import { SeedSlam, type SeedSlamInfo } from '../src/slam/seed/index.js';
+import { datasetPath } from './lib/shared-data.js';
 
-const repo = join(dirname(fileURLToPath(import.meta.url)), '..');
 
 /** Records the info of every update of the engine it wraps. */
 class Timed implements SlamEngine {
@@ -104,7 +102,7 @@ export async function run(args: string[]): Promise<void> {
   const beams = slam.infos.length ? (slam.infos[0]!.features.points.length / 2) : 0;
   process.stdout.write(report(`seed-floor tour in simulation (${Number(values.seconds)} s, 360-beam LDS, ~${beams} valid points in the first scan)`, slam.infos.slice(1)) + '\n');
 
-  const fr = join(repo, '..', 'shared', 'datasets', 'freiburg-079-corrected.log.gz');
+  const fr = datasetPath('freiburg-079-corrected.log.gz');
   const n = Number(values.fr079);
   if (n > 0 && existsSync(fr)) {
     const s = new SeedSlam();

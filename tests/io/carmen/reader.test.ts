@@ -6,6 +6,7 @@ import { formatCarmenRecord, writeCarmen } from '../../../src/io/carmen/format.j
 import { CarmenParseError, parseCarmenLine } from '../../../src/io/carmen/parse.js';
 import { laserGeometry, laserRecordToScan } from '../../../src/io/carmen/scan.js';
 import { readCarmenFile } from '../../../src/io/carmen/node.js';
+import { datasetPath } from '../../../bench/lib/shared-data.js';
 import type { CarmenError, CarmenRecord } from '../../../src/io/carmen/types.js';
 
 const FLASER = 'FLASER 4 1.5 2.25 81.91 3 0.1 0.2 0.3 0.1 0.2 0.3 12.5 host 12.6';
@@ -175,7 +176,7 @@ describe('the shared datasets', () => {
     it(`reads ${file} whole: ${scans} scans of ${beams} beams`, async () => {
       let n = 0;
       let other = 0;
-      for await (const r of readCarmenFile(`/work/shared/datasets/${file}`)) {
+      for await (const r of readCarmenFile(datasetPath(file))) {
         if (r.type === 'FLASER') {
           n++;
           expect(r.ranges.length).toBe(beams);
