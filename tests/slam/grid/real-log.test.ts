@@ -1,0 +1,69 @@
+import { beforeAll, describe, expect, it } from 'vitest';
+import { spawnSync } from 'node:child_process';
+import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { gunzipSync } from 'fflate';
+import { datasetPath, REPO_ROOT, requireShared } from '../../../bench/lib/shared-data.js';
+
+/**
+ * GridSlam on a real robot's log, the way a user runs it: `rumbo log corrupt` (the shared
+ * logs' odometry is already corrected), `rumbo slam --engine grid`, `rumbo eval` for the
+ * estimate and for the odometry. The first PREFIX scans of Freiburg 079 (360 beams) keep it to
+ * a few seconds; they include revisits of the corridor.
+ */
+const PREFIX = 500;
+
+interface Score {
+  local: { trans: { mean: number }; rot: { mean: number }; count: number };
+  revisit: { trans: { mean: number }; rot: { mean: number }; count: number };
+  ate: { rmse: number };
+}
+
+function rumbo(...args: string[]): string {
+  const r = spawnSync(process.execPath, [join(REPO_ROOT, 'bin', 'rumbo.js'), ...args], { cwd: REPO_ROOT, encoding: 'utf8', timeout: 120_000 });
+  if (r.status !== 0) throw new Error(`rumbo ${args.join(' ')}: exit ${r.status}\n${r.stderr}`);
+  return r.stdout;
+}
+
+let slam: Score;
+let odometry: Score;
+
+beforeAll(() => {
+  const dir = mkdtempSync(join(tmpdir(), 'rumbo-real-log-'));
+  const text = new TextDecoder().decode(gunzipSync(readFileSync(requireShared(datasetPath('freiburg-079-corrected.log.gz')))));
+  const lines = text.split('\n');
+  const keep: string[] = [];
+  let scans = 0;
+  for (const line of lines) {
+    if (line.startsWith('FLASER ') && ++scans > PREFIX) break;
+    keep.push(line);
+  }
+  writeFileSync(join(dir, 'prefix.log'), keep.join('\n') + '\n');
+  rumbo('log', 'corrupt', '--in', join(dir, 'prefix.log'), '--out', join(dir, 'c.log'), '--seed', '1', '--quiet');
+  rumbo('slam', '--engine', 'grid', '--log', join(dir, 'c.log'), '--out', join(dir, 'poses.tsv'), '--quiet');
+  slam = JSON.parse(rumbo('eval', '--log', join(dir, 'c.log'), '--est', join(dir, 'poses.tsv'))) as Score;
+  odometry = JSON.parse(rumbo('eval', '--log', join(dir, 'c.log'), '--est', 'odometry')) as Score;
+}, 180_000);
+
+describe(`rumbo slam --engine grid on the first ${PREFIX} scans of Freiburg 079, corrupted (seed 1)`, () => {
+  it('scores every scan, with revisits to judge', () => {
+    expect(slam.local.count).toBe(PREFIX - 1);
+    expect(slam.revisit.count).toBeGreaterThan(1000);
+  });
+  // Measured (seed 1): SLAM local 5.1 mm / 0.139°, revisit 44.6 mm / 0.172°, ATE 0.056 m;
+  // odometry local 4.2 mm / 0.261°, revisit 268 mm / 1.69°, ATE 0.356 m. The odometry prior
+  // ten times weaker: local 9.8 mm; no prior: 20 mm.
+  it('local error: a few millimetres, near the odometry\'s in translation and well under it in rotation', () => {
+    expect(slam.local.trans.mean).toBeLessThan(0.0075);
+    expect(slam.local.trans.mean).toBeLessThan(1.8 * odometry.local.trans.mean);
+    expect(slam.local.rot.mean).toBeLessThan(0.16);
+    expect(slam.local.rot.mean).toBeLessThan(0.7 * odometry.local.rot.mean);
+  });
+  it('revisit error: centimetres where the odometry is off by far more', () => {
+    expect(slam.revisit.trans.mean).toBeLessThan(0.06);
+    expect(slam.revisit.rot.mean).toBeLessThan(0.25);
+    expect(slam.revisit.trans.mean).toBeLessThan(0.25 * odometry.revisit.trans.mean);
+    expect(slam.ate.rmse).toBeLessThan(0.25 * odometry.ate.rmse);
+  });
+});
