@@ -21,12 +21,13 @@ describe('SeedSlam pose correction', () => {
         expect(u.info.corrected).toBe(true);
         // Line residuals land on the optimum; point residuals end a little short. Beam (raycast)
         // correspondences with point residuals, the thesis's literal scheme, barely see heading:
-        // the ray-cast targets turn with the estimate (docs/seed-slam.md), so only position is
-        // held to a tolerance there.
+        // the ray-cast targets turn with the estimate (docs/seed-slam.md), so the heading stays
+        // where odometry put it (0; measured 0.01°) and the 2.9° offset is left as it was.
         const literal = correspondence === 'raycast' && residual === 'point';
-        const [tolM, tolDeg] = residual === 'line' ? [0.01, 0.3] : literal ? [0.02, deg(truth.theta) + 0.01] : [0.02, 0.5];
+        const tolM = residual === 'line' ? 0.01 : 0.02;
         expect(Math.hypot(u.pose.x - truth.x, u.pose.y - truth.y)).toBeLessThan(tolM);
-        expect(Math.abs(deg(u.pose.theta - truth.theta))).toBeLessThan(tolDeg);
+        if (literal) expect(Math.abs(deg(u.pose.theta))).toBeLessThan(0.5);
+        else expect(Math.abs(deg(u.pose.theta - truth.theta))).toBeLessThan(residual === 'line' ? 0.3 : 0.5);
       });
     }
   }
