@@ -156,16 +156,49 @@ describe('GridSlam engine', () => {
     const slam = new GridSlam();
     const notes: string[] = [];
     let last: GridSlamInfo | null = null;
+    let odom: Pose2 = { x: 0, y: 0, theta: 0 };
+    let before: OccupancyGrid | null = null;
+    let after: OccupancyGrid | null = null;
+    const odomPoses: Pose2[] = [];
+    const estimates: Pose2[] = [];
     for (let k = 0; k < path.length; k++) {
+      // Odometry drifting as in drive(): 2 % long, 3 % over-turning, 5 % noise.
+      if (k > 0) {
+        const step = between(path[k - 1]!, path[k]!);
+        const d = Math.hypot(step.x, step.y) + Math.abs(step.theta);
+        odom = compose(odom, { x: step.x * 1.02 + rng.gaussian(0, 0.05 * d), y: step.y + rng.gaussian(0, 0.015 * d), theta: step.theta * 1.03 + rng.gaussian(0, 0.05 * d) });
+      }
       const scan = castScan(room, path[k]!, { sigma: 0.01, rng, stamp: k * 0.2 });
       if (k >= 20 && k < 32) scan.ranges.fill(NaN);
-      const u = slam.update(scan, { stamp: k * 0.2, pose: between(path[0]!, path[k]!) });
+      const u = slam.update(scan, { stamp: k * 0.2, pose: odom });
       last = u.info as GridSlamInfo;
+      odomPoses.push(odom);
+      estimates.push(u.pose);
       if (k >= 20 && k < 32) notes.push(u.info.note ?? '');
+      if (k === 19) before = slam.map.grid();
+      if (k === 31) after = slam.map.grid();
     }
     expect(notes.every((n) => /returns: scan not matched nor inserted/.test(n))).toBe(true);
+    // Through the blackout the pose follows odometry: each step is odometry's step.
+    for (let k = 21; k < 32; k++) {
+      const e = between(estimates[k - 1]!, estimates[k]!);
+      const o = between(odomPoses[k - 1]!, odomPoses[k]!);
+      expect(Math.hypot(e.x - o.x, e.y - o.y), `scan ${k}`).toBeLessThan(1e-9);
+      expect(Math.abs(e.theta - o.theta), `scan ${k}`).toBeLessThan(1e-9);
+    }
+    // Nothing was written into the map meanwhile: the grid after the last blind scan is the
+    // grid before the first, cell by cell.
+    expect(after!.width).toBe(before!.width);
+    expect(after!.height).toBe(before!.height);
+    expect([after!.originX, after!.originY]).toEqual([before!.originX, before!.originY]);
+    let changed = 0;
+    for (let i = 0; i < before!.data.length; i++) if (after!.data[i] !== before!.data[i]) changed++;
+    expect(changed).toBe(0);
+    // And once the scans come back the map is still the room's: no stray walls, one segment.
     expect(last!.segment).toBe(0);
     expect(ate(slam.trajectory(), path)).toBeLessThan(0.03);
+    const g = slam.map.grid();
+    expect(strayOccupied(g, room, path[0]!, 0.15)).toBeLessThan(0.02 * g.data.filter((v) => v >= 65).length);
   });
 
   it('maps a room from scans alone when odometry is identity (no wheels)', () => {
