@@ -5,6 +5,12 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { gunzipSync } from 'fflate';
 import { datasetPath, REPO_ROOT, requireShared } from '../../../bench/lib/shared-data.js';
+import type { OccupancyGrid } from '../../../src/core/types.js';
+import { readCarmenFile } from '../../../src/io/carmen/node.js';
+import { laserRecordToScan } from '../../../src/io/carmen/scan.js';
+import { DEFAULT_MAP_THRESHOLDS } from '../../../src/io/map/map-server.js';
+import { readMapServerFiles } from '../../../src/io/map/node.js';
+import { GridSlam } from '../../../src/slam/grid/index.js';
 
 /**
  * GridSlam on a real robot's log, the way a user runs it: `rumbo log corrupt` (the shared
@@ -28,9 +34,10 @@ function rumbo(...args: string[]): string {
 
 let slam: Score;
 let odometry: Score;
+let dir = '';
 
 beforeAll(() => {
-  const dir = mkdtempSync(join(tmpdir(), 'rumbo-real-log-'));
+  dir = mkdtempSync(join(tmpdir(), 'rumbo-real-log-'));
   const text = new TextDecoder().decode(gunzipSync(readFileSync(requireShared(datasetPath('freiburg-079-corrected.log.gz')))));
   const lines = text.split('\n');
   const keep: string[] = [];
@@ -41,7 +48,7 @@ beforeAll(() => {
   }
   writeFileSync(join(dir, 'prefix.log'), keep.join('\n') + '\n');
   rumbo('log', 'corrupt', '--in', join(dir, 'prefix.log'), '--out', join(dir, 'c.log'), '--seed', '1', '--quiet');
-  rumbo('slam', '--engine', 'grid', '--log', join(dir, 'c.log'), '--out', join(dir, 'poses.tsv'), '--quiet');
+  rumbo('slam', '--engine', 'grid', '--log', join(dir, 'c.log'), '--out', join(dir, 'poses.tsv'), '--map', join(dir, 'map.yaml'), '--quiet');
   slam = JSON.parse(rumbo('eval', '--log', join(dir, 'c.log'), '--est', join(dir, 'poses.tsv'))) as Score;
   odometry = JSON.parse(rumbo('eval', '--log', join(dir, 'c.log'), '--est', 'odometry')) as Score;
 }, 180_000);
@@ -66,4 +73,31 @@ describe(`rumbo slam --engine grid on the first ${PREFIX} scans of Freiburg 079,
     expect(slam.revisit.trans.mean).toBeLessThan(0.25 * odometry.revisit.trans.mean);
     expect(slam.ate.rmse).toBeLessThan(0.25 * odometry.ate.rmse);
   });
+  it('the exported map (YAML + PGM) is the engine\'s final grid, cell by cell', async () => {
+    // The same engine over the same log in this process: deterministic, so the same grid.
+    const engine = new GridSlam();
+    for await (const rec of readCarmenFile(join(dir, 'c.log'))) {
+      if (rec.type !== 'FLASER' && rec.type !== 'ROBOTLASER1') continue;
+      const { scan, odometry: o } = laserRecordToScan(rec);
+      engine.update(scan, o);
+    }
+    // trajectory() runs the engine's final optimisation, which moves submaps: the CLI calls it
+    // before it writes the map, so the exported map is the optimised one.
+    engine.trajectory();
+    const g: OccupancyGrid = engine.map.grid();
+    const back = readMapServerFiles(join(dir, 'map.yaml'));
+    expect([back.width, back.height]).toEqual([g.width, g.height]);
+    expect(back.resolution).toBeCloseTo(g.resolution, 9);
+    expect(back.originX).toBeCloseTo(g.originX, 6);
+    expect(back.originY).toBeCloseTo(g.originY, 6);
+    // Trinary: occupied at ≥ 65 %, free at ≤ 19.6 %, everything else unknown.
+    const { occupiedThresh, freeThresh } = DEFAULT_MAP_THRESHOLDS;
+    const want = Array.from(g.data, (v) => (v < 0 ? -1 : v >= occupiedThresh * 100 ? 100 : v <= freeThresh * 100 ? 0 : -1));
+    let wrong = 0;
+    for (let i = 0; i < want.length; i++) if (back.data[i] !== want[i]) wrong++;
+    expect(wrong).toBe(0);
+    // A real map: walls and free space, not a blank.
+    expect(want.filter((v) => v === 100).length).toBeGreaterThan(1000);
+    expect(want.filter((v) => v === 0).length).toBeGreaterThan(10000);
+  }, 60_000);
 });
