@@ -11,6 +11,7 @@ import { laserRecordToScan } from '../../../src/io/carmen/scan.js';
 import { DEFAULT_MAP_THRESHOLDS } from '../../../src/io/map/map-server.js';
 import { readMapServerFiles } from '../../../src/io/map/node.js';
 import { GridSlam } from '../../../src/slam/grid/index.js';
+import { main } from '../../../src/cli/main.js';
 
 /**
  * GridSlam on a real robot's log, the way a user runs it: `rumbo log corrupt` (the shared
@@ -36,7 +37,7 @@ let slam: Score;
 let odometry: Score;
 let dir = '';
 
-beforeAll(() => {
+beforeAll(async () => {
   dir = mkdtempSync(join(tmpdir(), 'rumbo-real-log-'));
   const text = new TextDecoder().decode(gunzipSync(readFileSync(requireShared(datasetPath('freiburg-079-corrected.log.gz')))));
   const lines = text.split('\n');
@@ -48,7 +49,8 @@ beforeAll(() => {
   }
   writeFileSync(join(dir, 'prefix.log'), keep.join('\n') + '\n');
   rumbo('log', 'corrupt', '--in', join(dir, 'prefix.log'), '--out', join(dir, 'c.log'), '--seed', '1', '--quiet');
-  rumbo('slam', '--engine', 'grid', '--log', join(dir, 'c.log'), '--out', join(dir, 'poses.tsv'), '--map', join(dir, 'map.yaml'), '--quiet');
+  // In this process (the command's own entry point), so a mutation test sees the engine it runs.
+  expect(await main(['slam', '--engine', 'grid', '--log', join(dir, 'c.log'), '--out', join(dir, 'poses.tsv'), '--map', join(dir, 'map.yaml'), '--quiet'])).toBe(0);
   slam = JSON.parse(rumbo('eval', '--log', join(dir, 'c.log'), '--est', join(dir, 'poses.tsv'))) as Score;
   odometry = JSON.parse(rumbo('eval', '--log', join(dir, 'c.log'), '--est', 'odometry')) as Score;
 }, 180_000);
