@@ -3,6 +3,8 @@
 // smallest first), then one line per module with its mutation score. See docs/testing.md.
 import { spawnSync } from 'node:child_process';
 import { existsSync, readFileSync } from 'node:fs';
+import { dirname, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
 import { MODULES } from './modules.mjs';
 
 const ORDER = ['link', 'xv11', 'scene', 'carmen', 'planner', 'grid-predict-match', 'pilot'];
@@ -10,9 +12,13 @@ const args = process.argv.slice(2);
 const names = args.length ? args : ORDER;
 for (const n of names) if (!MODULES[n]) throw new Error(`unknown module '${n}': expected one of ${ORDER.join(', ')}`);
 
+// Stryker runs the tests in a sandbox under .stryker-tmp/, where ../shared is not the shared folder.
+const repo = resolve(dirname(fileURLToPath(import.meta.url)), '..');
+const shared = process.env.RUMBO_SHARED_DIR ?? resolve(repo, '..', 'shared');
+
 const summary = [];
 for (const name of names) {
-  const env = { ...process.env, RUMBO_MUTATION_MODULE: name, RUMBO_MUTATION_TESTS: MODULES[name].tests.join(',') };
+  const env = { ...process.env, RUMBO_SHARED_DIR: shared, RUMBO_MUTATION_MODULE: name, RUMBO_MUTATION_TESTS: MODULES[name].tests.join(',') };
   const r = spawnSync(process.execPath, ['node_modules/@stryker-mutator/core/bin/stryker.js', 'run', 'stryker.config.mjs'], { stdio: 'inherit', env });
   if (r.status !== 0) {
     summary.push(`${name}: stryker exited ${r.status}`);

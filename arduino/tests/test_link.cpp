@@ -79,6 +79,78 @@ TEST(cobs_block_boundaries) {
   CHECK_EQ(cobsDecode(full, 254, dec), -1);
 }
 
+TEST(cobs_rejects_a_zero_code_byte) {
+  uint8_t dec[8];
+  const uint8_t zeroCode[] = {0x00};
+  CHECK_EQ(cobsDecode(zeroCode, 1, dec), -1);
+  const uint8_t zeroSecond[] = {0x02, 0x11, 0x00, 0x11};
+  CHECK_EQ(cobsDecode(zeroSecond, 4, dec), -1);
+}
+
+// Each wire type at its limits: the largest and smallest values encode, one beyond does not.
+TEST(encode_field_ranges_at_their_limits) {
+  uint8_t out[kMaxPayload];
+  auto fits = [&](uint8_t type, int idx, int64_t v) {
+    Message m;
+    m.type = type;
+    m.f[idx] = v;
+    return encodePayload(m, out) >= 0;
+  };
+  // HELLO field 0 fwMajor u8, 6 stepsPerRev u16, 12 uptimeMs u32; DRIVE field 1 leftUmS i32.
+  CHECK(fits(MSG_HELLO, 0, 0xFF));
+  CHECK(!fits(MSG_HELLO, 0, 0x100));
+  CHECK(!fits(MSG_HELLO, 0, -1));
+  CHECK(fits(MSG_HELLO, 6, 0xFFFF));
+  CHECK(!fits(MSG_HELLO, 6, 0x10000));
+  CHECK(!fits(MSG_HELLO, 6, -1));
+  CHECK(fits(MSG_HELLO, 12, 0xFFFFFFFFLL));
+  CHECK(!fits(MSG_HELLO, 12, 0x100000000LL));
+  CHECK(!fits(MSG_HELLO, 12, -1));
+  CHECK(fits(MSG_DRIVE, 1, 2147483647LL));
+  CHECK(fits(MSG_DRIVE, 1, -2147483648LL));
+  CHECK(!fits(MSG_DRIVE, 1, 2147483648LL));
+  CHECK(!fits(MSG_DRIVE, 1, -2147483649LL));
+  CHECK_EQ(fieldCount(MSG_HELLO), 14);
+  CHECK_EQ(fieldCount(0x7F), -1);
+  CHECK_EQ(layoutSize(MSG_HELLO), 28);
+  CHECK_EQ(layoutSize(MSG_STATUS), 37);
+  CHECK_EQ(layoutSize(0x7F), -1);
+  Message unknown;
+  unknown.type = 0x7F;
+  CHECK_EQ(encodePayload(unknown, out), -1);
+}
+
+// LDS carries 1 to kMaxLdsFramesPerMessage whole 22-byte XV-11 frames, both ways.
+TEST(lds_payload_lengths_at_their_limits) {
+  uint8_t frames[22 * (kMaxLdsFramesPerMessage + 1)];
+  for (size_t i = 0; i < sizeof frames; i++) frames[i] = static_cast<uint8_t>(i | 1);
+  uint8_t out[kMaxPayload + 32];
+  auto encodes = [&](size_t len) {
+    Message m;
+    m.type = MSG_LDS;
+    m.lds = frames;
+    m.ldsLen = static_cast<uint8_t>(len);
+    return encodePayload(m, out);
+  };
+  CHECK_EQ(encodes(22), 4 + 22);
+  CHECK_EQ(encodes(22 * kMaxLdsFramesPerMessage), static_cast<int>(4 + 22 * kMaxLdsFramesPerMessage));
+  CHECK_EQ(encodes(0), -1);
+  CHECK_EQ(encodes(23), -1);
+  CHECK_EQ(encodes(21), -1);
+  CHECK_EQ(encodes(22 * (kMaxLdsFramesPerMessage + 1)), -1);
+  Message back;
+  uint8_t p[4 + 44] = {1, 2, 3, 4};
+  CHECK(decodePayload(MSG_LDS, p, 4 + 22, back));
+  CHECK_EQ(back.ldsLen, 22);
+  CHECK(decodePayload(MSG_LDS, p, 4 + 44, back));
+  CHECK(!decodePayload(MSG_LDS, p, 4, back));
+  CHECK(!decodePayload(MSG_LDS, p, 4 + 21, back));
+  CHECK(!decodePayload(MSG_LDS, p, 4 + 23, back));
+  CHECK(!decodePayload(MSG_ECHO, p, 7, back));
+  CHECK(decodePayload(MSG_ECHO, p, 8, back));
+  CHECK(!decodePayload(0x7F, p, 0, back));
+}
+
 TEST(stream_rejects_a_block_one_byte_short_after_a_longer_frame) {
   // A longer frame first leaves non-zero bytes in the receive buffer past the short one's end.
   Collected c;
