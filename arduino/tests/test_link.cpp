@@ -151,6 +151,44 @@ TEST(lds_payload_lengths_at_their_limits) {
   CHECK(!decodePayload(0x7F, p, 0, back));
 }
 
+// Empty frames are ignored; a frame too short for a header and CRC is a bad message (not a
+// CRC error); the largest buffer is kMaxEncodedFrame bytes, one more is oversize.
+TEST(stream_empty_short_and_oversize_frames) {
+  Collected c;
+  LinkDecoder d(collect, &c);
+  const uint8_t empties[] = {0x00, 0x00, 0x00};
+  d.push(empties, sizeof empties);
+  CHECK_EQ(d.stats.errors(), 0u);
+  // COBS of 02 11 05 (three raw bytes) and of six raw bytes 02 11 05 00 00 01.
+  const uint8_t three[] = {0x04, 0x02, 0x11, 0x05, 0x00};
+  d.push(three, sizeof three);
+  const uint8_t six[] = {0x04, 0x02, 0x11, 0x05, 0x01, 0x02, 0x01, 0x00};
+  d.push(six, sizeof six);
+  CHECK_EQ(d.stats.badMessages, 2u);
+  CHECK_EQ(d.stats.crcErrors, 0u);
+  std::vector<uint8_t> big(kMaxEncodedFrame, 0x42);
+  big.push_back(0);
+  d.push(big.data(), big.size());
+  CHECK_EQ(d.stats.oversize, 0u);
+  std::vector<uint8_t> bigger(kMaxEncodedFrame + 1, 0x42);
+  bigger.push_back(0);
+  d.push(bigger.data(), bigger.size());
+  CHECK_EQ(d.stats.oversize, 1u);
+  // Still in step: a good frame decodes and is counted once.
+  Message stop;
+  stop.type = MSG_STOP;
+  uint8_t out[kMaxEncodedFrame + 1];
+  size_t len = encodeFrame(stop, out);
+  d.push(out, len);
+  CHECK_EQ(c.msgs.size(), 1u);
+  CHECK_EQ(d.stats.frames, 1u);
+  // A message with a field that does not fit makes no frame at all.
+  Message drive;
+  drive.type = MSG_DRIVE;
+  drive.f[0] = 0x10000;
+  CHECK_EQ(encodeFrame(drive, out), 0u);
+}
+
 TEST(stream_rejects_a_block_one_byte_short_after_a_longer_frame) {
   // A longer frame first leaves non-zero bytes in the receive buffer past the short one's end.
   Collected c;

@@ -64,3 +64,32 @@ TEST(xv11_sync_fuzz_never_loses_count_and_resyncs_within_one_frame) {
     CHECK_EQ(sync.packets * 22 + sync.skippedBytes + sync.pending(), s.size());
   }
 }
+
+// A start byte followed by a byte outside the index range (0xA0–0xF9, either side) is no
+// frame: both are skipped at once, without a checksum error, and the next frame decodes.
+TEST(xv11_sync_skips_a_start_byte_with_an_out_of_range_index) {
+  const int mm[4] = {1000, 1200, -1, 300};
+  for (uint8_t badIndex : {uint8_t{0x9F}, uint8_t{0xFB}, uint8_t{0x00}}) {
+    Xv11Sync s;
+    std::vector<uint8_t> bytes = {0xFA, badIndex};
+    auto good = xv11Frame(3, 300, mm);
+    bytes.insert(bytes.end(), good.begin(), good.end());
+    int got = 0;
+    for (uint8_t b : bytes)
+      if (s.push(b)) got++;
+    CHECK_EQ(got, 1);
+    CHECK_EQ(s.packets, 1u);
+    CHECK_EQ(s.checksumErrors, 0u);
+    CHECK_EQ(s.skippedBytes, 2u);
+  }
+  // The index range's own ends are frames.
+  for (int idx : {0, 89}) {
+    Xv11Sync s;
+    auto f = xv11Frame(idx, 300, mm);
+    int got = 0;
+    for (uint8_t b : f)
+      if (s.push(b)) got++;
+    CHECK_EQ(got, 1);
+    CHECK_EQ(s.skippedBytes, 0u);
+  }
+}
