@@ -19,7 +19,8 @@ export default {
   ignoreStatic: true,
   // Two cores shared by several people: one or two workers (RUMBO_MUTATION_CONCURRENCY).
   concurrency: Number(process.env.RUMBO_MUTATION_CONCURRENCY ?? 2),
-  timeoutMS: 20_000,
+  // A mutant that loops forever costs this plus a test-runner restart: keep it short.
+  timeoutMS: 5_000,
   timeoutFactor: 2.5,
   incremental: true,
   incrementalFile: `stryker/incremental/${name}.json`,
