@@ -35,6 +35,23 @@ TEST(tx_queue_takes_whole_frames_up_to_exactly_its_size) {
   CHECK_EQ(q.dropped, 1u);
   CHECK(!q.push(b, 1));
   CHECK_EQ(q.dropped, 2u);
+  // Full to the byte: what drains is exactly what went in, the oldest byte untouched.
+  Sink s;
+  s.room = 2 * TxQueue::kBytes;
+  q.drain(s);
+  CHECK_EQ(s.got.size(), TxQueue::kBytes);
+  CHECK_EQ(s.got.front(), 0x11);
+  CHECK_EQ(s.got[TxQueue::kBytes - 11], 0x11);
+  CHECK_EQ(s.got[TxQueue::kBytes - 10], 0x00);
+  CHECK_EQ(q.used(), 0u);
+  // A port with room for exactly one byte gets that byte.
+  const uint8_t two[2] = {0x31, 0x32};
+  CHECK(q.push(two, 2));
+  Sink one;
+  one.room = 1;
+  q.drain(one);
+  CHECK_EQ(one.got.size(), 1u);
+  CHECK_EQ(q.used(), 1u);
 }
 
 TEST(tx_queue_writes_only_what_the_port_takes_and_keeps_byte_order_across_the_wrap) {
@@ -83,14 +100,16 @@ TEST(motor_pi_stops_at_zero_target_and_saturates_without_winding_up) {
   int down = over.update(10, 10, 0.01f);
   CHECK(down <= 6 && down >= 0);
   // Integral action: a steady error of 10 rpm raises the duty by ki·e·dt per step.
+  // 165 feed-forward + 0.4 · 10 + 1.0 · (0 + 1) = 170, then the integrator holds 1 rpm·s: 171.
   MotorPi i1;
-  int d0 = i1.update(300, 290, 0.1f);
-  int d1 = i1.update(300, 290, 0.1f);
-  CHECK(d1 > d0);
+  CHECK_EQ(i1.update(300, 290, 0.1f), 170);
+  CHECK_EQ(i1.update(300, 290, 0.1f), 171);
   // A zero target resets the integrator.
   i1.update(0, 0, 0.1f);
   CHECK_EQ(i1.update(300, 300, 0.01f), 165);
   // Rounds to nearest: 0.55 · 301 = 165.55 → 166.
   MotorPi r;
   CHECK_EQ(r.update(301, 301, 0.0f), 166);
+  // Any positive target runs the motor: 1 rpm is 0.55 counts, rounded to 1.
+  CHECK_EQ(r.update(1, 1, 0.0f), 1);
 }
