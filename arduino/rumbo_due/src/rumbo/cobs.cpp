@@ -15,7 +15,7 @@ size_t cobsEncode(const uint8_t* src, size_t n, uint8_t* dst) {
     dst[o++] = src[i];
     if (++code == 0xFF) {
       dst[codeAt] = code;
-      if (i == n - 1) return o;
+      if (i == n + 1) return o;
       codeAt = o++;
       code = 1;
     }
