@@ -1,34 +1,47 @@
 /**
- * GridSlam's predict stage: where the robot should be at this scan before any matching.
+ * GridSlam's predict stage: where the robot may be at this scan before any matching.
  *
- * With odometry: the odometry increment since the previous scan, scaled by an online
- * calibration of the wheels' distance and turn factors, unless the increment is a jump (too
- * long, or faster than any wheel: the robot was picked up or its wheels spun). Without
- * odometry (an LDS on its own, or odometry that never moved): the last trusted match's motion
- * at constant velocity. `MotionPredictor` holds everything this needs from one scan to the next.
+ * Real odometry lies in ways a smooth drift model never does (bench faults): it freezes for a
+ * few scans and then reports the whole motion in one step, wheels spin or the robot is pushed,
+ * the base turns 10 % more than it says. So the stage does not make one prediction but a few
+ * hypotheses, and the match stage lets the scan decide between them:
+ *  - odometry: the increment since the previous scan (scaled by the online calibration), its
+ *    prior weight and search window from how wrong the odometry has been lately
+ *    (OdometryErrorModel);
+ *  - since-anchor: the odometry's motion since the last scan where it agreed with the match,
+ *    applied to that scan's pose — right after a stall's catch-up, whose one big step repeats
+ *    motion already tracked while the odometry was frozen (offered only after such a freeze or jump);
+ *  - constant velocity: the last trusted matched step again (the robot kept doing what it did);
+ *  - stationary: where the robot was (a wheel spinning in place reports motion that is not).
+ * Alternatives are only offered where the odometry gives reason to doubt it (frozen, or an
+ * implausible step): where it looks sane it is the prediction, searched in its window.
+ * A step faster than the robot can go (jumpSpeed, or far beyond the steps it has been making)
+ * is implausible: it is tried last, with a weak prior. Without odometry (an LDS on its own, or
+ * odometry that never moved): constant velocity, then stationary.
  */
 import { between, compose, type Pose2 } from '../../core/pose.js';
 import type { Odometry } from '../../core/types.js';
+import type { PriorWeights, SearchWindow } from './match-grid.js';
+import { OdometryErrorModel, type OdometryErrorParams, type StepSigma } from './odometry-error.js';
+import { OdometryGuard, type OdometryStep } from '../odometry-guard.js';
 import type { GridSlamParams } from './params.js';
 
 export type PredictParams = Pick<
   GridSlamParams,
-  'odometry' | 'jumpSpeed' | 'jumpAngularSpeed' | 'jumpDistance' | 'odomCalibrationMax' | 'odomCalibrationDecay'
->;
+  | 'odometry'
+  | 'jumpSpeed'
+  | 'jumpAngularSpeed'
+  | 'jumpDistance'
+  | 'odomCalibrationMax'
+  | 'odomCalibrationDecay'
+  | 'searchLinearNoOdom'
+  | 'searchAngularNoOdom'
+  | 'priorTranslationWeightNoOdom'
+  | 'priorRotationWeightNoOdom'
+> &
+  OdometryErrorParams;
 
-/** What odometry says about the current scan. */
-export interface OdometryStep {
-  /** Odometry drives the prediction (params.odometry, and in 'auto' whether it ever moved). */
-  useOdom: boolean;
-  /** Odometry increment since the previous scan, in the previous odometry pose's frame; null without. */
-  delta: Pose2 | null;
-  /** The increment is too long or too fast to be wheel motion. */
-  jumped: boolean;
-  /** Time since the previous scan [s]; 0 for the first. */
-  dt: number;
-  /** One line describing the jump, when there was one. */
-  warning?: string;
-}
+export type { OdometryStep } from '../odometry-guard.js';
 
 export interface Prediction {
   pose: Pose2;
@@ -37,8 +50,20 @@ export interface Prediction {
   turnScale: number;
 }
 
-/** Shortest time span [s] over which odometry speed is judged for jumps. */
-const JUMP_MIN_DT = 0.2;
+export type HypothesisKind = 'odometry' | 'since-anchor' | 'constant-velocity' | 'stationary' | 'relocalised';
+
+/** One place the robot may be, with how hard to pull toward it and how far around it to search. */
+export interface Hypothesis {
+  kind: HypothesisKind;
+  pose: Pose2;
+  window: SearchWindow;
+  prior: PriorWeights;
+  /** Gauss-Newton from here alone may confirm it (a plausible odometry prediction). */
+  tryQuick: boolean;
+  /** Expected error of the prediction [m], [rad] when its prior is a real belief (odometry); absent for weak guesses. */
+  sigma?: StepSigma;
+}
+
 /**
  * Odometry calibration starts once its least-squares information (decayed Σ of squared odometry
  * increments) reaches this [m²], [rad²]: a few hundred ~10 cm steps or a dozen 0.7 m ones. With
@@ -49,14 +74,8 @@ const JUMP_MIN_DT = 0.2;
 const CALIBRATION_MIN_METRES2 = 4;
 const CALIBRATION_MIN_RADIANS2 = 1;
 
-const ZERO: Pose2 = { x: 0, y: 0, theta: 0 };
-
 function clampScale(s: number, max: number): number {
   return Number.isFinite(s) ? Math.min(1 + max, Math.max(1 - max, s)) : 1;
-}
-
-function isFinitePose(p: Pose2): boolean {
-  return Number.isFinite(p.x) && Number.isFinite(p.y) && Number.isFinite(p.theta);
 }
 
 /**
@@ -87,50 +106,71 @@ export class OdometryCalibration {
   }
 }
 
-/** The predict stage's state from one scan to the next: last odometry and stamp, velocity, calibration. */
+/** The predict stage's state from one scan to the next: the odometry guard, the error model, the calibration. */
 export class MotionPredictor {
   readonly calibration = new OdometryCalibration();
-  private lastOdom: Pose2 | null = null;
-  private sawOdometryMotion = false;
-  private lastStamp = NaN;
-  /** Local motion per second of the last trusted match (robot frame), for constant-velocity prediction. */
-  private velocity: Pose2 = ZERO;
+  readonly error: OdometryErrorModel;
+  readonly guard: OdometryGuard;
 
-  constructor(private readonly P: PredictParams) {}
-
-  /** Reads this scan's odometry: whether to use it, its increment, and whether it jumped. */
-  observe(odometry: Odometry | null | undefined, stamp: number): OdometryStep {
-    const P = this.P;
-    const odomPose = odometry && odometry.pose && isFinitePose(odometry.pose) ? odometry.pose : null;
-    if (odomPose && (odomPose.x !== 0 || odomPose.y !== 0 || odomPose.theta !== 0)) this.sawOdometryMotion = true;
-    const useOdom = P.odometry === 'use' ? odomPose !== null : P.odometry === 'ignore' ? false : odomPose !== null && this.sawOdometryMotion;
-    const dt = Number.isFinite(this.lastStamp) ? stamp - this.lastStamp : 0;
-    const step: OdometryStep = { useOdom, delta: null, jumped: false, dt };
-    if (useOdom && this.lastOdom && odomPose) {
-      const delta = between(this.lastOdom, odomPose);
-      step.delta = delta;
-      const d = Math.hypot(delta.x, delta.y);
-      // Stamps of key-framed logs can be 10 ms apart for a whole step: judge speed over ≥ JUMP_MIN_DT.
-      const span = Math.max(dt, JUMP_MIN_DT);
-      const fast = dt >= 0 && (d / span > P.jumpSpeed || Math.abs(delta.theta) / span > P.jumpAngularSpeed);
-      if (d > P.jumpDistance || fast) {
-        step.jumped = true;
-        step.warning = `odometry jump detected (${d.toFixed(2)} m, ${((delta.theta * 180) / Math.PI).toFixed(0)}° in ${dt.toFixed(2)} s): robot picked up or wheels slipped; re-localising`;
-      }
-    }
-    if (odomPose) this.lastOdom = { ...odomPose };
-    return step;
+  constructor(private readonly P: PredictParams) {
+    this.error = new OdometryErrorModel(P);
+    this.guard = new OdometryGuard(P);
   }
 
-  /** The predicted local-frame pose for this scan, from `local` (the previous scan's). */
+  /** Reads this scan's odometry: whether to use it, its increment, and whether it is plausible. */
+  observe(odometry: Odometry | null | undefined, stamp: number): OdometryStep {
+    return this.guard.observe(odometry, stamp);
+  }
+
+  /** The odometry prediction for this scan, from `local` (the previous scan's pose). */
   predict(local: Pose2, step: OdometryStep): Prediction {
     const { scale, turnScale } = this.calibration.scales(this.P.odomCalibrationMax);
     const { delta, dt } = step;
+    const v = this.guard.velocity;
     let pose: Pose2;
     if (delta && !step.jumped) pose = compose(local, { x: delta.x * scale, y: delta.y * scale, theta: delta.theta * turnScale });
-    else if (!step.useOdom && dt > 0) pose = compose(local, { x: this.velocity.x * dt, y: this.velocity.y * dt, theta: this.velocity.theta * dt });
+    else if (!step.useOdom && dt > 0) pose = compose(local, { x: v.x * dt, y: v.y * dt, theta: v.theta * dt });
     else pose = { ...local };
     return { pose, scale, turnScale };
+  }
+
+  /** The places the robot may be, most likely first (see the module comment). */
+  hypotheses(local: Pose2, step: OdometryStep): Hypothesis[] {
+    const P = this.P;
+    const weak: PriorWeights = { translation: P.priorTranslationWeightNoOdom, rotation: P.priorRotationWeightNoOdom };
+    const out: Hypothesis[] = [];
+    const cvHyp: Hypothesis = { kind: 'constant-velocity', pose: this.guard.constantVelocity(local, step.dt), window: this.motionWindow(), prior: weak, tryQuick: false };
+    const still: Hypothesis = { kind: 'stationary', pose: { ...local }, window: { linear: P.searchLinear, angular: P.searchAngular }, prior: weak, tryQuick: false };
+    const reloc = this.guard.takePending(step);
+    if (reloc) out.push({ kind: 'relocalised', pose: reloc.pose, window: this.error.window(reloc.motion), prior: this.error.prior(reloc.motion), tryQuick: false });
+    if (!step.useOdom || !step.delta || !step.odom) {
+      out.push(cvHyp, still);
+      return out;
+    }
+    const { scale, turnScale } = this.calibration.scales(P.odomCalibrationMax);
+    const d = step.delta;
+    const scaled = { x: d.x * scale, y: d.y * scale, theta: d.theta * turnScale };
+    const odo: Hypothesis = {
+      kind: 'odometry',
+      pose: compose(local, scaled),
+      window: this.error.window(d),
+      prior: step.jumped ? weak : this.error.prior(d),
+      tryQuick: !step.jumped,
+      ...(step.jumped ? {} : { sigma: this.error.sigma(d) }),
+    };
+    const since = this.guard.sinceAnchor(step);
+    if (!step.jumped) out.push(odo);
+    if (since) out.push({ kind: 'since-anchor', pose: since.pose, window: this.error.window(since.motion), prior: this.error.prior(since.motion), tryQuick: false, sigma: this.error.sigma(since.motion) });
+    if (step.frozen || step.jumped) out.push(cvHyp);
+    // Alternatives compete only where the odometry gives reason to doubt it: along a corridor's
+    // axis every pose scores alike, and a match would wander if standing still were always a candidate.
+    if (step.jumped) out.push(odo, still);
+    return out;
+  }
+
+  /** A wide search placed this scan at `local`: offer that place, moved by odometry, to the next scan. */
+  relocalised(local: Pose2, step: OdometryStep): void {
+    this.guard.relocalised(local, step);
   }
 
   /** Feeds the calibration with a confident match from `from` to `to` over odometry increment `odom`. */
@@ -139,16 +179,30 @@ export class MotionPredictor {
   }
 
   /**
-   * The tracked pose moved by `step` (robot frame) over `dt`: a trusted (matched) step sets the
-   * constant velocity; an untrusted one (kept prediction) stops it.
+   * A match was trusted: the tracked pose went from `from` to `to`. Constant velocity follows,
+   * the odometry's error is learnt from a confident match (`odometryError`, null when not
+   * confident), and the anchor moves to this scan when the odometry's own step agreed with the match.
    */
-  moved(step: Pose2, dt: number, trusted: boolean): void {
-    if (trusted && dt > 0) this.velocity = { x: step.x / dt, y: step.y / dt, theta: step.theta / dt };
-    else if (!trusted) this.velocity = ZERO;
+  trusted(from: Pose2, to: Pose2, step: OdometryStep, odometryError: { translation: number; rotation: number } | null): void {
+    const agrees = step.delta !== null && this.error.agrees(step.delta, between(from, to));
+    if (odometryError && step.delta && !step.jumped && !step.frozen) this.error.learn(step.delta, odometryError);
+    this.guard.trusted(from, to, step, agrees);
+  }
+
+  /** No trusted match this scan (kept a prediction): constant velocity stops; the anchor stays where odometry last agreed. */
+  untrusted(): void {
+    this.guard.untrusted();
   }
 
   /** The scan is done: the next one's dt counts from this stamp. */
   endScan(stamp: number): void {
-    this.lastStamp = stamp;
+    this.guard.endScan(stamp);
+  }
+
+  /** Constant velocity errs by a share of the step itself (the robot accelerates, turns): at least the no-odometry window. */
+  private motionWindow(): SearchWindow {
+    const P = this.P;
+    const s = this.guard.lastStep;
+    return { linear: Math.max(P.searchLinearNoOdom, 0.5 * Math.hypot(s.x, s.y)), angular: Math.max(P.searchAngularNoOdom, 0.5 * Math.abs(s.theta)) };
   }
 }
