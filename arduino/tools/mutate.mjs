@@ -8,10 +8,11 @@
  * them. A mutant is killed when the tests fail or the run crashes or hangs; one that does not
  * compile is not counted. Prints every survivor and the score per file.
  *   node arduino/tools/mutate.mjs [file.cpp …]      (from the repository root)
- * The sources are restored after each mutant, also when interrupted.
+ * The sources are never touched: each mutant is written to arduino/build/mutate/ and compiled
+ * from there with the core's folder on the include path, so a commit meanwhile is safe.
  */
 import { execFileSync, spawnSync } from 'node:child_process';
-import { copyFileSync, mkdirSync, readFileSync, readdirSync, writeFileSync } from 'node:fs';
+import { mkdirSync, readFileSync, readdirSync, writeFileSync } from 'node:fs';
 import { basename, dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
@@ -80,8 +81,8 @@ function sources() {
 
 const obj = (src) => join(BUILD, basename(src).replace(/\.cpp$/, '.o'));
 
-function compile(src, out) {
-  const r = spawnSync(CXX, [...FLAGS, '-c', src, '-o', out], { encoding: 'utf8' });
+function compile(src, out, include = []) {
+  const r = spawnSync(CXX, [...FLAGS, ...include.map((d) => `-I${d}`), '-c', src, '-o', out], { encoding: 'utf8' });
   return r.status === 0;
 }
 
@@ -100,29 +101,20 @@ if (!linkAndRun(all.map(obj))) throw new Error('the host tests fail without any 
 const wanted = process.argv.slice(2);
 const targets = all.filter((s) => s.startsWith(CORE) && (wanted.length === 0 || wanted.includes(basename(s))));
 const results = [];
-let restore = null;
-process.on('SIGINT', () => {
-  restore?.();
-  process.exit(130);
-});
 for (const file of targets) {
   const original = readFileSync(file, 'utf8');
-  const backup = join(BUILD, basename(file) + '.orig');
-  copyFileSync(file, backup);
-  restore = () => writeFileSync(file, original);
   const lines = original.split('\n');
   const per = { file: basename(file), killed: 0, survived: [], invalid: 0 };
+  const copy = join(BUILD, `mutant-${basename(file)}`);
+  const mobj = join(BUILD, 'mutant.o');
   for (const m of mutantsOf(original)) {
     const mutated = [...lines];
     mutated[m.line] = m.text;
-    writeFileSync(file, mutated.join('\n'));
-    const mobj = join(BUILD, 'mutant.o');
-    if (!compile(file, mobj)) per.invalid++;
+    writeFileSync(copy, mutated.join('\n'));
+    if (!compile(copy, mobj, [CORE])) per.invalid++;
     else if (linkAndRun(all.map((s) => (s === file ? mobj : obj(s))))) per.survived.push(`${per.file}:${m.line + 1} ${m.kind} ${m.from} → ${m.to}: ${m.text.trim()}`);
     else per.killed++;
   }
-  restore();
-  restore = null;
   results.push(per);
 }
 let killed = 0;
