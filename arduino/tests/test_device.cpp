@@ -258,3 +258,59 @@ TEST(lds_motor_pi_settles_at_300rpm_on_a_simulated_motor) {
   CHECK(lo > 297 && hi < 303);
   CHECK(maxRpm < 330);
 }
+
+// docs/link-protocol.md "Rates": ODOM every 20 ms, STATUS every 200 ms, HELLO every 1 s while
+// no host is alive (none once one is), LDS as batches of 3 frames, a partial batch after 20 ms;
+// device sequence numbers count up by one per message.
+TEST(messages_come_at_their_documented_rates_with_consecutive_seq) {
+  Rig r;
+  r.run(3000000);  // 3 s, no host
+  auto m = r.received();
+  auto count = [&](uint8_t type) {
+    int n = 0;
+    for (auto& x : m) n += x.type == type;
+    return n;
+  };
+  CHECK(count(MSG_ODOM) >= 149 && count(MSG_ODOM) <= 151);
+  CHECK(count(MSG_STATUS) >= 14 && count(MSG_STATUS) <= 16);
+  CHECK(count(MSG_HELLO) >= 3 && count(MSG_HELLO) <= 4);
+  bool consecutive = true;
+  for (size_t i = 1; i < m.size(); i++) consecutive = consecutive && m[i].seq == static_cast<uint16_t>(m[i - 1].seq + 1);
+  CHECK(consecutive);
+  // ODOM times step by the period.
+  std::vector<int64_t> odomT;
+  for (auto& x : m)
+    if (x.type == MSG_ODOM) odomT.push_back(x.f[ODOM_DEVICE_TIME_US]);
+  bool even = odomT.size() > 2;
+  for (size_t i = 1; i < odomT.size(); i++) even = even && odomT[i] - odomT[i - 1] == 20000;
+  CHECK(even);
+  // With a host alive (heartbeats every 100 ms): one HELLO on first contact, then none.
+  r.host.got.clear();
+  for (int k = 0; k < 20; k++) {
+    r.heartbeat(k);
+    r.run(100000);
+  }
+  m = r.received();
+  CHECK_EQ(count(MSG_HELLO), 1);
+  CHECK(count(MSG_ECHO) == 20);
+  // LDS: two frames are held until 20 ms after the first, then sent as one message.
+  r.host.got.clear();
+  const int mm[4] = {500, 600, 700, 800};
+  for (int i = 0; i < 2; i++)
+    for (uint8_t b : xv11Frame(i, 300, mm)) r.dev.onLdsByte(b, r.now);
+  r.run(15000);
+  m = r.received();
+  CHECK_EQ(count(MSG_LDS), 0);
+  r.run(10000);
+  m = r.received();
+  CHECK_EQ(count(MSG_LDS), 1);
+  for (auto& x : m)
+    if (x.type == MSG_LDS) CHECK_EQ(x.ldsLen, 44);
+  // Three frames go at once.
+  r.host.got.clear();
+  for (int i = 0; i < 3; i++)
+    for (uint8_t b : xv11Frame(i, 300, mm)) r.dev.onLdsByte(b, r.now);
+  r.run(1000);
+  m = r.received();
+  CHECK_EQ(count(MSG_LDS), 1);
+}
