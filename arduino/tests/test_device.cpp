@@ -271,9 +271,10 @@ TEST(messages_come_at_their_documented_rates_with_consecutive_seq) {
     for (auto& x : m) n += x.type == type;
     return n;
   };
-  CHECK(count(MSG_ODOM) >= 149 && count(MSG_ODOM) <= 151);
-  CHECK(count(MSG_STATUS) >= 14 && count(MSG_STATUS) <= 16);
-  CHECK(count(MSG_HELLO) >= 3 && count(MSG_HELLO) <= 4);
+  // Exactly: a period late by one 1 ms poll would lose the last of each.
+  CHECK_EQ(count(MSG_ODOM), 150);
+  CHECK_EQ(count(MSG_STATUS), 15);
+  CHECK_EQ(count(MSG_HELLO), 4);  // at boot, then at 1, 2 and 3 s
   bool consecutive = true;
   for (size_t i = 1; i < m.size(); i++) consecutive = consecutive && m[i].seq == static_cast<uint16_t>(m[i - 1].seq + 1);
   CHECK(consecutive);
