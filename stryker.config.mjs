@@ -23,7 +23,8 @@ export default {
   timeoutMS: 5_000,
   timeoutFactor: 2.5,
   incremental: true,
-  incrementalFile: `stryker/incremental/${name}.json`,
+  // Gitignored: ~600 kB per module, rewritten by every run.
+  incrementalFile: `reports/mutation/incremental-${name}.json`,
   reporters: ['clear-text', 'json', 'progress'],
   jsonReporter: { fileName: `reports/mutation/${name}.json` },
   clearTextReporter: { allowColor: false, logTests: false, maxTestsToLog: 0 },
