@@ -4,15 +4,48 @@ import type { Pose2 } from './pose.js';
  * A laser scan, shaped like ROS sensor_msgs/LaserScan. Beam i points at
  * angleMin + i·angleIncrement in the robot frame (CCW, 0 = forward). A missing
  * return is NaN. 360° LDS scans and 180° CARMEN scans are both just Scans.
+ *
+ * Time (docs/design.md, Contracts): a spinning sensor measures its beams one after another,
+ * `timeIncrement` apart, from a robot that keeps moving. `stamp` is the time of the beam
+ * measured last, the end of the revolution: the odometry and the truth paired with a scan are
+ * at its stamp, and deskewing brings every beam to the robot's pose at the stamp. Beam i was
+ * measured at `beamTime(scan, i)`. A sensor turning the other way (the XV-11 turns clockwise)
+ * is written with a negative timeIncrement: then beam 0 is the last one measured.
  */
 export interface Scan {
-  /** Time of the scan [s]. */
+  /** Time of the beam measured last (the end of the revolution) [s]. */
   stamp: number;
   angleMin: number;
   angleIncrement: number;
   rangeMin: number;
   rangeMax: number;
   ranges: Float32Array;
+  /**
+   * Time from beam i to beam i + 1 [s], like LaserScan's time_increment: 1/(rate·beams) for a
+   * spinning LDS, negative when the beams were measured from the last index down. Absent or 0:
+   * all beams at the stamp (an instantaneous scan: old logs, a deskewed scan).
+   */
+  timeIncrement?: number;
+  /** Time between the starts of two revolutions [s], like LaserScan's scan_time; absent or 0 = unknown. */
+  scanTime?: number;
+}
+
+/** True when the scan's beams were measured at different times (it may need deskewing). */
+export function isSwept(scan: Scan): boolean {
+  const dt = scan.timeIncrement;
+  return dt !== undefined && dt !== 0 && Number.isFinite(dt);
+}
+
+/** Time of beam i relative to the scan's stamp [s]: 0 for the beam measured last, negative before. */
+export function beamTimeOffset(scan: Scan, i: number): number {
+  const dt = scan.timeIncrement ?? 0;
+  if (!(dt !== 0 && Number.isFinite(dt))) return 0;
+  return dt > 0 ? (i - (scan.ranges.length - 1)) * dt : i * dt;
+}
+
+/** Time beam i was measured [s] (see Scan). */
+export function beamTime(scan: Scan, i: number): number {
+  return scan.stamp + beamTimeOffset(scan, i);
 }
 
 /** Cumulative wheel odometry in the `odom` frame (drifts, never jumps by itself). */

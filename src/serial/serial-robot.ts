@@ -38,6 +38,9 @@ export interface Scheduler {
   clearInterval(handle: unknown): void;
 }
 
+/** Odometry is carried past its newest sample by at most this much [s] (see extrapolate). */
+const MAX_EXTRAPOLATION_S = 0.05;
+
 const REAL_SCHEDULER: Scheduler = {
   now: () => performance.now(),
   setInterval: (fn, ms) => setInterval(fn, ms),
@@ -165,7 +168,7 @@ export class SerialRobot implements Robot {
     this.monitor = new LinkMonitor(() => sch.now());
     this.lastRx = sch.now();
     this.cmdAt = sch.now();
-    this.revs = new RevolutionAssembler((rev) => this.onScan(rev.scan, rev.firstStamp), this.opts.lidar);
+    this.revs = new RevolutionAssembler((rev) => this.onScan(rev.scan), this.opts.lidar);
     this.xv11 = new Xv11Decoder((f) => this.revs.push(f, this.ldsStamp));
     this.link = new LinkDecoder(({ msg, newBoot }) => this.onMessage(msg, newBoot === true));
     transport.onData((b) => {
@@ -309,7 +312,27 @@ export class SerialRobot implements Robot {
     }
   }
 
-  /** Odometry pose at `t` [s], linear between the ODOMs around it (clamped to the history). */
+  /**
+   * The newest odometry carried on to `t` [s] at the speed of the last two ODOMs: a turn ends
+   * between two of them (every 20 ms), and 20 ms of a 1.5 rad/s turn is 1.7°. At most
+   * MAX_EXTRAPOLATION_S: odometry older than that has stopped coming, and a guess would be a lie.
+   */
+  private extrapolate(t: number): Pose2 {
+    const h = this.history;
+    const cap = h.length / 4;
+    if (Math.min(this.historyCount, cap) < 2) return { ...this.pose };
+    const i = ((this.historyNext - 1 + cap) % cap) * 4;
+    const j = ((this.historyNext - 2 + cap) % cap) * 4;
+    const span = h[i]! - h[j]!;
+    const ahead = Math.min(t - h[i]!, MAX_EXTRAPOLATION_S);
+    if (!(span > 0) || !(ahead > 0)) return { ...this.pose };
+    const f = ahead / span;
+    const dth = Math.atan2(Math.sin(h[i + 3]! - h[j + 3]!), Math.cos(h[i + 3]! - h[j + 3]!));
+    const th = h[i + 3]! + f * dth;
+    return { x: h[i + 1]! + f * (h[i + 1]! - h[j + 1]!), y: h[i + 2]! + f * (h[i + 2]! - h[j + 2]!), theta: Math.atan2(Math.sin(th), Math.cos(th)) };
+  }
+
+  /** Odometry pose at `t` [s], linear between the ODOMs around it (clamped to the history, extrapolated a little past it). */
   private poseAt(t: number): Pose2 {
     const h = this.history;
     const n = Math.min(this.historyCount, h.length / 4);
@@ -319,7 +342,7 @@ export class SerialRobot implements Robot {
     for (let k = 0; k < n; k++) {
       const i = at(k);
       if (h[i]! <= t) {
-        if (k === 0) return { ...this.pose };
+        if (k === 0) return this.extrapolate(t);
         const j = at(k - 1);
         const f = (t - h[i]!) / (h[j]! - h[i]! || 1);
         const dth = Math.atan2(Math.sin(h[j + 3]! - h[i + 3]!), Math.cos(h[j + 3]! - h[i + 3]!));
@@ -360,15 +383,14 @@ export class SerialRobot implements Robot {
   }
 
   /**
-   * The real LDS measures a turn over its 0.2 s, so the scan is stamped at the middle of its
-   * frames' span and given the odometry interpolated at that time (halving the motion
-   * distortion a last-frame stamp would have). The virtual Due sends a turn at once: then the
-   * stamp is that instant.
+   * The scan comes stamped at the end of its turn with its beams' times (the revolution
+   * assembler; the Scan contract, src/core/types.ts), and gets the odometry at that stamp,
+   * where SLAM deskews it to. The virtual Due sends a turn at once: then the stamp is that
+   * instant and the scan is instantaneous.
    */
-  private onScan(scan: Scan, firstStamp: number): void {
+  private onScan(scan: Scan): void {
     this.scans++;
-    const stamp = (firstStamp + scan.stamp) / 2;
-    scan.stamp = stamp;
+    const stamp = scan.stamp;
     const odometry: Odometry = { stamp, pose: this.poseAt(stamp) };
     const sample: RobotSample = { kind: 'scan', scan, odometry };
     const w = this.waiters.shift();

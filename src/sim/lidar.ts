@@ -13,7 +13,9 @@
  *
  * The real sensor spins while the robot moves: with `motionDistortion` the simulator casts
  * each beam from the pose at that beam's own time (see Simulator), and the scan, stamped at
- * the end of the revolution, carries the resulting skew exactly like a real one.
+ * the end of the revolution (its last beam), carries the resulting skew exactly like a real
+ * one, and says so: timeIncrement = 1/(rateHz·beams), counter-clockwise from beam 0. Without
+ * it every beam is cast at the stamp and timeIncrement is 0. scanTime is 1/rateHz either way.
  */
 import type { LidarNoise, LidarParams } from '../core/params.js';
 import type { Pose2 } from '../core/pose.js';
@@ -50,7 +52,7 @@ export class Lds {
   /** A full revolution seen from `pose` (world frame), stamped `stamp` [s]. */
   measure(pose: Pose2, stamp: number, out?: Float32Array): Scan {
     this.world.castScan(pose, this.params, this.ideal);
-    return this.finish(stamp, out);
+    return this.finish(stamp, 0, out);
   }
 
   /**
@@ -66,10 +68,10 @@ export class Lds {
       const a = p.theta + this.beamAngle(i);
       this.ideal[i] = this.world.castRayDir(p.x, p.y, Math.cos(a), Math.sin(a), this.params.rangeMax);
     }
-    return this.finish(stamp, out);
+    return this.finish(stamp, 1 / (this.params.rateHz * n), out);
   }
 
-  private finish(stamp: number, out?: Float32Array): Scan {
+  private finish(stamp: number, timeIncrement: number, out?: Float32Array): Scan {
     const ranges = out ?? new Float32Array(this.params.beams);
     applyLidarNoise(this.ideal, this.params, this.noise, this.rng, ranges);
     return {
@@ -79,6 +81,8 @@ export class Lds {
       rangeMin: this.params.rangeMin,
       rangeMax: this.params.rangeMax,
       ranges,
+      timeIncrement,
+      scanTime: 1 / this.params.rateHz,
     };
   }
 }

@@ -8,6 +8,7 @@ import { memoryTransportPair } from '../../src/serial/transport.js';
 import { encodeFrame, LinkDecoder } from '../../src/serial/link/frame.js';
 import { MsgType, ResetCause, Watchdog, type LinkMessage } from '../../src/serial/link/messages.js';
 import { encodeRevolution } from '../../src/serial/xv11/encoder.js';
+import { beamTime } from '../../src/core/types.js';
 
 /** Timers on a hand-driven clock. */
 class ManualScheduler implements Scheduler {
@@ -96,6 +97,8 @@ describe('SerialRobot over the VirtualDue', () => {
     expect(s.kind).toBe('scan');
     if (s.kind !== 'scan') return;
     expect(s.scan.ranges.length).toBe(360);
+    // The virtual Due measures a turn at one instant and sends it at once: an instantaneous scan.
+    expect(s.scan.timeIncrement).toBe(0);
     expect(robot.hello?.wheelRadiusUm).toBe(35000);
     expect(robot.telemetry().paramsMismatch).toBeNull();
     expect(helloMismatch(robot.hello!, { ...robot.params, wheelRadius: 0.04, microsteps: 8 })).toMatch(/wheel radius 35 mm vs 40 mm, 200×16 steps\/rev vs 200×8/);
@@ -356,7 +359,7 @@ describe('VirtualDue: the firmware (WebAssembly) on the simulated robot', () => 
 });
 
 describe('SerialRobot timing', () => {
-  it('stamps a swept turn at its middle, with the odometry interpolated there', async () => {
+  it('stamps a swept turn at its end with its beams\' times, and the odometry there', async () => {
     const sch = new ManualScheduler();
     const [host, dev] = memoryTransportPair();
     const params = quietScene().robot;
@@ -385,9 +388,12 @@ describe('SerialRobot timing', () => {
     const s = await robot.next();
     expect(s.kind).toBe('scan');
     if (s.kind !== 'scan') return;
-    expect(s.scan.stamp).toBeCloseTo(1.1, 6);
-    expect(s.odometry.stamp).toBeCloseTo(1.1, 6);
-    expect(s.odometry.pose.x).toBeCloseTo(v * 1.1, 3);
+    expect(s.scan.stamp).toBeCloseTo(1.2, 6);
+    expect(s.odometry.stamp).toBeCloseTo(1.2, 6);
+    expect(s.odometry.pose.x).toBeCloseTo(v * 1.2, 3);
+    // Clockwise: beam 0 is the degree measured last; beam 359 is degree 0, three degrees before frame 0 was in.
+    expect(s.scan.timeIncrement).toBeCloseTo(-0.2 / 89 / 4, 9);
+    expect(beamTime(s.scan, 359)).toBeCloseTo(1 - (0.2 / 89) * 0.75, 6);
     expect(Math.abs(s.odometry.pose.y)).toBeLessThan(1e-9);
     await robot.close();
   });

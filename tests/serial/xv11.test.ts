@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import fc from 'fast-check';
 import { Rng } from '../../src/core/rng.js';
-import type { Scan } from '../../src/core/types.js';
+import { beamTime, type Scan } from '../../src/core/types.js';
 import {
   encodeFrame,
   encodeRevolution,
@@ -29,6 +29,17 @@ function scanOf(ranges: (number | null)[], angleMin = 0): Scan {
     rangeMax: 6,
     ranges: Float32Array.from(ranges.map((r) => (r === null ? NaN : r))),
   };
+}
+
+/** The range of the beam pointing at robot angle `deg` [°] (any layout: beam i at angleMin + i·increment). */
+function rangeAt(scan: Scan, deg: number): number {
+  return scan.ranges[beamAt(scan, deg)]!;
+}
+
+function beamAt(scan: Scan, deg: number): number {
+  const n = scan.ranges.length;
+  const i = Math.round(((deg * Math.PI) / 180 - scan.angleMin) / scan.angleIncrement);
+  return ((i % n) + n) % n;
 }
 
 function decodeAll(bytes: Uint8Array, chunks: number[] = [bytes.length], opts = {}): { revs: Revolution[]; dec: Xv11Decoder } {
@@ -93,25 +104,64 @@ describe('XV-11 revolution', () => {
     expect(r.invalidReadings).toBe(ranges.filter((x) => x === null).length);
     for (let i = 0; i < 360; i++) {
       const want = ranges[i];
-      if (want === null) expect(r.scan.ranges[i]).toBeNaN();
-      else expect(r.scan.ranges[i]).toBeCloseTo(want!, 3);
+      if (want === null) expect(rangeAt(r.scan, i)).toBeNaN();
+      else expect(rangeAt(r.scan, i)).toBeCloseTo(want!, 3);
     }
   });
 
   it('maps sensor degrees clockwise to CCW beams, and the other way when configured', () => {
-    // A frame 0 only: degree 1 of the sensor is at −1° (beam 359) when turning clockwise.
+    // A frame 0 only: degree d of the sensor is at −d° when turning clockwise, +d° else.
     const f = encodeFrame(0, 300, [{ distanceMm: 1000 }, { distanceMm: 2000 }, { distanceMm: 3000 }, { distanceMm: 4000 }]);
-    const cw = decodeAll(f, [22], { minFrames: 1 }).revs[0]!.scan.ranges;
-    expect([cw[0], cw[359], cw[358], cw[357]]).toEqual([1, 2, 3, 4]);
-    const ccw = decodeAll(f, [22], { minFrames: 1, direction: 'ccw' }).revs[0]!.scan.ranges;
-    expect([ccw[0], ccw[1], ccw[2], ccw[3]]).toEqual([1, 2, 3, 4]);
+    const cw = decodeAll(f, [22], { minFrames: 1 }).revs[0]!.scan;
+    expect([0, -1, -2, -3].map((d) => rangeAt(cw, d))).toEqual([1, 2, 3, 4]);
+    const ccw = decodeAll(f, [22], { minFrames: 1, direction: 'ccw' }).revs[0]!.scan;
+    expect([0, 1, 2, 3].map((d) => rangeAt(ccw, d))).toEqual([1, 2, 3, 4]);
   });
 
-  it('applies the mounting yaw as angleMin', () => {
+  it('applies the mounting yaw: degree 0 points at mountYaw', () => {
     const bytes = encodeRevolution(scanOf(ranges, Math.PI / 2), 300, { mountYaw: Math.PI / 2 });
+    for (const direction of ['cw', 'ccw'] as const) {
+      const { revs } = decodeAll(bytes, [22], { mountYaw: Math.PI / 2, direction });
+      // Beam 0 is the degree measured last (359, at mountYaw + 1°) clockwise, degree 0 counter-clockwise.
+      expect(revs[0]!.scan.angleMin).toBeCloseTo(Math.PI / 2 + (direction === 'cw' ? Math.PI / 180 : 0), 9);
+    }
     const { revs } = decodeAll(bytes, [22], { mountYaw: Math.PI / 2 });
-    expect(revs[0]!.scan.angleMin).toBeCloseTo(Math.PI / 2, 9);
-    expect(revs[0]!.scan.ranges[10]).toBeCloseTo(ranges[10]!, 3);
+    expect(rangeAt(revs[0]!.scan, 90 + 10)).toBeCloseTo(ranges[10]!, 3);
+  });
+
+  it('times the beams from the frames: the order the head swept them, stamped at the last degree', () => {
+    // decodeAll stamps frame f at 0.002·(f + 1) s: 2 ms a frame, 0.5 ms a degree.
+    const bytes = encodeRevolution(scanOf(ranges), 300);
+    for (const direction of ['cw', 'ccw'] as const) {
+      const s = decodeAll(bytes, [22], { direction }).revs[0]!.scan;
+      expect(s.stamp).toBeCloseTo(0.002 * 90, 9);
+      expect(s.timeIncrement).toBeCloseTo(direction === 'cw' ? -0.0005 : 0.0005, 9);
+      expect(s.scanTime).toBeCloseTo(0.2, 9); // 300 rpm as reported
+      // Degree 3 closes frame 0, degree 359 the turn; a clockwise head sweeps the robot's angles downwards.
+      const sign = direction === 'cw' ? -1 : 1;
+      expect(beamTime(s, beamAt(s, sign * 3))).toBeCloseTo(0.002, 9);
+      expect(beamTime(s, beamAt(s, sign * 359))).toBeCloseTo(0.18, 9);
+      expect(beamTime(s, beamAt(s, sign * 183))).toBeCloseTo(0.002 * 46, 9);
+    }
+  });
+
+  it('fits the timing through the link batching, and calls a turn that arrived at once instantaneous', () => {
+    const bytes = encodeRevolution(scanOf(ranges), 300);
+    const asm = (stampOf: (f: number) => number): Scan => {
+      let out: Scan | null = null;
+      const a = new RevolutionAssembler((r) => (out = r.scan));
+      for (let f = 0; f < 90; f++) a.push(bytes.subarray(22 * f, 22 * f + 22), stampOf(f));
+      return out!;
+    };
+    // Three frames a message (docs/link-protocol.md): each batch stamped when its last frame is in.
+    const period = 0.2 / 90;
+    const batched = asm((f) => 5 + (3 * Math.floor(f / 3) + 2) * period);
+    expect(batched.timeIncrement! / (-period / 4)).toBeCloseTo(1, 2);
+    expect(Math.abs(batched.stamp - (5 + 89 * period))).toBeLessThan(period * 1.5);
+    const atOnce = asm(() => 7);
+    expect(atOnce.timeIncrement).toBe(0);
+    expect(atOnce.stamp).toBe(7);
+    expect(atOnce.scanTime).toBeCloseTo(0.2, 9);
   });
 
   it('fills missing frames with NaN and splits turns on the index wrap', () => {
@@ -123,8 +173,9 @@ describe('XV-11 revolution', () => {
     expect(revs).toHaveLength(2);
     expect(revs[0]!.frames).toBe(79);
     expect(revs[1]!.rpm).toBeCloseTo(310, 6);
-    // Sensor degrees 160..199 were lost: clockwise they are beams 161..200.
-    for (let i = 161; i <= 200; i++) expect(revs[0]!.scan.ranges[i]).toBeNaN();
+    // Sensor degrees 160..199 were lost: clockwise they are at −160°..−199°.
+    for (let d = 160; d <= 199; d++) expect(rangeAt(revs[0]!.scan, -d)).toBeNaN();
+    expect(rangeAt(revs[0]!.scan, -159)).toBeCloseTo(ranges[360 - 159]!, 3);
   });
 });
 

@@ -1,5 +1,5 @@
 export type * from './types.js';
-export { CarmenParseError, formatCarmenError, parseCarmenLine } from './parse.js';
+export { CarmenParseError, formatCarmenError, LASER_TIMING_PARAM, laserTimingOf, parseCarmenLine } from './parse.js';
 export { formatCarmenRecord, writeCarmen } from './format.js';
 export { carmenLines, maybeGunzip, parseCarmenText, readCarmen, readCarmenEntries, type ByteSource, type CarmenEntry, type ReadCarmenOptions } from './reader.js';
 export { DEFAULT_CARMEN_SCAN, isLaserRecord, laserGeometry, laserRecordToScan, type CarmenLaserRecord, type CarmenScanOptions } from './scan.js';

@@ -1,5 +1,8 @@
 import type { Pose2 } from '../../core/pose.js';
-import type { CarmenError, CarmenRecord, CarmenStampInfo } from './types.js';
+import type { CarmenError, CarmenLaserTiming, CarmenRecord, CarmenStampInfo } from './types.js';
+
+/** rumbo's PARAM for the beam timing of the laser records after it (CarmenLaserTiming). */
+export const LASER_TIMING_PARAM = 'rumbo_laser_timing';
 
 /**
  * Parses one line of a CARMEN log (no I/O). Field layouts follow CARMEN's logger:
@@ -176,16 +179,19 @@ export function parseCarmenLine(text: string, lineNo: number): CarmenRecord | nu
       const rest = tokens.slice(2);
       const isNum = (t: string | undefined): boolean => t !== undefined && parseNumber(t) !== undefined;
       const k = rest.length;
+      let rec: CarmenRecord;
       if (k >= 4 && isNum(rest[k - 3]) && !isNum(rest[k - 2]) && isNum(rest[k - 1])) {
         const stamp = parseNumber(rest[k - 3]!)!;
-        return { type: 'PARAM', name, value: rest.slice(0, k - 3).join(' '), stamp, host: rest[k - 2]!, loggerStamp: parseNumber(rest[k - 1]!)! };
-      }
-      if (k >= 3 && !isNum(rest[k - 2]) && isNum(rest[k - 1])) {
+        rec = { type: 'PARAM', name, value: rest.slice(0, k - 3).join(' '), stamp, host: rest[k - 2]!, loggerStamp: parseNumber(rest[k - 1]!)! };
+      } else if (k >= 3 && !isNum(rest[k - 2]) && isNum(rest[k - 1])) {
         const stamp = parseNumber(rest[k - 1]!)!;
-        return { type: 'PARAM', name, value: rest.slice(0, k - 2).join(' '), stamp, host: rest[k - 2]!, loggerStamp: stamp };
+        rec = { type: 'PARAM', name, value: rest.slice(0, k - 2).join(' '), stamp, host: rest[k - 2]!, loggerStamp: stamp };
+      } else {
+        if (k === 0) f.token('param_value');
+        rec = { type: 'PARAM', name, value: rest.join(' ') };
       }
-      if (k === 0) f.token('param_value');
-      return { type: 'PARAM', name, value: rest.join(' ') };
+      if (name === LASER_TIMING_PARAM) laserTimingOf(rec.value, lineNo);
+      return rec;
     }
     default:
       if (!/^[A-Za-z_][A-Za-z0-9_]*$/.test(kind)) {
@@ -193,4 +199,23 @@ export function parseCarmenLine(text: string, lineNo: number): CarmenRecord | nu
       }
       return { type: 'OTHER', name: kind, fields: tokens.slice(1) };
   }
+}
+
+/**
+ * The value of a `PARAM rumbo_laser_timing` line: `<time_increment> <scan_time>` [s], both
+ * finite, scan_time ≥ 0 and |time_increment| ≤ 1 s. Throws a CarmenParseError naming the line
+ * otherwise.
+ */
+export function laserTimingOf(value: string, lineNo: number): CarmenLaserTiming {
+  const t = value.trim().split(/\s+/);
+  const fail = (field: string, message: string): never => {
+    throw new CarmenParseError({ line: lineNo, kind: 'PARAM', field, message });
+  };
+  if (t.length !== 2) fail('param_value', `${LASER_TIMING_PARAM} expects '<time_increment> <scan_time>', got '${value.slice(0, 40)}'`);
+  const timeIncrement = parseNumber(t[0]!);
+  const scanTime = parseNumber(t[1]!);
+  if (timeIncrement === undefined || !Number.isFinite(timeIncrement)) fail('time_increment', `expected a number, got '${t[0]!.slice(0, 20)}'`);
+  if (scanTime === undefined || !Number.isFinite(scanTime) || scanTime < 0) fail('scan_time', `expected a time ≥ 0 [s], got '${t[1]!.slice(0, 20)}'`);
+  if (Math.abs(timeIncrement!) > 1) fail('time_increment', `|time_increment| of ${timeIncrement} s between two beams is not a laser`);
+  return { timeIncrement: timeIncrement!, scanTime: scanTime! };
 }

@@ -1,6 +1,6 @@
 import { Gunzip } from 'fflate';
-import { CarmenParseError, parseCarmenLine } from './parse.js';
-import type { CarmenError, CarmenRecord } from './types.js';
+import { CarmenParseError, LASER_TIMING_PARAM, laserTimingOf, parseCarmenLine } from './parse.js';
+import type { CarmenError, CarmenLaserTiming, CarmenRecord } from './types.js';
 
 /**
  * Streaming CARMEN reader over byte chunks: works on a Node stream, a web ReadableStream (the
@@ -101,8 +101,13 @@ export async function* carmenLines(source: ByteSource): AsyncGenerator<{ line: n
   if (rest !== '') yield { line: line + 1, text: rest.endsWith('\r') ? rest.slice(0, -1) : rest };
 }
 
-/** Every record with its line number, in log order (blank lines skipped). */
+/**
+ * Every record with its line number, in log order (blank lines skipped). Front laser records
+ * (FLASER, ROBOTLASER1) carry the `timing` of the last `PARAM rumbo_laser_timing` before them
+ * (none before, or one of `0 0`: instantaneous).
+ */
 export async function* readCarmenEntries(source: ByteSource, options: ReadCarmenOptions = {}): AsyncGenerator<CarmenEntry> {
+  let timing: CarmenLaserTiming | undefined;
   for await (const { line, text } of carmenLines(source)) {
     let record: CarmenRecord | null;
     try {
@@ -114,7 +119,12 @@ export async function* readCarmenEntries(source: ByteSource, options: ReadCarmen
       }
       throw e;
     }
-    if (record) yield { line, record };
+    if (!record) continue;
+    if (record.type === 'PARAM' && record.name === LASER_TIMING_PARAM) {
+      const t = laserTimingOf(record.value, line);
+      timing = t.timeIncrement === 0 && t.scanTime === 0 ? undefined : t;
+    } else if (timing && (record.type === 'FLASER' || record.type === 'ROBOTLASER1')) record.timing = timing;
+    yield { line, record };
   }
 }
 

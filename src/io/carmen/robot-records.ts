@@ -1,5 +1,6 @@
 import type { Pose2 } from '../../core/pose.js';
 import type { Scan } from '../../core/types.js';
+import { LASER_TIMING_PARAM } from './parse.js';
 import type { CarmenRecord } from './types.js';
 
 /** One LDS revolution of a robot, as rumbo records it (simulator open loop, Pilot recorder). */
@@ -16,8 +17,10 @@ export interface RobotStep {
 }
 
 /**
- * The CARMEN records of one revolution, all with the scan's stamp: ODOM, ROBOTLASER1 and,
- * when there is truth, TRUEPOS. `rumbo slam` and `rumbo eval` read them back.
+ * The CARMEN records of one revolution, all with the scan's stamp: ODOM, the scan's beam
+ * timing (`PARAM rumbo_laser_timing <time_increment> <scan_time>`, read back onto the laser
+ * records after it; `0 0` for an instantaneous scan), ROBOTLASER1 and, when there is truth,
+ * TRUEPOS. `rumbo slam` and `rumbo eval` read them back.
  */
 export function robotStepRecords(s: RobotStep): CarmenRecord[] {
   const { scan, odometry: odom, tv, rv } = s;
@@ -28,8 +31,10 @@ export function robotStepRecords(s: RobotStep): CarmenRecord[] {
     const r = scan.ranges[i]!;
     ranges[i] = Number.isFinite(r) ? r : scan.rangeMax;
   }
+  const timing = `${scan.timeIncrement ?? 0} ${scan.scanTime ?? 0}`;
   const out: CarmenRecord[] = [
     { type: 'ODOM', pose: odom, tv, rv, accel: 0, ...st },
+    { type: 'PARAM', name: LASER_TIMING_PARAM, value: timing, ...st },
     {
       type: 'ROBOTLASER1',
       laserType: 0,

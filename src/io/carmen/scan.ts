@@ -33,7 +33,8 @@ export function laserGeometry(rec: CarmenLaserRecord): { angleMin: number; angle
 }
 
 /**
- * A laser record as a Scan plus the odometry it came with. The laser pose is taken as odometry
+ * A laser record as a Scan plus the odometry it came with, stamped at the record's ipc
+ * timestamp (its last beam, when the record has a timing: CarmenLaserTiming). The laser pose is taken as odometry
  * (in the shared corrected logs it is the reference pose; after `rumbo log corrupt` it drifts).
  * TRUEPOS is never consulted here: SLAM must not see ground truth.
  */
@@ -50,8 +51,14 @@ export function laserRecordToScan(
   }
   const { angleMin, angleIncrement } = laserGeometry(rec);
   const pose: Pose2 = { ...rec.laserPose };
+  const scan: Scan = { stamp: rec.stamp, angleMin, angleIncrement, rangeMin: o.minRange, rangeMax: maxRange, ranges };
+  // Beam times only where the log says (rumbo's timing PARAM): CARMEN's own lasers are instantaneous.
+  if (rec.timing) {
+    scan.timeIncrement = rec.timing.timeIncrement;
+    scan.scanTime = rec.timing.scanTime;
+  }
   return {
-    scan: { stamp: rec.stamp, angleMin, angleIncrement, rangeMin: o.minRange, rangeMax: maxRange, ranges },
+    scan,
     odometry: { stamp: rec.stamp, pose },
   };
 }

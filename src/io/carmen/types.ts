@@ -11,6 +11,17 @@ export interface CarmenStampInfo {
   loggerStamp: number;
 }
 
+/**
+ * When a laser record's beams were measured, from rumbo's `PARAM rumbo_laser_timing
+ * <time_increment> <scan_time>` line before it (docs/carmen.md): the Scan's timeIncrement and
+ * scanTime (src/core/types.ts), the record's stamp being its last beam's time. Records
+ * without it are instantaneous (every log not written by rumbo).
+ */
+export interface CarmenLaserTiming {
+  timeIncrement: number;
+  scanTime: number;
+}
+
 export type CarmenRecord =
   | ({ type: 'PARAM'; name: string; value: string } & Partial<CarmenStampInfo>)
   | ({ type: 'ODOM'; pose: Pose2; tv: number; rv: number; accel: number } & CarmenStampInfo)
@@ -23,6 +34,8 @@ export type CarmenRecord =
       laserPose: Pose2;
       /** Odometry pose at the scan. */
       odomPose: Pose2;
+      /** Set by the reader from the last timing PARAM (never written by formatCarmenRecord). */
+      timing?: CarmenLaserTiming;
     } & CarmenStampInfo)
   | ({
       type: 'ROBOTLASER1';
@@ -42,6 +55,8 @@ export type CarmenRecord =
       forwardSafetyDist: number;
       sideSafetyDist: number;
       turnAxis: number;
+      /** Set by the reader from the last timing PARAM (never written by formatCarmenRecord). */
+      timing?: CarmenLaserTiming;
     } & CarmenStampInfo)
   | { type: 'COMMENT'; text: string }
   /** Known-but-ignored or unknown message kinds (NEFF, SYNC, …), kept for round trips. */

@@ -20,7 +20,7 @@
  */
 import { McapWriter, type IWritable } from '@mcap/core';
 import { compose, inverse, type Point2, type Pose2 } from '../../core/pose.js';
-import type { OccupancyGrid, Scan } from '../../core/types.js';
+import { beamTime, type OccupancyGrid, type Scan } from '../../core/types.js';
 import { ros2SchemaName, ros2SchemaText, ros2Writer, type Ros2Type } from './ros2-msgs.js';
 
 export const MCAP_TOPICS = {
@@ -235,13 +235,15 @@ export class RunMcapWriter {
     const ranges = new Float32Array(n);
     // REP-117: +Inf = nothing within range; rumbo's NaN means no return.
     for (let i = 0; i < n; i++) ranges[i] = Number.isNaN(sc.ranges[i]!) ? Infinity : sc.ranges[i]!;
+    // LaserScan's header stamp is the time of beam 0 (ROS); rumbo's stamp is the last beam's.
+    // The message is logged at rumbo's stamp, when the whole revolution was in.
     this.emit('scan', stamp, {
-      header: { stamp, frame_id: FRAMES.laser },
+      header: { stamp: rosTime(beamTime(sc, 0)), frame_id: FRAMES.laser },
       angle_min: sc.angleMin,
       angle_max: sc.angleMin + (n - 1) * sc.angleIncrement,
       angle_increment: sc.angleIncrement,
-      time_increment: 0,
-      scan_time: 0,
+      time_increment: sc.timeIncrement ?? 0,
+      scan_time: sc.scanTime ?? 0,
       range_min: sc.rangeMin,
       range_max: sc.rangeMax,
       ranges,

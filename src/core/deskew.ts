@@ -1,0 +1,165 @@
+/**
+ * Deskewing a swept scan: a spinning LDS measures its beams over a whole revolution (0.2 s at
+ * 5 Hz) while the robot moves, so the beams of one scan were taken from different poses.
+ * Given the robot's motion over the revolution as a constant body twist (a circle arc, what a
+ * differential drive does between two scans), each beam is moved to the frame of the robot
+ * at the scan's stamp (the end of the revolution, src/core/types.ts):
+ *
+ *   q_i = exp(τ_i·ξ) ⊕ p_i,   τ_i = beamTimeOffset(scan, i) ≤ 0,
+ *
+ * with p_i the beam's end point in the robot frame at its own time and exp the SE(2)
+ * exponential (the robot's pose at time τ_i relative to its pose at the stamp). Pure
+ * functions; which twist to use (odometry, a fallback, the matcher's estimate) is decided by
+ * ScanMotionTracker (./scan-motion.ts).
+ */
+import type { Pose2 } from './pose.js';
+import { beamTimeOffset, isSwept, type Scan } from './types.js';
+
+/** Body velocity in the robot frame: forward vx, left vy [m/s], turn rate w [rad/s] (CCW). */
+export interface PlanarTwist {
+  vx: number;
+  vy: number;
+  w: number;
+}
+
+export const ZERO_TWIST: Readonly<PlanarTwist> = Object.freeze({ vx: 0, vy: 0, w: 0 });
+
+/** Below this turn [rad] the SE(2) exponential and logarithm use their series (no 0/0). */
+const SMALL_TURN = 1e-6;
+
+/** The pose reached after time `tau` [s] at constant `twist`, relative to the start (tau may be negative). */
+export function twistPose(twist: PlanarTwist, tau: number, out: Pose2 = { x: 0, y: 0, theta: 0 }): Pose2 {
+  const th = twist.w * tau;
+  const ux = twist.vx * tau;
+  const uy = twist.vy * tau;
+  let a: number;
+  let b: number;
+  if (Math.abs(th) < SMALL_TURN) {
+    a = 1 - (th * th) / 6;
+    b = th / 2;
+  } else {
+    a = Math.sin(th) / th;
+    b = (1 - Math.cos(th)) / th;
+  }
+  out.x = a * ux - b * uy;
+  out.y = b * ux + a * uy;
+  out.theta = th;
+  return out;
+}
+
+/**
+ * The constant twist that moves by `motion` (a relative pose, in the start's frame) in `dt`
+ * [s]: the SE(2) logarithm divided by dt. A turn of more than π between two scans is not
+ * representable and is read as the wrapped (shorter) turn.
+ */
+export function motionTwist(motion: Pose2, dt: number): PlanarTwist {
+  const th = motion.theta;
+  let a: number;
+  let b: number;
+  if (Math.abs(th) < SMALL_TURN) {
+    a = 1 - (th * th) / 6;
+    b = th / 2;
+  } else {
+    a = Math.sin(th) / th;
+    b = (1 - Math.cos(th)) / th;
+  }
+  const det = a * a + b * b;
+  const ux = (a * motion.x + b * motion.y) / det;
+  const uy = (-b * motion.x + a * motion.y) / det;
+  return { vx: ux / dt, vy: uy / dt, w: th / dt };
+}
+
+function isZero(t: PlanarTwist): boolean {
+  return t.vx === 0 && t.vy === 0 && t.w === 0;
+}
+
+/**
+ * Per-beam transforms [cos, sin, tx, ty] × beams taking a beam's point from the robot frame at
+ * its own time to the frame at the stamp; null when there is nothing to undo (an
+ * instantaneous scan, or no motion).
+ */
+export function deskewTransforms(scan: Scan, twist: PlanarTwist): Float64Array | null {
+  if (!isSwept(scan) || isZero(twist)) return null;
+  const n = scan.ranges.length;
+  const out = new Float64Array(4 * n);
+  const p: Pose2 = { x: 0, y: 0, theta: 0 };
+  for (let i = 0; i < n; i++) {
+    twistPose(twist, beamTimeOffset(scan, i), p);
+    out[4 * i] = Math.cos(p.theta);
+    out[4 * i + 1] = Math.sin(p.theta);
+    out[4 * i + 2] = p.x;
+    out[4 * i + 3] = p.y;
+  }
+  return out;
+}
+
+/**
+ * Like scanToPoints (the end points of the valid beams no farther than maxRange, packed
+ * [x0, y0, …] in beam order) but each moved to the robot frame at the stamp.
+ */
+export function deskewedPoints(scan: Scan, twist: PlanarTwist, maxRange = Infinity): Float64Array {
+  const tr = deskewTransforms(scan, twist);
+  const { ranges } = scan;
+  let n = 0;
+  for (let i = 0; i < ranges.length; i++) {
+    const r = ranges[i]!;
+    if (Number.isFinite(r) && r <= maxRange) n++;
+  }
+  const out = new Float64Array(2 * n);
+  let k = 0;
+  for (let i = 0; i < ranges.length; i++) {
+    const r = ranges[i]!;
+    if (!Number.isFinite(r) || r > maxRange) continue;
+    const a = scan.angleMin + i * scan.angleIncrement;
+    const x = r * Math.cos(a);
+    const y = r * Math.sin(a);
+    if (tr) {
+      const c = tr[4 * i]!, s = tr[4 * i + 1]!;
+      out[k++] = c * x - s * y + tr[4 * i + 2]!;
+      out[k++] = s * x + c * y + tr[4 * i + 3]!;
+    } else {
+      out[k++] = x;
+      out[k++] = y;
+    }
+  }
+  return out;
+}
+
+/**
+ * The scan as an instantaneous one at its stamp (timeIncrement 0, same beam layout), for
+ * code that reads ranges by beam (the safety layer, the planners, free-space tracing): each
+ * deskewed point goes to the beam nearest its direction, the nearest point winning when two
+ * land on one beam. Directions within half a beam of their true one (≤ 0.5° for the LDS);
+ * a beam no point landed on is NaN (turning against the sensor's spin leaves a wedge of
+ * directions this revolution never looked at). Returns the scan itself when it is already
+ * instantaneous.
+ */
+export function deskewScan(scan: Scan, twist: PlanarTwist): Scan {
+  if (!isSwept(scan)) return scan;
+  const tr = deskewTransforms(scan, twist);
+  if (!tr) return { ...scan, timeIncrement: 0 };
+  const n = scan.ranges.length;
+  const out = new Float32Array(n).fill(NaN);
+  const inc = scan.angleIncrement;
+  const fullCircle = Math.abs(n * inc) >= 2 * Math.PI - 1e-6;
+  for (let i = 0; i < n; i++) {
+    const r = scan.ranges[i]!;
+    if (!Number.isFinite(r)) continue;
+    const a = scan.angleMin + i * inc;
+    const x = r * Math.cos(a);
+    const y = r * Math.sin(a);
+    const c = tr[4 * i]!, s = tr[4 * i + 1]!;
+    const qx = c * x - s * y + tr[4 * i + 2]!;
+    const qy = s * x + c * y + tr[4 * i + 3]!;
+    // The direction relative to angleMin, unwrapped to the beam's own neighbourhood.
+    let rel = Math.atan2(qy, qx) - scan.angleMin;
+    rel -= 2 * Math.PI * Math.round((rel - i * inc) / (2 * Math.PI));
+    let j = Math.round(rel / inc);
+    if (fullCircle) j = ((j % n) + n) % n;
+    else if (j < 0 || j >= n) continue;
+    const q = Math.hypot(qx, qy);
+    const prev = out[j]!;
+    if (!(prev <= q)) out[j] = q;
+  }
+  return { ...scan, ranges: out, timeIncrement: 0 };
+}

@@ -1,0 +1,174 @@
+/**
+ * Which motion to deskew a scan with (src/core/deskew.ts). The odometry between two scans
+ * gives the motion over the revolution that just ended, but real odometry lies (issue 10):
+ * it freezes for a few scans while the robot moves and then catches up in one step, it jumps,
+ * stamps repeat or step back. Deskewing with a lie turns a distorted scan into a worse one,
+ * so a motion is used only when the robot could have made it:
+ *
+ * - within the robot's speed limits (a catch-up of 0.5 m in 0.2 s is not a motion), and
+ * - reachable from the last trusted motion within its acceleration limits over the time
+ *   since (the limit grows with that time, so a wrong trusted motion cannot lock the
+ *   tracker out for more than a second).
+ *
+ * Odometry that reports exactly the same pose while the last trusted motion could not have
+ * been shed in that time is held, not a stop: the last trusted motion goes on, and when the
+ * odometry moves again its catch-up is spread over the whole hold. Whenever the odometry
+ * cannot be believed the last trusted motion is kept for `holdS`, then nothing (the raw scan:
+ * never worse than not deskewing). The matcher's estimate, when a SLAM engine has one,
+ * replaces the odometry's as the trusted motion (`correct`).
+ */
+import type { RobotParams } from './params.js';
+import { DEFAULT_ROBOT } from './params.js';
+import { between, type Pose2 } from './pose.js';
+import { motionTwist, ZERO_TWIST, type PlanarTwist } from './deskew.js';
+
+export interface MotionLimits {
+  /** Fastest believable forward speed [m/s]. */
+  maxSpeed: number;
+  /** Fastest believable sideways speed [m/s] (a differential drive has none; slip and corrected logs some). */
+  maxLateral: number;
+  /** Fastest believable turn [rad/s]. */
+  maxTurnRate: number;
+  /** Largest believable change of forward speed [m/s²] ... */
+  maxAccel: number;
+  /** ... and of turn rate [rad/s²]. */
+  maxTurnAccel: number;
+  /** Added to the acceleration bounds for odometry noise [m/s] and [rad/s]. */
+  speedTolerance: number;
+  turnTolerance: number;
+  /** The last trusted motion stands in for unbelievable odometry this long [s]. */
+  holdS: number;
+  /** Motion over a longer gap between scans (or a longer hold) says nothing about the last revolution [s]. */
+  maxGapS: number;
+}
+
+/** Believable motion of a robot: its wheel limits, with a margin for noise and a sloppy clock. */
+export function motionLimits(robot: Pick<RobotParams, 'maxWheelSpeed' | 'maxWheelAccel' | 'wheelBase'>, margin = 1.25): MotionLimits {
+  return {
+    maxSpeed: margin * robot.maxWheelSpeed,
+    maxLateral: 0.25 * robot.maxWheelSpeed,
+    maxTurnRate: (margin * 2 * robot.maxWheelSpeed) / robot.wheelBase,
+    maxAccel: margin * robot.maxWheelAccel,
+    maxTurnAccel: (margin * 2 * robot.maxWheelAccel) / robot.wheelBase,
+    // About the noise of one scan's odometry step of the `motion` model, as speeds.
+    speedTolerance: 0.03,
+    turnTolerance: 0.15,
+    // Two and a half revolutions at 5 Hz.
+    holdS: 0.5,
+    // Six revolutions at 5 Hz: the longest stall of issue 10.
+    maxGapS: 1.2,
+  };
+}
+
+/** The limits of rumbo's robot (DEFAULT_ROBOT). */
+export const DEFAULT_MOTION_LIMITS: Readonly<MotionLimits> = Object.freeze(motionLimits(DEFAULT_ROBOT));
+
+export type MotionSource = 'odometry' | 'catch-up' | 'matcher' | 'previous' | 'none';
+
+export interface ScanMotion {
+  /** Twist over the revolution that ended at the scan's stamp (robot frame). */
+  twist: PlanarTwist;
+  /**
+   * odometry: its step; catch-up: its step spread over a hold; matcher: the SLAM estimate;
+   * previous: the last trusted motion, the odometry being unbelievable; none: nothing known.
+   */
+  source: MotionSource;
+  /** Why the odometry was not used, when it was not. */
+  note?: string;
+}
+
+interface Stamped {
+  stamp: number;
+  pose: Pose2;
+}
+
+export class ScanMotionTracker {
+  readonly limits: MotionLimits;
+  private last: Stamped | null = null;
+  /** The last odometry before a suspected hold. */
+  private heldFrom: Stamped | null = null;
+  private trusted: PlanarTwist | null = null;
+  private trustedStamp = 0;
+  /** Time between the last two scans predict() saw, 0 when unknown. */
+  private lastDt = 0;
+
+  constructor(limits: Partial<MotionLimits> = {}) {
+    this.limits = { ...DEFAULT_MOTION_LIMITS, ...limits };
+  }
+
+  /** The motion of the revolution ending at `stamp`, from the odometry pose at that stamp. */
+  predict(stamp: number, odometry: Pose2): ScanMotion {
+    const last = this.last;
+    if (!last) {
+      this.last = { stamp, pose: { ...odometry } };
+      return { twist: { ...ZERO_TWIST }, source: 'none', note: 'first scan' };
+    }
+    const dt = stamp - last.stamp;
+    this.lastDt = 0;
+    if (!(dt > 0)) return this.fallback(stamp, 'the scan stamp did not advance');
+    this.lastDt = dt;
+    const step = between(last.pose, odometry);
+    this.last = { stamp, pose: { ...odometry } };
+    if (step.x === 0 && step.y === 0 && step.theta === 0) {
+      // A real stop sheds the motion at the robot's deceleration; odometry that stops dead faster is frozen.
+      if (this.reachable(ZERO_TWIST, stamp)) {
+        this.heldFrom = null;
+        return this.accept({ ...ZERO_TWIST }, stamp, 'odometry');
+      }
+      this.heldFrom ??= last;
+      return this.fallback(stamp, 'odometry held while the robot was moving');
+    }
+    const from = this.heldFrom && stamp - this.heldFrom.stamp <= this.limits.maxGapS ? this.heldFrom : last;
+    this.heldFrom = null;
+    const span = stamp - from.stamp;
+    if (span > this.limits.maxGapS) return this.fallback(stamp, `no scan for ${span.toFixed(2)} s`);
+    const twist = motionTwist(from === last ? step : between(from.pose, odometry), span);
+    if (!this.withinSpeed(twist)) return this.fallback(stamp, 'odometry step faster than the robot can move');
+    if (!this.reachable(twist, stamp)) return this.fallback(stamp, 'odometry changed faster than the robot can accelerate');
+    return this.accept(twist, stamp, from === last ? 'odometry' : 'catch-up');
+  }
+
+  /**
+   * The matcher's motion between the previous scan's pose and the last one predict() saw
+   * (a relative pose in the earlier frame). Trusted from then on when the robot could have
+   * made it; returns the motion to deskew that scan with, or null.
+   */
+  correct(motion: Pose2): ScanMotion | null {
+    if (!this.last || !(this.lastDt > 0) || this.lastDt > this.limits.maxGapS) return null;
+    const twist = motionTwist(motion, this.lastDt);
+    if (!this.withinSpeed(twist)) return null;
+    this.heldFrom = null;
+    return this.accept(twist, this.last.stamp, 'matcher');
+  }
+
+  reset(): void {
+    this.last = null;
+    this.heldFrom = null;
+    this.trusted = null;
+    this.lastDt = 0;
+  }
+
+  private accept(twist: PlanarTwist, stamp: number, source: MotionSource): ScanMotion {
+    this.trusted = twist;
+    this.trustedStamp = stamp;
+    return { twist: { ...twist }, source };
+  }
+
+  private fallback(stamp: number, note: string): ScanMotion {
+    if (this.trusted && stamp - this.trustedStamp <= this.limits.holdS) return { twist: { ...this.trusted }, source: 'previous', note };
+    return { twist: { ...ZERO_TWIST }, source: 'none', note };
+  }
+
+  private withinSpeed(t: PlanarTwist): boolean {
+    const l = this.limits;
+    return Math.abs(t.vx) <= l.maxSpeed && Math.abs(t.vy) <= l.maxLateral && Math.abs(t.w) <= l.maxTurnRate;
+  }
+
+  private reachable(t: PlanarTwist, stamp: number): boolean {
+    const tr = this.trusted;
+    if (!tr) return true;
+    const l = this.limits;
+    const age = Math.max(0, stamp - this.trustedStamp);
+    return Math.abs(t.vx - tr.vx) <= l.maxAccel * age + l.speedTolerance && Math.abs(t.w - tr.w) <= l.maxTurnAccel * age + l.turnTolerance;
+  }
+}
