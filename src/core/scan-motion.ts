@@ -7,15 +7,17 @@
  *
  * - within the robot's speed limits (a catch-up of 0.5 m in 0.2 s is not a motion), and
  * - reachable from the last trusted motion within its acceleration limits over the time
- *   since (the limit grows with that time, so a wrong trusted motion cannot lock the
+ *   since (the bound grows with that time, so a wrong trusted motion cannot lock the
  *   tracker out for more than a second).
  *
  * Odometry that reports exactly the same pose while the last trusted motion could not have
- * been shed in that time is held, not a stop: the last trusted motion goes on, and when the
- * odometry moves again its catch-up is spread over the whole hold. Whenever the odometry
- * cannot be believed the last trusted motion is kept for `holdS`, then nothing (the raw scan:
- * never worse than not deskewing). The matcher's estimate, when a SLAM engine has one,
- * replaces the odometry's as the trusted motion (`correct`).
+ * been shed in that time is held, not a stop; when it moves again its catch-up is spread
+ * over the whole hold. Whenever the odometry cannot be believed, the scan is deskewed with
+ * the smallest motion the robot could be making: the last trusted one braked at the robot's
+ * full deceleration since. Any motion the robot could really be making has the same sign
+ * and at least that size, so the deskewed scan is never worse than the raw one (it is exact
+ * if the robot did brake, and partly corrected if it kept going). The matcher's estimate,
+ * when a SLAM engine has one, replaces the odometry's as the trusted motion (`correct`).
  */
 import type { RobotParams } from './params.js';
 import { DEFAULT_ROBOT } from './params.js';
@@ -36,8 +38,6 @@ export interface MotionLimits {
   /** Added to the acceleration bounds for odometry noise [m/s] and [rad/s]. */
   speedTolerance: number;
   turnTolerance: number;
-  /** The last trusted motion stands in for unbelievable odometry this long [s]. */
-  holdS: number;
   /** Motion over a longer gap between scans (or a longer hold) says nothing about the last revolution [s]. */
   maxGapS: number;
 }
@@ -53,8 +53,6 @@ export function motionLimits(robot: Pick<RobotParams, 'maxWheelSpeed' | 'maxWhee
     // About the noise of one scan's odometry step of the `motion` model, as speeds.
     speedTolerance: 0.03,
     turnTolerance: 0.15,
-    // Two and a half revolutions at 5 Hz.
-    holdS: 0.5,
     // Six revolutions at 5 Hz: the longest stall of issue 10.
     maxGapS: 1.2,
   };
@@ -70,7 +68,8 @@ export interface ScanMotion {
   twist: PlanarTwist;
   /**
    * odometry: its step; catch-up: its step spread over a hold; matcher: the SLAM estimate;
-   * previous: the last trusted motion, the odometry being unbelievable; none: nothing known.
+   * previous: the odometry being unbelievable, the last trusted motion braked since; none:
+   * no motion known (or braked to a stop).
    */
   source: MotionSource;
   /** Why the odometry was not used, when it was not. */
@@ -110,9 +109,9 @@ export class ScanMotionTracker {
     const step = between(last.pose, odometry);
     this.last = { stamp, pose: { ...odometry } };
     if (step.x === 0 && step.y === 0 && step.theta === 0) {
-      // A real stop sheds the motion at the robot's deceleration; odometry that stops dead faster is frozen.
-      if (this.reachable(ZERO_TWIST, stamp)) {
-        this.heldFrom = null;
+      // A real stop sheds the motion at the robot's deceleration; odometry that stops dead faster
+      // is frozen, and stays so until it moves again.
+      if (!this.heldFrom && this.reachable(ZERO_TWIST, stamp)) {
         return this.accept({ ...ZERO_TWIST }, stamp, 'odometry');
       }
       this.heldFrom ??= last;
@@ -155,8 +154,13 @@ export class ScanMotionTracker {
   }
 
   private fallback(stamp: number, note: string): ScanMotion {
-    if (this.trusted && stamp - this.trustedStamp <= this.limits.holdS) return { twist: { ...this.trusted }, source: 'previous', note };
-    return { twist: { ...ZERO_TWIST }, source: 'none', note };
+    const tr = this.trusted;
+    if (!tr) return { twist: { ...ZERO_TWIST }, source: 'none', note };
+    const l = this.limits;
+    const age = Math.max(0, stamp - this.trustedStamp);
+    const dv = l.maxAccel * age + l.speedTolerance;
+    const twist = { vx: towardZero(tr.vx, dv), vy: towardZero(tr.vy, dv), w: towardZero(tr.w, l.maxTurnAccel * age + l.turnTolerance) };
+    return { twist, source: twist.vx === 0 && twist.vy === 0 && twist.w === 0 ? 'none' : 'previous', note };
   }
 
   private withinSpeed(t: PlanarTwist): boolean {
@@ -171,4 +175,9 @@ export class ScanMotionTracker {
     const age = Math.max(0, stamp - this.trustedStamp);
     return Math.abs(t.vx - tr.vx) <= l.maxAccel * age + l.speedTolerance && Math.abs(t.w - tr.w) <= l.maxTurnAccel * age + l.turnTolerance;
   }
+}
+
+/** x moved towards 0 by at most d (never past it). */
+function towardZero(x: number, d: number): number {
+  return x > d ? x - d : x < -d ? x + d : 0;
 }

@@ -89,9 +89,16 @@ export interface ScanFeatures {
 /**
  * Valid points of a scan within maxRange, with their angles and ranges. For a full-circle scan
  * the arrays start after the widest gap between consecutive points so that no cluster crosses
- * the seam between the last and the first beam.
+ * the seam between the last and the first beam. With `deskew` (per-beam transforms from
+ * deskewTransforms, src/core/deskew.ts) the points are moved to the robot frame at the scan's
+ * stamp; angles and ranges stay the beams' own (clustering's thresholds need only their
+ * spacing, which a revolution's motion barely changes).
  */
-export function scanPoints(scan: Scan, maxRange = Infinity): { xy: Float64Array; angles: Float64Array; ranges: Float64Array; beams: Int32Array } {
+export function scanPoints(
+  scan: Scan,
+  maxRange = Infinity,
+  deskew: Float64Array | null = null,
+): { xy: Float64Array; angles: Float64Array; ranges: Float64Array; beams: Int32Array } {
   const n = scan.ranges.length;
   let count = 0;
   for (let i = 0; i < n; i++) {
@@ -99,23 +106,33 @@ export function scanPoints(scan: Scan, maxRange = Infinity): { xy: Float64Array;
     if (r === r && r <= maxRange && r >= scan.rangeMin) count++;
   }
   const beams = new Int32Array(count);
+  const pts = new Float64Array(2 * count);
   let k = 0;
   for (let i = 0; i < n; i++) {
     const r = scan.ranges[i]!;
-    if (r === r && r <= maxRange && r >= scan.rangeMin) beams[k++] = i;
+    if (!(r === r && r <= maxRange && r >= scan.rangeMin)) continue;
+    const a = scan.angleMin + i * scan.angleIncrement;
+    const x = r * Math.cos(a), y = r * Math.sin(a);
+    if (deskew) {
+      const c = deskew[4 * i]!, s = deskew[4 * i + 1]!;
+      pts[2 * k] = c * x - s * y + deskew[4 * i + 2]!;
+      pts[2 * k + 1] = s * x + c * y + deskew[4 * i + 3]!;
+    } else {
+      pts[2 * k] = x;
+      pts[2 * k + 1] = y;
+    }
+    beams[k++] = i;
   }
   const fullCircle = Math.abs(n * scan.angleIncrement) >= 2 * Math.PI - FULL_CIRCLE_TOLERANCE;
   let shift = 0;
   if (fullCircle && count > 1) {
     let best = -1;
     for (let j = 0; j < count; j++) {
-      const a = beams[j]!, b = beams[(j + 1) % count]!;
-      const ra = scan.ranges[a]!, rb = scan.ranges[b]!;
-      const phi = (((b - a + n) % n) || n) * scan.angleIncrement;
-      const gap = ra * ra + rb * rb - 2 * ra * rb * Math.cos(phi);
+      const b = (j + 1) % count;
+      const gap = (pts[2 * b]! - pts[2 * j]!) ** 2 + (pts[2 * b + 1]! - pts[2 * j + 1]!) ** 2;
       if (gap > best) {
         best = gap;
-        shift = (j + 1) % count;
+        shift = b;
       }
     }
   }
@@ -124,15 +141,14 @@ export function scanPoints(scan: Scan, maxRange = Infinity): { xy: Float64Array;
   const ranges = new Float64Array(count);
   const order = new Int32Array(count);
   for (let j = 0; j < count; j++) {
-    const b = beams[(j + shift) % count]!;
+    const src = (j + shift) % count;
+    const b = beams[src]!;
     order[j] = b;
     // Unwrap angles across the seam so consecutive differences stay small.
-    const a = scan.angleMin + (b + (j + shift >= count ? n : 0)) * scan.angleIncrement;
-    const r = scan.ranges[b]!;
-    angles[j] = a;
-    ranges[j] = r;
-    xy[2 * j] = r * Math.cos(a);
-    xy[2 * j + 1] = r * Math.sin(a);
+    angles[j] = scan.angleMin + (b + (j + shift >= count ? n : 0)) * scan.angleIncrement;
+    ranges[j] = scan.ranges[b]!;
+    xy[2 * j] = pts[2 * src]!;
+    xy[2 * j + 1] = pts[2 * src + 1]!;
   }
   return { xy, angles, ranges, beams: order };
 }
@@ -161,10 +177,11 @@ export interface FeatureTimings {
   fitMs: number;
 }
 
-export function extractFeatures(scan: Scan, params: Partial<FeatureParams> = {}, timings?: FeatureTimings): ScanFeatures {
+/** The scan's features; with `deskew` (see scanPoints) in the robot frame at the scan's stamp. */
+export function extractFeatures(scan: Scan, params: Partial<FeatureParams> = {}, timings?: FeatureTimings, deskew: Float64Array | null = null): ScanFeatures {
   const p = { ...DEFAULT_FEATURES, ...params };
   const t0 = timings ? performance.now() : 0;
-  const { xy, angles, ranges, beams } = scanPoints(scan, p.maxRangeM);
+  const { xy, angles, ranges, beams } = scanPoints(scan, p.maxRangeM, deskew);
   const { clusters, dropped } = clusterPoints(xy, angles, ranges, p.clustering);
   const t1 = timings ? performance.now() : 0;
   const splits: number[] = [];

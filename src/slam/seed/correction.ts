@@ -66,7 +66,8 @@ export class PoseCorrector {
         let k = -1;
         let tx = 0, ty = 0;
         if (p.correspondence === 'raycast') {
-          const a = scan.angleMin + f.beams[i]! * scan.angleIncrement + pose.theta;
+          // The point's own direction: a deskewed point has left its beam's.
+          const a = Math.atan2(qy, qx) + pose.theta;
           const r = Math.hypot(qx, qy);
           const hit = index.raycast(pose.x, pose.y, Math.cos(a), Math.sin(a), r + gate);
           if (!hit || Math.abs(hit.t - r) > gate) continue;

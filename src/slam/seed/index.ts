@@ -2,7 +2,9 @@ import { wrapAngle } from '../../core/angle.js';
 import { between, compose, type Pose2 } from '../../core/pose.js';
 import type { Segment } from '../../core/segment.js';
 import type { SlamEngine, SlamInfo, SlamMap, SlamUpdate } from '../../core/contracts.js';
-import type { OccupancyGrid, Odometry, Scan } from '../../core/types.js';
+import { isSwept, type OccupancyGrid, type Odometry, type Scan } from '../../core/types.js';
+import { deskewScan, deskewTransforms, type PlanarTwist } from '../../core/deskew.js';
+import { ScanMotionTracker, type MotionSource } from '../../core/scan-motion.js';
 import { extractFeatures, type FeatureTimings, type ScanFeatures } from '../features/extract.js';
 import type { Moments } from '../features/tls.js';
 import { PoseCorrector } from './correction.js';
@@ -34,6 +36,14 @@ export interface SeedSlamInfo extends SlamInfo {
   /** Stage times [ms]; indexMs (rebuilding the segment index) is part of correctionMs. */
   timings: { clusteringMs: number; fitMs: number; correctionMs: number; indexMs: number; associationMs: number };
   mapSegments: number;
+  /** How a swept scan was deskewed (absent for an instantaneous scan or with deskew off). */
+  deskew?: { source: MotionSource; twist: PlanarTwist; iterated: boolean; note?: string };
+}
+
+/** Largest change [m] of a beam's deskewed point between twists a and b (over the revolution, out to maxRange). */
+function deskewChange(scan: Scan, a: PlanarTwist, b: PlanarTwist, maxRange: number): number {
+  const span = Math.abs(scan.timeIncrement ?? 0) * Math.max(0, scan.ranges.length - 1);
+  return span * (Math.abs(a.vx - b.vx) + Math.abs(a.vy - b.vy) + Math.abs(a.w - b.w) * Math.min(maxRange, scan.rangeMax));
 }
 
 /** A rigid transform applied to point moments: the moments of the transformed points. */
@@ -83,6 +93,7 @@ export class SeedSlam implements SlamEngine {
   private readonly poses: Pose2[] = [];
   private readonly raster: LineMapRaster;
   private readonly calibration: OdometryCalibration;
+  private readonly motion: ScanMotionTracker;
   private lastKeyframe: Pose2 | null = null;
   private gridCache: { version: number; grid: OccupancyGrid } | null = null;
   private mapVersion = 0;
@@ -96,6 +107,7 @@ export class SeedSlam implements SlamEngine {
     this.index = new SegmentIndex(this.params.indexCellM, this.params.gateStartM);
     this.corrector = new PoseCorrector(this.params);
     this.calibration = new OdometryCalibration(this.params);
+    this.motion = new ScanMotionTracker(this.params.deskewLimits);
     this.raster = new LineMapRaster(this.params.gridResolutionM, this.params.features.maxRangeM);
     const version = (): number => this.mapVersion;
     this.map = {
@@ -129,7 +141,10 @@ export class SeedSlam implements SlamEngine {
     const t0 = performance.now();
     const p = this.params;
     const ft: FeatureTimings = { clusteringMs: 0, fitMs: 0 };
-    const features = extractFeatures(scan, p.features, ft);
+    const sweep = p.deskew && isSwept(scan) ? this.motion.predict(scan.stamp, odometry.pose) : null;
+    let features = extractFeatures(scan, p.features, ft, sweep && deskewTransforms(scan, sweep.twist));
+    let deskew: SeedSlamInfo['deskew'] = sweep ? { source: sweep.source, twist: sweep.twist, iterated: false } : undefined;
+    if (deskew && sweep?.note !== undefined) deskew.note = sweep.note;
     let predicted: Pose2;
     let motion = 0, turn = 0, heading = 0;
     let raw: Pose2 | null = null;
@@ -161,12 +176,24 @@ export class SeedSlam implements SlamEngine {
         this.indexVersion = this.lineMap.version;
       }
       indexMs = performance.now() - ti;
-      const r = this.corrector.correct(scan, features, this.index, predicted, motion, turn, heading);
+      let r = this.corrector.correct(scan, features, this.index, predicted, motion, turn, heading);
+      // The matcher's motion over the revolution: deskew again with it when that moves the points.
+      const seen = sweep && r.ok && this.poses.length > 0 ? this.motion.correct(between(this.current, r.pose)) : null;
+      if (seen && deskewChange(scan, sweep!.twist, seen.twist, p.features.maxRangeM) > p.deskewIterateM) {
+        const f = extractFeatures(scan, p.features, ft, deskewTransforms(scan, seen.twist));
+        const again = this.corrector.correct(scan, f, this.index, predicted, motion, turn, heading);
+        if (again.ok) {
+          iterations += r.iterations;
+          r = again;
+          features = f;
+          deskew = { source: 'matcher', twist: seen.twist, iterated: true };
+        }
+      }
       pose = r.pose;
       corrected = r.ok;
       note = r.note;
       matched = r.matched;
-      iterations = r.iterations;
+      iterations += r.iterations;
     }
     const t2 = performance.now();
 
@@ -187,7 +214,7 @@ export class SeedSlam implements SlamEngine {
     if (raw && corrected) this.calibration.learn(raw, between(this.current, pose));
     this.current = pose;
     this.poses.push({ ...pose });
-    this.maybeKeyframe(scan, pose);
+    this.maybeKeyframe(scan, pose, deskew?.twist);
     const info: SeedSlamInfo = {
       corrected,
       elapsedMs: performance.now() - t0,
@@ -202,11 +229,13 @@ export class SeedSlam implements SlamEngine {
       mapSegments: this.lineMap.segments.length,
     };
     if (note !== undefined) info.note = note;
+    if (deskew) info.deskew = deskew;
     this.lastScan = { scan: { ...scan, ranges: scan.ranges.slice() }, features };
     return { pose: { ...pose }, map: this.map, info };
   }
 
-  private maybeKeyframe(scan: Scan, pose: Pose2): void {
+  /** Free space along the beams of a keyframe scan (deskewed with `twist` when it is swept). */
+  private maybeKeyframe(raw: Scan, pose: Pose2, twist?: PlanarTwist): void {
     if (!this.params.gridFreeSpace) return;
     const last = this.lastKeyframe;
     if (last) {
@@ -214,6 +243,7 @@ export class SeedSlam implements SlamEngine {
       if (d < this.params.keyframeDistanceM && Math.abs(wrapAngle(pose.theta - last.theta)) < this.params.keyframeAngleRad) return;
     }
     this.lastKeyframe = { ...pose };
+    const scan = twist ? deskewScan(raw, twist) : raw;
     this.raster.addKeyframe({ pose, angleMin: scan.angleMin, angleIncrement: scan.angleIncrement, ranges: scan.ranges });
     this.mapVersion++;
   }

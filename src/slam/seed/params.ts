@@ -1,6 +1,7 @@
 import { DEFAULT_FEATURES, type FeatureParams } from '../features/extract.js';
 import type { ResidualKind } from './objective.js';
 import { DEFAULT_LINE_MAP, type LineMapParams } from './line-map.js';
+import { DEFAULT_MOTION_LIMITS, type MotionLimits } from '../../core/scan-motion.js';
 
 /** Every tunable of the seed SLAM, in one place (STYLE.md). Units in the names or comments. */
 export interface SeedSlamParams {
@@ -64,6 +65,15 @@ export interface SeedSlamParams {
   /** A scan becomes a grid keyframe after this much motion [m] or turn [rad]. */
   keyframeDistanceM: number;
   keyframeAngleRad: number;
+  /**
+   * Deskew swept scans (src/core/deskew.ts): features are taken with every beam moved to the
+   * pose at the scan's stamp, by the odometry's motion over the revolution when it is
+   * believable (deskewLimits, src/core/scan-motion.ts), then once more by the corrected motion
+   * when that moves a beam by more than deskewIterateM. Instantaneous scans are untouched.
+   */
+  deskew: boolean;
+  deskewLimits: MotionLimits;
+  deskewIterateM: number;
 }
 
 export const DEFAULT_SEED_SLAM: Readonly<SeedSlamParams> = Object.freeze({
@@ -101,14 +111,18 @@ export const DEFAULT_SEED_SLAM: Readonly<SeedSlamParams> = Object.freeze({
   gridFreeSpace: true,
   keyframeDistanceM: 0.25,
   keyframeAngleRad: 0.15,
+  deskew: true,
+  deskewLimits: DEFAULT_MOTION_LIMITS,
+  // Under the range noise (1 cm): a smaller change of motion would not change the match.
+  deskewIterateM: 0.005,
 });
 
 /** Merges user options (possibly partial, from JSON) over the defaults, nested objects included. */
 export function resolveSeedParams(options: Record<string, unknown> = {}): SeedSlamParams {
-  const o = options as Partial<SeedSlamParams> & { features?: Partial<FeatureParams>; map?: Partial<LineMapParams> };
+  const o = options as Partial<SeedSlamParams> & { features?: Partial<FeatureParams>; map?: Partial<LineMapParams>; deskewLimits?: Partial<MotionLimits> };
   const features = { ...DEFAULT_FEATURES, ...(o.features ?? {}) };
   if (o.features?.clustering) features.clustering = { ...DEFAULT_FEATURES.clustering, ...o.features.clustering };
   const known = new Set(Object.keys(DEFAULT_SEED_SLAM));
   for (const k of Object.keys(options)) if (!known.has(k)) throw new Error(`unknown seed SLAM parameter '${k}'`);
-  return { ...DEFAULT_SEED_SLAM, ...o, features, map: { ...DEFAULT_LINE_MAP, ...(o.map ?? {}) } };
+  return { ...DEFAULT_SEED_SLAM, ...o, features, map: { ...DEFAULT_LINE_MAP, ...(o.map ?? {}) }, deskewLimits: { ...DEFAULT_MOTION_LIMITS, ...(o.deskewLimits ?? {}) } };
 }

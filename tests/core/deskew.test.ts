@@ -1,0 +1,131 @@
+import { describe, expect, it } from 'vitest';
+import { deskewedPoints, deskewScan, motionTwist, twistPose, type PlanarTwist } from '../../src/core/deskew.js';
+import { compose, type Pose2 } from '../../src/core/pose.js';
+import { beamTimeOffset, scanToPoints, type Scan } from '../../src/core/types.js';
+
+/** A square room [−h, h]²: distance from (x, y) along direction a to its wall (from inside). */
+function castSquare(h: number, x: number, y: number, a: number): number {
+  const dx = Math.cos(a), dy = Math.sin(a);
+  const tx = dx > 0 ? (h - x) / dx : dx < 0 ? (-h - x) / dx : Infinity;
+  const ty = dy > 0 ? (h - y) / dy : dy < 0 ? (-h - y) / dy : Infinity;
+  return Math.min(tx, ty);
+}
+
+function wallDistance(h: number, x: number, y: number): number {
+  return Math.min(Math.abs(h - Math.abs(x)), Math.abs(h - Math.abs(y)));
+}
+
+/**
+ * One revolution of `beams` beams over `period` s of a robot moving at constant `twist`,
+ * ending at `end` (world), each beam cast from the pose at its own time: what a spinning
+ * LDS on a moving robot measures. Written out here, independently of src/core/deskew.ts.
+ */
+function sweptScan(h: number, end: Pose2, twist: PlanarTwist, opts: { beams?: number; period?: number; cw?: boolean; angleMin?: number; fov?: number } = {}): Scan {
+  const n = opts.beams ?? 360;
+  const period = opts.period ?? 0.2;
+  const fov = opts.fov ?? 2 * Math.PI;
+  const dt = period / n;
+  const scan: Scan = {
+    stamp: 10,
+    angleMin: opts.angleMin ?? 0,
+    angleIncrement: fov / n,
+    rangeMin: 0.05,
+    rangeMax: 20,
+    ranges: new Float32Array(n),
+    timeIncrement: opts.cw ? -dt : dt,
+    scanTime: period,
+  };
+  for (let i = 0; i < n; i++) {
+    // Integrate the arc by small Euler steps back from the end: a different road to the same poses.
+    const tau = beamTimeOffset(scan, i);
+    const steps = 2000;
+    let p: Pose2 = { x: 0, y: 0, theta: 0 };
+    for (let k = 0; k < steps; k++) {
+      const d = tau / steps;
+      const mid = p.theta + (twist.w * d) / 2;
+      p = { x: p.x + (twist.vx * Math.cos(mid) - twist.vy * Math.sin(mid)) * d, y: p.y + (twist.vx * Math.sin(mid) + twist.vy * Math.cos(mid)) * d, theta: p.theta + twist.w * d };
+    }
+    const w = compose(end, p);
+    scan.ranges[i] = castSquare(h, w.x, w.y, w.theta + scan.angleMin + i * scan.angleIncrement);
+  }
+  return scan;
+}
+
+/** Largest distance of the points (robot frame at the stamp, placed at `end`) from the room's walls [m]. */
+function worstWallError(h: number, end: Pose2, xy: Float64Array): number {
+  let worst = 0;
+  for (let k = 0; k < xy.length; k += 2) {
+    const c = Math.cos(end.theta), s = Math.sin(end.theta);
+    const x = end.x + c * xy[k]! - s * xy[k + 1]!;
+    const y = end.y + s * xy[k]! + c * xy[k + 1]!;
+    worst = Math.max(worst, wallDistance(h, x, y));
+  }
+  return worst;
+}
+
+describe('deskewing a swept scan', () => {
+  const end: Pose2 = { x: 0.3, y: -0.2, theta: 0.7 };
+
+  it('puts the points of a robot turning at 2 rad/s in a square room back on the walls within 1 cm', () => {
+    const twist = { vx: 0, vy: 0, w: 2 };
+    const scan = sweptScan(2, end, twist);
+    const raw = worstWallError(2, end, scanToPoints(scan));
+    const fixed = worstWallError(2, end, deskewedPoints(scan, twist));
+    // 0.4 rad over the revolution: the raw scan is off by decimetres.
+    expect(raw).toBeGreaterThan(0.3);
+    expect(fixed).toBeLessThan(0.01);
+    expect(fixed).toBeLessThan(1e-4);
+  });
+
+  it('undoes an arc (driving while turning), a clockwise sensor and a 180° scan too', () => {
+    const cases = [
+      { twist: { vx: 0.3, vy: 0, w: 1.5 }, opts: {} },
+      { twist: { vx: 0.3, vy: 0, w: -1.5 }, opts: { cw: true } },
+      { twist: { vx: 0.25, vy: 0.02, w: 0.8 }, opts: { beams: 181, fov: Math.PI, angleMin: -Math.PI / 2, period: 0.0133 * 2 } },
+    ];
+    for (const { twist, opts } of cases) {
+      const scan = sweptScan(2.5, end, twist, opts);
+      expect(worstWallError(2.5, end, scanToPoints(scan))).toBeGreaterThan(0.01);
+      expect(worstWallError(2.5, end, deskewedPoints(scan, twist))).toBeLessThan(1e-4);
+    }
+  });
+
+  it('with the wrong motion it is as wrong as the motion: a still robot stays put, the real motion fixes it', () => {
+    const scan = sweptScan(2, end, { vx: 0, vy: 0, w: 0 });
+    expect(worstWallError(2, end, deskewedPoints(scan, { vx: 0, vy: 0, w: 0 }))).toBeLessThan(1e-5);
+    expect(worstWallError(2, end, deskewedPoints(scan, { vx: 0, vy: 0, w: 1.5 }))).toBeGreaterThan(0.2);
+  });
+
+  it('as a scan: the same beams, every point on a wall within half a beam, instantaneous', () => {
+    const twist = { vx: 0.3, vy: 0, w: -2 };
+    const scan = sweptScan(2, end, twist);
+    const out = deskewScan(scan, twist);
+    expect(out.timeIncrement).toBe(0);
+    expect([out.angleMin, out.angleIncrement, out.ranges.length, out.stamp]).toEqual([scan.angleMin, scan.angleIncrement, 360, scan.stamp]);
+    const pts = scanToPoints(out);
+    let worst = 0;
+    for (let k = 0; k < pts.length; k += 2) {
+      const r = Math.hypot(pts[k]!, pts[k + 1]!);
+      worst = Math.max(worst, worstWallError(2, end, Float64Array.of(pts[k]!, pts[k + 1]!)) / r);
+    }
+    // Direction error ≤ half a beam (0.5°), times the incidence: a few beam widths at the corners.
+    expect(worst).toBeLessThan(Math.tan((0.5 * Math.PI) / 180) * 3);
+    // Turning against the spin leaves a wedge the revolution never saw (0.4 rad of 2π), the rest is covered.
+    const seen = out.ranges.filter((r) => Number.isFinite(r)).length;
+    expect(seen).toBeGreaterThan(360 * 0.9);
+    expect(seen).toBeLessThan(360 - 15);
+    // An instantaneous scan is already deskewed.
+    const still = { ...scan, timeIncrement: 0 };
+    expect(deskewScan(still, twist)).toBe(still);
+  });
+
+  it('motionTwist and twistPose are inverse: the SE(2) log and exp', () => {
+    for (const m of [{ x: 0.05, y: 0.001, theta: 0.3 }, { x: -0.02, y: 0.01, theta: -1e-9 }, { x: 0, y: 0, theta: 2.5 }]) {
+      const t = motionTwist(m, 0.2);
+      const back = twistPose(t, 0.2);
+      expect(back.x).toBeCloseTo(m.x, 12);
+      expect(back.y).toBeCloseTo(m.y, 12);
+      expect(back.theta).toBeCloseTo(m.theta, 12);
+    }
+  });
+});

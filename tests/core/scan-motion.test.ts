@@ -1,0 +1,117 @@
+import { describe, expect, it } from 'vitest';
+import fc from 'fast-check';
+import { ScanMotionTracker, type ScanMotion } from '../../src/core/scan-motion.js';
+import { twistPose, type PlanarTwist } from '../../src/core/deskew.js';
+import { compose, type Pose2 } from '../../src/core/pose.js';
+
+const T = 0.2;
+
+/** Odometry poses every 0.2 s of a robot following `twistAt(k)` over scan k (exact arcs). */
+function drive(twists: PlanarTwist[]): Pose2[] {
+  const out: Pose2[] = [{ x: 0, y: 0, theta: 0 }];
+  for (const t of twists) out.push(compose(out[out.length - 1]!, twistPose(t, T)));
+  return out;
+}
+
+function run(poses: Pose2[], stamps = poses.map((_, k) => k * T)): ScanMotion[] {
+  const tr = new ScanMotionTracker();
+  return poses.map((p, k) => tr.predict(stamps[k]!, p));
+}
+
+const turning = { vx: 0, vy: 0, w: 1.5 };
+
+describe('the motion a scan is deskewed with', () => {
+  it('is the odometry step when the robot could have made it', () => {
+    const twists = [{ vx: 0.05, vy: 0, w: 0 }, { vx: 0.1, vy: 0, w: 0.3 }, { vx: 0.15, vy: 0, w: 0.8 }, { vx: 0.1, vy: 0, w: 1.3 }];
+    const m = run(drive(twists));
+    expect(m[0]!.source).toBe('none');
+    m.slice(1).forEach((x, k) => {
+      expect(x.source).toBe('odometry');
+      expect(x.twist.vx).toBeCloseTo(twists[k]!.vx, 9);
+      expect(x.twist.w).toBeCloseTo(twists[k]!.w, 9);
+    });
+  });
+
+  it('keeps the motion through a frozen odometry and spreads the catch-up over the hold', () => {
+    // Turning at 1.5 rad/s; the odometry holds for 3 scans, then reports all 4 scans' turn at once.
+    const truth = drive(Array(10).fill(turning));
+    const odo = truth.map((p, k) => (k >= 4 && k <= 6 ? truth[3]! : p));
+    const m = run(odo);
+    expect(m.slice(1, 4).map((x) => x.source)).toEqual(['odometry', 'odometry', 'odometry']);
+    // Held: the least the robot could be turning, braking at 5 rad/s² (+25 %, + tolerance) since.
+    expect(m.slice(4, 7).map((x) => x.source)).toEqual(['previous', 'none', 'none']);
+    expect(m[4]!.twist.w).toBeCloseTo(1.5 - (1.25 * 5 * 0.2 + 0.15), 9);
+    expect(m[4]!.note).toMatch(/held/);
+    expect(m[7]!.source).toBe('catch-up');
+    expect(m[7]!.twist.w).toBeCloseTo(1.5, 9);
+    expect(m[8]!.source).toBe('odometry');
+  });
+
+  it('believes a stop that the robot can brake for', () => {
+    // Braking from 0.3 rad/s: the robot can shed that within one scan, so the still odometry is a stop.
+    const m = run(drive([{ vx: 0.05, vy: 0, w: 0.3 }, { vx: 0.05, vy: 0, w: 0.3 }, { vx: 0, vy: 0, w: 0 }, { vx: 0, vy: 0, w: 0 }]));
+    expect(m.slice(3).map((x) => [x.source, x.twist.w])).toEqual([['odometry', 0], ['odometry', 0]]);
+  });
+
+  it('does not believe a step faster than the robot, a jump, or a stamp that steps back', () => {
+    const truth = drive(Array(8).fill({ vx: 0.2, vy: 0, w: 0 }));
+    // A kidnap: 2 m sideways between scans 4 and 5.
+    const odo = truth.map((p, k) => (k >= 5 ? { ...p, y: p.y + 2 } : p));
+    const m = run(odo);
+    expect(m[5]!.source).toBe('previous');
+    expect(m[5]!.twist.vx).toBeCloseTo(0.2 - (1.25 * 0.5 * 0.2 + 0.03), 9);
+    expect(m[5]!.note).toMatch(/faster than the robot/);
+    expect(m[6]!.source).toBe('odometry');
+    // The same scan stamped again, then a stamp 5 ms back.
+    const stamps = truth.map((_, k) => k * T);
+    stamps[4] = stamps[3]!;
+    stamps[6] = stamps[5]! - 0.005;
+    const n = run(truth, stamps);
+    expect([n[4]!.source, n[6]!.source]).toEqual(['previous', 'previous']);
+    expect(n[4]!.note).toMatch(/did not advance/);
+  });
+
+  it('does not believe a motion that changed faster than the robot can accelerate, until enough time has passed', () => {
+    // Standing, then odometry says 1.5 rad/s at once: the wheels need 0.3 s to get there.
+    const odo = drive([{ vx: 0, vy: 0, w: 0 }, { vx: 0, vy: 0, w: 0 }, turning, turning, turning]);
+    const m = run(odo);
+    expect(m[3]!.source).toBe('none');
+    expect(m[3]!.twist.w).toBe(0);
+    expect(m[4]!.source).toBe('odometry');
+  });
+
+  it('takes the matcher\'s motion when it is possible and trusts it from then on', () => {
+    const tr = new ScanMotionTracker();
+    tr.predict(0, { x: 0, y: 0, theta: 0 });
+    // Odometry says still (a stall from the start); the matcher saw a 0.3 rad turn.
+    expect(tr.predict(0.2, { x: 0, y: 0, theta: 0 }).source).toBe('odometry');
+    const c = tr.correct({ x: 0, y: 0, theta: 0.3 });
+    expect(c?.source).toBe('matcher');
+    expect(c!.twist.w).toBeCloseTo(1.5, 9);
+    // Held odometry after a trusted turn is a stall: the matcher's motion goes on, braked.
+    const next = tr.predict(0.4, { x: 0, y: 0, theta: 0 });
+    expect(next.source).toBe('previous');
+    expect(next.twist.w).toBeCloseTo(c!.twist.w - (1.25 * 5 * 0.2 + 0.15), 9);
+    // An impossible match is refused.
+    expect(tr.correct({ x: 1, y: 0, theta: 0 })).toBeNull();
+  });
+
+  it('never deskews a held scan more than any motion the robot could really be making', () => {
+    // Trusted motion w0, then the odometry freezes; the robot really does any w it can reach by then.
+    fc.assert(
+      fc.property(fc.double({ min: -3, max: 3, noNaN: true }), fc.integer({ min: 1, max: 5 }), fc.double({ min: -1, max: 1, noNaN: true }), (w0, held, u) => {
+        const tr = new ScanMotionTracker();
+        const l = tr.limits;
+        const poses = drive([{ vx: 0, vy: 0, w: w0 }]);
+        tr.predict(0, poses[0]!);
+        tr.predict(T, poses[1]!);
+        let m: ScanMotion | null = null;
+        for (let k = 0; k < held; k++) m = tr.predict(T * (k + 2), poses[1]!);
+        const reach = l.maxTurnAccel * held * T + l.turnTolerance;
+        const truth = w0 + u * reach;
+        // Deskewing with w instead of the truth leaves |truth − w| of the turn: at most what the raw scan has.
+        expect(Math.abs(truth - m!.twist.w)).toBeLessThanOrEqual(Math.abs(truth) + 1e-12);
+      }),
+    );
+  });
+});
