@@ -95,6 +95,20 @@ export function pointOption(value: string | undefined, name: string): Point2 | u
   return { x, y };
 }
 
+/** The options `--motion-distortion` / `--no-motion-distortion` of `rumbo sim`. */
+export const MOTION_DISTORTION_OPTIONS = {
+  'motion-distortion': { type: 'boolean' },
+  'no-motion-distortion': { type: 'boolean' },
+} as const;
+
+/** true / false when forced by `--motion-distortion` / `--no-motion-distortion`, else undefined (the scene's noise model decides). */
+export function motionDistortionOption(values: { 'motion-distortion'?: boolean; 'no-motion-distortion'?: boolean }): boolean | undefined {
+  const on = values['motion-distortion'] ?? false;
+  const off = values['no-motion-distortion'] ?? false;
+  if (on && off) throw new CliError('--motion-distortion and --no-motion-distortion: give one of them');
+  return on ? true : off ? false : undefined;
+}
+
 /** One of `choices`. */
 export function choiceOption<C extends string>(value: string | undefined, name: string, choices: readonly C[], fallback: C): C {
   if (value === undefined) return fallback;

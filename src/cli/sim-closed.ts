@@ -10,7 +10,7 @@ import { writeFileSync } from 'node:fs';
 import type { SlamMap } from '../core/contracts.js';
 import { HELP } from './sim-help.js';
 import { CliError } from './errors.js';
-import { choiceListOption, choiceOption, numberOption, parseOptions, pointOption, poseOption, QUIET_OPTION } from './options.js';
+import { choiceListOption, choiceOption, MOTION_DISTORTION_OPTIONS, motionDistortionOption, numberOption, parseOptions, pointOption, poseOption, QUIET_OPTION } from './options.js';
 import { Progress } from './progress.js';
 import { openMcapOutput } from './run-mcap.js';
 import { stepOfFrame } from '../io/mcap/run-writer.js';
@@ -48,6 +48,7 @@ export async function runClosedLoop(args: string[]): Promise<number> {
     log: { type: 'string' },
     mcap: { type: 'string' },
     allow: { type: 'string' },
+    ...MOTION_DISTORTION_OPTIONS,
     ...QUIET_OPTION,
   });
   if (values.help) {
@@ -64,6 +65,7 @@ export async function runClosedLoop(args: string[]): Promise<number> {
   const seed = numberOption(values.seed, 'seed', loaded.scene.seed, { integer: true, min: 0, max: 0xffffffff });
   const maxSeconds = numberOption(values['max-seconds'], 'max-seconds', 600, { above: 0 });
   const quiet = values.quiet ?? false;
+  const distortion = motionDistortionOption(values);
 
   const sink = carmenSink(values.log);
   const log = sink?.log;
@@ -85,6 +87,7 @@ export async function runClosedLoop(args: string[]): Promise<number> {
     slam,
     seed,
     maxSeconds,
+    ...(distortion !== undefined ? { motionDistortion: distortion } : {}),
     ...(log ? { log } : {}),
     onStep: (f, map) => {
       progress.update(f.time, `goal ${f.metrics.goalDistanceM.toFixed(1)} m away`);

@@ -18,13 +18,17 @@ closed loop:
   --mcap run.mcap    the run as MCAP for Foxglove (ROS 2 messages): /scan, /odom, /tf, /tf_static,
                      /map (at most once per simulated second, less often for a big map), /plan, /slam/pose, /ground_truth/pose, /goal
   --allow LIST       outcomes that also exit 0, e.g. --allow unreachable,timeout
+  --motion-distortion, --no-motion-distortion
+                     swept LDS scans (each beam from the pose at its own time, as the real sensor
+                     measures them) on or off; default on with the scene's realistic LDS noise
   --quiet, -q        no progress line on stderr
   exit code: 0 reached, 3 unreachable, 4 timeout, 5 collision, 6 stopped, 7 disconnected,
              2 bad input or usage, 1 internal error
 
 open loop:
   --commands cmds.json  [{"t": s, "left": m/s, "right": m/s}, ...], each held until the next
-  --seed N  --max-seconds T (the last command's t)  --start x,y,theta  --out  --log  --motion-distortion
+  --seed N  --max-seconds T (the last command's t)  --start x,y,theta  --out  --log
+  --motion-distortion, --no-motion-distortion (as above)
   --allow collision  --quiet, -q
   exit code: 0 ran to the end, 5 collision (0 with --allow collision), 2 bad input
 

@@ -1,6 +1,6 @@
 /**
  * `rumbo sim --scene <file|preset> --commands <file.json> [--seed N] [--max-seconds T]
- *  [--out result.json] [--log run.clf] [--motion-distortion]`
+ *  [--out result.json] [--log run.clf] [--motion-distortion | --no-motion-distortion]`
  *
  * Open-loop run: wheel commands [{ "t": s, "left": m/s, "right": m/s }, …], each held from
  * its t until the next one's; the run lasts until --max-seconds (default: the last
@@ -11,7 +11,7 @@
 import { readFileSync, writeFileSync } from 'node:fs';
 import { HELP } from './sim-help.js';
 import { CliError } from './errors.js';
-import { choiceListOption, numberOption, parseOptions, poseOption, QUIET_OPTION } from './options.js';
+import { choiceListOption, MOTION_DISTORTION_OPTIONS, motionDistortionOption, numberOption, parseOptions, poseOption, QUIET_OPTION } from './options.js';
 import { Progress } from './progress.js';
 import { loadSceneOption } from './scene-arg.js';
 import { parseJsonText } from '../io/scene/parse.js';
@@ -115,7 +115,7 @@ export async function runOpenLoop(args: string[]): Promise<number> {
     start: { type: 'string' },
     out: { type: 'string' },
     log: { type: 'string' },
-    'motion-distortion': { type: 'boolean' },
+    ...MOTION_DISTORTION_OPTIONS,
     allow: { type: 'string' },
     ...QUIET_OPTION,
   });
@@ -144,7 +144,8 @@ export async function runOpenLoop(args: string[]): Promise<number> {
   const maxSeconds = numberOption(values['max-seconds'], 'max-seconds', commands[commands.length - 1]!.t, { min: 0 });
 
   const log: CarmenFileWriter | null = values.log ? createCarmenFileWriter(values.log) : null;
-  const sim = new Simulator(loaded.scene, { seed, motionDistortion: values['motion-distortion'] ?? false });
+  const distortion = motionDistortionOption(values);
+  const sim = new Simulator(loaded.scene, { seed, ...(distortion !== undefined ? { motionDistortion: distortion } : {}) });
   const t0 = performance.now();
   const progress = new Progress({ label: 'rumbo sim', unit: 's simulated', total: maxSeconds, quiet, rate: (x) => `${x.toFixed(1)}× real time` });
   let revs: number;

@@ -9,6 +9,8 @@
  */
 import type { Point2, Pose2 } from '../core/pose.js';
 import type { DriveCommand, Scan } from '../core/types.js';
+import type { PlanarTwist } from '../core/deskew.js';
+import type { MotionSource } from '../core/scan-motion.js';
 import type { PilotMetrics } from './metrics.js';
 
 export type OutcomeKind = 'reached' | 'unreachable' | 'timeout' | 'collision' | 'disconnected' | 'stopped';
@@ -32,8 +34,13 @@ export interface PilotFrame {
   /** World pose of the map origin, when known (a simulation's scene.start). */
   worldFromMap?: Pose2;
   goal: Point2 | null;
-  /** The scan of this step (its own copy of the ranges). */
+  /** The scan of this step as the robot measured it, with its beams' times (its own copy of the ranges). */
   scan: Scan;
+  /**
+   * The motion a swept scan was deskewed with for the planner and the safety layer
+   * (`deskewScan(scan, deskew.twist)` draws it as they saw it); absent for an instantaneous scan.
+   */
+  deskew?: { twist: PlanarTwist; source: MotionSource };
   /** Wheel command sent to the robot this step. */
   command: DriveCommand;
   /** What the planner (or teleop) asked for, before the safety layer. */

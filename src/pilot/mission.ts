@@ -28,6 +28,8 @@ export interface MissionOptions {
   slam: MissionSlamName | SlamEngine;
   /** Noise seed (default the scene's). */
   seed?: number;
+  /** Swept LDS scans (default: with the scene's `realistic` LDS noise, see Simulator). */
+  motionDistortion?: boolean;
   /** Simulated seconds before `timeout` (default 600: ten minutes). */
   maxSeconds?: number;
   plannerOptions?: Record<string, unknown>;
@@ -76,7 +78,7 @@ function now(): number {
 export async function runMission(scene: Scene, o: MissionOptions): Promise<MissionResult> {
   const t0 = now();
   const seed = o.seed ?? scene.seed;
-  const robot = new SimRobot(scene, { seed });
+  const robot = new SimRobot(scene, { seed, ...(o.motionDistortion !== undefined ? { motionDistortion: o.motionDistortion } : {}) });
   const mapFromWorld = inverse(scene.start);
   const slam =
     o.slam === 'oracle'

@@ -16,7 +16,9 @@ import type { Planner, PlannerOutput, Robot, RobotSample, SlamEngine, SlamUpdate
 import { limitAcceleration, wheelsToTwist } from '../core/drive.js';
 import { DEFAULT_SCAN_PERIOD } from '../core/params.js';
 import { between, compose, inverse, type Point2, type Pose2 } from '../core/pose.js';
-import { STOP, type DriveCommand, type Scan } from '../core/types.js';
+import { isSwept, STOP, type DriveCommand, type Scan } from '../core/types.js';
+import { deskewScan } from '../core/deskew.js';
+import { motionLimits, ScanMotionTracker, type ScanMotion } from '../core/scan-motion.js';
 import type { OutcomeKind, PilotFrame, PilotOutcome } from './frame.js';
 import { MetricsCounter } from './metrics.js';
 import { applySafety, DEFAULT_SAFETY, type SafetyOptions } from './safety.js';
@@ -47,6 +49,9 @@ export interface PilotOptions {
 /** What one step saw: the scan, SLAM's answer and the poses it implies (map frame). */
 interface Seen {
   scan: Scan;
+  /** The scan deskewed to its stamp (the scan itself when instantaneous): what the planner and the safety layer read. */
+  deskewed: Scan;
+  motion: ScanMotion | null;
   time: number;
   dt: number;
   upd: SlamUpdate;
@@ -85,6 +90,9 @@ export class Pilot {
   private result: PilotOutcome | null = null;
   private readonly counts = new MetricsCounter();
   private lastFrame: PilotFrame | null = null;
+  /** The motion each swept scan is deskewed with for the planner and the safety layer. */
+  private readonly motion: ScanMotionTracker;
+  private lastEst: Pose2 | null = null;
   /** Online estimates, odometry and truth (map frame), one per step, for ATE. */
   readonly estimates: Pose2[] = [];
   readonly odometries: Pose2[] = [];
@@ -102,6 +110,7 @@ export class Pilot {
     this.stopOnCollision = o.stopOnCollision ?? true;
     this.onFrame = o.onFrame;
     if (o.worldFromMap) this.setWorldFromMap(o.worldFromMap);
+    this.motion = new ScanMotionTracker(motionLimits(o.robot.params));
   }
 
   private setWorldFromMap(p: Pose2): void {
@@ -194,7 +203,20 @@ export class Pilot {
     this.estimates.push({ ...est });
     this.odometries.push(odo);
     this.stamps.push(scan.stamp);
-    return { scan, time, dt, upd, est, odo, truth };
+    const motion = this.deskewMotion(scan, odometry.pose, upd, est);
+    return { scan, deskewed: motion ? deskewScan(scan, motion.twist) : scan, motion, time, dt, upd, est, odo, truth };
+  }
+
+  /**
+   * The motion over a swept scan's revolution: the odometry's when believable
+   * (src/core/scan-motion.ts), replaced by SLAM's when SLAM corrected the pose.
+   */
+  private deskewMotion(scan: Scan, odometry: Pose2, upd: SlamUpdate, est: Pose2): ScanMotion | null {
+    const last = this.lastEst;
+    this.lastEst = { ...est };
+    if (!isSwept(scan)) return null;
+    const m = this.motion.predict(scan.stamp, odometry);
+    return (upd.info.corrected && last && this.motion.correct(between(last, est))) || m;
   }
 
   /** The planner's (or the user's) request, then the wheel limits, the safety layer and stuck detection. */
@@ -205,7 +227,7 @@ export class Pilot {
     else if (!this.goal) d.note = 'no goal set';
     else if (!this.planner) d.note = 'no planner';
     else {
-      d.out = this.planner.step({ pose: s.est, map: s.upd.map, scan: s.scan, goal: this.goal, time: s.time });
+      d.out = this.planner.step({ pose: s.est, map: s.upd.map, scan: s.deskewed, goal: this.goal, time: s.time });
       if (d.out.kind === 'drive') {
         d.requested = d.out.cmd;
         d.note = d.out.note;
@@ -222,7 +244,7 @@ export class Pilot {
     // robot's own ramp carries out.
     d.cmd = limitAcceleration(d.requested, this.lastCmd, s.dt > 0 ? s.dt : DEFAULT_SCAN_PERIOD, this.robot.params);
     if (this.safety) {
-      const r = applySafety(d.cmd, s.scan, this.robot.params, this.safety);
+      const r = applySafety(d.cmd, s.deskewed, this.robot.params, this.safety);
       if (r.action) {
         this.counts.addSafetyIntervention();
         d.safety = `${r.action} (free ${Number.isFinite(r.freeDistance) ? r.freeDistance.toFixed(2) : '∞'} m)`;
@@ -266,6 +288,8 @@ export class Pilot {
         rangeMin: scan.rangeMin,
         rangeMax: scan.rangeMax,
         ranges: scan.ranges.slice(),
+        ...(scan.timeIncrement !== undefined ? { timeIncrement: scan.timeIncrement } : {}),
+        ...(scan.scanTime !== undefined ? { scanTime: scan.scanTime } : {}),
       },
       command: { ...d.cmd },
       requested: { ...d.requested },
@@ -280,6 +304,7 @@ export class Pilot {
       },
     };
     if (s.truth) frame.truth = s.truth;
+    if (s.motion) frame.deskew = { twist: { ...s.motion.twist }, source: s.motion.source };
     if (this.worldFromMap) frame.worldFromMap = { ...this.worldFromMap };
     if (d.safety) frame.safety = d.safety;
     if (d.out?.kind === 'drive' && d.out.path) frame.path = d.out.path.map((p) => ({ x: p.x, y: p.y }));

@@ -30,6 +30,7 @@ import { LinkMonitor, type LinkTelemetry } from './link-monitor.js';
 import type { ByteTransport } from './transport.js';
 import { Xv11Decoder } from './xv11/decoder.js';
 import { RevolutionAssembler, type RevolutionOptions } from './xv11/revolution.js';
+import { OdometryHistory } from './odometry-history.js';
 
 export interface Scheduler {
   /** Milliseconds, monotonic. */
@@ -37,9 +38,6 @@ export interface Scheduler {
   setInterval(fn: () => void, ms: number): unknown;
   clearInterval(handle: unknown): void;
 }
-
-/** Odometry is carried past its newest sample by at most this much [s] (see extrapolate). */
-const MAX_EXTRAPOLATION_S = 0.05;
 
 const REAL_SCHEDULER: Scheduler = {
   now: () => performance.now(),
@@ -147,10 +145,8 @@ export class SerialRobot implements Robot {
   private ldsStamp = 0;
   private lastSteps: { left: number; right: number } | null = null;
   private pose: Pose2 = { x: 0, y: 0, theta: 0 };
-  /** The last 64 ODOM poses (1.3 s at 50 Hz) as [t, x, y, θ] for interpolation at scan stamps. */
-  private readonly history = new Float64Array(64 * 4);
-  private historyNext = 0;
-  private historyCount = 0;
+  /** The last ODOM poses, for the odometry at scan stamps. */
+  private readonly history = new OdometryHistory();
   private odomStamp = 0;
   private scans = 0;
   private scansDropped = 0;
@@ -312,51 +308,9 @@ export class SerialRobot implements Robot {
     }
   }
 
-  /**
-   * The newest odometry carried on to `t` [s] at the speed of the last two ODOMs: a turn ends
-   * between two of them (every 20 ms), and 20 ms of a 1.5 rad/s turn is 1.7°. At most
-   * MAX_EXTRAPOLATION_S: odometry older than that has stopped coming, and a guess would be a lie.
-   */
-  private extrapolate(t: number): Pose2 {
-    const h = this.history;
-    const cap = h.length / 4;
-    if (Math.min(this.historyCount, cap) < 2) return { ...this.pose };
-    const i = ((this.historyNext - 1 + cap) % cap) * 4;
-    const j = ((this.historyNext - 2 + cap) % cap) * 4;
-    const span = h[i]! - h[j]!;
-    const ahead = Math.min(t - h[i]!, MAX_EXTRAPOLATION_S);
-    if (!(span > 0) || !(ahead > 0)) return { ...this.pose };
-    const f = ahead / span;
-    const dth = Math.atan2(Math.sin(h[i + 3]! - h[j + 3]!), Math.cos(h[i + 3]! - h[j + 3]!));
-    const th = h[i + 3]! + f * dth;
-    return { x: h[i + 1]! + f * (h[i + 1]! - h[j + 1]!), y: h[i + 2]! + f * (h[i + 2]! - h[j + 2]!), theta: Math.atan2(Math.sin(th), Math.cos(th)) };
-  }
-
-  /** Odometry pose at `t` [s], linear between the ODOMs around it (clamped to the history, extrapolated a little past it). */
-  private poseAt(t: number): Pose2 {
-    const h = this.history;
-    const n = Math.min(this.historyCount, h.length / 4);
-    if (n === 0) return { ...this.pose };
-    const at = (k: number): number => ((this.historyNext - 1 - k + h.length / 4) % (h.length / 4)) * 4;
-    // Newest first: find the first sample not after t.
-    for (let k = 0; k < n; k++) {
-      const i = at(k);
-      if (h[i]! <= t) {
-        if (k === 0) return this.extrapolate(t);
-        const j = at(k - 1);
-        const f = (t - h[i]!) / (h[j]! - h[i]! || 1);
-        const dth = Math.atan2(Math.sin(h[j + 3]! - h[i + 3]!), Math.cos(h[j + 3]! - h[i + 3]!));
-        const th = h[i + 3]! + f * dth;
-        return { x: h[i + 1]! + f * (h[j + 1]! - h[i + 1]!), y: h[i + 2]! + f * (h[j + 2]! - h[i + 2]!), theta: Math.atan2(Math.sin(th), Math.cos(th)) };
-      }
-    }
-    const i = at(n - 1);
-    return { x: h[i + 1]!, y: h[i + 2]!, theta: h[i + 3]! };
-  }
-
   private onOdom(stamp: number, left: number, right: number): void {
     this.odomStamp = stamp;
-    this.recordOdom(stamp);
+    this.history.record(stamp, this.pose);
     const prev = this.lastSteps;
     this.lastSteps = { left, right };
     if (!prev) return;
@@ -365,21 +319,7 @@ export class SerialRobot implements Robot {
     const dl = ((left - prev.left) | 0) * perStep;
     const dr = ((right - prev.right) | 0) * perStep;
     this.pose = arcStepDistances(this.pose, dl, dr, this.params.wheelBase, { x: 0, y: 0, theta: 0 });
-    this.recordOdom(stamp, true);
-  }
-
-  /** Appends (or, after integrating, overwrites) the newest [t, x, y, θ] of the history ring. */
-  private recordOdom(stamp: number, update = false): void {
-    const cap = this.history.length / 4;
-    if (!update) {
-      this.historyNext = (this.historyNext + 1) % cap;
-      this.historyCount = Math.min(this.historyCount + 1, cap);
-    }
-    const i = ((this.historyNext - 1 + cap) % cap) * 4;
-    this.history[i] = stamp;
-    this.history[i + 1] = this.pose.x;
-    this.history[i + 2] = this.pose.y;
-    this.history[i + 3] = this.pose.theta;
+    this.history.record(stamp, this.pose, true);
   }
 
   /**
@@ -391,7 +331,7 @@ export class SerialRobot implements Robot {
   private onScan(scan: Scan): void {
     this.scans++;
     const stamp = scan.stamp;
-    const odometry: Odometry = { stamp, pose: this.poseAt(stamp) };
+    const odometry: Odometry = { stamp, pose: this.history.at(stamp, this.pose) };
     const sample: RobotSample = { kind: 'scan', scan, odometry };
     const w = this.waiters.shift();
     if (w) {

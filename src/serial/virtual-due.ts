@@ -87,7 +87,8 @@ export class VirtualDue {
       maxWheelAccelMmS2: r.maxWheelAccel * 1000,
       ldsTargetRpm: o.ldsRpm,
     });
-    const sim = new Simulator(scene, o.seed === undefined ? {} : { seed: o.seed });
+    // The virtual sensor measures a turn at one instant (tick below): its beams are not swept.
+    const sim = new Simulator(scene, { motionDistortion: false, ...(o.seed === undefined ? {} : { seed: o.seed }) });
     return new VirtualDue(board, sim, o, emit);
   }
 

@@ -38,12 +38,18 @@ export interface SimulatorOptions {
   physicsHz?: number;
   /**
    * Cast each LDS beam from the pose at that beam's time within the revolution (the head
-   * spins while the robot moves) instead of from the pose at the scan stamp. Default false,
-   * as in the thesis's simulator.
+   * spins while the robot moves) instead of from the pose at the scan stamp. Default: on
+   * with the `realistic` LDS noise model (what the real sensor does), off with `seed` (the
+   * thesis's simulator) and `none`.
    */
   motionDistortion?: boolean;
   /** A prebuilt World of the scene's walls (lets many simulators share one index). */
   world?: World;
+}
+
+/** Realistic means distorted: the `realistic` LDS model spins while the robot moves; the thesis's (`seed`) and `none` do not. */
+export function defaultMotionDistortion(scene: Pick<Scene, 'noise'>): boolean {
+  return scene.noise.lidar.model === 'realistic';
 }
 
 /** 100 Hz: a top-speed tick moves 3 mm, far below the body radius; 20 ticks per 5 Hz scan. */
@@ -94,7 +100,7 @@ export class Simulator {
     const hz = opts.physicsHz ?? DEFAULT_PHYSICS_HZ;
     if (!(hz > 0)) throw new RangeError(`physicsHz must be positive, got ${hz}`);
     this.dt = 1 / hz;
-    this.motionDistortion = opts.motionDistortion ?? false;
+    this.motionDistortion = opts.motionDistortion ?? defaultMotionDistortion(scene);
     this.world = opts.world ?? new World(scene.walls);
     this.body = { ...scene.start, theta: wrapAngle(scene.start.theta) };
     // Independent streams so that, e.g., changing the beam count leaves odometry noise alone.

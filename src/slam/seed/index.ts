@@ -4,7 +4,7 @@ import type { Segment } from '../../core/segment.js';
 import type { SlamEngine, SlamInfo, SlamMap, SlamUpdate } from '../../core/contracts.js';
 import { isSwept, type OccupancyGrid, type Odometry, type Scan } from '../../core/types.js';
 import { deskewScan, deskewTransforms, type PlanarTwist } from '../../core/deskew.js';
-import { ScanMotionTracker, type MotionSource } from '../../core/scan-motion.js';
+import { ScanMotionTracker, type MotionSource, type ScanMotion } from '../../core/scan-motion.js';
 import { extractFeatures, type FeatureTimings, type ScanFeatures } from '../features/extract.js';
 import type { Moments } from '../features/tls.js';
 import { PoseCorrector } from './correction.js';
@@ -38,6 +38,26 @@ export interface SeedSlamInfo extends SlamInfo {
   mapSegments: number;
   /** How a swept scan was deskewed (absent for an instantaneous scan or with deskew off). */
   deskew?: { source: MotionSource; twist: PlanarTwist; iterated: boolean; note?: string };
+}
+
+/** The odometry prediction of a scan's pose (map frame) and the motion it implies. */
+interface Prediction {
+  predicted: Pose2;
+  motion: number;
+  turn: number;
+  heading: number;
+}
+
+/** What locate() found. */
+interface Located {
+  pose: Pose2;
+  corrected: boolean;
+  note?: string;
+  matched: number;
+  iterations: number;
+  indexMs: number;
+  features: ScanFeatures;
+  deskew?: SeedSlamInfo['deskew'];
 }
 
 /** Largest change [m] of a beam's deskewed point between twists a and b (over the revolution, out to maxRange). */
@@ -161,40 +181,10 @@ export class SeedSlam implements SlamEngine {
     this.lastOdom = { ...odometry.pose };
 
     const t1 = performance.now();
-    let pose = predicted;
-    let corrected = false;
-    let note: string | undefined;
-    let matched = 0, iterations = 0, indexMs = 0;
-    if (this.lineMap.segments.length === 0) {
-      note = this.poses.length === 0 ? 'first scan: map started at the odometry pose' : 'empty map: kept odometry';
-    } else if (features.segments.length === 0) {
-      note = 'no wall segments in this scan: kept odometry';
-    } else {
-      const ti = performance.now();
-      if (this.indexVersion !== this.lineMap.version) {
-        this.index.rebuild(this.lineMap.segments);
-        this.indexVersion = this.lineMap.version;
-      }
-      indexMs = performance.now() - ti;
-      let r = this.corrector.correct(scan, features, this.index, predicted, motion, turn, heading);
-      // The matcher's motion over the revolution: deskew again with it when that moves the points.
-      const seen = sweep && r.ok && this.poses.length > 0 ? this.motion.correct(between(this.current, r.pose)) : null;
-      if (seen && deskewChange(scan, sweep!.twist, seen.twist, p.features.maxRangeM) > p.deskewIterateM) {
-        const f = extractFeatures(scan, p.features, ft, deskewTransforms(scan, seen.twist));
-        const again = this.corrector.correct(scan, f, this.index, predicted, motion, turn, heading);
-        if (again.ok) {
-          iterations += r.iterations;
-          r = again;
-          features = f;
-          deskew = { source: 'matcher', twist: seen.twist, iterated: true };
-        }
-      }
-      pose = r.pose;
-      corrected = r.ok;
-      note = r.note;
-      matched = r.matched;
-      iterations += r.iterations;
-    }
+    const loc = this.locate(scan, features, sweep, { predicted, motion, turn, heading }, ft);
+    const { pose, corrected, note, matched, iterations, indexMs } = loc;
+    features = loc.features;
+    if (loc.deskew) deskew = loc.deskew;
     const t2 = performance.now();
 
     // Map extension with the scan's segments placed by the (corrected) pose (thesis 6.3).
@@ -232,6 +222,43 @@ export class SeedSlam implements SlamEngine {
     if (deskew) info.deskew = deskew;
     this.lastScan = { scan: { ...scan, ranges: scan.ranges.slice() }, features };
     return { pose: { ...pose }, map: this.map, info };
+  }
+
+  /**
+   * The pose corrected against the map from the prediction (thesis 6.4); for a swept scan,
+   * corrected once more from features deskewed with the matched motion when that motion moves
+   * them by more than deskewIterateM.
+   */
+  private locate(scan: Scan, first: ScanFeatures, sweep: ScanMotion | null, pr: Prediction, ft: FeatureTimings): Located {
+    const p = this.params;
+    const kept = { pose: pr.predicted, corrected: false, matched: 0, iterations: 0, indexMs: 0, features: first };
+    if (this.lineMap.segments.length === 0) return { ...kept, note: this.poses.length === 0 ? 'first scan: map started at the odometry pose' : 'empty map: kept odometry' };
+    if (first.segments.length === 0) return { ...kept, note: 'no wall segments in this scan: kept odometry' };
+    const ti = performance.now();
+    if (this.indexVersion !== this.lineMap.version) {
+      this.index.rebuild(this.lineMap.segments);
+      this.indexVersion = this.lineMap.version;
+    }
+    const indexMs = performance.now() - ti;
+    let r = this.corrector.correct(scan, first, this.index, pr.predicted, pr.motion, pr.turn, pr.heading);
+    let features = first;
+    let iterations = 0;
+    let deskew: SeedSlamInfo['deskew'];
+    // The matcher's motion over the revolution: deskew again with it when that moves the points.
+    const seen = sweep && r.ok && this.poses.length > 0 ? this.motion.correct(between(this.current, r.pose)) : null;
+    if (seen && deskewChange(scan, sweep!.twist, seen.twist, p.features.maxRangeM) > p.deskewIterateM) {
+      const f = extractFeatures(scan, p.features, ft, deskewTransforms(scan, seen.twist));
+      const again = this.corrector.correct(scan, f, this.index, pr.predicted, pr.motion, pr.turn, pr.heading);
+      if (again.ok) {
+        iterations += r.iterations;
+        r = again;
+        features = f;
+        deskew = { source: 'matcher', twist: seen.twist, iterated: true };
+      }
+    }
+    const out: Located = { pose: r.pose, corrected: r.ok, matched: r.matched, iterations: iterations + r.iterations, indexMs, features, deskew };
+    if (r.note !== undefined) out.note = r.note;
+    return out;
   }
 
   /** Free space along the beams of a keyframe scan (deskewed with `twist` when it is swept). */

@@ -76,8 +76,20 @@ describe('MCAP export of a simulated mission', async () => {
     for (let i = 1; i < file.messages.length; i++) expect(file.messages[i]!.logTime >= file.messages[i - 1]!.logTime).toBe(true);
     const scans = on('/scan');
     scans.forEach((m, i) => {
-      expect(seconds(m.msg.header.stamp)).toBeCloseTo(frames[i]!.scan.stamp, 6);
       expect(Number(m.logTime) / 1e9).toBeCloseTo(frames[i]!.scan.stamp, 6);
+    });
+  });
+
+  it('says when each beam was measured, as LaserScan does: the header at the first beam, then time_increment', () => {
+    // The seed floor's realistic LDS spins while the robot moves: 5 Hz, 360 beams.
+    const scans = on('/scan');
+    scans.forEach((m, i) => {
+      const s = frames[i]!.scan;
+      expect(s.timeIncrement).toBeCloseTo(0.2 / 360, 12);
+      expect(m.msg.time_increment).toBeCloseTo(s.timeIncrement!, 9);
+      expect(m.msg.scan_time).toBeCloseTo(0.2, 6);
+      // The last beam, 359 increments after the header's, is the scan's stamp.
+      expect(seconds(m.msg.header.stamp) + 359 * m.msg.time_increment).toBeCloseTo(s.stamp, 6);
     });
   });
 
