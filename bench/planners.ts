@@ -1,6 +1,6 @@
 /**
  * `rumbo bench planners [--seeds 20] [--planners bug,grid] [--slams seed,grid] [--scenes a,b]
- *  [--max-seconds 600] [--jsonl results.jsonl] [--from results.jsonl]`
+ *  [--max-seconds 600] [--motion-distortion scene|on|off] [--jsonl results.jsonl] [--from results.jsonl]`
  *
  * Both planners × both SLAMs over the presets and the generated scenarios, each over N noise
  * seeds; prints one table row per (scene, planner, slam): success rate (reached, or for the
@@ -82,10 +82,10 @@ export function table(rows: RunRow[]): string {
 }
 
 /** One mission as a table row (a thrown error is a row too, so a long bench keeps going). */
-async function runOne(s: BenchScene, planner: PlannerName, slam: MissionSlamName, seed: number, maxSeconds: number): Promise<RunRow> {
+async function runOne(s: BenchScene, planner: PlannerName, slam: MissionSlamName, seed: number, maxSeconds: number, distortion?: boolean): Promise<RunRow> {
   const base = { scene: s.name, planner, slam, seed, reachable: s.reachable };
   try {
-    const r: MissionResult = await runMission(s.scene, { planner, slam, seed, maxSeconds });
+    const r: MissionResult = await runMission(s.scene, { planner, slam, seed, maxSeconds, ...(distortion !== undefined ? { motionDistortion: distortion } : {}) });
     return {
       ...base,
       outcome: r.outcome,
@@ -124,6 +124,8 @@ export async function run(args: string[]): Promise<void> {
       slams: { type: 'string', default: 'seed,grid' },
       scenes: { type: 'string' },
       'max-seconds': { type: 'string', default: '600' },
+      // Swept LDS scans: the scene's noise model decides (realistic: on), or forced.
+      'motion-distortion': { type: 'string', default: 'scene' },
       jsonl: { type: 'string' },
       from: { type: 'string' },
     },
@@ -140,6 +142,9 @@ export async function run(args: string[]): Promise<void> {
   const seeds = Number(values.seeds);
   const first = Number(values['first-seed']);
   const maxSeconds = Number(values['max-seconds']);
+  const md = values['motion-distortion'];
+  if (md !== 'scene' && md !== 'on' && md !== 'off') throw new Error(`--motion-distortion: expected scene, on or off, got '${md}'`);
+  const distortion = md === 'scene' ? undefined : md === 'on';
   const planners = values.planners!.split(',') as PlannerName[];
   const slams = values.slams!.split(',') as MissionSlamName[];
   const wanted = values.scenes?.split(',');
@@ -150,7 +155,7 @@ export async function run(args: string[]): Promise<void> {
     for (const planner of planners) {
       for (const slam of slams) {
         for (let seed = first; seed < first + seeds; seed++) {
-          const row = await runOne(s, planner, slam, seed, maxSeconds);
+          const row = await runOne(s, planner, slam, seed, maxSeconds, distortion);
           rows.push(row);
           if (values.jsonl) appendFileSync(values.jsonl, JSON.stringify(row) + '\n');
           process.stderr.write(
@@ -160,6 +165,6 @@ export async function run(args: string[]): Promise<void> {
       }
     }
   }
-  process.stdout.write(`planners bench: ${rows.length} runs, ${((performance.now() - t0) / 1000).toFixed(0)} s wall\n`);
+  process.stdout.write(`planners bench: ${rows.length} runs, motion distortion ${md}, ${((performance.now() - t0) / 1000).toFixed(0)} s wall\n`);
   process.stdout.write(table(rows) + '\n');
 }

@@ -75,6 +75,20 @@ describe('rumbo sim --commands (open loop)', () => {
     expect(a.simSeconds).toBe(3); // default duration: the last command's t
   });
 
+  it('logs swept scans with realistic noise (the presets\' default) unless told not to, and says so in the log', async () => {
+    const timings = async (...extra: string[]): Promise<number[]> => {
+      const log = join(dir, `timing${extra.join('')}.clf`);
+      expect(rumbo('sim', '--scene', 'seed-floor', '--commands', cmds, '--max-seconds', '1', '--log', log, ...extra).code).toBe(0);
+      const recs = await parseCarmenText(readFileSync(log, 'utf8'));
+      return recs.flatMap((r) => (r.type === 'ROBOTLASER1' ? [r.timing?.timeIncrement ?? 0] : []));
+    };
+    expect(new Set(await timings())).toEqual(new Set([0.2 / 360]));
+    expect(new Set(await timings('--no-motion-distortion'))).toEqual(new Set([0]));
+    const both = rumbo('sim', '--scene', 'seed-floor', '--commands', cmds, '--motion-distortion', '--no-motion-distortion');
+    expect(both.code).toBe(2);
+    expect(both.stderr).toMatch(/^rumbo sim: --motion-distortion and --no-motion-distortion: give one of them\n$/);
+  });
+
   it.each([
     ['a scene with a bad wall', () => ['--scene', file('bad.json', '{"walls": [[0, 0, 1, "a"]], "start": {"x": 5, "y": 5}, "goal": {"x": 1, "y": 1}}'), '--commands', cmds], /bad\.json: walls\[0\]\[3\]: expected a number$/],
     ['a missing scene', () => ['--scene', join(dir, 'nope.json'), '--commands', cmds], /nope\.json: no such file/],

@@ -109,4 +109,21 @@ describe('LDS model', () => {
     const shift = Math.round(((359 / 360) * 0.2 * 3 * 180) / Math.PI);
     expect(ra[0]!).toBeCloseTo(rb[(360 - shift) % 360]!, 1);
   });
+
+  it('realistic noise means swept scans (what the real LDS does); the thesis model and none stay instantaneous', () => {
+    const base = testScene(squareRoom(3));
+    const swept = { timeIncrement: 0.2 / 360, scanTime: 0.2 };
+    const instant = { timeIncrement: 0, scanTime: 0.2 };
+    for (const [model, want] of [['realistic', swept], ['seed', instant], ['none', instant]] as const) {
+      const sim = new Simulator({ ...base, noise: { ...base.noise, lidar: { ...base.noise.lidar, model } } });
+      expect(sim.motionDistortion).toBe(model === 'realistic');
+      sim.advanceTo(1);
+      const s = sim.scan();
+      expect({ timeIncrement: s.timeIncrement, scanTime: s.scanTime }).toEqual(want);
+      // Stamped at the last beam's time: now.
+      expect(s.stamp).toBe(sim.time);
+    }
+    // Either way on request.
+    expect(new Simulator(base, { motionDistortion: true }).scan().timeIncrement).toBeCloseTo(0.2 / 360, 15);
+  });
 });
