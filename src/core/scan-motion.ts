@@ -90,6 +90,8 @@ export class ScanMotionTracker {
   private trustedStamp = 0;
   /** Time between the last two scans predict() saw, 0 when unknown. */
   private lastDt = 0;
+  /** The trusted motion before the last predict(): what the matcher's motion for that scan is judged against. */
+  private before: { twist: PlanarTwist | null; stamp: number } = { twist: null, stamp: 0 };
 
   constructor(limits: Partial<MotionLimits> = {}) {
     this.limits = { ...DEFAULT_MOTION_LIMITS, ...limits };
@@ -98,6 +100,7 @@ export class ScanMotionTracker {
   /** The motion of the revolution ending at `stamp`, from the odometry pose at that stamp. */
   predict(stamp: number, odometry: Pose2): ScanMotion {
     const last = this.last;
+    this.before = { twist: this.trusted, stamp: this.trustedStamp };
     if (!last) {
       this.last = { stamp, pose: { ...odometry } };
       return { twist: { ...ZERO_TWIST }, source: 'none', note: 'first scan' };
@@ -130,13 +133,15 @@ export class ScanMotionTracker {
   /**
    * The matcher's motion between the previous scan's pose and the last one predict() saw
    * (a relative pose in the earlier frame). Trusted from then on when the robot could have
-   * made it; returns the motion to deskew that scan with, or null.
+   * made it (the same speed and acceleration test as the odometry's: a match pinned by a
+   * frozen odometry's prior is no more possible than the odometry); returns the motion to
+   * deskew that scan with, or null.
    */
   correct(motion: Pose2): ScanMotion | null {
     if (!this.last || !(this.lastDt > 0) || this.lastDt > this.limits.maxGapS) return null;
     const twist = motionTwist(motion, this.lastDt);
-    if (!this.withinSpeed(twist)) return null;
-    this.heldFrom = null;
+    if (!this.withinSpeed(twist) || !this.reachable(twist, this.last.stamp, this.before)) return null;
+    // A hold of the odometry stays one: its catch-up is still spread over it.
     return this.accept(twist, this.last.stamp, 'matcher');
   }
 
@@ -145,6 +150,7 @@ export class ScanMotionTracker {
     this.heldFrom = null;
     this.trusted = null;
     this.lastDt = 0;
+    this.before = { twist: null, stamp: 0 };
   }
 
   private accept(twist: PlanarTwist, stamp: number, source: MotionSource): ScanMotion {
@@ -168,11 +174,11 @@ export class ScanMotionTracker {
     return Math.abs(t.vx) <= l.maxSpeed && Math.abs(t.vy) <= l.maxLateral && Math.abs(t.w) <= l.maxTurnRate;
   }
 
-  private reachable(t: PlanarTwist, stamp: number): boolean {
-    const tr = this.trusted;
+  private reachable(t: PlanarTwist, stamp: number, from = { twist: this.trusted, stamp: this.trustedStamp }): boolean {
+    const tr = from.twist;
     if (!tr) return true;
     const l = this.limits;
-    const age = Math.max(0, stamp - this.trustedStamp);
+    const age = Math.max(0, stamp - from.stamp);
     return Math.abs(t.vx - tr.vx) <= l.maxAccel * age + l.speedTolerance && Math.abs(t.w - tr.w) <= l.maxTurnAccel * age + l.turnTolerance;
   }
 }

@@ -83,17 +83,26 @@ describe('the motion a scan is deskewed with', () => {
   it('takes the matcher\'s motion when it is possible and trusts it from then on', () => {
     const tr = new ScanMotionTracker();
     tr.predict(0, { x: 0, y: 0, theta: 0 });
-    // Odometry says still (a stall from the start); the matcher saw a 0.3 rad turn.
+    // Odometry says still (a stall from the start); the matcher saw a 0.2 rad turn (1 rad/s).
     expect(tr.predict(0.2, { x: 0, y: 0, theta: 0 }).source).toBe('odometry');
-    const c = tr.correct({ x: 0, y: 0, theta: 0.3 });
+    const c = tr.correct({ x: 0, y: 0, theta: 0.2 });
     expect(c?.source).toBe('matcher');
-    expect(c!.twist.w).toBeCloseTo(1.5, 9);
-    // Held odometry after a trusted turn is a stall: the matcher's motion goes on, braked.
-    const next = tr.predict(0.4, { x: 0, y: 0, theta: 0 });
-    expect(next.source).toBe('previous');
-    expect(next.twist.w).toBeCloseTo(c!.twist.w - (1.25 * 5 * 0.2 + 0.15), 9);
-    // An impossible match is refused.
+    expect(c!.twist.w).toBeCloseTo(1, 9);
+    // The robot can stop from 1 rad/s within a scan: still odometry is believed again.
+    expect(tr.predict(0.4, { x: 0, y: 0, theta: 0 }).source).toBe('odometry');
+    // An impossible match is refused: too fast, or stopping dead from the trusted turn (a match
+    // pinned by the frozen odometry's prior).
     expect(tr.correct({ x: 1, y: 0, theta: 0 })).toBeNull();
+    const spin = new ScanMotionTracker();
+    spin.predict(0, { x: 0, y: 0, theta: 0 });
+    spin.predict(0.2, { x: 0, y: 0, theta: 0.4 });
+    expect(spin.predict(0.4, { x: 0, y: 0, theta: 0.8 }).twist.w).toBeCloseTo(2, 9);
+    expect(spin.correct({ x: 0, y: 0, theta: 0 })).toBeNull();
+    expect(spin.correct({ x: 0, y: 0, theta: 0.42 })?.twist.w).toBeCloseTo(2.1, 9);
+    // Held odometry after that trusted turn is a stall: the matcher's motion goes on, braked.
+    const next = spin.predict(0.6, { x: 0, y: 0, theta: 0.8 });
+    expect(next.source).toBe('previous');
+    expect(next.twist.w).toBeCloseTo(2.1 - (1.25 * 5 * 0.2 + 0.15), 9);
   });
 
   it('never deskews a held scan more than any motion the robot could really be making', () => {
