@@ -8,8 +8,8 @@
  *
  * A turn in place at 1.5 rad/s is 17° over one 0.2 s LDS revolution: without deskewing, the
  * first and the last beam of a scan see the same wall 17° apart. Rows for each engine with
- * its default deskewing and with it off (`--params '{"deskew": false}'`, engines that have
- * it). Prints figures (errors exact, ms per scan measured on a shared machine); never fails.
+ * its default deskewing and with it off (`--params '{"deskew": false}'`). Prints figures
+ * (errors exact, ms per scan measured on a shared machine); never fails.
  */
 import { execFileSync } from 'node:child_process';
 import { mkdirSync, writeFileSync } from 'node:fs';
@@ -62,9 +62,9 @@ export async function run(args: string[]): Promise<void> {
     rumbo(['sim', '--scene', 'office', '--commands', cmds, '--seed', '1', '--log', log, '--out', join(dir, 'sim.json'), '-q', distorted ? '--motion-distortion' : '--no-motion-distortion']);
     for (const engine of engines) {
       // Deskewing only does something to swept scans; without distortion one row per engine.
-      const variants: [string, string][] = distorted && engine === 'seed' ? [['on', '{}'], ['off', '{"deskew":false}']] : [[engine === 'seed' ? 'on' : 'none yet', '{}']];
+      const variants: [string, string][] = distorted ? [['on', '{}'], ['off', '{"deskew":false}']] : [['–', '{}']];
       for (const [label, params] of variants) {
-        const poses = join(dir, `poses-${engine}-${distorted ? 'd' : 'i'}-${label.replace(/ /g, '')}.tsv`);
+        const poses = join(dir, `poses-${engine}-${distorted ? `d-${label}` : 'i'}.tsv`);
         const t0 = performance.now();
         rumbo(['slam', '--log', log, '--engine', engine, '--params', params, '--out', poses, '-q']);
         const wall = performance.now() - t0;

@@ -125,41 +125,74 @@ export function deskewedPoints(scan: Scan, twist: PlanarTwist, maxRange = Infini
   return out;
 }
 
+/** A wall seen at a shallower angle than this [rad] is not one surface between two beams (Borges & Aldon's λ, as the clustering). */
+const INCIDENCE = (10 * Math.PI) / 180;
+/** ... and two points farther apart than this [m] never are. */
+const MAX_GAP_M = 0.5;
+
 /**
  * The scan as an instantaneous one at its stamp (timeIncrement 0, same beam layout), for
- * code that reads ranges by beam (the safety layer, the planners, free-space tracing): each
- * deskewed point goes to the beam nearest its direction, the nearest point winning when two
- * land on one beam. Directions within half a beam of their true one (≤ 0.5° for the LDS);
- * a beam no point landed on is NaN (turning against the sensor's spin leaves a wedge of
- * directions this revolution never looked at). Returns the scan itself when it is already
- * instantaneous.
+ * code that reads ranges by beam (the safety layer, the planners, free-space tracing). Two
+ * neighbouring deskewed points on one surface (no depth jump between them) are joined, and
+ * each beam direction between them gets the range where it crosses that chord: exact on a
+ * wall, a corner cut by at most the chord's sag (about a centimetre at 2 m with 1° beams). A
+ * point with no neighbour on its surface goes to the beam nearest its direction (within half
+ * a beam). Where two surfaces land on one beam, the nearer wins. A beam nothing landed on is
+ * NaN (turning against the sensor's spin leaves a wedge of directions this revolution never
+ * looked at). Returns the scan itself when it is already instantaneous.
  */
 export function deskewScan(scan: Scan, twist: PlanarTwist): Scan {
   if (!isSwept(scan)) return scan;
   const tr = deskewTransforms(scan, twist);
   if (!tr) return { ...scan, timeIncrement: 0 };
   const n = scan.ranges.length;
-  const out = new Float32Array(n).fill(NaN);
   const inc = scan.angleIncrement;
   const fullCircle = Math.abs(n * inc) >= 2 * Math.PI - 1e-6;
+  const q = new Float64Array(2 * n).fill(NaN);
+  /** Each point's direction as a fractional beam index, unwrapped to its own beam's neighbourhood. */
+  const at = new Float64Array(n).fill(NaN);
   for (let i = 0; i < n; i++) {
     const r = scan.ranges[i]!;
     if (!Number.isFinite(r)) continue;
     const a = scan.angleMin + i * inc;
-    const x = r * Math.cos(a);
-    const y = r * Math.sin(a);
+    const x = r * Math.cos(a), y = r * Math.sin(a);
     const c = tr[4 * i]!, s = tr[4 * i + 1]!;
-    const qx = c * x - s * y + tr[4 * i + 2]!;
-    const qy = s * x + c * y + tr[4 * i + 3]!;
-    // The direction relative to angleMin, unwrapped to the beam's own neighbourhood.
+    const qx = (q[2 * i] = c * x - s * y + tr[4 * i + 2]!);
+    const qy = (q[2 * i + 1] = s * x + c * y + tr[4 * i + 3]!);
     let rel = Math.atan2(qy, qx) - scan.angleMin;
     rel -= 2 * Math.PI * Math.round((rel - i * inc) / (2 * Math.PI));
-    let j = Math.round(rel / inc);
-    if (fullCircle) j = ((j % n) + n) % n;
-    else if (j < 0 || j >= n) continue;
-    const q = Math.hypot(qx, qy);
-    const prev = out[j]!;
-    if (!(prev <= q)) out[j] = q;
+    at[i] = rel / inc;
   }
+  const out = new Float32Array(n).fill(NaN);
+  const put = (j: number, range: number): void => {
+    const k = fullCircle ? ((j % n) + n) % n : j;
+    if (k < 0 || k >= n || !(range > 0)) return;
+    if (!(out[k]! <= range)) out[k] = range;
+  };
+  const joined = new Uint8Array(n);
+  for (let i = 0; i + 1 < n; i++) {
+    if (!joinable(q, i, inc)) continue;
+    joined[i] = joined[i + 1] = 1;
+    const x1 = q[2 * i]!, y1 = q[2 * i + 1]!;
+    const ex = q[2 * i + 2]! - x1, ey = q[2 * i + 3]! - y1;
+    const lo = Math.ceil(Math.min(at[i]!, at[i + 1]!) - 1e-9), hi = Math.floor(Math.max(at[i]!, at[i + 1]!) + 1e-9);
+    for (let j = lo; j <= hi; j++) {
+      const a = scan.angleMin + j * inc;
+      const dx = Math.cos(a), dy = Math.sin(a);
+      const den = dx * ey - dy * ex;
+      if (den === 0) continue;
+      put(j, (x1 * ey - y1 * ex) / den);
+    }
+  }
+  for (let i = 0; i < n; i++) if (!joined[i] && at[i] === at[i]) put(Math.round(at[i]!), Math.hypot(q[2 * i]!, q[2 * i + 1]!));
   return { ...scan, ranges: out, timeIncrement: 0 };
+}
+
+/** True when the deskewed points of beams i and i + 1 exist and lie on one surface (no depth jump between them). */
+function joinable(q: Float64Array, i: number, inc: number): boolean {
+  const x1 = q[2 * i]!, y1 = q[2 * i + 1]!, x2 = q[2 * i + 2]!, y2 = q[2 * i + 3]!;
+  if (!(x1 === x1 && x2 === x2)) return false;
+  const r = Math.min(Math.hypot(x1, y1), Math.hypot(x2, y2));
+  const gap = Math.min(MAX_GAP_M, (r * Math.abs(inc)) / Math.sin(INCIDENCE) + 0.03);
+  return (x2 - x1) ** 2 + (y2 - y1) ** 2 <= gap * gap;
 }

@@ -96,20 +96,19 @@ describe('deskewing a swept scan', () => {
     expect(worstWallError(2, end, deskewedPoints(scan, { vx: 0, vy: 0, w: 1.5 }))).toBeGreaterThan(0.2);
   });
 
-  it('as a scan: the same beams, every point on a wall within half a beam, instantaneous', () => {
+  it('as a scan: the same beams, on the walls but where a beam cuts a corner, instantaneous', () => {
     const twist = { vx: 0.3, vy: 0, w: -2 };
     const scan = sweptScan(2, end, twist);
     const out = deskewScan(scan, twist);
     expect(out.timeIncrement).toBe(0);
     expect([out.angleMin, out.angleIncrement, out.ranges.length, out.stamp]).toEqual([scan.angleMin, scan.angleIncrement, 360, scan.stamp]);
     const pts = scanToPoints(out);
-    let worst = 0;
-    for (let k = 0; k < pts.length; k += 2) {
-      const r = Math.hypot(pts[k]!, pts[k + 1]!);
-      worst = Math.max(worst, worstWallError(2, end, Float64Array.of(pts[k]!, pts[k + 1]!)) / r);
-    }
-    // Direction error ≤ half a beam (0.5°), times the incidence: a few beam widths at the corners.
-    expect(worst).toBeLessThan(Math.tan((0.5 * Math.PI) / 180) * 3);
+    const errors: number[] = [];
+    for (let k = 0; k < pts.length; k += 2) errors.push(worstWallError(2, end, Float64Array.of(pts[k]!, pts[k + 1]!)));
+    errors.sort((a, b) => a - b);
+    // On a wall the chord between two neighbouring points is the wall; the 4 corners cut by a beam's chord.
+    expect(errors[errors.length - 9]!).toBeLessThan(1e-4);
+    expect(errors[errors.length - 1]!).toBeLessThan(0.015);
     // Turning against the spin leaves a wedge the revolution never saw (0.4 rad of 2π), the rest is covered.
     const seen = out.ranges.filter((r) => Number.isFinite(r)).length;
     expect(seen).toBeGreaterThan(360 * 0.9);
@@ -117,6 +116,25 @@ describe('deskewing a swept scan', () => {
     // An instantaneous scan is already deskewed.
     const still = { ...scan, timeIncrement: 0 };
     expect(deskewScan(still, twist)).toBe(still);
+  });
+
+  it('as a scan, keeps the nearer surface where two overlap and does not bridge a depth jump', () => {
+    // Turning with the spin: the revolution's end sees again what its start saw (0.4 rad of overlap).
+    const twist = { vx: 0, vy: 0, w: 2 };
+    const scan = sweptScan(2, end, twist);
+    // A post in front of the far wall, seen by a few beams: the ranges jump there.
+    for (let i = 100; i < 104; i++) scan.ranges[i] = 0.8;
+    const out = deskewScan(scan, twist);
+    const rangesNear = Array.from(out.ranges).filter((r) => r < 1);
+    expect(rangesNear.length).toBeGreaterThan(2);
+    expect(Math.max(...rangesNear)).toBeLessThan(0.81);
+    // Nothing between the post and the wall behind it: no range between 0.81 m and the wall's.
+    const wallNear = Math.min(...Array.from(out.ranges).filter((r) => r > 0.81));
+    expect(wallNear).toBeGreaterThan(1.5);
+    // Every direction is covered but at the post's two edges, which no chord may cross.
+    const holes = Array.from(out.ranges.keys()).filter((j) => !Number.isFinite(out.ranges[j]!));
+    expect(holes.length).toBeLessThanOrEqual(2);
+    for (const j of holes) expect(Math.min(...[99, 104].map((e) => Math.abs(j - e)))).toBeLessThanOrEqual(25);
   });
 
   it('motionTwist and twistPose are inverse: the SE(2) log and exp', () => {

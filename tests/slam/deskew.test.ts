@@ -1,0 +1,43 @@
+import { describe, expect, it } from 'vitest';
+import { createSlam, type SlamName } from '../../src/slam/index.js';
+import { absoluteTrajectoryError } from '../../src/eval/index.js';
+import { getPreset } from '../../src/scene/presets.js';
+import { SimRobot } from '../../src/sim/sim-robot.js';
+import type { Pose2 } from '../../src/core/pose.js';
+import type { Odometry, Scan } from '../../src/core/types.js';
+
+/** Issue 16's drive, shortened: 4 × (2 s at 0.25 m/s, 2.5 s turning in place at 1.5 rad/s) in the office, swept scans. */
+function sweptRun(distortion: boolean): { scans: Scan[]; odometry: Odometry[]; truth: Pose2[] } {
+  const robot = new SimRobot(getPreset('office')!, { seed: 1, motionDistortion: distortion });
+  const out = { scans: [] as Scan[], odometry: [] as Odometry[], truth: [] as Pose2[] };
+  for (let k = 0; k < 4 * 22 + 5; k++) {
+    const phase = k % 22;
+    robot.drive(k >= 88 ? { left: 0, right: 0 } : phase < 10 ? { left: 0.25, right: 0.25 } : { left: -0.15, right: 0.15 });
+    const s = robot.nextSync();
+    if (s.kind !== 'scan') throw new Error(s.reason);
+    out.scans.push(s.scan);
+    out.odometry.push(s.odometry);
+    out.truth.push(s.truth!.pose);
+  }
+  return out;
+}
+
+function ate(engine: SlamName, run: ReturnType<typeof sweptRun>, params: Record<string, unknown> = {}): number {
+  const slam = createSlam(engine, params);
+  run.scans.forEach((s, i) => slam.update(s, run.odometry[i]!));
+  return absoluteTrajectoryError(slam.trajectory(), run.truth).rmse;
+}
+
+describe('SLAM on swept scans (a 5 Hz LDS on a robot turning at 1.5 rad/s)', () => {
+  const swept = sweptRun(true);
+  const instant = sweptRun(false);
+  for (const engine of ['seed', 'grid'] as const) {
+    it(`${engine}: deskewed, as good as on instantaneous scans; raw, torn`, () => {
+      const reference = ate(engine, instant);
+      const deskewed = ate(engine, swept);
+      const raw = ate(engine, swept, { deskew: false });
+      expect(deskewed).toBeLessThan(Math.max(1.5 * reference, reference + 0.005));
+      expect(raw).toBeGreaterThan(3 * deskewed);
+    });
+  }
+});
