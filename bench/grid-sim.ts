@@ -1,7 +1,8 @@
 /**
  * `rumbo bench grid-sim`: GridSlam in simulation.
  *  1. The seed-floor and office tours (closed loop: `rumbo sim --slam grid`, `motion` odometry
- *     noise from the presets): ATE of the SLAM pose vs odometry.
+ *     noise from the presets), with swept LDS scans (the presets' realistic noise) and
+ *     instantaneous ones: ATE of the SLAM pose vs odometry.
  *  2. A drive once around a ring corridor (≈ 40 m) with 3× the default `motion` noise, mapped
  *     without loop closure and with it; both maps written as ROS map_server PGM + YAML under
  *     --out-dir (default /tmp/rumbo-grid-bench) so the closure can be seen.
@@ -22,6 +23,7 @@ import type { Scene, Wall } from '../src/scene/types.js';
 import { box } from '../src/scene/walls.js';
 import { SimRobot } from '../src/sim/sim-robot.js';
 import { GridSlam } from '../src/slam/grid/index.js';
+import { DeskewingSlam } from '../src/slam/deskewing.js';
 
 /** A ring corridor 2 m wide around a 10 m × 6 m block, with niches and pillars so it is not featureless. */
 function ringScene(): Scene {
@@ -83,14 +85,17 @@ export async function run(args: string[]): Promise<void> {
   const cli = join(dirname(fileURLToPath(import.meta.url)), '..', 'bin', 'rumbo.js');
 
   process.stdout.write('GridSlam in simulation (closed loop, rumbo sim --slam grid, motion odometry noise)\n');
-  process.stdout.write('| scene | outcome | path [m] | ATE GridSlam [m] | ATE odometry [m] | SLAM ms/scan |\n|---|---|---|---|---|---|\n');
+  process.stdout.write('| scene | LDS scans | outcome | path [m] | ATE GridSlam [m] | ATE odometry [m] | SLAM ms/scan |\n|---|---|---|---|---|---|---|\n');
   for (const scene of ['seed-floor', 'office']) {
-    const res = join(outDir, `sim-${scene}-grid.json`);
-    execFileSync(process.execPath, [cli, 'sim', '--scene', scene, '--slam', 'grid', '--out', res], { stdio: ['ignore', 'ignore', 'inherit'] });
-    const r = JSON.parse(readFileSync(res, 'utf8')) as Record<string, number | string>;
-    process.stdout.write(
-      `| ${scene} | ${r.outcome} | ${Number(r.pathLengthM).toFixed(1)} | ${Number(r.ateRmseM).toFixed(4)} | ${Number(r.odometryAteRmseM).toFixed(4)} | ${Number(r.slamMsMean).toFixed(1)} |\n`,
-    );
+    // The presets' realistic LDS sweeps its scans (motion distortion, deskewed by SLAM); the thesis's did not.
+    for (const [lds, flag] of [['swept', '--motion-distortion'], ['instantaneous', '--no-motion-distortion']] as const) {
+      const res = join(outDir, `sim-${scene}-grid-${lds}.json`);
+      execFileSync(process.execPath, [cli, 'sim', '--scene', scene, '--slam', 'grid', flag, '--out', res], { stdio: ['ignore', 'ignore', 'inherit'] });
+      const r = JSON.parse(readFileSync(res, 'utf8')) as Record<string, number | string>;
+      process.stdout.write(
+        `| ${scene} | ${lds} | ${r.outcome} | ${Number(r.pathLengthM).toFixed(1)} | ${Number(r.ateRmseM).toFixed(4)} | ${Number(r.odometryAteRmseM).toFixed(4)} | ${Number(r.slamMsMean).toFixed(1)} |\n`,
+      );
+    }
   }
 
   const rec = driveRing();
@@ -104,13 +109,15 @@ export async function run(args: string[]): Promise<void> {
     ['after (loop closure)', {}],
   ] as const) {
     // --ring-params '{...}': GridSlam options for the ring only (the tours use rumbo sim's defaults).
-    const slam = new GridSlam({ ...(JSON.parse(values['ring-params']!) as Record<string, unknown>), ...options });
+    // Deskewed as createSlam('grid') does (the ring's realistic LDS sweeps its scans).
+    const grid = new GridSlam({ ...(JSON.parse(values['ring-params']!) as Record<string, unknown>), ...options });
+    const slam = new DeskewingSlam(grid);
     let closures = 0;
     for (let i = 0; i < rec.scans.length; i++) closures = slam.update(rec.scans[i]!, rec.odometry[i]!).info.loopClosures as number;
     const ate = absoluteTrajectoryError(slam.trajectory(), rec.truth);
     const file = join(outDir, `ring-${label.startsWith('before') ? 'before' : 'after'}.yaml`);
     const pgm = writeMapServerFiles(file, slam.map.grid());
     process.stdout.write(`${label}: ATE ${ate.rmse.toFixed(3)} m (max ${ate.max.toFixed(3)} m), loop closures ${closures}, map → ${file}, ${pgm}\n`);
-    process.stdout.write(`  closure candidates: ${JSON.stringify(slam.closureStats)}\n`);
+    process.stdout.write(`  closure candidates: ${JSON.stringify(grid.closureStats)}\n`);
   }
 }
