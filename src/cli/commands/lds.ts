@@ -9,7 +9,8 @@ export const HELP = `usage: rumbo lds decode <capture> [--scans out.jsonl] [--di
 Decodes a raw LDS byte capture (XV-11 frames as the sensor's UART sends them at 115200 8N1,
 garbage allowed) and prints a summary; its last line is JSON with packets, checksumErrors,
 skippedBytes, revolutions, rpmMedian, readings, invalidReadings.
-  --scans FILE      also write one JSON scan per revolution (ranges in m, null = no return)
+  --scans FILE      also write one JSON scan per revolution (ranges in m, null = no return;
+                    stamp and timeIncrement on a clock of 450 frames a second: a capture has no times)
   --direction D     the sensor's rotation seen from above: cw (XV-11, default) or ccw
   --mount-yaw DEG   yaw of the sensor's degree 0 in the robot frame [deg], default 0`;
 
@@ -48,6 +49,8 @@ export async function run(args: string[]): Promise<number> {
             angleIncrement: s.angleIncrement,
             rangeMin: s.rangeMin,
             rangeMax: s.rangeMax,
+            timeIncrement: s.timeIncrement ?? 0,
+            scanTime: s.scanTime ?? 0,
             rpm: Math.round(rev.rpm * 100) / 100,
             frames: rev.frames,
             ranges: Array.from(s.ranges, (r) => (Number.isFinite(r) ? Math.round(r * 1000) / 1000 : null)),
