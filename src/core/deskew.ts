@@ -27,20 +27,18 @@ export const ZERO_TWIST: Readonly<PlanarTwist> = Object.freeze({ vx: 0, vy: 0, w
 /** Below this turn [rad] the SE(2) exponential and logarithm use their series (no 0/0). */
 const SMALL_TURN = 1e-6;
 
+/** sin θ/θ and (1 − cos θ)/θ: the SE(2) exponential's arc of a turn θ (the body-frame displacement per unit of it). */
+function arcCoefficients(th: number): [number, number] {
+  if (Math.abs(th) < SMALL_TURN) return [1 - (th * th) / 6, th / 2];
+  return [Math.sin(th) / th, (1 - Math.cos(th)) / th];
+}
+
 /** The pose reached after time `tau` [s] at constant `twist`, relative to the start (tau may be negative). */
 export function twistPose(twist: PlanarTwist, tau: number, out: Pose2 = { x: 0, y: 0, theta: 0 }): Pose2 {
   const th = twist.w * tau;
   const ux = twist.vx * tau;
   const uy = twist.vy * tau;
-  let a: number;
-  let b: number;
-  if (Math.abs(th) < SMALL_TURN) {
-    a = 1 - (th * th) / 6;
-    b = th / 2;
-  } else {
-    a = Math.sin(th) / th;
-    b = (1 - Math.cos(th)) / th;
-  }
+  const [a, b] = arcCoefficients(th);
   out.x = a * ux - b * uy;
   out.y = b * ux + a * uy;
   out.theta = th;
@@ -54,15 +52,7 @@ export function twistPose(twist: PlanarTwist, tau: number, out: Pose2 = { x: 0, 
  */
 export function motionTwist(motion: Pose2, dt: number): PlanarTwist {
   const th = motion.theta;
-  let a: number;
-  let b: number;
-  if (Math.abs(th) < SMALL_TURN) {
-    a = 1 - (th * th) / 6;
-    b = th / 2;
-  } else {
-    a = Math.sin(th) / th;
-    b = (1 - Math.cos(th)) / th;
-  }
+  const [a, b] = arcCoefficients(th);
   const det = a * a + b * b;
   const ux = (a * motion.x + b * motion.y) / det;
   const uy = (-b * motion.x + a * motion.y) / det;
