@@ -66,19 +66,50 @@ function isZero(t: PlanarTwist): boolean {
 /**
  * Per-beam transforms [cos, sin, tx, ty] × beams taking a beam's point from the robot frame at
  * its own time to the frame at the stamp; null when there is nothing to undo (an
- * instantaneous scan, or no motion).
+ * instantaneous scan, or no motion). `twist` is the mean over the revolution (the motion
+ * from the last scan to this one); with `accel` [per s] the twist changes linearly through
+ * it, the mean holding at its middle (scanTime/2 before the stamp): the wheels ramping up or
+ * braking inside one revolution.
  */
-export function deskewTransforms(scan: Scan, twist: PlanarTwist): Float64Array | null {
-  if (!isSwept(scan) || isZero(twist)) return null;
+export function deskewTransforms(scan: Scan, twist: PlanarTwist, accel: PlanarTwist = ZERO_TWIST): Float64Array | null {
+  if (!isSwept(scan) || (isZero(twist) && isZero(accel))) return null;
   const n = scan.ranges.length;
   const out = new Float64Array(4 * n);
   const p: Pose2 = { x: 0, y: 0, theta: 0 };
-  for (let i = 0; i < n; i++) {
-    twistPose(twist, beamTimeOffset(scan, i), p);
+  const put = (i: number): void => {
     out[4 * i] = Math.cos(p.theta);
     out[4 * i + 1] = Math.sin(p.theta);
     out[4 * i + 2] = p.x;
     out[4 * i + 3] = p.y;
+  };
+  if (isZero(accel)) {
+    for (let i = 0; i < n; i++) {
+      twistPose(twist, beamTimeOffset(scan, i), p);
+      put(i);
+    }
+    return out;
+  }
+  // Back in time from the beam measured last, one beam at a time, at the twist of each step's
+  // middle. The mean is the motion between two scans: at the middle of the revolution.
+  const h = Math.abs(scan.timeIncrement!);
+  const mid = -(scan.scanTime && scan.scanTime > 0 ? scan.scanTime : n * h) / 2;
+  const step: Pose2 = { x: 0, y: 0, theta: 0 };
+  const at: PlanarTwist = { vx: 0, vy: 0, w: 0 };
+  const forward = scan.timeIncrement! > 0;
+  for (let k = 0; k < n; k++) {
+    const i = forward ? n - 1 - k : k;
+    if (k > 0) {
+      const t = -(k - 0.5) * h - mid;
+      at.vx = twist.vx + accel.vx * t;
+      at.vy = twist.vy + accel.vy * t;
+      at.w = twist.w + accel.w * t;
+      twistPose(at, -h, step);
+      const c = Math.cos(p.theta), s = Math.sin(p.theta);
+      p.x += c * step.x - s * step.y;
+      p.y += s * step.x + c * step.y;
+      p.theta += step.theta;
+    }
+    put(i);
   }
   return out;
 }
@@ -87,8 +118,8 @@ export function deskewTransforms(scan: Scan, twist: PlanarTwist): Float64Array |
  * Like scanToPoints (the end points of the valid beams no farther than maxRange, packed
  * [x0, y0, …] in beam order) but each moved to the robot frame at the stamp.
  */
-export function deskewedPoints(scan: Scan, twist: PlanarTwist, maxRange = Infinity): Float64Array {
-  const tr = deskewTransforms(scan, twist);
+export function deskewedPoints(scan: Scan, twist: PlanarTwist, maxRange = Infinity, accel: PlanarTwist = ZERO_TWIST): Float64Array {
+  const tr = deskewTransforms(scan, twist, accel);
   const { ranges } = scan;
   let n = 0;
   for (let i = 0; i < ranges.length; i++) {
@@ -131,9 +162,9 @@ const MAX_GAP_M = 0.5;
  * NaN (turning against the sensor's spin leaves a wedge of directions this revolution never
  * looked at). Returns the scan itself when it is already instantaneous.
  */
-export function deskewScan(scan: Scan, twist: PlanarTwist): Scan {
+export function deskewScan(scan: Scan, twist: PlanarTwist, accel: PlanarTwist = ZERO_TWIST): Scan {
   if (!isSwept(scan)) return scan;
-  const tr = deskewTransforms(scan, twist);
+  const tr = deskewTransforms(scan, twist, accel);
   if (!tr) return { ...scan, timeIncrement: 0 };
   const n = scan.ranges.length;
   const inc = scan.angleIncrement;

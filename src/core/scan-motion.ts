@@ -64,8 +64,14 @@ export const DEFAULT_MOTION_LIMITS: Readonly<MotionLimits> = Object.freeze(motio
 export type MotionSource = 'odometry' | 'catch-up' | 'matcher' | 'previous' | 'none';
 
 export interface ScanMotion {
-  /** Twist over the revolution that ended at the scan's stamp (robot frame). */
+  /** Twist over the revolution that ended at the scan's stamp (robot frame), its mean. */
   twist: PlanarTwist;
+  /**
+   * How fast the twist changed through that revolution [per s]: from the mean of the
+   * revolution before when both were trusted (the wheels ramp at up to maxWheelAccel; 0.5 m/s²
+   * on a 0.2 m base is 5 rad/s², 0.7° within one revolution), else 0.
+   */
+  accel: PlanarTwist;
   /**
    * odometry: its step; catch-up: its step spread over a hold; matcher: the SLAM estimate;
    * previous: the odometry being unbelievable, the last trusted motion braked since; none:
@@ -88,8 +94,9 @@ export class ScanMotionTracker {
   private heldFrom: Stamped | null = null;
   private trusted: PlanarTwist | null = null;
   private trustedStamp = 0;
-  /** Time between the last two scans predict() saw, 0 when unknown. */
+  /** Time between the last two scans predict() saw, 0 when unknown, and the one before. */
   private lastDt = 0;
+  private prevDt = 0;
   /** The trusted motion before the last predict(): what the matcher's motion for that scan is judged against. */
   private before: { twist: PlanarTwist | null; stamp: number } = { twist: null, stamp: 0 };
 
@@ -103,9 +110,10 @@ export class ScanMotionTracker {
     this.before = { twist: this.trusted, stamp: this.trustedStamp };
     if (!last) {
       this.last = { stamp, pose: { ...odometry } };
-      return { twist: { ...ZERO_TWIST }, source: 'none', note: 'first scan' };
+      return { twist: { ...ZERO_TWIST }, accel: { ...ZERO_TWIST }, source: 'none', note: 'first scan' };
     }
     const dt = stamp - last.stamp;
+    this.prevDt = this.lastDt;
     this.lastDt = 0;
     if (!(dt > 0)) return this.fallback(stamp, 'the scan stamp did not advance');
     this.lastDt = dt;
@@ -142,7 +150,7 @@ export class ScanMotionTracker {
     const twist = motionTwist(motion, this.lastDt);
     if (!this.withinSpeed(twist) || !this.reachable(twist, this.last.stamp, this.before)) return null;
     // A hold of the odometry stays one: its catch-up is still spread over it.
-    return this.accept(twist, this.last.stamp, 'matcher');
+    return this.accept(twist, this.last.stamp, 'matcher', this.before);
   }
 
   reset(): void {
@@ -153,20 +161,29 @@ export class ScanMotionTracker {
     this.before = { twist: null, stamp: 0 };
   }
 
-  private accept(twist: PlanarTwist, stamp: number, source: MotionSource): ScanMotion {
+  private accept(twist: PlanarTwist, stamp: number, source: MotionSource, from = { twist: this.trusted, stamp: this.trustedStamp }): ScanMotion {
+    const accel = { ...ZERO_TWIST };
+    const age = stamp - from.stamp;
+    // Only from the revolution just before, as long as this one: across a gap the change is anyone's guess.
+    if (from.twist && age > 0 && age <= 1.5 * this.lastDt && this.lastDt <= 1.5 * this.prevDt) {
+      const l = this.limits;
+      accel.vx = clamp((twist.vx - from.twist.vx) / age, l.maxAccel);
+      accel.vy = clamp((twist.vy - from.twist.vy) / age, l.maxAccel);
+      accel.w = clamp((twist.w - from.twist.w) / age, l.maxTurnAccel);
+    }
     this.trusted = twist;
     this.trustedStamp = stamp;
-    return { twist: { ...twist }, source };
+    return { twist: { ...twist }, accel, source };
   }
 
   private fallback(stamp: number, note: string): ScanMotion {
     const tr = this.trusted;
-    if (!tr) return { twist: { ...ZERO_TWIST }, source: 'none', note };
+    if (!tr) return { twist: { ...ZERO_TWIST }, accel: { ...ZERO_TWIST }, source: 'none', note };
     const l = this.limits;
     const age = Math.max(0, stamp - this.trustedStamp);
     const dv = l.maxAccel * age + l.speedTolerance;
     const twist = { vx: towardZero(tr.vx, dv), vy: towardZero(tr.vy, dv), w: towardZero(tr.w, l.maxTurnAccel * age + l.turnTolerance) };
-    return { twist, source: twist.vx === 0 && twist.vy === 0 && twist.w === 0 ? 'none' : 'previous', note };
+    return { twist, accel: { ...ZERO_TWIST }, source: twist.vx === 0 && twist.vy === 0 && twist.w === 0 ? 'none' : 'previous', note };
   }
 
   private withinSpeed(t: PlanarTwist): boolean {
@@ -181,6 +198,11 @@ export class ScanMotionTracker {
     const age = Math.max(0, stamp - from.stamp);
     return Math.abs(t.vx - tr.vx) <= l.maxAccel * age + l.speedTolerance && Math.abs(t.w - tr.w) <= l.maxTurnAccel * age + l.turnTolerance;
   }
+}
+
+/** x within ±m. */
+function clamp(x: number, m: number): number {
+  return x > m ? m : x < -m ? -m : x;
 }
 
 /** x moved towards 0 by at most d (never past it). */

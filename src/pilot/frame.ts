@@ -38,9 +38,9 @@ export interface PilotFrame {
   scan: Scan;
   /**
    * The motion a swept scan was deskewed with for the planner and the safety layer
-   * (`deskewScan(scan, deskew.twist)` draws it as they saw it); absent for an instantaneous scan.
+   * (`deskewScan(scan, deskew.twist, deskew.accel)` draws it as they saw it); absent for an instantaneous scan.
    */
-  deskew?: { twist: PlanarTwist; source: MotionSource };
+  deskew?: { twist: PlanarTwist; accel: PlanarTwist; source: MotionSource };
   /** Wheel command sent to the robot this step. */
   command: DriveCommand;
   /** What the planner (or teleop) asked for, before the safety layer. */

@@ -204,7 +204,7 @@ export class Pilot {
     this.odometries.push(odo);
     this.stamps.push(scan.stamp);
     const motion = this.deskewMotion(scan, odometry.pose, upd, est);
-    return { scan, deskewed: motion ? deskewScan(scan, motion.twist) : scan, motion, time, dt, upd, est, odo, truth };
+    return { scan, deskewed: motion ? deskewScan(scan, motion.twist, motion.accel) : scan, motion, time, dt, upd, est, odo, truth };
   }
 
   /**
@@ -304,7 +304,7 @@ export class Pilot {
       },
     };
     if (s.truth) frame.truth = s.truth;
-    if (s.motion) frame.deskew = { twist: { ...s.motion.twist }, source: s.motion.source };
+    if (s.motion) frame.deskew = { twist: { ...s.motion.twist }, accel: { ...s.motion.accel }, source: s.motion.source };
     if (this.worldFromMap) frame.worldFromMap = { ...this.worldFromMap };
     if (d.safety) frame.safety = d.safety;
     if (d.out?.kind === 'drive' && d.out.path) frame.path = d.out.path.map((p) => ({ x: p.x, y: p.y }));

@@ -33,10 +33,10 @@ export class DeskewingSlam implements SlamEngine {
 
   update(scan: Scan, odometry: Odometry): SlamUpdate {
     const m = isSwept(scan) ? this.motion.predict(scan.stamp, odometry.pose) : null;
-    const u = this.engine.update(m ? deskewScan(scan, m.twist) : scan, odometry);
+    const u = this.engine.update(m ? deskewScan(scan, m.twist, m.accel) : scan, odometry);
     if (m && u.info.corrected && this.last) this.motion.correct(between(this.last, u.pose));
     this.last = { ...u.pose };
-    if (m) u.info.deskew = { source: m.source, twist: m.twist, iterated: false, ...(m.note !== undefined ? { note: m.note } : {}) };
+    if (m) u.info.deskew = { source: m.source, twist: m.twist, accel: m.accel, iterated: false, ...(m.note !== undefined ? { note: m.note } : {}) };
     return u;
   }
 

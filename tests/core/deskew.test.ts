@@ -20,7 +20,8 @@ function wallDistance(h: number, x: number, y: number): number {
  * ending at `end` (world), each beam cast from the pose at its own time: what a spinning
  * LDS on a moving robot measures. Written out here, independently of src/core/deskew.ts.
  */
-function sweptScan(h: number, end: Pose2, twist: PlanarTwist, opts: { beams?: number; period?: number; cw?: boolean; angleMin?: number; fov?: number } = {}): Scan {
+function sweptScan(h: number, end: Pose2, twist: PlanarTwist | ((tau: number) => PlanarTwist), opts: { beams?: number; period?: number; cw?: boolean; angleMin?: number; fov?: number } = {}): Scan {
+  const at = typeof twist === 'function' ? twist : () => twist;
   const n = opts.beams ?? 360;
   const period = opts.period ?? 0.2;
   const fov = opts.fov ?? 2 * Math.PI;
@@ -42,8 +43,9 @@ function sweptScan(h: number, end: Pose2, twist: PlanarTwist, opts: { beams?: nu
     let p: Pose2 = { x: 0, y: 0, theta: 0 };
     for (let k = 0; k < steps; k++) {
       const d = tau / steps;
-      const mid = p.theta + (twist.w * d) / 2;
-      p = { x: p.x + (twist.vx * Math.cos(mid) - twist.vy * Math.sin(mid)) * d, y: p.y + (twist.vx * Math.sin(mid) + twist.vy * Math.cos(mid)) * d, theta: p.theta + twist.w * d };
+      const tw = at((k + 0.5) * d);
+      const mid = p.theta + (tw.w * d) / 2;
+      p = { x: p.x + (tw.vx * Math.cos(mid) - tw.vy * Math.sin(mid)) * d, y: p.y + (tw.vx * Math.sin(mid) + tw.vy * Math.cos(mid)) * d, theta: p.theta + tw.w * d };
     }
     const w = compose(end, p);
     scan.ranges[i] = castSquare(h, w.x, w.y, w.theta + scan.angleMin + i * scan.angleIncrement);
@@ -88,6 +90,23 @@ describe('deskewing a swept scan', () => {
       expect(worstWallError(2.5, end, scanToPoints(scan))).toBeGreaterThan(0.01);
       expect(worstWallError(2.5, end, deskewedPoints(scan, twist))).toBeLessThan(1e-4);
     }
+  });
+
+  it('undoes a motion that changes through the revolution: the wheels ramping up', () => {
+    // From standing to 2 rad/s and 0.1 m/s within the 0.2 s: the mean is half, the change 10 rad/s² and 0.5 m/s².
+    const accel = { vx: 0.5, vy: 0, w: 10 };
+    const mean = { vx: 0.05, vy: 0, w: 1 };
+    const scan = sweptScan(2, end, (tau) => ({ vx: mean.vx + accel.vx * (tau + 0.1), vy: 0, w: mean.w + accel.w * (tau + 0.1) }));
+    const constant = worstWallError(2, end, deskewedPoints(scan, mean));
+    const ramped = worstWallError(2, end, deskewedPoints(scan, mean, Infinity, accel));
+    expect(constant).toBeGreaterThan(0.01);
+    expect(ramped).toBeLessThan(1e-3);
+    // The same as a scan.
+    const pts = scanToPoints(deskewScan(scan, mean, accel));
+    const errors: number[] = [];
+    for (let k = 0; k < pts.length; k += 2) errors.push(worstWallError(2, end, Float64Array.of(pts[k]!, pts[k + 1]!)));
+    errors.sort((a, b) => a - b);
+    expect(errors[errors.length - 9]!).toBeLessThan(1e-3);
   });
 
   it('with the wrong motion it is as wrong as the motion: a still robot stays put, the real motion fixes it', () => {

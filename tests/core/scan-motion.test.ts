@@ -32,6 +32,20 @@ describe('the motion a scan is deskewed with', () => {
     });
   });
 
+  it('says how fast the motion changes from one revolution to the next, within what the wheels can do', () => {
+    const m = run(drive([{ vx: 0, vy: 0, w: 0 }, { vx: 0.05, vy: 0, w: 0.5 }, { vx: 0.1, vy: 0, w: 1 }, { vx: 0.1, vy: 0, w: 1 }]));
+    expect(m[2]!.accel.w).toBeCloseTo(2.5, 9);
+    expect(m[2]!.accel.vx).toBeCloseTo(0.25, 9);
+    expect(m[3]!.accel.w).toBeCloseTo(2.5, 9);
+    expect(m[4]!.accel.w).toBeCloseTo(0, 9);
+    // Never more than the limits, and nothing across a gap or from a guess.
+    const tr = new ScanMotionTracker();
+    tr.predict(0, { x: 0, y: 0, theta: 0 });
+    tr.predict(0.2, { x: 0, y: 0, theta: 0 });
+    expect(tr.predict(0.4, { x: 0, y: 0, theta: 0.25 }).accel.w).toBeCloseTo(tr.limits.maxTurnAccel, 9);
+    expect(tr.predict(1.3, { x: 0, y: 0, theta: 0.5 }).accel.w).toBe(0);
+  });
+
   it('keeps the motion through a frozen odometry and spreads the catch-up over the hold', () => {
     // Turning at 1.5 rad/s; the odometry holds for 3 scans, then reports all 4 scans' turn at once.
     const truth = drive(Array(10).fill(turning));

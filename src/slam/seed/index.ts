@@ -37,7 +37,7 @@ export interface SeedSlamInfo extends SlamInfo {
   timings: { clusteringMs: number; fitMs: number; correctionMs: number; indexMs: number; associationMs: number };
   mapSegments: number;
   /** How a swept scan was deskewed (absent for an instantaneous scan or with deskew off). */
-  deskew?: { source: MotionSource; twist: PlanarTwist; iterated: boolean; note?: string };
+  deskew?: { source: MotionSource; twist: PlanarTwist; accel: PlanarTwist; iterated: boolean; note?: string };
 }
 
 /** The odometry prediction of a scan's pose (map frame) and the motion it implies. */
@@ -162,8 +162,8 @@ export class SeedSlam implements SlamEngine {
     const p = this.params;
     const ft: FeatureTimings = { clusteringMs: 0, fitMs: 0 };
     const sweep = p.deskew && isSwept(scan) ? this.motion.predict(scan.stamp, odometry.pose) : null;
-    let features = extractFeatures(scan, p.features, ft, sweep && deskewTransforms(scan, sweep.twist));
-    let deskew: SeedSlamInfo['deskew'] = sweep ? { source: sweep.source, twist: sweep.twist, iterated: false } : undefined;
+    let features = extractFeatures(scan, p.features, ft, sweep && deskewTransforms(scan, sweep.twist, sweep.accel));
+    let deskew: SeedSlamInfo['deskew'] = sweep ? { source: sweep.source, twist: sweep.twist, accel: sweep.accel, iterated: false } : undefined;
     if (deskew && sweep?.note !== undefined) deskew.note = sweep.note;
     let predicted: Pose2;
     let motion = 0, turn = 0, heading = 0;
@@ -204,7 +204,7 @@ export class SeedSlam implements SlamEngine {
     if (raw && corrected) this.calibration.learn(raw, between(this.current, pose));
     this.current = pose;
     this.poses.push({ ...pose });
-    this.maybeKeyframe(scan, pose, deskew?.twist);
+    this.maybeKeyframe(scan, pose, deskew);
     const info: SeedSlamInfo = {
       corrected,
       elapsedMs: performance.now() - t0,
@@ -247,13 +247,13 @@ export class SeedSlam implements SlamEngine {
     // The matcher's motion over the revolution: deskew again with it when that moves the points.
     const seen = sweep && r.ok && this.poses.length > 0 ? this.motion.correct(between(this.current, r.pose)) : null;
     if (seen && deskewChange(scan, sweep!.twist, seen.twist, p.features.maxRangeM) > p.deskewIterateM) {
-      const f = extractFeatures(scan, p.features, ft, deskewTransforms(scan, seen.twist));
+      const f = extractFeatures(scan, p.features, ft, deskewTransforms(scan, seen.twist, seen.accel));
       const again = this.corrector.correct(scan, f, this.index, pr.predicted, pr.motion, pr.turn, pr.heading);
       if (again.ok) {
         iterations += r.iterations;
         r = again;
         features = f;
-        deskew = { source: 'matcher', twist: seen.twist, iterated: true };
+        deskew = { source: 'matcher', twist: seen.twist, accel: seen.accel, iterated: true };
       }
     }
     const out: Located = { pose: r.pose, corrected: r.ok, matched: r.matched, iterations: iterations + r.iterations, indexMs, features, deskew };
@@ -262,7 +262,7 @@ export class SeedSlam implements SlamEngine {
   }
 
   /** Free space along the beams of a keyframe scan (deskewed with `twist` when it is swept). */
-  private maybeKeyframe(raw: Scan, pose: Pose2, twist?: PlanarTwist): void {
+  private maybeKeyframe(raw: Scan, pose: Pose2, motion?: { twist: PlanarTwist; accel: PlanarTwist }): void {
     if (!this.params.gridFreeSpace) return;
     const last = this.lastKeyframe;
     if (last) {
@@ -270,7 +270,7 @@ export class SeedSlam implements SlamEngine {
       if (d < this.params.keyframeDistanceM && Math.abs(wrapAngle(pose.theta - last.theta)) < this.params.keyframeAngleRad) return;
     }
     this.lastKeyframe = { ...pose };
-    const scan = twist ? deskewScan(raw, twist) : raw;
+    const scan = motion ? deskewScan(raw, motion.twist, motion.accel) : raw;
     this.raster.addKeyframe({ pose, angleMin: scan.angleMin, angleIncrement: scan.angleIncrement, ranges: scan.ranges });
     this.mapVersion++;
   }
