@@ -1,9 +1,10 @@
 /**
- * `rumbo bench deskew [--engines seed,grid] [--out-dir /tmp/rumbo-deskew-bench]`: issue 16's
+ * `rumbo bench deskew [--engines seed,grid] [--seeds 1] [--out-dir /tmp/rumbo-deskew-bench]`: issue 16's
  * measurement, as a new user would make it, through the command line:
  *
  *   rumbo sim --scene office --commands <30 × (drive 3 s at 0.25 m/s, turn in place 2.5 s at
- *   1.5 rad/s)> --seed 1 --log run.clf   (once with, once without motion distortion)
+ *   1.5 rad/s)> --seed S --log run.clf   (once with, once without motion distortion; S from
+ *   --seeds, a comma-separated list: 1 is the issue's)
  *   rumbo slam --log run.clf --engine E --out poses.tsv;  rumbo eval --log run.clf --est poses.tsv
  *
  * A turn in place at 1.5 rad/s is 17° over one 0.2 s LDS revolution: without deskewing, the
@@ -47,7 +48,7 @@ interface Scores {
 export async function run(args: string[]): Promise<void> {
   const { values } = parseArgs({
     args,
-    options: { engines: { type: 'string', default: 'seed,grid' }, 'out-dir': { type: 'string', default: '/tmp/rumbo-deskew-bench' } },
+    options: { engines: { type: 'string', default: 'seed,grid' }, seeds: { type: 'string', default: '1' }, 'out-dir': { type: 'string', default: '/tmp/rumbo-deskew-bench' } },
     strict: true,
   });
   const dir = values['out-dir']!;
@@ -55,23 +56,28 @@ export async function run(args: string[]): Promise<void> {
   const cmds = join(dir, 'commands.json');
   writeFileSync(cmds, JSON.stringify(commands()));
   const engines = values.engines!.split(',');
-  process.stdout.write('Deskew: office, open loop, 30 × (3 s at 0.25 m/s, 2.5 s turning in place at 1.5 rad/s), seed 1\n');
-  process.stdout.write('| scans | engine | deskew | local | revisits | ATE RMSE | ms/scan |\n|---|---|---|---|---|---|---|\n');
-  for (const distorted of [false, true]) {
-    const log = join(dir, `office-${distorted ? 'distorted' : 'instant'}.clf`);
-    rumbo(['sim', '--scene', 'office', '--commands', cmds, '--seed', '1', '--log', log, '--out', join(dir, 'sim.json'), '-q', distorted ? '--motion-distortion' : '--no-motion-distortion']);
+  const seeds = values.seeds!.split(',').map((s) => {
+    const n = Number(s);
+    if (!Number.isInteger(n)) throw new Error(`--seeds: expected integers separated by commas, got '${s}'`);
+    return n;
+  });
+  process.stdout.write('Deskew: office, open loop, 30 × (3 s at 0.25 m/s, 2.5 s turning in place at 1.5 rad/s)\n');
+  process.stdout.write('| seed | scans | engine | deskew | local | revisits | ATE RMSE | ms/scan |\n|---|---|---|---|---|---|---|---|\n');
+  for (const seed of seeds) for (const distorted of [false, true]) {
+    const log = join(dir, `office-s${seed}-${distorted ? 'distorted' : 'instant'}.clf`);
+    rumbo(['sim', '--scene', 'office', '--commands', cmds, '--seed', String(seed), '--log', log, '--out', join(dir, 'sim.json'), '-q', distorted ? '--motion-distortion' : '--no-motion-distortion']);
     for (const engine of engines) {
       // Deskewing only does something to swept scans; without distortion one row per engine.
       const variants: [string, string][] = distorted ? [['on', '{}'], ['off', '{"deskew":false}']] : [['–', '{}']];
       for (const [label, params] of variants) {
-        const poses = join(dir, `poses-${engine}-${distorted ? `d-${label}` : 'i'}.tsv`);
+        const poses = join(dir, `poses-s${seed}-${engine}-${distorted ? `d-${label}` : 'i'}.tsv`);
         const t0 = performance.now();
         rumbo(['slam', '--log', log, '--engine', engine, '--params', params, '--out', poses, '-q']);
         const wall = performance.now() - t0;
         const s = JSON.parse(rumbo(['eval', '--log', log, '--est', poses])) as Scores & { poses: number };
         const pair = (e: { trans: { mean: number }; rot: { mean: number } }): string => `${e.trans.mean.toFixed(4)} m, ${e.rot.mean.toFixed(2)}°`;
         process.stdout.write(
-          `| ${distorted ? 'with motion distortion' : 'without'} | ${engine} | ${label} | ${pair(s.local)} | ${pair(s.revisit)} | ${s.ate.rmse.toFixed(4)} m | ${(wall / s.poses).toFixed(1)} |\n`,
+          `| ${seed} | ${distorted ? 'with motion distortion' : 'without'} | ${engine} | ${label} | ${pair(s.local)} | ${pair(s.revisit)} | ${s.ate.rmse.toFixed(4)} m | ${(wall / s.poses).toFixed(1)} |\n`,
         );
       }
     }
