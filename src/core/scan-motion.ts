@@ -104,10 +104,16 @@ export class ScanMotionTracker {
     this.limits = { ...DEFAULT_MOTION_LIMITS, ...limits };
   }
 
-  /** The motion of the revolution ending at `stamp`, from the odometry pose at that stamp. */
-  predict(stamp: number, odometry: Pose2): ScanMotion {
+  /** The motion of the revolution ending at `stamp`, from the odometry pose at that stamp (null or not finite: none reported). */
+  predict(stamp: number, odometry: Pose2 | null | undefined): ScanMotion {
     const last = this.last;
     this.before = { twist: this.trusted, stamp: this.trustedStamp };
+    if (!odometry || !Number.isFinite(odometry.x) || !Number.isFinite(odometry.y) || !Number.isFinite(odometry.theta)) {
+      // The gap to the next odometry counts from the last one reported (maxGapS decides whether it still says anything).
+      this.prevDt = this.lastDt;
+      this.lastDt = last && stamp > last.stamp ? stamp - last.stamp : 0;
+      return this.fallback(stamp, 'no odometry for this scan');
+    }
     if (!last) {
       this.last = { stamp, pose: { ...odometry } };
       return { twist: { ...ZERO_TWIST }, accel: { ...ZERO_TWIST }, source: 'none', note: 'first scan' };
@@ -120,10 +126,14 @@ export class ScanMotionTracker {
     const step = between(last.pose, odometry);
     this.last = { stamp, pose: { ...odometry } };
     if (step.x === 0 && step.y === 0 && step.theta === 0) {
-      // A real stop sheds the motion at the robot's deceleration; odometry that stops dead faster
-      // is frozen, and stays so until it moves again.
-      if (!this.heldFrom && this.reachable(ZERO_TWIST, stamp)) {
-        return this.accept({ ...ZERO_TWIST }, stamp, 'odometry');
+      // Not one tick between two scans: the robot stood still through the whole revolution, so it
+      // had shed its motion by the last scan's stamp, half a revolution after the middle of the
+      // one it was last trusted for (and stood still since: no ramp). Odometry that stops dead
+      // faster than that is frozen, and stays so until it moves again.
+      if (!this.heldFrom && this.reachable(ZERO_TWIST, last.stamp + dt / 2)) {
+        const still = this.accept({ ...ZERO_TWIST }, stamp, 'odometry');
+        still.accel = { ...ZERO_TWIST };
+        return still;
       }
       this.heldFrom ??= last;
       return this.fallback(stamp, 'odometry held while the robot was moving');
@@ -134,7 +144,7 @@ export class ScanMotionTracker {
     if (span > this.limits.maxGapS) return this.fallback(stamp, `no scan for ${span.toFixed(2)} s`);
     const twist = motionTwist(from === last ? step : between(from.pose, odometry), span);
     if (!this.withinSpeed(twist)) return this.fallback(stamp, 'odometry step faster than the robot can move');
-    if (!this.reachable(twist, stamp)) return this.fallback(stamp, 'odometry changed faster than the robot can accelerate');
+    if (!this.reachable(twist, stamp)) return this.fallback(stamp, 'odometry changed faster than the robot can accelerate', twist);
     return this.accept(twist, stamp, from === last ? 'odometry' : 'catch-up');
   }
 
@@ -176,13 +186,25 @@ export class ScanMotionTracker {
     return { twist: { ...twist }, accel, source };
   }
 
-  private fallback(stamp: number, note: string): ScanMotion {
+  /**
+   * The last trusted motion braked since (the least the robot can be doing). With the odometry's
+   * own twist (`odometry`, believable in speed but not reachable from the trusted motion: a base
+   * whose turn scale lies, a short stall's catch-up), each component is the odometry's brought
+   * between the braked and the trusted value: the odometry still says whether the robot slowed,
+   * and nothing beyond the trusted motion is believed.
+   */
+  private fallback(stamp: number, note: string, odometry?: PlanarTwist): ScanMotion {
     const tr = this.trusted;
     if (!tr) return { twist: { ...ZERO_TWIST }, accel: { ...ZERO_TWIST }, source: 'none', note };
     const l = this.limits;
     const age = Math.max(0, stamp - this.trustedStamp);
     const dv = l.maxAccel * age + l.speedTolerance;
     const twist = { vx: towardZero(tr.vx, dv), vy: towardZero(tr.vy, dv), w: towardZero(tr.w, l.maxTurnAccel * age + l.turnTolerance) };
+    if (odometry) {
+      twist.vx = between2(odometry.vx, twist.vx, tr.vx);
+      twist.vy = between2(odometry.vy, twist.vy, tr.vy);
+      twist.w = between2(odometry.w, twist.w, tr.w);
+    }
     return { twist, accel: { ...ZERO_TWIST }, source: twist.vx === 0 && twist.vy === 0 && twist.w === 0 ? 'none' : 'previous', note };
   }
 
@@ -203,6 +225,11 @@ export class ScanMotionTracker {
 /** x within ±m. */
 function clamp(x: number, m: number): number {
   return x > m ? m : x < -m ? -m : x;
+}
+
+/** x brought into the interval between a and b. */
+function between2(x: number, a: number, b: number): number {
+  return Math.min(Math.max(x, Math.min(a, b)), Math.max(a, b));
 }
 
 /** x moved towards 0 by at most d (never past it). */

@@ -23,17 +23,17 @@ export class DeskewingSlam implements SlamEngine {
   private last: Pose2 | null = null;
 
   constructor(
-    readonly engine: SlamEngine,
+    readonly inner: SlamEngine,
     limits: Partial<MotionLimits> = {},
   ) {
-    this.name = engine.name;
-    this.map = engine.map;
+    this.name = inner.name;
+    this.map = inner.map;
     this.motion = new ScanMotionTracker(limits);
   }
 
   update(scan: Scan, odometry: Odometry): SlamUpdate {
-    const m = isSwept(scan) ? this.motion.predict(scan.stamp, odometry.pose) : null;
-    const u = this.engine.update(m ? deskewScan(scan, m.twist, m.accel) : scan, odometry);
+    const m = isSwept(scan) ? this.motion.predict(scan.stamp, odometry?.pose) : null;
+    const u = this.inner.update(m ? deskewScan(scan, m.twist, m.accel) : scan, odometry);
     if (m && u.info.corrected && this.last) this.motion.correct(between(this.last, u.pose));
     this.last = { ...u.pose };
     if (m) u.info.deskew = { source: m.source, twist: m.twist, accel: m.accel, iterated: false, ...(m.note !== undefined ? { note: m.note } : {}) };
@@ -41,10 +41,10 @@ export class DeskewingSlam implements SlamEngine {
   }
 
   pose(): Pose2 {
-    return this.engine.pose();
+    return this.inner.pose();
   }
 
   trajectory(): Pose2[] {
-    return this.engine.trajectory();
+    return this.inner.trajectory();
   }
 }

@@ -97,13 +97,24 @@ describe('the motion a scan is deskewed with', () => {
   it('takes the matcher\'s motion when it is possible and trusts it from then on', () => {
     const tr = new ScanMotionTracker();
     tr.predict(0, { x: 0, y: 0, theta: 0 });
-    // Odometry says still (a stall from the start); the matcher saw a 0.2 rad turn (1 rad/s).
+    // Odometry says still (a stall from the start); the matcher saw a 0.1 rad turn (0.5 rad/s).
     expect(tr.predict(0.2, { x: 0, y: 0, theta: 0 }).source).toBe('odometry');
-    const c = tr.correct({ x: 0, y: 0, theta: 0.2 });
+    const c = tr.correct({ x: 0, y: 0, theta: 0.1 });
     expect(c?.source).toBe('matcher');
-    expect(c!.twist.w).toBeCloseTo(1, 9);
-    // The robot can stop from 1 rad/s within a scan: still odometry is believed again.
-    expect(tr.predict(0.4, { x: 0, y: 0, theta: 0 }).source).toBe('odometry');
+    expect(c!.twist.w).toBeCloseTo(0.5, 9);
+    // Not one tick over the next revolution: the robot stood still through it, so it stopped by
+    // the end of the last one, within half a revolution of that one's mean turn. From 0.5 rad/s it
+    // can (6.25 rad/s² · 0.1 s + 0.15 rad/s of noise): still odometry is believed again, with no ramp.
+    const still = tr.predict(0.4, { x: 0, y: 0, theta: 0 });
+    expect(still.source).toBe('odometry');
+    expect(still.accel.w).toBe(0);
+    // From 2 rad/s it cannot: the odometry froze, and the turn goes on braked.
+    const fast = new ScanMotionTracker();
+    fast.predict(0, { x: 0, y: 0, theta: 0 });
+    fast.predict(0.2, { x: 0, y: 0, theta: 0.4 });
+    const frozen = fast.predict(0.4, { x: 0, y: 0, theta: 0.4 });
+    expect(frozen.source).toBe('previous');
+    expect(frozen.twist.w).toBeCloseTo(2 - (1.25 * 5 * 0.2 + 0.15), 9);
     // An impossible match is refused: too fast, or stopping dead from the trusted turn (a match
     // pinned by the frozen odometry's prior).
     expect(tr.correct({ x: 1, y: 0, theta: 0 })).toBeNull();
@@ -136,5 +147,24 @@ describe('the motion a scan is deskewed with', () => {
         expect(Math.abs(truth - m!.twist.w)).toBeLessThanOrEqual(Math.abs(truth) + 1e-12);
       }),
     );
+  });
+
+  it('odometry too far from the trusted motion still says whether the robot slowed; none at all is a hold', () => {
+    const tr = new ScanMotionTracker();
+    tr.predict(0, { x: 0, y: 0, theta: 0 });
+    tr.predict(T, { x: 0, y: 0, theta: 0.3 }); // 1.5 rad/s, trusted
+    // A base whose turn scale lies says 3.2 rad/s: not reachable, nothing beyond the trusted turn is believed.
+    const fast = tr.predict(2 * T, { x: 0, y: 0, theta: 0.3 + 0.64 });
+    expect(fast.source).toBe('previous');
+    expect(fast.twist.w).toBeCloseTo(1.5, 9);
+    // No odometry for a scan (absent, NaN): the trusted turn braked, and the gap counts from the last report.
+    const spin = new ScanMotionTracker();
+    spin.predict(0, { x: 0, y: 0, theta: 0 });
+    spin.predict(T, { x: 0, y: 0, theta: 0.6 }); // 3 rad/s, trusted
+    const none = spin.predict(2 * T, { x: NaN, y: 0, theta: 0 });
+    expect(none.source).toBe('previous');
+    expect(none.note).toMatch(/no odometry/);
+    expect(none.twist.w).toBeCloseTo(3 - (1.25 * 5 * T + 0.15), 9);
+    expect(spin.predict(3 * T, null).twist.w).toBeLessThan(none.twist.w);
   });
 });
