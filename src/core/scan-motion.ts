@@ -99,15 +99,27 @@ export class ScanMotionTracker {
   private prevDt = 0;
   /** The trusted motion before the last predict(): what the matcher's motion for that scan is judged against. */
   private before: { twist: PlanarTwist | null; stamp: number } = { twist: null, stamp: 0 };
+  /** The odometry's twist the last predict() believed (null when it did not): what the matcher grades. */
+  private lastOdometry: PlanarTwist | null = null;
+  /** The last matched motion and its stamp. */
+  private matched: { twist: PlanarTwist; stamp: number } | null = null;
+  /** How far the odometry's twist is from the matcher's, and how much the matched twist changes between revolutions: mean squares, [translation, turn]. */
+  private readonly odometryVar: [number, number];
+  private readonly changeVar: [number, number];
 
   constructor(limits: Partial<MotionLimits> = {}) {
     this.limits = { ...DEFAULT_MOTION_LIMITS, ...limits };
+    const l = this.limits;
+    // Until the matcher has said otherwise: odometry as good as its tolerance, motion changing as fast as the wheels allow.
+    this.odometryVar = [(l.speedTolerance / 2) ** 2, (l.turnTolerance / 2) ** 2];
+    this.changeVar = [(l.maxAccel * 0.2) ** 2, (l.maxTurnAccel * 0.2) ** 2];
   }
 
   /** The motion of the revolution ending at `stamp`, from the odometry pose at that stamp (null or not finite: none reported). */
   predict(stamp: number, odometry: Pose2 | null | undefined): ScanMotion {
     const last = this.last;
     this.before = { twist: this.trusted, stamp: this.trustedStamp };
+    this.lastOdometry = null;
     if (!odometry || !Number.isFinite(odometry.x) || !Number.isFinite(odometry.y) || !Number.isFinite(odometry.theta)) {
       // The gap to the next odometry counts from the last one reported (maxGapS decides whether it still says anything).
       this.prevDt = this.lastDt;
@@ -145,7 +157,9 @@ export class ScanMotionTracker {
     const twist = motionTwist(from === last ? step : between(from.pose, odometry), span);
     if (!this.withinSpeed(twist)) return this.fallback(stamp, 'odometry step faster than the robot can move');
     if (!this.reachable(twist, stamp)) return this.fallback(stamp, 'odometry changed faster than the robot can accelerate', twist);
-    return this.accept(twist, stamp, from === last ? 'odometry' : 'catch-up');
+    if (from !== last) return this.accept(twist, stamp, 'catch-up');
+    this.lastOdometry = twist;
+    return this.accept(this.fused(twist, stamp), stamp, 'odometry');
   }
 
   /**
@@ -159,8 +173,28 @@ export class ScanMotionTracker {
     if (!this.last || !(this.lastDt > 0) || this.lastDt > this.limits.maxGapS) return null;
     const twist = motionTwist(motion, this.lastDt);
     if (!this.withinSpeed(twist) || !this.reachable(twist, this.last.stamp, this.before)) return null;
+    const stamp = this.last.stamp;
+    const o = this.lastOdometry;
+    if (o) learn(this.odometryVar, o, twist);
+    const m = this.matched;
+    if (m && stamp - m.stamp > 0 && stamp - m.stamp <= 1.5 * this.lastDt) learn(this.changeVar, m.twist, twist);
+    this.matched = { twist: { ...twist }, stamp };
     // A hold of the odometry stays one: its catch-up is still spread over it.
-    return this.accept(twist, this.last.stamp, 'matcher', this.before);
+    return this.accept(twist, stamp, 'matcher', this.before);
+  }
+
+  /**
+   * The odometry's twist weighed against the matcher's of the revolution just before, by how
+   * wrong each has been lately: a base whose turn rate is noisy by a quarter (issue 10's rotation
+   * that lies) would otherwise leave a quarter of the skew in every turning scan, a different
+   * quarter each time. Good odometry (most robots) is taken as it is.
+   */
+  private fused(odometry: PlanarTwist, stamp: number): PlanarTwist {
+    const m = this.matched;
+    if (!m || m.stamp !== this.trustedStamp || !(stamp - m.stamp <= 1.5 * this.lastDt)) return odometry;
+    const kv = this.changeVar[0] / (this.changeVar[0] + this.odometryVar[0]);
+    const kw = this.changeVar[1] / (this.changeVar[1] + this.odometryVar[1]);
+    return { vx: m.twist.vx + kv * (odometry.vx - m.twist.vx), vy: m.twist.vy + kv * (odometry.vy - m.twist.vy), w: m.twist.w + kw * (odometry.w - m.twist.w) };
   }
 
   reset(): void {
@@ -169,6 +203,8 @@ export class ScanMotionTracker {
     this.trusted = null;
     this.lastDt = 0;
     this.before = { twist: null, stamp: 0 };
+    this.lastOdometry = null;
+    this.matched = null;
   }
 
   private accept(twist: PlanarTwist, stamp: number, source: MotionSource, from = { twist: this.trusted, stamp: this.trustedStamp }): ScanMotion {
@@ -225,6 +261,15 @@ export class ScanMotionTracker {
 /** x within ±m. */
 function clamp(x: number, m: number): number {
   return x > m ? m : x < -m ? -m : x;
+}
+
+/** Memory of the odometry's and the motion's error statistics [scans]. */
+const STATS_DECAY = 0.95;
+
+/** Folds the squared difference of two twists into running mean squares [translation, turn]. */
+function learn(v: [number, number], a: PlanarTwist, b: PlanarTwist): void {
+  v[0] = STATS_DECAY * v[0] + (1 - STATS_DECAY) * ((a.vx - b.vx) ** 2 + (a.vy - b.vy) ** 2);
+  v[1] = STATS_DECAY * v[1] + (1 - STATS_DECAY) * (a.w - b.w) ** 2;
 }
 
 /** x brought into the interval between a and b. */
