@@ -226,8 +226,8 @@ export class ScanMotionTracker {
    * The last trusted motion braked since (the least the robot can be doing). With the odometry's
    * own twist (`odometry`, believable in speed but not reachable from the trusted motion: a base
    * whose turn scale lies, a short stall's catch-up), each component is the odometry's brought
-   * between the braked and the trusted value: the odometry still says whether the robot slowed,
-   * and nothing beyond the trusted motion is believed.
+   * between the braked and the trusted value less its noise tolerance: the odometry still says
+   * whether the robot slowed, and nothing beyond what the trusted motion surely was is believed.
    */
   private fallback(stamp: number, note: string, odometry?: PlanarTwist): ScanMotion {
     const tr = this.trusted;
@@ -237,9 +237,10 @@ export class ScanMotionTracker {
     const dv = l.maxAccel * age + l.speedTolerance;
     const twist = { vx: towardZero(tr.vx, dv), vy: towardZero(tr.vy, dv), w: towardZero(tr.w, l.maxTurnAccel * age + l.turnTolerance) };
     if (odometry) {
-      twist.vx = between2(odometry.vx, twist.vx, tr.vx);
-      twist.vy = between2(odometry.vy, twist.vy, tr.vy);
-      twist.w = between2(odometry.w, twist.w, tr.w);
+      // The trusted motion less its noise: the most the robot can surely be making if it kept it.
+      twist.vx = between2(odometry.vx, twist.vx, towardZero(tr.vx, l.speedTolerance));
+      twist.vy = between2(odometry.vy, twist.vy, towardZero(tr.vy, l.speedTolerance));
+      twist.w = between2(odometry.w, twist.w, towardZero(tr.w, l.turnTolerance));
     }
     return { twist, accel: { ...ZERO_TWIST }, source: twist.vx === 0 && twist.vy === 0 && twist.w === 0 ? 'none' : 'previous', note };
   }

@@ -156,7 +156,7 @@ describe('the motion a scan is deskewed with', () => {
     // A base whose turn scale lies says 3.2 rad/s: not reachable, nothing beyond the trusted turn is believed.
     const fast = tr.predict(2 * T, { x: 0, y: 0, theta: 0.3 + 0.64 });
     expect(fast.source).toBe('previous');
-    expect(fast.twist.w).toBeCloseTo(1.5, 9);
+    expect(fast.twist.w).toBeCloseTo(1.5 - 0.15, 9);
     // No odometry for a scan (absent, NaN): the trusted turn braked, and the gap counts from the last report.
     const spin = new ScanMotionTracker();
     spin.predict(0, { x: 0, y: 0, theta: 0 });
