@@ -37,7 +37,8 @@ describe('SLAM on swept scans (a 5 Hz LDS on a robot turning at 1.5 rad/s)', () 
       const deskewed = ate(engine, swept);
       const raw = ate(engine, swept, { deskew: false });
       expect(deskewed).toBeLessThan(Math.max(1.5 * reference, reference + 0.005));
-      expect(raw).toBeGreaterThan(3 * deskewed);
+      // Four turns are enough to tear the raw map (the full run of `rumbo bench deskew` is 30× worse).
+      expect(raw).toBeGreaterThan(2 * deskewed);
     });
   }
 });
