@@ -95,7 +95,9 @@ export class StallSmoother implements SlamEngine {
     const odom = odometry?.pose && Number.isFinite(odometry.pose.x) && Number.isFinite(odometry.pose.y) && Number.isFinite(odometry.pose.theta) ? odometry.pose : null;
     const frozen = odom !== null && this.lastOdom !== null && samePose(odom, this.lastOdom);
     if (odom !== null && this.lastOdom !== null && !frozen) this.sawMotion = true;
-    const moving = frozen && this.sawMotion && this.held.length === 0 && this.lastScan !== null && changedShare(this.still(this.lastScan), scan) >= MOVING_SHARE;
+    // Moving when the scans differ both as measured and with the last one deskewed (a swept scan differs from a still one after it while the robot stops).
+    const moving =
+      frozen && this.sawMotion && this.held.length === 0 && this.lastScan !== null && changedShare(this.lastScan, scan) >= MOVING_SHARE && changedShare(this.still(this.lastScan), scan) >= MOVING_SHARE;
     this.lastStep = odom !== null && this.lastOdom !== null && this.lastScan !== null ? { motion: between(this.lastOdom, odom), dt: scan.stamp - this.lastScan.stamp } : null;
     this.lastScan = scan;
     if (frozen && this.sawMotion && (moving || this.held.length > 0) && this.held.length < MAX_HELD) {
@@ -119,8 +121,9 @@ export class StallSmoother implements SlamEngine {
    * The last scan as seen from the pose at its stamp. A swept scan (a spinning LDS,
    * src/core/deskew.ts) of a robot that was still moving differs from the next one even when
    * the robot stopped at its stamp: its beams were taken from the poses before. Deskewed with the
-   * odometry's motion over its revolution it is what a robot standing there sees, so a real
-   * stop right after motion is not taken for a stall.
+   * odometry's mean motion over its revolution it is about what a robot standing there sees,
+   * so a real stop right after motion is not taken for a stall. About: a robot that braked to a
+   * stop early in that revolution is better compared raw (hence both comparisons).
    */
   private still(scan: Scan): Scan {
     const step = this.lastStep;

@@ -41,4 +41,29 @@ describe('SLAM on swept scans (a 5 Hz LDS on a robot turning at 1.5 rad/s)', () 
       expect(raw).toBeGreaterThan(2 * deskewed);
     });
   }
+
+  it('a robot that stops right after turning is not taken for a stalled odometry', () => {
+    // The last swept scans of the turn differ from the still ones after them; the odometry stops
+    // with the robot. The stall smoother must not hold the still scans (holding delays SLAM's
+    // pose by up to 8 scans and extrapolates a motion the robot no longer makes). Two stops:
+    // braking during the last revolution (the drive above), and early in it (turn, then stop).
+    const turnThenStop = (distortion: boolean): ReturnType<typeof sweptRun> => {
+      const robot = new SimRobot(getPreset('office')!, { seed: 2, motionDistortion: distortion });
+      const out = { scans: [] as Scan[], odometry: [] as Odometry[], truth: [] as Pose2[] };
+      for (let k = 0; k < 30; k++) {
+        robot.drive(k < 12 ? { left: -0.15, right: 0.15 } : { left: 0, right: 0 });
+        const s = robot.nextSync();
+        if (s.kind !== 'scan') throw new Error(s.reason);
+        out.scans.push(s.scan);
+        out.odometry.push(s.odometry);
+        out.truth.push(s.truth!.pose);
+      }
+      return out;
+    };
+    for (const run of [swept, instant, turnThenStop(true), turnThenStop(false)]) {
+      const slam = createSlam('grid');
+      const held = run.scans.map((s, i) => slam.update(s, run.odometry[i]!).info.held).filter((h) => h !== undefined);
+      expect(held).toEqual([]);
+    }
+  });
 });
