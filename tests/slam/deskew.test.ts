@@ -4,15 +4,16 @@ import { absoluteTrajectoryError } from '../../src/eval/index.js';
 import { getPreset } from '../../src/scene/presets.js';
 import { SimRobot } from '../../src/sim/sim-robot.js';
 import type { Pose2 } from '../../src/core/pose.js';
-import type { Odometry, Scan } from '../../src/core/types.js';
+import type { DriveCommand, Odometry, Scan } from '../../src/core/types.js';
 
-/** Issue 16's drive, shortened: 4 × (2 s at 0.25 m/s, 2.5 s turning in place at 1.5 rad/s) in the office, swept scans. */
-function sweptRun(distortion: boolean): { scans: Scan[]; odometry: Odometry[]; truth: Pose2[] } {
-  const robot = new SimRobot(getPreset('office')!, { seed: 1, motionDistortion: distortion });
-  const out = { scans: [] as Scan[], odometry: [] as Odometry[], truth: [] as Pose2[] };
-  for (let k = 0; k < 4 * 22 + 5; k++) {
-    const phase = k % 22;
-    robot.drive(k >= 88 ? { left: 0, right: 0 } : phase < 10 ? { left: 0.25, right: 0.25 } : { left: -0.15, right: 0.15 });
+type Run = { scans: Scan[]; odometry: Odometry[]; truth: Pose2[] };
+
+/** `n` scans in the office, the wheels commanded by `drive(k)` before scan k. */
+function officeRun(seed: number, distortion: boolean, n: number, drive: (k: number) => DriveCommand): Run {
+  const robot = new SimRobot(getPreset('office')!, { seed, motionDistortion: distortion });
+  const out: Run = { scans: [], odometry: [], truth: [] };
+  for (let k = 0; k < n; k++) {
+    robot.drive(drive(k));
     const s = robot.nextSync();
     if (s.kind !== 'scan') throw new Error(s.reason);
     out.scans.push(s.scan);
@@ -22,7 +23,12 @@ function sweptRun(distortion: boolean): { scans: Scan[]; odometry: Odometry[]; t
   return out;
 }
 
-function ate(engine: SlamName, run: ReturnType<typeof sweptRun>, params: Record<string, unknown> = {}): number {
+/** Issue 16's drive, shortened: 4 × (2 s at 0.25 m/s, 2.5 s turning in place at 1.5 rad/s) in the office, then a stop. */
+function sweptRun(distortion: boolean): Run {
+  return officeRun(1, distortion, 4 * 22 + 5, (k) => (k >= 88 ? { left: 0, right: 0 } : k % 22 < 10 ? { left: 0.25, right: 0.25 } : { left: -0.15, right: 0.15 }));
+}
+
+function ate(engine: SlamName, run: Run, params: Record<string, unknown> = {}): number {
   const slam = createSlam(engine, params);
   run.scans.forEach((s, i) => slam.update(s, run.odometry[i]!));
   return absoluteTrajectoryError(slam.trajectory(), run.truth).rmse;
@@ -47,19 +53,7 @@ describe('SLAM on swept scans (a 5 Hz LDS on a robot turning at 1.5 rad/s)', () 
     // with the robot. The stall smoother must not hold the still scans (holding delays SLAM's
     // pose by up to 8 scans and extrapolates a motion the robot no longer makes). Two stops:
     // braking during the last revolution (the drive above), and early in it (turn, then stop).
-    const turnThenStop = (distortion: boolean): ReturnType<typeof sweptRun> => {
-      const robot = new SimRobot(getPreset('office')!, { seed: 2, motionDistortion: distortion });
-      const out = { scans: [] as Scan[], odometry: [] as Odometry[], truth: [] as Pose2[] };
-      for (let k = 0; k < 30; k++) {
-        robot.drive(k < 12 ? { left: -0.15, right: 0.15 } : { left: 0, right: 0 });
-        const s = robot.nextSync();
-        if (s.kind !== 'scan') throw new Error(s.reason);
-        out.scans.push(s.scan);
-        out.odometry.push(s.odometry);
-        out.truth.push(s.truth!.pose);
-      }
-      return out;
-    };
+    const turnThenStop = (distortion: boolean): Run => officeRun(2, distortion, 30, (k) => (k < 12 ? { left: -0.15, right: 0.15 } : { left: 0, right: 0 }));
     for (const run of [swept, instant, turnThenStop(true), turnThenStop(false)]) {
       const slam = createSlam('grid');
       const held = run.scans.map((s, i) => slam.update(s, run.odometry[i]!).info.held).filter((h) => h !== undefined);
