@@ -75,12 +75,15 @@ test('a mission exports its trajectory as TUM for evo (scan stamps, estimate and
   // The map as it grew, every few simulated seconds.
   expect(count('/map')).toBeGreaterThan(est.at(-1)!.stamp / 10);
   expect(file.metadata.get('rumbo')?.get('scene')).toBe('Seed floor');
-  // In time order, and the scans carry the same stamps as the TUM file.
+  // In time order, and the scans carry the same stamps as the TUM file: a LaserScan's header is
+  // beam 0 (ROS), rumbo's stamp the beam measured last, time_increment × (beams − 1) later for a
+  // counter-clockwise swept scan (the simulator's realistic LDS).
   const times = file.messages.map((m) => m.logTime);
   expect(times.every((t, i) => i === 0 || t >= times[i - 1]!)).toBe(true);
   const scanStamps = file.messages.filter((m) => m.topic === '/scan').map((m) => {
-    const s = (m.msg as { header: { stamp: { sec: number; nanosec: number } } }).header.stamp;
-    return s.sec + s.nanosec / 1e9;
+    const msg = m.msg as { header: { stamp: { sec: number; nanosec: number } }; time_increment: number; ranges: ArrayLike<number> };
+    const s = msg.header.stamp;
+    return s.sec + s.nanosec / 1e9 + Math.max(0, msg.time_increment) * (msg.ranges.length - 1);
   });
   scanStamps.forEach((s, i) => expect(s).toBeCloseTo(est[i]!.stamp, 6));
 });
