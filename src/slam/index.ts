@@ -4,6 +4,8 @@ import { GridSlam } from './grid/index.js';
 import { DeskewingSlam } from './deskewing.js';
 import { StallSmoother } from './stall-smoother.js';
 
+export { SlamParamError } from './params-check.js';
+
 export type SlamName = 'seed' | 'grid';
 export const SLAM_NAMES: readonly SlamName[] = ['seed', 'grid'];
 

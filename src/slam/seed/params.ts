@@ -2,6 +2,8 @@ import { DEFAULT_FEATURES, type FeatureParams } from '../features/extract.js';
 import type { ResidualKind } from './objective.js';
 import { DEFAULT_LINE_MAP, type LineMapParams } from './line-map.js';
 import { DEFAULT_MOTION_LIMITS, type MotionLimits } from '../../core/scan-motion.js';
+import { checkedParams } from '../params-check.js';
+import { SEED_SLAM_PARAM_RULES } from './param-rules.js';
 
 /** Every tunable of the seed SLAM, in one place (STYLE.md). Units in the names or comments. */
 export interface SeedSlamParams {
@@ -133,12 +135,10 @@ export const DEFAULT_SEED_SLAM: Readonly<SeedSlamParams> = Object.freeze({
   deskewIterateM: 0.005,
 });
 
-/** Merges user options (possibly partial, from JSON) over the defaults, nested objects included. */
+/**
+ * Merges user options (possibly partial, from JSON) over the defaults, nested objects included;
+ * an unknown key or a value outside SEED_SLAM_PARAM_RULES throws SlamParamError.
+ */
 export function resolveSeedParams(options: Record<string, unknown> = {}): SeedSlamParams {
-  const o = options as Partial<SeedSlamParams> & { features?: Partial<FeatureParams>; map?: Partial<LineMapParams>; deskewLimits?: Partial<MotionLimits> };
-  const features = { ...DEFAULT_FEATURES, ...(o.features ?? {}) };
-  if (o.features?.clustering) features.clustering = { ...DEFAULT_FEATURES.clustering, ...o.features.clustering };
-  const known = new Set(Object.keys(DEFAULT_SEED_SLAM));
-  for (const k of Object.keys(options)) if (!known.has(k)) throw new Error(`unknown seed SLAM parameter '${k}'`);
-  return { ...DEFAULT_SEED_SLAM, ...o, features, map: { ...DEFAULT_LINE_MAP, ...(o.map ?? {}) }, deskewLimits: { ...DEFAULT_MOTION_LIMITS, ...(o.deskewLimits ?? {}) } };
+  return checkedParams('seed SLAM', DEFAULT_SEED_SLAM, SEED_SLAM_PARAM_RULES, options);
 }

@@ -13,6 +13,21 @@ export function gridStep(scalePxPerM: number): number {
   return GRID_STEPS_M[GRID_STEPS_M.length - 1]!;
 }
 
+/**
+ * The grid lines' positions k·step [m] from `min` to `max`, counted by a bounded index: an
+ * added step stops advancing far from the origin (at 1e19 m, 1e19 + 100 === 1e19) and would
+ * freeze the tab. At most `maxLines` (none when the view holds more: they would merge anyway).
+ */
+export function gridLines(min: number, max: number, step: number, maxLines: number): number[] {
+  const k0 = Math.ceil(min / step);
+  const n = Math.floor(max / step) - k0 + 1;
+  if (!Number.isFinite(n) || n > maxLines) return [];
+  // Counted by i, not by k: far out, k + 1 === k too.
+  const out: number[] = [];
+  for (let i = 0; i < n; i++) out.push((k0 + i) * step);
+  return out;
+}
+
 /** The metric grid behind everything, with a major line every MAJOR_EVERY steps. */
 export const backgroundGridLayer: Layer2D = {
   id: 'grid-lines',
@@ -28,12 +43,14 @@ export const backgroundGridLayer: Layer2D = {
       ctx.beginPath();
       ctx.strokeStyle = major ? COLORS.gridMajor : COLORS.grid;
       const st = major ? step * MAJOR_EVERY : step;
-      for (let x = Math.ceil(v.minX / st) * st; x <= v.maxX; x += st) {
+      // Lines are ≥ MIN_GRID_SPACING_PX apart, so a canvas holds at most this many (plus the ends).
+      const most = Math.ceil(Math.max(view.width, view.height) / MIN_GRID_SPACING_PX) + 2;
+      for (const x of gridLines(v.minX, v.maxX, st, most)) {
         const sx = Math.round(view.toScreen(x, 0).x) + 0.5;
         ctx.moveTo(sx, 0);
         ctx.lineTo(sx, view.height);
       }
-      for (let y = Math.ceil(v.minY / st) * st; y <= v.maxY; y += st) {
+      for (const y of gridLines(v.minY, v.maxY, st, most)) {
         const sy = Math.round(view.toScreen(0, y).y) + 0.5;
         ctx.moveTo(0, sy);
         ctx.lineTo(view.width, sy);

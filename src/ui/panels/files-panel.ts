@@ -1,4 +1,6 @@
+import { MAX_SCENE_FILE_BYTES } from '../../core/limits.js';
 import { download } from '../share/download.js';
+import { readTextFile } from '../shell/file-read.js';
 import { MAP_IMAGE_NAME, MAP_YAML_NAME } from '../shell/map-files.js';
 import type { ExportFile, Exporter } from '../share/exporters.js';
 import { byId } from './dom.js';
@@ -53,7 +55,7 @@ export class FilesPanel {
     imp.addEventListener('change', async () => {
       const f = imp.files?.[0];
       imp.value = '';
-      if (f) actions.importScene(await f.text(), f.name);
+      if (f) await this.importSceneFile(f);
     });
     const map = byId<HTMLInputElement>('import-map');
     map.addEventListener('change', () => {
@@ -71,6 +73,13 @@ export class FilesPanel {
       if (f) actions.openLog(f);
     });
     this.listenForDrops();
+  }
+
+  /** A scene file, its size checked before it is read (a dropped video is refused, not loaded into memory). */
+  private async importSceneFile(f: File): Promise<void> {
+    const r = await readTextFile(f, MAX_SCENE_FILE_BYTES, 'a scene file');
+    if (r.ok) this.actions.importScene(r.value, f.name);
+    else this.actions.notify(r.message, 'warn');
   }
 
   private buildExportMenu(exporters: readonly Exporter[]): void {
@@ -134,7 +143,7 @@ export class FilesPanel {
       const a = dropAction(files.map((f) => f.name));
       if (a.kind === 'error') this.actions.notify(a.message, 'error');
       else if (a.kind === 'map') this.actions.importMap(files);
-      else if (a.kind === 'scene') this.actions.importScene(await files[a.index]!.text(), files[a.index]!.name);
+      else if (a.kind === 'scene') await this.importSceneFile(files[a.index]!);
       else if (a.kind === 'log') this.actions.openLog(files[a.index]!);
     });
   }

@@ -3,6 +3,7 @@ import type { SlamEngine } from '../../core/contracts.js';
 import type { Odometry, Scan } from '../../core/types.js';
 import { readCarmenEntries } from '../../io/carmen/reader.js';
 import { laserRecordToScan } from '../../io/carmen/scan.js';
+import { MAX_APP_LOG_READINGS } from '../../core/limits.js';
 import type { CarmenError } from '../../io/carmen/types.js';
 import { MAX_TRUEPOS_GAP_S } from '../../io/carmen/trajectory.js';
 import { makeSlam } from './factories.js';
@@ -60,6 +61,7 @@ export class ReplaySession {
       }
     }
     const errors: CarmenError[] = [];
+    let readings = 0;
     await progress('load', 0, '', true);
     for await (const { record } of readCarmenEntries(chunks(), { onError: (e) => errors.push(e) })) {
       if (this.cancelled) return;
@@ -69,6 +71,9 @@ export class ReplaySession {
         if (k >= 0 && this.truths[k] === undefined && Math.abs(record.stamp - this.scans[k]!.stamp) <= MAX_TRUEPOS_GAP_S) this.truths[k] = record.truePose;
       } else if (record.type === 'FLASER' || record.type === 'ROBOTLASER1') {
         const { scan, odometry } = laserRecordToScan(record);
+        // Every scan is kept for the timeline: the total is bounded, not the file.
+        readings += scan.ranges.length;
+        if (readings > MAX_APP_LOG_READINGS) throw new Error(`the log holds more than ${MAX_APP_LOG_READINGS} laser readings, more than the app keeps for its timeline; run it with 'rumbo slam'`);
         this.scans.push(scan);
         this.odoms.push(odometry);
         this.truths.push(undefined);
