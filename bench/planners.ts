@@ -1,6 +1,6 @@
 /**
  * `rumbo bench planners [--set all|old|narrow] [--seeds 20] [--planners bug,grid] [--slams seed,grid]
- *  [--scenes a,b] [--max-seconds 600] [--motion-distortion on|off] [--jsonl results.jsonl] [--from results.jsonl]`
+ *  [--scenes a,b] [--max-seconds 600] [--motion-distortion scene|on|off] [--jsonl results.jsonl] [--from results.jsonl]`
  *
  * The old set: both planners × both SLAMs over the presets and the generated scenarios, each
  * over N noise seeds; one table row per (scene, planner, slam): success rate (reached, or for
@@ -14,6 +14,7 @@ import { appendFileSync, readFileSync } from 'node:fs';
 import { parseArgs } from 'node:util';
 import { getPreset, PRESET_NAMES } from '../src/scene/presets.js';
 import { runMission, type MissionResult, type MissionSlamName } from '../src/pilot/mission.js';
+import { defaultMotionDistortion } from '../src/sim/simulator.js';
 import type { PlannerName } from '../src/planner/index.js';
 import { getScenario, SCENARIO_NAMES } from '../src/scene/scenarios.js';
 import { narrowBenchScenes, narrowTable } from './planners-narrow.js';
@@ -48,8 +49,9 @@ export function table(rows: RunRow[]): string {
 }
 
 /** One mission as a table row (a thrown error is a row too, so a long bench keeps going). */
-async function runOne(s: BenchScene, planner: PlannerName, slam: MissionSlamName, seed: number, maxSeconds: number, motionDistortion: boolean): Promise<RunRow> {
+async function runOne(s: BenchScene, planner: PlannerName, slam: MissionSlamName, seed: number, maxSeconds: number, distortion?: boolean): Promise<RunRow> {
   const made = s.sceneFor?.(seed);
+  const scene = made?.scene ?? s.scene;
   const base = {
     scene: s.name,
     set: s.set ?? 'old',
@@ -57,11 +59,12 @@ async function runOne(s: BenchScene, planner: PlannerName, slam: MissionSlamName
     slam,
     seed,
     reachable: s.reachable,
-    motionDistortion,
+    // What the run had: forced, or the scene's noise model's default (realistic: swept).
+    motionDistortion: distortion ?? defaultMotionDistortion(scene),
     ...(made ? { passageM: made.passageM } : {}),
   };
   try {
-    const r: MissionResult = await runMission(made?.scene ?? s.scene, { planner, slam, seed, maxSeconds, motionDistortion });
+    const r: MissionResult = await runMission(scene, { planner, slam, seed, maxSeconds, ...(distortion !== undefined ? { motionDistortion: distortion } : {}) });
     return {
       ...base,
       outcome: r.outcome,
@@ -111,7 +114,8 @@ export async function run(args: string[]): Promise<void> {
       slams: { type: 'string', default: 'seed,grid' },
       scenes: { type: 'string' },
       'max-seconds': { type: 'string', default: '600' },
-      'motion-distortion': { type: 'string', default: 'off' },
+      // Swept LDS scans: the scene's noise model decides (realistic: on), or forced.
+      'motion-distortion': { type: 'string', default: 'scene' },
       jsonl: { type: 'string' },
       from: { type: 'string' },
     },
@@ -128,7 +132,8 @@ export async function run(args: string[]): Promise<void> {
   const set = values.set!;
   if (!['all', 'old', 'narrow'].includes(set)) throw new Error(`--set must be all, old or narrow, not ${set}`);
   const md = values['motion-distortion']!;
-  if (md !== 'on' && md !== 'off') throw new Error(`--motion-distortion must be on or off, not ${md}`);
+  if (md !== 'scene' && md !== 'on' && md !== 'off') throw new Error(`--motion-distortion: expected scene, on or off, got '${md}'`);
+  const distortion = md === 'scene' ? undefined : md === 'on';
   const seeds = Number(values.seeds);
   const first = Number(values['first-seed']);
   const maxSeconds = Number(values['max-seconds']);
@@ -143,7 +148,7 @@ export async function run(args: string[]): Promise<void> {
     for (const planner of planners) {
       for (const slam of slams) {
         for (let seed = first; seed < first + seeds; seed++) {
-          const row = await runOne(s, planner, slam, seed, maxSeconds, md === 'on');
+          const row = await runOne(s, planner, slam, seed, maxSeconds, distortion);
           rows.push(row);
           if (values.jsonl) appendFileSync(values.jsonl, JSON.stringify(row) + '\n');
           process.stderr.write(

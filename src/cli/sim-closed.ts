@@ -10,7 +10,7 @@ import type { SlamMap } from '../core/contracts.js';
 import { MAX_SIM_SECONDS } from '../core/limits.js';
 import { HELP } from './sim-help.js';
 import { CliError } from './errors.js';
-import { choiceListOption, choiceOption, numberOption, parseOptions, pointOption, poseOption, QUIET_OPTION } from './options.js';
+import { choiceListOption, choiceOption, MOTION_DISTORTION_OPTIONS, motionDistortionOption, numberOption, parseOptions, pointOption, poseOption, QUIET_OPTION } from './options.js';
 import { Progress } from './progress.js';
 import { checkMcapName, openMcapOutput } from './run-mcap.js';
 import { checkOutputs, commitOutputs, OutputBatch, pathArgs, writeOutput } from './output.js';
@@ -56,6 +56,7 @@ export async function runClosedLoop(args: string[]): Promise<number> {
     log: { type: 'string' },
     mcap: { type: 'string' },
     allow: { type: 'string' },
+    ...MOTION_DISTORTION_OPTIONS,
     ...FAULT_ARG_OPTIONS,
     ...QUIET_OPTION,
   });
@@ -75,6 +76,7 @@ export async function runClosedLoop(args: string[]): Promise<number> {
   const seed = numberOption(values.seed, 'seed', loaded.scene.seed, { integer: true, min: 0, max: 0xffffffff });
   const maxSeconds = numberOption(values['max-seconds'], 'max-seconds', 600, { above: 0, max: MAX_SIM_SECONDS });
   const quiet = values.quiet ?? false;
+  const distortion = motionDistortionOption(values);
   const faults = parseFaultOptions(values);
   if (faults.summary) {
     // Drift faults change the odometry noise model; the seeded sign of the turn error comes from the run's seed.
@@ -85,7 +87,7 @@ export async function runClosedLoop(args: string[]): Promise<number> {
   }
   const batch = new OutputBatch();
   try {
-    const r = await closedLoop({ loaded, planner, slam, seed, maxSeconds, quiet, batch, ...(hasFaults(faults.faults) ? { faults: faults.faults } : {}), ...(values.log ? { log: values.log } : {}), ...(values.mcap ? { mcap: values.mcap } : {}) });
+    const r = await closedLoop({ loaded, planner, slam, seed, maxSeconds, quiet, batch, ...(hasFaults(faults.faults) ? { faults: faults.faults } : {}), ...(distortion !== undefined ? { motionDistortion: distortion } : {}), ...(values.log ? { log: values.log } : {}), ...(values.mcap ? { mcap: values.mcap } : {}) });
     return report({ ...r, scene: loaded.source }, values.out, allowed, quiet, batch);
   } catch (e) {
     batch.abort();
@@ -102,6 +104,8 @@ interface ClosedLoopRun {
   quiet: boolean;
   batch: OutputBatch;
   faults?: Partial<OdometryFaultParams>;
+  /** Swept LDS scans on or off; absent: the scene's noise model decides (realistic: on). */
+  motionDistortion?: boolean;
   log?: string;
   mcap?: string;
 }
@@ -129,6 +133,7 @@ async function closedLoop(o: ClosedLoopRun): Promise<Omit<MissionResult, 'trueTr
     slam,
     seed,
     maxSeconds,
+    ...(o.motionDistortion !== undefined ? { motionDistortion: o.motionDistortion } : {}),
     ...(o.faults ? { faults: o.faults } : {}),
     ...(log ? { log } : {}),
     onStep: (f, map) => {

@@ -21,6 +21,9 @@ closed loop:
   --mcap run.mcap    the run as MCAP for Foxglove (ROS 2 messages): /scan, /odom, /tf, /tf_static,
                      /map (at most once per simulated second, less often for a big map), /plan, /slam/pose, /ground_truth/pose, /goal
   --allow LIST       outcomes that also exit 0, e.g. --allow unreachable,timeout
+  --motion-distortion, --no-motion-distortion
+                     swept LDS scans (each beam from the pose at its own time, as the real sensor
+                     measures them) on or off; default on with the scene's realistic LDS noise
   --quiet, -q        no progress line on stderr
   --faults P[,P…] and the per-fault flags below: what the robot reports (odometry, scans, stamps)
                      gets the faults of real hardware; the truth and the physics do not
@@ -29,7 +32,8 @@ closed loop:
 
 open loop:
   --commands cmds.json  [{"t": s, "left": m/s, "right": m/s}, ...], each held until the next
-  --seed N  --max-seconds T (the last command's t)  --start x,y,theta  --out  --log  --motion-distortion
+  --seed N  --max-seconds T (the last command's t)  --start x,y,theta  --out  --log
+  --motion-distortion, --no-motion-distortion (as above)
   --allow collision  --quiet, -q
   exit code: 0 ran to the end, 5 collision (0 with --allow collision), 2 bad input
 

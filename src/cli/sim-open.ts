@@ -1,6 +1,6 @@
 /**
  * `rumbo sim --scene <file|preset> --commands <file.json> [--seed N] [--max-seconds T]
- *  [--out result.json] [--log run.clf] [--motion-distortion]`
+ *  [--out result.json] [--log run.clf] [--motion-distortion | --no-motion-distortion]`
  *
  * Open-loop run: wheel commands [{ "t": s, "left": m/s, "right": m/s }, …], each held from
  * its t until the next one's; the run lasts until --max-seconds (default: the last
@@ -11,7 +11,7 @@
 import { MAX_SCENE_FILE_BYTES, MAX_SIM_SECONDS } from '../core/limits.js';
 import { HELP } from './sim-help.js';
 import { CliError } from './errors.js';
-import { choiceListOption, numberOption, parseOptions, poseOption, QUIET_OPTION } from './options.js';
+import { choiceListOption, MOTION_DISTORTION_OPTIONS, motionDistortionOption, numberOption, parseOptions, poseOption, QUIET_OPTION } from './options.js';
 import { Progress } from './progress.js';
 import { loadSceneOption, sceneInputs } from './scene-arg.js';
 import { parseJsonText } from '../io/scene/parse.js';
@@ -118,7 +118,7 @@ export async function runOpenLoop(args: string[]): Promise<number> {
     start: { type: 'string' },
     out: { type: 'string' },
     log: { type: 'string' },
-    'motion-distortion': { type: 'boolean' },
+    ...MOTION_DISTORTION_OPTIONS,
     allow: { type: 'string' },
     ...QUIET_OPTION,
   });
@@ -147,9 +147,10 @@ export async function runOpenLoop(args: string[]): Promise<number> {
   const seed = numberOption(values.seed, 'seed', loaded.scene.seed, { integer: true, min: 0, max: 0xffffffff });
   const maxSeconds = numberOption(values['max-seconds'], 'max-seconds', commands[commands.length - 1]!.t, { min: 0, max: MAX_SIM_SECONDS });
 
+  const distortion = motionDistortionOption(values);
   const batch = new OutputBatch();
   try {
-    return await openLoop(loaded, commands, { seed, maxSeconds, quiet, batch, motionDistortion: values['motion-distortion'] ?? false, allowCollision, ...(values.log ? { log: values.log } : {}), ...(values.out ? { out: values.out } : {}) });
+    return await openLoop(loaded, commands, { seed, maxSeconds, quiet, batch, ...(distortion !== undefined ? { motionDistortion: distortion } : {}), allowCollision, ...(values.log ? { log: values.log } : {}), ...(values.out ? { out: values.out } : {}) });
   } catch (e) {
     batch.abort();
     throw e;
@@ -161,7 +162,8 @@ interface OpenLoopRun {
   maxSeconds: number;
   quiet: boolean;
   batch: OutputBatch;
-  motionDistortion: boolean;
+  /** Swept LDS scans on or off; absent: the scene's noise model decides (realistic: on). */
+  motionDistortion?: boolean;
   allowCollision: boolean;
   log?: string;
   out?: string;
@@ -170,7 +172,7 @@ interface OpenLoopRun {
 async function openLoop(loaded: ReturnType<typeof loadSceneOption>, commands: TimedCommand[], o: OpenLoopRun): Promise<number> {
   const { seed, maxSeconds, quiet } = o;
   const log: CarmenFileWriter | null = o.log ? createCarmenFileWriter(o.log, o.batch) : null;
-  const sim = new Simulator(loaded.scene, { seed, motionDistortion: o.motionDistortion });
+  const sim = new Simulator(loaded.scene, { seed, ...(o.motionDistortion !== undefined ? { motionDistortion: o.motionDistortion } : {}) });
   const t0 = performance.now();
   const progress = new Progress({ label: 'rumbo sim', unit: 's simulated', total: maxSeconds, quiet, rate: (x) => `${x.toFixed(1)}× real time` });
   let revs: number;

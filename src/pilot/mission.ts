@@ -29,6 +29,8 @@ export interface MissionOptions {
   slam: MissionSlamName | SlamEngine;
   /** Noise seed (default the scene's). */
   seed?: number;
+  /** Swept LDS scans (default: with the scene's `realistic` LDS noise, see Simulator). */
+  motionDistortion?: boolean;
   /** Simulated seconds before `timeout` (default 600: ten minutes). */
   maxSeconds?: number;
   plannerOptions?: Record<string, unknown>;
@@ -45,8 +47,6 @@ export interface MissionOptions {
   stopOnCollision?: boolean;
   /** Skip the shortest-path reference (saves a few ms). */
   skipShortest?: boolean;
-  /** Cast each LDS beam from the pose at its own time (the head spins while the robot moves; SimulatorOptions). */
-  motionDistortion?: boolean;
   /** Faults of real hardware on the robot's reports (SimRobotOptions.faults). */
   faults?: Partial<OdometryFaultParams>;
 }

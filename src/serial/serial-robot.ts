@@ -30,6 +30,7 @@ import { LinkMonitor, type LinkTelemetry } from './link-monitor.js';
 import type { ByteTransport } from './transport.js';
 import { Xv11Decoder } from './xv11/decoder.js';
 import { RevolutionAssembler, type RevolutionOptions } from './xv11/revolution.js';
+import { OdometryHistory } from './odometry-history.js';
 
 export interface Scheduler {
   /** Milliseconds, monotonic. */
@@ -144,10 +145,8 @@ export class SerialRobot implements Robot {
   private ldsStamp = 0;
   private lastSteps: { left: number; right: number } | null = null;
   private pose: Pose2 = { x: 0, y: 0, theta: 0 };
-  /** The last 64 ODOM poses (1.3 s at 50 Hz) as [t, x, y, θ] for interpolation at scan stamps. */
-  private readonly history = new Float64Array(64 * 4);
-  private historyNext = 0;
-  private historyCount = 0;
+  /** The last ODOM poses, for the odometry at scan stamps. */
+  private readonly history = new OdometryHistory();
   private odomStamp = 0;
   private scans = 0;
   private scansDropped = 0;
@@ -165,7 +164,7 @@ export class SerialRobot implements Robot {
     this.monitor = new LinkMonitor(() => sch.now());
     this.lastRx = sch.now();
     this.cmdAt = sch.now();
-    this.revs = new RevolutionAssembler((rev) => this.onScan(rev.scan, rev.firstStamp), this.opts.lidar);
+    this.revs = new RevolutionAssembler((rev) => this.onScan(rev.scan), this.opts.lidar);
     this.xv11 = new Xv11Decoder((f) => this.revs.push(f, this.ldsStamp));
     this.link = new LinkDecoder(({ msg, newBoot }) => this.onMessage(msg, newBoot === true));
     transport.onData((b) => {
@@ -309,31 +308,9 @@ export class SerialRobot implements Robot {
     }
   }
 
-  /** Odometry pose at `t` [s], linear between the ODOMs around it (clamped to the history). */
-  private poseAt(t: number): Pose2 {
-    const h = this.history;
-    const n = Math.min(this.historyCount, h.length / 4);
-    if (n === 0) return { ...this.pose };
-    const at = (k: number): number => ((this.historyNext - 1 - k + h.length / 4) % (h.length / 4)) * 4;
-    // Newest first: find the first sample not after t.
-    for (let k = 0; k < n; k++) {
-      const i = at(k);
-      if (h[i]! <= t) {
-        if (k === 0) return { ...this.pose };
-        const j = at(k - 1);
-        const f = (t - h[i]!) / (h[j]! - h[i]! || 1);
-        const dth = Math.atan2(Math.sin(h[j + 3]! - h[i + 3]!), Math.cos(h[j + 3]! - h[i + 3]!));
-        const th = h[i + 3]! + f * dth;
-        return { x: h[i + 1]! + f * (h[j + 1]! - h[i + 1]!), y: h[i + 2]! + f * (h[j + 2]! - h[i + 2]!), theta: Math.atan2(Math.sin(th), Math.cos(th)) };
-      }
-    }
-    const i = at(n - 1);
-    return { x: h[i + 1]!, y: h[i + 2]!, theta: h[i + 3]! };
-  }
-
   private onOdom(stamp: number, left: number, right: number): void {
     this.odomStamp = stamp;
-    this.recordOdom(stamp);
+    this.history.record(stamp, this.pose);
     const prev = this.lastSteps;
     this.lastSteps = { left, right };
     if (!prev) return;
@@ -342,34 +319,19 @@ export class SerialRobot implements Robot {
     const dl = ((left - prev.left) | 0) * perStep;
     const dr = ((right - prev.right) | 0) * perStep;
     this.pose = arcStepDistances(this.pose, dl, dr, this.params.wheelBase, { x: 0, y: 0, theta: 0 });
-    this.recordOdom(stamp, true);
-  }
-
-  /** Appends (or, after integrating, overwrites) the newest [t, x, y, θ] of the history ring. */
-  private recordOdom(stamp: number, update = false): void {
-    const cap = this.history.length / 4;
-    if (!update) {
-      this.historyNext = (this.historyNext + 1) % cap;
-      this.historyCount = Math.min(this.historyCount + 1, cap);
-    }
-    const i = ((this.historyNext - 1 + cap) % cap) * 4;
-    this.history[i] = stamp;
-    this.history[i + 1] = this.pose.x;
-    this.history[i + 2] = this.pose.y;
-    this.history[i + 3] = this.pose.theta;
+    this.history.record(stamp, this.pose, true);
   }
 
   /**
-   * The real LDS measures a turn over its 0.2 s, so the scan is stamped at the middle of its
-   * frames' span and given the odometry interpolated at that time (halving the motion
-   * distortion a last-frame stamp would have). The virtual Due sends a turn at once: then the
-   * stamp is that instant.
+   * The scan comes stamped at the end of its turn with its beams' times (the revolution
+   * assembler; the Scan contract, src/core/types.ts), and gets the odometry at that stamp,
+   * where SLAM deskews it to. The virtual Due sends a turn at once: then the stamp is that
+   * instant and the scan is instantaneous.
    */
-  private onScan(scan: Scan, firstStamp: number): void {
+  private onScan(scan: Scan): void {
     this.scans++;
-    const stamp = (firstStamp + scan.stamp) / 2;
-    scan.stamp = stamp;
-    const odometry: Odometry = { stamp, pose: this.poseAt(stamp) };
+    const stamp = scan.stamp;
+    const odometry: Odometry = { stamp, pose: this.history.at(stamp, this.pose) };
     const sample: RobotSample = { kind: 'scan', scan, odometry };
     const w = this.waiters.shift();
     if (w) {

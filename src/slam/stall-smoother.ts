@@ -16,7 +16,8 @@
  */
 import type { SlamEngine, SlamMap, SlamUpdate } from '../core/contracts.js';
 import { between, compose, type Pose2 } from '../core/pose.js';
-import type { Odometry, Scan } from '../core/types.js';
+import { deskewScan, motionTwist } from '../core/deskew.js';
+import { isSwept, type Odometry, type Scan } from '../core/types.js';
 
 /** Longest stall smoothed [scans]: real link stalls last 1–6 scans; longer, the robot has stopped or the link is gone. */
 const MAX_HELD = 8;
@@ -86,6 +87,8 @@ export class StallSmoother implements SlamEngine {
   private frozenOdom: Pose2 | null = null;
   private lastOdom: Pose2 | null = null;
   private lastScan: Scan | null = null;
+  /** The odometry's motion over the last scan's revolution and how long it took [s] (to compare a swept scan with the next). */
+  private lastStep: { motion: Pose2; dt: number } | null = null;
   private lastStamp = NaN;
   /** Odometry has moved at least once (odometry that never moves is no odometry: nothing to smooth). */
   private sawMotion = false;
@@ -107,7 +110,10 @@ export class StallSmoother implements SlamEngine {
     const odom = odometry?.pose && Number.isFinite(odometry.pose.x) && Number.isFinite(odometry.pose.y) && Number.isFinite(odometry.pose.theta) ? odometry.pose : null;
     const frozen = odom !== null && this.lastOdom !== null && samePose(odom, this.lastOdom);
     if (odom !== null && this.lastOdom !== null && !frozen) this.sawMotion = true;
-    const moving = this.lastScan !== null && changedShare(this.lastScan, scan) >= MOVING_SHARE;
+    // Moving when the scans differ both as measured and with the last one deskewed (a swept scan differs from a still one after it while the robot stops).
+    const moving =
+      frozen && this.sawMotion && this.held.length === 0 && this.lastScan !== null && changedShare(this.lastScan, scan) >= MOVING_SHARE && changedShare(this.still(this.lastScan), scan) >= MOVING_SHARE;
+    this.lastStep = odom !== null && this.lastOdom !== null && this.lastScan !== null ? { motion: between(this.lastOdom, odom), dt: scan.stamp - this.lastScan.stamp } : null;
     this.lastScan = scan;
     if (frozen && this.sawMotion && (moving || this.held.length > 0) && this.held.length < MAX_HELD) {
       if (this.held.length === 0) this.frozenOdom = { ...odom };
@@ -133,6 +139,20 @@ export class StallSmoother implements SlamEngine {
 
   pose(): Pose2 {
     return this.inner.pose();
+  }
+
+  /**
+   * The last scan as seen from the pose at its stamp. A swept scan (a spinning LDS,
+   * src/core/deskew.ts) of a robot that was still moving differs from the next one even when
+   * the robot stopped at its stamp: its beams were taken from the poses before. Deskewed with the
+   * odometry's mean motion over its revolution it is about what a robot standing there sees,
+   * so a real stop right after motion is not taken for a stall. About: a robot that braked to a
+   * stop early in that revolution is better compared raw (hence both comparisons).
+   */
+  private still(scan: Scan): Scan {
+    const step = this.lastStep;
+    if (!isSwept(scan) || !step || !(step.dt > 0)) return scan;
+    return deskewScan(scan, motionTwist(step.motion, step.dt));
   }
 
   trajectory(): Pose2[] {

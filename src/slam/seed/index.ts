@@ -2,7 +2,9 @@ import { wrapAngle } from '../../core/angle.js';
 import { between, compose, type Pose2 } from '../../core/pose.js';
 import type { Segment } from '../../core/segment.js';
 import type { SlamEngine, SlamInfo, SlamMap, SlamUpdate } from '../../core/contracts.js';
-import type { OccupancyGrid, Odometry, Scan } from '../../core/types.js';
+import { isSwept, type OccupancyGrid, type Odometry, type Scan } from '../../core/types.js';
+import { deskewScan, deskewTransforms, type PlanarTwist } from '../../core/deskew.js';
+import { ScanMotionTracker, type MotionSource } from '../../core/scan-motion.js';
 import { extractFeatures, type FeatureTimings, type ScanFeatures } from '../features/extract.js';
 import type { Moments } from '../features/tls.js';
 import { PoseCorrector } from './correction.js';
@@ -40,6 +42,8 @@ interface Prediction {
 interface Corrected {
   pose: Pose2;
   from: Prediction['kind'];
+  /** The prediction it was corrected from (a deskewed scan's second pass starts there too). */
+  start: Prediction;
   corrected: boolean;
   note?: string;
   matched: number;
@@ -66,6 +70,14 @@ export interface SeedSlamInfo extends SlamInfo {
   /** Stage times [ms]; indexMs (rebuilding the segment index) is part of correctionMs. */
   timings: { clusteringMs: number; fitMs: number; correctionMs: number; indexMs: number; associationMs: number };
   mapSegments: number;
+  /** How a swept scan was deskewed (absent for an instantaneous scan or with deskew off). */
+  deskew?: { source: MotionSource; twist: PlanarTwist; accel: PlanarTwist; iterated: boolean; note?: string };
+}
+
+/** Largest change [m] of a beam's deskewed point between twists a and b (over the revolution, out to maxRange). */
+function deskewChange(scan: Scan, a: PlanarTwist, b: PlanarTwist, maxRange: number): number {
+  const span = Math.abs(scan.timeIncrement ?? 0) * Math.max(0, scan.ranges.length - 1);
+  return span * (Math.abs(a.vx - b.vx) + Math.abs(a.vy - b.vy) + Math.abs(a.w - b.w) * Math.min(maxRange, scan.rangeMax));
 }
 
 /** A rigid transform applied to point moments: the moments of the transformed points. */
@@ -115,6 +127,7 @@ export class SeedSlam implements SlamEngine {
   private readonly poses: Pose2[] = [];
   private readonly raster: LineMapRaster;
   private readonly calibration: OdometryCalibration;
+  private readonly motion: ScanMotionTracker;
   private readonly guard: OdometryGuard;
   /** Whether the last scan had odometry (a change is worth a note). */
   private hadOdometry: boolean | null = null;
@@ -133,6 +146,7 @@ export class SeedSlam implements SlamEngine {
     this.index = new SegmentIndex(this.params.indexCellM, this.params.gateStartM);
     this.corrector = new PoseCorrector(this.params);
     this.calibration = new OdometryCalibration(this.params);
+    this.motion = new ScanMotionTracker(this.params.deskewLimits);
     this.rotationError = new ErrorRate(this.params.priorPerRad, this.params.predictionGuard ? ROTATION_ERROR_DECAY : 1, this.params.priorBaseRad);
     this.guard = new OdometryGuard({ odometry: 'auto', jumpSpeed: this.params.jumpSpeed, jumpAngularSpeed: this.params.jumpAngularSpeed, jumpDistance: this.params.jumpDistance });
     this.raster = new LineMapRaster(this.params.gridResolutionM, this.params.features.maxRangeM);
@@ -168,7 +182,11 @@ export class SeedSlam implements SlamEngine {
     const t0 = performance.now();
     const p = this.params;
     const ft: FeatureTimings = { clusteringMs: 0, fitMs: 0 };
-    const features = extractFeatures(scan, p.features, ft);
+    const odoPose = odometry && odometry.pose && isFinitePose(odometry.pose) ? odometry.pose : null;
+    const sweep = p.deskew && isSwept(scan) ? this.motion.predict(scan.stamp, odoPose) : null;
+    let features = extractFeatures(scan, p.features, ft, sweep && deskewTransforms(scan, sweep.twist, sweep.accel));
+    let deskew: SeedSlamInfo['deskew'] = sweep ? { source: sweep.source, twist: sweep.twist, accel: sweep.accel, iterated: false } : undefined;
+    if (deskew && sweep?.note !== undefined) deskew.note = sweep.note;
     const step = this.guard.observe(odometry, scan.stamp);
     const odo = step.useOdom || this.poses.length === 0 ? this.predictByOdometry(odometry) : this.predictByMotion(step);
     const modeNote = this.modeNote(step.useOdom);
@@ -179,6 +197,19 @@ export class SeedSlam implements SlamEngine {
       // the robot was heading anyway, and headings to either side, before keeping odometry.
       const second = this.correctStage(scan, features, this.fallbacks(step, odo));
       if (second.corrected) c = second;
+    }
+    // The matcher's motion over the revolution: deskew again with it when that moves the points,
+    // and correct once more from the prediction that won.
+    const seen = sweep && c.corrected && this.poses.length > 0 ? this.motion.correct(between(this.current, c.pose)) : null;
+    if (seen && deskewChange(scan, sweep!.twist, seen.twist, p.features.maxRangeM) > p.deskewIterateM) {
+      const f = extractFeatures(scan, p.features, ft, deskewTransforms(scan, seen.twist, seen.accel));
+      const again = this.correctStage(scan, f, [c.start]);
+      if (again.corrected) {
+        again.iterations += c.iterations;
+        c = again;
+        features = f;
+        deskew = { source: 'matcher', twist: seen.twist, accel: seen.accel, iterated: true };
+      }
     }
     const t2 = performance.now();
     const association = this.extendMap(features, c.pose);
@@ -194,7 +225,7 @@ export class SeedSlam implements SlamEngine {
     this.guard.endScan(scan.stamp);
     this.current = c.pose;
     this.poses.push({ ...c.pose });
-    this.maybeKeyframe(scan, c.pose);
+    this.maybeKeyframe(scan, c.pose, deskew);
     const pose = c.pose;
     const predicted = odo.predicted;
     const info: SeedSlamInfo = {
@@ -212,6 +243,7 @@ export class SeedSlam implements SlamEngine {
     };
     const notes = [modeNote, c.note, c.from !== 'odometry' && c.corrected && step.useOdom ? `corrected from the ${c.from} prediction` : undefined, step.warning].filter((x) => x);
     if (notes.length) info.note = notes.join('; ');
+    if (deskew) info.deskew = deskew;
     this.lastScan = { scan: { ...scan, ranges: scan.ranges.slice() }, features };
     return { pose: { ...pose }, map: this.map, info };
   }
@@ -297,7 +329,7 @@ export class SeedSlam implements SlamEngine {
   /** Pose correction (thesis 6.4) from each candidate; the best fit wins (more matched points, then lower residual). */
   private correctStage(scan: Scan, features: ScanFeatures, cands: Prediction[]): Corrected {
     const first = cands[0]!;
-    const kept = (note: string): Corrected => ({ pose: first.predicted, from: first.kind, corrected: false, note, matched: 0, iterations: 0, indexMs: 0 });
+    const kept = (note: string): Corrected => ({ pose: first.predicted, from: first.kind, start: first, corrected: false, note, matched: 0, iterations: 0, indexMs: 0 });
     if (this.lineMap.segments.length === 0) return kept(this.poses.length === 0 ? 'first scan: map started at the odometry pose' : 'empty map: kept odometry');
     if (features.segments.length === 0) return kept('no wall segments in this scan: kept odometry');
     const ti = performance.now();
@@ -313,7 +345,7 @@ export class SeedSlam implements SlamEngine {
       // Fit: residual per matched point, over the number matched (twice the matches at the same residual fit twice as well).
       const fit = r.ok ? r.meanSquaredResidual / Math.max(1, r.matched) : Infinity;
       if (!best || fit < bestFit * (1 - CANDIDATE_TIE)) {
-        best = { pose: r.pose, from: c.kind, corrected: r.ok, note: r.note, matched: r.matched, iterations: r.iterations, indexMs };
+        best = { pose: r.pose, from: c.kind, start: c, corrected: r.ok, note: r.note, matched: r.matched, iterations: r.iterations, indexMs };
         bestFit = fit;
       }
     }
@@ -336,7 +368,8 @@ export class SeedSlam implements SlamEngine {
     return association;
   }
 
-  private maybeKeyframe(scan: Scan, pose: Pose2): void {
+  /** Free space along the beams of a keyframe scan (deskewed with `twist` when it is swept). */
+  private maybeKeyframe(raw: Scan, pose: Pose2, motion?: { twist: PlanarTwist; accel: PlanarTwist }): void {
     if (!this.params.gridFreeSpace) return;
     const last = this.lastKeyframe;
     if (last) {
@@ -344,6 +377,7 @@ export class SeedSlam implements SlamEngine {
       if (d < this.params.keyframeDistanceM && Math.abs(wrapAngle(pose.theta - last.theta)) < this.params.keyframeAngleRad) return;
     }
     this.lastKeyframe = { ...pose };
+    const scan = motion ? deskewScan(raw, motion.twist, motion.accel) : raw;
     this.raster.addKeyframe({ pose, angleMin: scan.angleMin, angleIncrement: scan.angleIncrement, ranges: scan.ranges });
     this.mapVersion++;
   }

@@ -11,6 +11,16 @@ const ANGLE = { min: 0, max: PI };
 const count = (min: number, max: number) => ({ min, max, integer: true });
 
 export const SEED_SLAM_PARAM_RULES: ParamRules = {
+  // Deskewing (src/core/scan-motion.ts): believable motion of the robot; 0 would believe no motion at all.
+  'deskewLimits.maxSpeed': { min: 0, max: 10 },
+  'deskewLimits.maxLateral': { min: 0, max: 10 },
+  'deskewLimits.maxTurnRate': { min: 0, max: 50 },
+  'deskewLimits.maxAccel': { min: 0, max: 100 },
+  'deskewLimits.maxTurnAccel': { min: 0, max: 500 },
+  'deskewLimits.speedTolerance': { min: 0, max: 10 },
+  'deskewLimits.turnTolerance': { min: 0, max: 50 },
+  'deskewLimits.maxGapS': { min: 0, max: 60 },
+  deskewIterateM: { min: 0, max: 1 },
   'features.clustering.incidenceRad': { min: 0, max: PI / 2 },
   'features.clustering.gapNoiseM': { min: 0, max: 1 },
   'features.clustering.minGapM': { min: 0, max: 5 },

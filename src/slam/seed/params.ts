@@ -1,6 +1,7 @@
 import { DEFAULT_FEATURES, type FeatureParams } from '../features/extract.js';
 import type { ResidualKind } from './objective.js';
 import { DEFAULT_LINE_MAP, type LineMapParams } from './line-map.js';
+import { DEFAULT_MOTION_LIMITS, type MotionLimits } from '../../core/scan-motion.js';
 import { checkedParams } from '../params-check.js';
 import { SEED_SLAM_PARAM_RULES } from './param-rules.js';
 
@@ -77,6 +78,15 @@ export interface SeedSlamParams {
   /** A scan becomes a grid keyframe after this much motion [m] or turn [rad]. */
   keyframeDistanceM: number;
   keyframeAngleRad: number;
+  /**
+   * Deskew swept scans (src/core/deskew.ts): features are taken with every beam moved to the
+   * pose at the scan's stamp, by the odometry's motion over the revolution when it is
+   * believable (deskewLimits, src/core/scan-motion.ts), then once more by the corrected motion
+   * when that moves a beam by more than deskewIterateM. Instantaneous scans are untouched.
+   */
+  deskew: boolean;
+  deskewLimits: MotionLimits;
+  deskewIterateM: number;
 }
 
 export const DEFAULT_SEED_SLAM: Readonly<SeedSlamParams> = Object.freeze({
@@ -119,6 +129,10 @@ export const DEFAULT_SEED_SLAM: Readonly<SeedSlamParams> = Object.freeze({
   gridFreeSpace: true,
   keyframeDistanceM: 0.25,
   keyframeAngleRad: 0.15,
+  deskew: true,
+  deskewLimits: DEFAULT_MOTION_LIMITS,
+  // Under the range noise (1 cm): a smaller change of motion would not change the match.
+  deskewIterateM: 0.005,
 });
 
 /**
