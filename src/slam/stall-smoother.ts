@@ -16,7 +16,7 @@
  */
 import type { SlamEngine, SlamMap, SlamUpdate } from '../core/contracts.js';
 import { between, compose, type Pose2 } from '../core/pose.js';
-import { deskewScan, motionTwist } from '../core/deskew.js';
+import { deskewScan, motionTwist, twistPose } from '../core/deskew.js';
 import { isSwept, type Odometry, type Scan } from '../core/types.js';
 
 /** Longest stall smoothed [scans]: real link stalls last 1–6 scans; longer, the robot has stopped or the link is gone. */
@@ -67,17 +67,7 @@ export function changedShare(a: Scan, b: Scan): number {
  * circular arc, sideways drift included), not the chord: a stall over a turn hides a curve.
  */
 export function partOf(m: Pose2, t: number): Pose2 {
-  const w = m.theta;
-  // V(w) maps a body twist (vx, vy) over unit time to the displacement; V⁻¹ recovers the twist.
-  const a = Math.abs(w) < 1e-9 ? 1 - (w * w) / 6 : Math.sin(w) / w;
-  const b = Math.abs(w) < 1e-9 ? w / 2 : (1 - Math.cos(w)) / w;
-  const det = a * a + b * b;
-  const vx = (a * m.x + b * m.y) / det;
-  const vy = (-b * m.x + a * m.y) / det;
-  const wt = w * t;
-  const at = Math.abs(wt) < 1e-9 ? 1 - (wt * wt) / 6 : Math.sin(wt) / wt;
-  const bt = Math.abs(wt) < 1e-9 ? wt / 2 : (1 - Math.cos(wt)) / wt;
-  return { x: t * (at * vx - bt * vy), y: t * (bt * vx + at * vy), theta: wt };
+  return twistPose(motionTwist(m, 1), t);
 }
 
 export class StallSmoother implements SlamEngine {

@@ -26,6 +26,7 @@ export const SEED_SLAM_PARAM_RULES: ParamRules = {
   'features.clustering.minGapM': { min: 0, max: 5 },
   'features.clustering.maxGapM': { min: 0, max: 10 },
   'features.clustering.minPoints': count(1, 1000),
+  'features.clustering.maxMissingBeams': count(0, 1000),
   'features.splitThresholdM': { min: 0.001, max: 1 },
   'features.minSegmentLengthM': { min: 0, max: 10 },
   'features.minSegmentPoints': count(2, 1000),
