@@ -14,7 +14,7 @@ import { join } from 'node:path';
 import { parseArgs } from 'node:util';
 import type { TrajectoryScore } from '../src/eval/index.js';
 import { run as logCommand } from '../src/cli/commands/log.js';
-import { FAULT_PROFILE_NAMES, FAULT_PROFILES, driftNoise, type FaultProfileName } from '../src/sim/odometry-faults.js';
+import { FAULT_PROFILE_NAMES, FAULT_PROFILES, driftNoise, turnSignFor, type FaultProfileName } from '../src/sim/odometry-faults.js';
 import { createCarmenFileWriter } from '../src/io/carmen/node.js';
 import { runMission } from '../src/pilot/mission.js';
 import { makeScene } from '../src/scene/defaults.js';
@@ -59,7 +59,7 @@ function longRangeScene(): Scene {
 async function longRangeLog(path: string, profile: FaultProfileName, seed: number): Promise<void> {
   let scene = longRangeScene();
   const p = FAULT_PROFILES[profile];
-  scene = { ...scene, noise: { ...scene.noise, odometry: driftNoise(scene.noise.odometry, p.drift, seed % 2 ? 1 : -1).noise } };
+  scene = { ...scene, noise: { ...scene.noise, odometry: driftNoise(scene.noise.odometry, p.drift, turnSignFor(seed)).noise } };
   const writer = createCarmenFileWriter(path);
   let pending: Promise<void> = Promise.resolve();
   const r = await runMission(scene, {

@@ -18,8 +18,7 @@ import { describeFsError } from '../io/files/node.js';
 import { stepOfFrame } from '../io/mcap/run-writer.js';
 import { loadSceneOption, sceneInputs } from './scene-arg.js';
 import { FAULT_ARG_OPTIONS, parseFaultOptions } from './fault-options.js';
-import { Rng } from '../core/rng.js';
-import { driftNoise, hasFaults, type OdometryFaultParams } from '../sim/odometry-faults.js';
+import { driftNoise, hasFaults, turnSignFor, type OdometryFaultParams } from '../sim/odometry-faults.js';
 import { createCarmenFileWriter } from '../io/carmen/node.js';
 import type { CarmenRecord } from '../io/carmen/types.js';
 import type { OutcomeKind } from '../pilot/frame.js';
@@ -37,9 +36,6 @@ export const SIM_EXIT_CODES: Record<OutcomeKind, number> = {
   disconnected: 7,
 };
 const OUTCOMES = Object.keys(SIM_EXIT_CODES) as OutcomeKind[];
-
-/** Salt of the turn-error sign's draw (its own stream: the seed's other draws stay as they are). */
-const TURN_SIGN_SALT = 0x2545f491;
 
 export type ClosedLoopResult = Omit<MissionResult, 'trueTrajectory'>;
 
@@ -80,7 +76,7 @@ export async function runClosedLoop(args: string[]): Promise<number> {
   const faults = parseFaultOptions(values);
   if (faults.summary) {
     // Drift faults change the odometry noise model; the seeded sign of the turn error comes from the run's seed.
-    const turnSign = new Rng((seed ^ TURN_SIGN_SALT) >>> 0).chance(0.5) ? 1 : -1;
+    const turnSign = turnSignFor(seed);
     const d = driftNoise(loaded.scene.noise.odometry, faults.drift, turnSign);
     if (d.switched) loaded.notes.push(`odometry noise model '${loaded.scene.noise.odometry.model}' replaced by 'motion' (the drift faults act on it)`);
     loaded.scene = { ...loaded.scene, noise: { ...loaded.scene.noise, odometry: d.noise } };

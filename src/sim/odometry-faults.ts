@@ -90,6 +90,14 @@ export interface DriftFaults {
  * base is off so that every turn is scaled by 1 + turnSign·turnScaleError. They act on the motion
  * model; any other model becomes the motion model with its defaults first (`switched`).
  */
+/** Salt of the turn-error sign's draw: a stream of its own, so a run's other draws stay as they are. */
+const TURN_SIGN_SALT = 0x2545f491;
+
+/** The seeded sign of a simulated robot's turn-scale error (the same for a scene and a seed everywhere). */
+export function turnSignFor(seed: number): 1 | -1 {
+  return new Rng((seed ^ TURN_SIGN_SALT) >>> 0).chance(0.5) ? 1 : -1;
+}
+
 export function driftNoise(noise: OdometryNoise, drift: DriftFaults, turnSign: 1 | -1): { noise: OdometryNoise; switched: boolean } {
   if (drift.rotationNoiseRatio === undefined && drift.turnScaleError === undefined) return { noise, switched: false };
   const switched = noise.model !== 'motion';

@@ -1,4 +1,5 @@
 import { describe, expect, it } from 'vitest';
+import { pathSamples } from './path-samples.js';
 import { aStar } from '../../src/planner/a-star.js';
 import { inflate } from '../../src/planner/inflation.js';
 import { planPath } from '../../src/planner/plan-path.js';
@@ -79,15 +80,9 @@ describe('planPath on hand-made grids', () => {
     const door = r.path.find((p, k) => k > 0 && r.path[k - 1]!.x < 3 && p.x >= 3);
     expect(door).toBeDefined();
     // Sample the polyline: everywhere clear of walls by the blocked radius.
-    for (let k = 1; k < r.path.length; k++) {
-      const a = r.path[k - 1]!;
-      const b = r.path[k]!;
-      for (let t = 0; t <= 1; t += 0.02) {
-        const x = a.x + (b.x - a.x) * t;
-        const y = a.y + (b.y - a.y) * t;
-        expect(Math.min(x - 0.05, 5.95 - x, y - 0.05, 2.95 - y)).toBeGreaterThan(0.19);
-        if (Math.abs(x - 3.025) < 0.2) expect(y > 2.0 && y < 2.8).toBe(true);
-      }
+    for (const { x, y } of pathSamples(r.path)) {
+      expect(Math.min(x - 0.05, 5.95 - x, y - 0.05, 2.95 - y)).toBeGreaterThan(0.19);
+      if (Math.abs(x - 3.025) < 0.2) expect(y > 2.0 && y < 2.8).toBe(true);
     }
     // The straight-line detour through the door: about 2.1 + 2.1 m; the shortcut path is near it.
     const ideal = Math.hypot(2, 1.8) * 2;

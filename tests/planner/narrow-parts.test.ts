@@ -4,6 +4,7 @@
  * giving up.
  */
 import { describe, expect, it } from 'vitest';
+import { pathSamples } from './path-samples.js';
 import type { SlamMap } from '../../src/core/contracts.js';
 import { Rng } from '../../src/core/rng.js';
 import type { OccupancyGrid, Scan } from '../../src/core/types.js';
@@ -221,15 +222,7 @@ describe('a 0.44 m channel at 45° to the cells', () => {
     expect(r.lengthM).toBeLessThan(Math.hypot(1.4, 1.4) + 0.05);
     // Every point of the path keeps ≥ R − 4 mm from every wall point (R = 0.185 m).
     let worst = Infinity;
-    for (let k = 1; k < r.path.length; k++) {
-      const a = r.path[k - 1]!;
-      const b = r.path[k]!;
-      for (let t = 0; t <= 1; t += 0.02) {
-        const x = a.x + (b.x - a.x) * t;
-        const y = a.y + (b.y - a.y) * t;
-        for (const [px, py] of wall) worst = Math.min(worst, Math.hypot(px - x, py - y));
-      }
-    }
+    for (const { x, y } of pathSamples(r.path)) for (const [px, py] of wall) worst = Math.min(worst, Math.hypot(px - x, py - y));
     expect(worst).toBeGreaterThan(tight.inflation.blockedRadius - 0.004);
   });
 
