@@ -21,7 +21,7 @@ import { deskewScan } from '../core/deskew.js';
 import { motionLimits, ScanMotionTracker, type ScanMotion } from '../core/scan-motion.js';
 import type { OutcomeKind, PilotFrame, PilotOutcome } from './frame.js';
 import { MetricsCounter } from './metrics.js';
-import { applySafety, DEFAULT_SAFETY, type SafetyOptions } from './safety.js';
+import { applySafety, DEFAULT_SAFETY, RecentObstacles, type SafetyOptions } from './safety.js';
 import { DEFAULT_STUCK, StuckDetector, type StuckOptions } from './stuck.js';
 
 /** Below these the planner is not asking to move (stuck detection waits) [m/s], [rad/s]. */
@@ -58,6 +58,8 @@ interface Seen {
   est: Pose2;
   odo: Pose2;
   truth: Pose2 | undefined;
+  /** Obstacle points of the last scans in the robot's frame now, for the safety layer. */
+  remembered: Float64Array | undefined;
 }
 
 /** What one step decided: the request (planner or teleop), the command sent and why. */
@@ -76,6 +78,7 @@ export class Pilot {
   private goal: Point2 | null;
   private mode: 'auto' | 'teleop';
   private readonly safety: SafetyOptions | null;
+  private readonly recent: RecentObstacles | null;
   private readonly stuck: StuckDetector | null;
   private readonly stopOnCollision: boolean;
   private readonly onFrame: PilotOptions['onFrame'];
@@ -110,7 +113,16 @@ export class Pilot {
     this.stopOnCollision = o.stopOnCollision ?? true;
     this.onFrame = o.onFrame;
     if (o.worldFromMap) this.setWorldFromMap(o.worldFromMap);
-    this.motion = new ScanMotionTracker(motionLimits(o.robot.params));
+    const limits = motionLimits(o.robot.params);
+    this.motion = new ScanMotionTracker(limits);
+    // Twice a scan period's fastest motion between two steps (a dropped scan), and a little more.
+    this.recent = this.safety
+      ? new RecentObstacles(
+          this.safety.memoryScans,
+          { distance: 2 * limits.maxSpeed * DEFAULT_SCAN_PERIOD + 0.05, angle: 2 * limits.maxTurnRate * DEFAULT_SCAN_PERIOD + 0.1 },
+          o.robot.params.bodyRadius,
+        )
+      : null;
   }
 
   private setWorldFromMap(p: Pose2): void {
@@ -204,7 +216,9 @@ export class Pilot {
     this.odometries.push(odo);
     this.stamps.push(scan.stamp);
     const motion = this.deskewMotion(scan, odometry.pose, upd, est);
-    return { scan, deskewed: motion ? deskewScan(scan, motion.twist, motion.accel) : scan, motion, time, dt, upd, est, odo, truth };
+    const deskewed = motion ? deskewScan(scan, motion.twist, motion.accel) : scan;
+    const remembered = this.recent?.update(deskewed, est);
+    return { scan, deskewed, motion, time, dt, upd, est, odo, truth, remembered };
   }
 
   /**
@@ -235,7 +249,8 @@ export class Pilot {
       else this.finish('unreachable', d.out.why);
     }
     if (this.mode === 'auto' && this.stopOnCollision && this.counts.collisions > 0 && !this.result) {
-      this.finish('collision', `touched a wall at (${s.truth!.x.toFixed(2)}, ${s.truth!.y.toFixed(2)}) after ${s.time.toFixed(1)} s`);
+      const at = this.worldFromMap ? compose(this.worldFromMap, s.truth!) : s.truth!;
+      this.finish('collision', `touched a wall at (${at.x.toFixed(2)}, ${at.y.toFixed(2)}) (world frame) after ${s.time.toFixed(1)} s`);
       d.requested = STOP;
     }
     if (this.result) return d;
@@ -244,7 +259,7 @@ export class Pilot {
     // robot's own ramp carries out.
     d.cmd = limitAcceleration(d.requested, this.lastCmd, s.dt > 0 ? s.dt : DEFAULT_SCAN_PERIOD, this.robot.params);
     if (this.safety) {
-      const r = applySafety(d.cmd, s.deskewed, this.robot.params, this.safety);
+      const r = applySafety(d.cmd, s.deskewed, this.robot.params, this.safety, s.remembered);
       if (r.action) {
         this.counts.addSafetyIntervention();
         d.safety = `${r.action} (free ${Number.isFinite(r.freeDistance) ? r.freeDistance.toFixed(2) : '∞'} m)`;

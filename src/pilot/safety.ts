@@ -1,12 +1,18 @@
 /**
- * The safety layer under every planner: from the raw scan alone, whatever the map says,
- * it caps the forward (or backward) speed so the robot can stop, at its deceleration
- * limit and with one scan period of latency, before its disc plus a margin touches
- * anything in its swept corridor. If it has to stop, it turns away from the nearest
- * obstacle instead of standing still (a round robot can always turn on the spot).
+ * The safety layer under every planner: from the scans alone, whatever the map says, it
+ * caps the forward (or backward) speed so the robot can stop, at its deceleration limit
+ * and with one scan period of latency, before its disc plus a margin touches anything on
+ * the arc the command drives. If it has to stop, it turns away from the nearest obstacle
+ * instead of standing still (a round robot can always turn on the spot).
+ *
+ * What it reads is the latest scan plus the last second of scans carried along by the
+ * robot's motion (RecentObstacles): a single revolution has blind spots (a wall's end seen
+ * edge-on, a post between two beams, a dropped return), and what was there a moment ago
+ * is still there.
  */
 import { DEFAULT_SCAN_PERIOD, type RobotParams } from '../core/params.js';
 import { scanToPoints, type DriveCommand, type Scan } from '../core/types.js';
+import { between, transformPointsInPlace, type Pose2 } from '../core/pose.js';
 import { twistToWheels, wheelsToTwist } from '../core/drive.js';
 
 export interface SafetyOptions {
@@ -16,6 +22,8 @@ export interface SafetyOptions {
   latency: number;
   /** Turn rate when it stops and turns away [rad/s]. */
   turnAwayRate: number;
+  /** Earlier scans kept as obstacles besides the latest one (0: the latest scan alone). */
+  memoryScans: number;
 }
 
 export const DEFAULT_SAFETY: Readonly<SafetyOptions> = Object.freeze({
@@ -24,6 +32,9 @@ export const DEFAULT_SAFETY: Readonly<SafetyOptions> = Object.freeze({
   // One LDS revolution at 5 Hz.
   latency: DEFAULT_SCAN_PERIOD,
   turnAwayRate: 0.8,
+  // One second of a 5 Hz LDS: a blind spot of one revolution is covered, and a second of
+  // odometry drift (millimetres) is far below the margin.
+  memoryScans: 5,
 });
 
 /** Below this forward speed the robot is turning on the spot, which is always safe for a round robot [m/s]. */
@@ -41,23 +52,55 @@ export interface SafetyResult {
   freeDistance: number;
 }
 
+/** Below this turn rate per metre of travel the path is a straight line [1/m]. */
+const STRAIGHT_CURVATURE = 1e-3;
+
 /**
- * Free straight-line travel [m] before a disc of radius `radius` at the robot's centre hits
- * a scan point, forward (dir = 1) or backward (dir = -1).
+ * Free travel [m] along the commanded path before a disc of radius `radius` at the robot's
+ * centre touches a scan point. The path is the arc the twist (v, w) drives, held constant
+ * (slowing keeps the curvature, so it is the same arc at any speed): a robot that turns
+ * while it creeps forward sweeps its side into what lies beside it, which a straight
+ * corridor check cannot see.
  */
-export function freeTravel(scan: Scan, radius: number, dir: 1 | -1): number {
+export function freeTravel(pts: ArrayLike<number>, radius: number, v: number, w = 0): number {
+  // Mirror so that the robot drives forward and turns left (or not at all).
+  const sx = v >= 0 ? 1 : -1;
+  const k = (sx * w) / Math.max(Math.abs(v), 1e-9);
+  const sy = k >= 0 ? 1 : -1;
+  const curvature = Math.abs(k);
   let best = Infinity;
-  const r2 = radius * radius;
-  const pts = scanToPoints(scan);
   for (let i = 0; i < pts.length; i += 2) {
-    const px = dir * pts[i]!;
-    const py = pts[i + 1]!;
-    // Only what lies ahead in the direction of travel matters: moving away is always allowed.
-    if (px <= 0 || py * py >= r2) continue;
-    const t = Math.max(0, px - Math.sqrt(r2 - py * py));
+    const px = sx * pts[i]!;
+    const py = sy * pts[i + 1]!;
+    const t = curvature < STRAIGHT_CURVATURE ? straightHit(px, py, radius) : arcHit(px, py, radius, 1 / curvature);
     if (t < best) best = t;
   }
   return best;
+}
+
+/** Travel along +x before the disc touches (px, py). */
+function straightHit(px: number, py: number, r: number): number {
+  // Only what lies ahead matters: moving away is always allowed.
+  if (px <= 0 || py * py >= r * r) return Infinity;
+  return Math.max(0, px - Math.sqrt(r * r - py * py));
+}
+
+/** Arc length along a left turn of radius R (centre (0, R)) before the disc touches (px, py). */
+function arcHit(px: number, py: number, r: number, R: number): number {
+  const dx = px;
+  const dy = py - R;
+  const d = Math.hypot(dx, dy);
+  // The disc's centre stays on the circle of radius R round (0, R): it sweeps the annulus R ± r.
+  if (Math.abs(d - R) >= r) return Infinity;
+  // Already touching: free only if moving away from it (its point is behind the direction of travel).
+  if (px * px + py * py <= r * r) return px > 0 ? 0 : Infinity;
+  // Contact when the chord from the disc's centre to the point is r.
+  const cosHalf = Math.min(1, Math.max(-1, (R * R + d * d - r * r) / (2 * R * d)));
+  const contact = Math.atan2(dy, dx) - Math.acos(cosHalf);
+  // The robot starts at angle -π/2 round the centre and turns counter-clockwise.
+  let swept = contact + Math.PI / 2;
+  swept -= 2 * Math.PI * Math.floor(swept / (2 * Math.PI));
+  return swept * R;
 }
 
 /** Bearing [rad, robot frame] of the nearest valid return, or null. */
@@ -74,11 +117,22 @@ function nearestBearing(scan: Scan): number | null {
   return bearing;
 }
 
-export function applySafety(cmd: DriveCommand, scan: Scan, robot: RobotParams, o: SafetyOptions = DEFAULT_SAFETY): SafetyResult {
+/**
+ * The command made safe. `remembered`: obstacle points [x0, y0, x1, y1, …] in the robot's
+ * frame now that the latest scan may not show (RecentObstacles.update).
+ */
+export function applySafety(
+  cmd: DriveCommand,
+  scan: Scan,
+  robot: RobotParams,
+  o: SafetyOptions = DEFAULT_SAFETY,
+  remembered?: ArrayLike<number>,
+): SafetyResult {
   const { v, w } = wheelsToTwist(cmd, robot.wheelBase);
   if (Math.abs(v) < STANDING) return { cmd, freeDistance: Infinity };
   const dir: 1 | -1 = v > 0 ? 1 : -1;
-  const free = freeTravel(scan, robot.bodyRadius + o.margin, dir);
+  const r = robot.bodyRadius + o.margin;
+  const free = Math.min(freeTravel(scanToPoints(scan), r, v, w), remembered ? freeTravel(remembered, r, v, w) : Infinity);
   // Largest v with v·latency + v²/(2a) ≤ free.
   const a = robot.maxWheelAccel;
   const T = o.latency;
@@ -93,4 +147,59 @@ export function applySafety(cmd: DriveCommand, scan: Scan, robot: RobotParams, o
   const b = nearestBearing(scan);
   const sign = b === null ? 1 : b >= 0 ? -1 : 1;
   return { cmd: twistToWheels(0, sign * o.turnAwayRate, robot), action: 'turned-away', freeDistance: free };
+}
+
+/**
+ * The last few scans as obstacle points, carried into the robot's frame now by the motion
+ * between them. The motion is the pose the caller gives (the Pilot gives SLAM's estimate,
+ * which stays right when the wheels slip or the odometry stalls); a jump the robot cannot
+ * have driven (a relocalisation, a kidnap) forgets them rather than misplace them, and so
+ * does a remembered point inside the body (it cannot be there: the memory is wrong).
+ */
+export class RecentObstacles {
+  private readonly kept: { pose: Pose2; pts: Float64Array }[] = [];
+
+  /**
+   * @param scans how many earlier scans to keep
+   * @param maxStep largest believable motion between two calls: [m], [rad]
+   * @param bodyRadius remembered points closer than this to the centre are dropped [m]
+   */
+  constructor(
+    private readonly scans: number,
+    private readonly maxStep: { distance: number; angle: number },
+    private readonly bodyRadius: number,
+  ) {}
+
+  /** Remember `scan` taken at `pose`; returns the earlier scans' points in the frame of `pose`. */
+  update(scan: Scan, pose: Pose2): Float64Array {
+    const last = this.kept[this.kept.length - 1];
+    if (last) {
+      const step = between(last.pose, pose);
+      if (Math.hypot(step.x, step.y) > this.maxStep.distance || Math.abs(step.theta) > this.maxStep.angle) this.kept.length = 0;
+    }
+    let n = 0;
+    for (const k of this.kept) n += k.pts.length;
+    const out = new Float64Array(n);
+    let at = 0;
+    const inner = this.bodyRadius * this.bodyRadius;
+    for (const k of this.kept) {
+      const moved = transformPointsInPlace(between(pose, k.pose), k.pts.slice());
+      for (let i = 0; i < moved.length; i += 2) {
+        const x = moved[i]!;
+        const y = moved[i + 1]!;
+        if (x * x + y * y < inner) continue;
+        out[at++] = x;
+        out[at++] = y;
+      }
+    }
+    if (this.scans > 0) {
+      this.kept.push({ pose: { ...pose }, pts: scanToPoints(scan) });
+      if (this.kept.length > this.scans) this.kept.shift();
+    }
+    return out.subarray(0, at);
+  }
+
+  clear(): void {
+    this.kept.length = 0;
+  }
 }

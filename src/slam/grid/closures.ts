@@ -24,6 +24,7 @@ export interface ClosureStats {
   'no-match': number;
   'low-score': number;
   degenerate: number;
+  'too-far': number;
   ambiguous: number;
   residual: number;
   tried: number;
@@ -117,7 +118,7 @@ export class ClosureScheduler {
 
 /** The stage's state: schedule, statistics and the closures found since the last optimisation. */
 export class LoopCloser {
-  readonly stats: ClosureStats = { 'no-match': 0, 'low-score': 0, degenerate: 0, ambiguous: 0, residual: 0, tried: 0 };
+  readonly stats: ClosureStats = { 'no-match': 0, 'low-score': 0, degenerate: 0, 'too-far': 0, ambiguous: 0, residual: 0, tried: 0 };
   /** Loop edges acting now (accepted, not dropped by the optimiser). */
   accepted = 0;
   /** Candidates that failed verification, plus loop edges the optimiser dropped. */

@@ -5,7 +5,11 @@
  *  2. after Gauss-Newton refinement most points touch walls (closureMinHitShare) and most
  *     land on seen cells (closureMinOverlap);
  *  3. the match is well constrained (a corridor leaves its axis free: rejected);
- *  4. there is no second peak of similar score elsewhere in the window (identical rooms,
+ *  4. the refined pose lies within the window's radius of the prediction: the window's
+ *     half-width is the drift the graph can have accumulated, in any direction; the square
+ *     is only what the search covers, and a best match in its corners (√2 farther) is the
+ *     maze's other corridor, not this one;
+ *  5. there is no second peak of similar score elsewhere in the window (identical rooms,
  *     periodic doors: rejected as ambiguous).
  */
 import type { Pose2 } from '../../core/pose.js';
@@ -28,7 +32,7 @@ export interface ClosureCheckParams {
 
 export type ClosureVerdict =
   | { accepted: true; pose: Pose2; score: number }
-  | { accepted: false; reason: 'no-match' | 'low-score' | 'degenerate' | 'ambiguous'; score: number };
+  | { accepted: false; reason: 'no-match' | 'low-score' | 'degenerate' | 'too-far' | 'ambiguous'; score: number };
 
 /**
  * Branch and bound starts from this share of the refined prediction's score: it then only
@@ -61,6 +65,7 @@ export function verifyClosure(
   const gn = gaussNewtonMatch(field, points, hit.pose, refineOptions(hit.pose, P));
   if (gn.knownScore < P.closureMinHitShare || gn.overlap < P.closureMinOverlap) return { accepted: false, reason: 'low-score', score: gn.knownScore };
   if (minTranslationEigen(gn.information) < P.closureMinConstraint) return { accepted: false, reason: 'degenerate', score: gn.knownScore };
+  if (Math.hypot(gn.pose.x - predicted.x, gn.pose.y - predicted.y) > window.linear) return { accepted: false, reason: 'too-far', score: gn.knownScore };
   const ex = P.closureExclusion;
   const second = branchAndBound(precomp, points, predicted, {
     window,

@@ -42,6 +42,21 @@ describe('loop closure verification', () => {
     }
   });
 
+  it("rejects a best match in the search square's corner, beyond the window's radius (the drift the graph allows)", () => {
+    const rng = new Rng(3);
+    const walls = clutteredRoom();
+    const s = submapOf(walls, [{ x: 0, y: 0, theta: 0 }, { x: 1, y: 0.5, theta: 1 }, { x: 2, y: 1, theta: 2.5 }], rng);
+    const truth = { x: 1.5, y: 0.2, theta: 0.4 };
+    // 0.8 m and 0.6 m off: inside a ±0.9 m square, 1.0 m away.
+    const guess = { x: 2.3, y: -0.4, theta: 0.4 };
+    const far = verify(s, walls, truth, guess, rng, 0.9);
+    expect(far.accepted).toBe(false);
+    if (!far.accepted) expect(far.reason).toBe('too-far');
+    // Control: the same search with a radius that reaches it accepts the pose.
+    const near = verify(s, walls, truth, guess, rng, 1.05);
+    expect(near.accepted).toBe(true);
+  });
+
   it('rejects a candidate in a corridor with identical doors every 2.5 m as ambiguous', () => {
     const rng = new Rng(4);
     // A 1.6 m corridor with 0.8 m door niches, 0.5 m deep, every 2.5 m on both sides.
