@@ -52,6 +52,12 @@ export function beamTime(scan: Scan, i: number): number {
 export interface Odometry {
   stamp: number;
   pose: Pose2;
+  /**
+   * The pose was not measured: a wrapper guessed it (the stall smoother spreads a catch-up over
+   * the scans the odometry froze on). An engine takes it as a hint the scan must confirm, never
+   * as a measurement to trust or to learn the odometry's error from.
+   */
+  estimated?: boolean;
 }
 
 /** Wheel surface speeds [m/s], what the steppers do. Positive drives forward. */

@@ -48,6 +48,11 @@ export interface OdometryStep {
   odom: Pose2 | null;
   /** The time since the last scan is several typical scan periods (scans were lost). */
   gap: boolean;
+  /**
+   * The increment is a guess, not a measurement: this scan's odometry was estimated
+   * (Odometry.estimated), or the previous one was, so the increment starts from a guess.
+   */
+  estimated: boolean;
   /** One line describing an implausible step, when there was one. */
   warning?: string;
 }
@@ -95,6 +100,7 @@ interface Anchor {
 
 export class OdometryGuard {
   private lastOdom: Pose2 | null = null;
+  private lastEstimated = false;
   private sawOdometryMotion = false;
   private lastStamp = NaN;
   /** Motion per second of the last trusted step (robot frame); zero after an untrusted one. */
@@ -121,7 +127,9 @@ export class OdometryGuard {
     const dt = Number.isFinite(this.lastStamp) && Number.isFinite(stamp) ? stamp - this.lastStamp : 0;
     const gap = this.period > 0 && dt > GAP_PERIODS * this.period;
     if (dt > 0) this.period = this.period === 0 ? dt : PERIOD_DECAY * this.period + (1 - PERIOD_DECAY) * Math.min(dt, PERIOD_CLIP * this.period);
-    const step: OdometryStep = { useOdom, delta: null, jumped: false, frozen: false, dt, odom: useOdom ? odomPose : null, gap };
+    const estimated = odometry?.estimated === true;
+    const step: OdometryStep = { useOdom, delta: null, jumped: false, frozen: false, dt, odom: useOdom ? odomPose : null, gap, estimated: estimated || this.lastEstimated };
+    this.lastEstimated = estimated;
     if (useOdom && this.lastOdom && odomPose) {
       const delta = between(this.lastOdom, odomPose);
       step.delta = delta;

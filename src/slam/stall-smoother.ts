@@ -177,7 +177,7 @@ export class StallSmoother implements SlamEngine {
       const byTime = Number.isFinite(t0) && span > 0 && h.stamp > t0 && h.stamp < nowStamp;
       const t = byTime ? (h.stamp - t0) / span : (i + 1) / (held.length + 1);
       const pose = motion ? compose(from, partOf(motion, t)) : from;
-      this.pass(h.scan, { stamp: h.stamp, pose });
+      this.pass(h.scan, motion ? { stamp: h.stamp, pose, estimated: true } : { stamp: h.stamp, pose });
     });
   }
 

@@ -138,6 +138,31 @@ describe('SLAM on faulty odometry', () => {
     expect(strayShare(grid.map.grid(), room, path[0]!)).toBeLessThan(0.02);
   });
 
+  it('a stall on a key-framed log (a scan per 0.3 m or 20°, a 20 s pause inside the stall): the spread guess is checked by the scans, not trusted', () => {
+    // Logs of shared datasets keep a scan only when the robot moved enough, so their stamps are
+    // irregular: spreading a catch-up by time puts most of it on the pause, where nothing moved.
+    const fine = tour(300);
+    const key: Sample[] = [];
+    let t = 0;
+    let last = fine[0]!;
+    const odomFine = noisyOdometry(fine);
+    for (let k = 0; k < fine.length; k++) {
+      t += 0.2;
+      const d = between(last, fine[k]!);
+      if (k > 0 && Math.hypot(d.x, d.y) < 0.3 && Math.abs(d.theta) < 0.35) continue;
+      // The robot stands for 20 s before its 12th key frame (no scan is logged while it stands).
+      if (key.length === 12) t += 20;
+      key.push({ stamp: t, odom: odomFine[k]!, truth: fine[k]!, scanAt: fine[k]! });
+      last = fine[k]!;
+    }
+    // Frozen over key frames 10–14 (the pause between 11 and 12), caught up at 15.
+    for (let k = 10; k < 15; k++) key[k]!.odom = key[9]!.odom;
+    const held = between(key[9]!.truth, key[15]!.truth);
+    expect(Math.hypot(held.x, held.y) + Math.abs(held.theta)).toBeGreaterThan(1.2);
+    const r = run(createSlam('grid'), key);
+    expect(worstError(r.est, r.truth)).toBeLessThan(0.08);
+  });
+
   it('slip bursts (a wheel spinning in place, the robot pushed sideways) do not carry the estimate or the map along', () => {
     const path = tour(140);
     const odom = noisyOdometry(path);

@@ -256,7 +256,7 @@ export class GridSlam implements SlamEngine {
     u.info.corrected = true;
     const confident = !littleOverlap && result.score >= P.quickMatchScore && result.from === 'odometry';
     // Calibration learns from confident matches of plain odometry steps only.
-    if (step.delta && !step.jumped && !step.frozen && confident) this.predictor.calibrate(this.local, result.pose, step.delta);
+    if (step.delta && !step.jumped && !step.frozen && !step.estimated && confident) this.predictor.calibrate(this.local, result.pose, step.delta);
     let odometryError = null;
     const target = this.submaps.matchTarget;
     if (confident && step.delta && !step.jumped && !step.frozen && target?.grid) {

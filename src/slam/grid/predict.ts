@@ -158,6 +158,13 @@ export class MotionPredictor {
       tryQuick: !step.jumped,
       ...(step.jumped ? {} : { sigma: this.error.sigma(d) }),
     };
+    if (step.estimated && !step.jumped) {
+      // A guessed increment (a stall spread by time): where it puts the robot is one place the
+      // scan may confirm, held no more tightly than the robot keeping on as it did.
+      const { sigma: _measured, ...guess } = odo;
+      out.push({ ...guess, prior: weak, tryQuick: false }, cvHyp);
+      return out;
+    }
     const since = this.guard.sinceAnchor(step);
     if (!step.jumped) out.push(odo);
     if (since) out.push({ kind: 'since-anchor', pose: since.pose, window: this.error.window(since.motion), prior: this.error.prior(since.motion), tryQuick: false, sigma: this.error.sigma(since.motion) });
@@ -185,7 +192,7 @@ export class MotionPredictor {
    */
   trusted(from: Pose2, to: Pose2, step: OdometryStep, odometryError: { translation: number; rotation: number } | null): void {
     const agrees = step.delta !== null && this.error.agrees(step.delta, between(from, to));
-    if (odometryError && step.delta && !step.jumped && !step.frozen) this.error.learn(step.delta, odometryError);
+    if (odometryError && step.delta && !step.jumped && !step.frozen && !step.estimated) this.error.learn(step.delta, odometryError);
     this.guard.trusted(from, to, step, agrees);
   }
 
