@@ -53,6 +53,8 @@ export interface OdometryStep {
    * (Odometry.estimated), or the previous one was, so the increment starts from a guess.
    */
   estimated: boolean;
+  /** This scan's odometry pose itself was estimated (not only the one before it). */
+  estimatedPose: boolean;
   /** One line describing an implausible step, when there was one. */
   warning?: string;
 }
@@ -68,8 +70,11 @@ const STEP_MARGIN = 0.05;
 const TURN_MARGIN = 0.2;
 /** Memory of "the longest trusted step of late", per scan. */
 const RECENT_STEP_DECAY = 0.98;
-/** The since-anchor candidate is offered for this many scans after odometry last agreed (stalls last ≤ 6). */
-const MAX_ANCHOR_AGE = 8;
+/**
+ * The since-anchor candidate is offered for this many scans after odometry last agreed: stalls
+ * last ≤ 6 scans, and the stall smoother holds ≤ 8 before the catch-up scan.
+ */
+const MAX_ANCHOR_AGE = 10;
 /** A scan this many typical periods after the last one comes after a gap (scans lost on the way). */
 const GAP_PERIODS = 3;
 /** Memory of the typical scan period, per scan; one sample counts at most this many times the current value. */
@@ -128,7 +133,7 @@ export class OdometryGuard {
     const gap = this.period > 0 && dt > GAP_PERIODS * this.period;
     if (dt > 0) this.period = this.period === 0 ? dt : PERIOD_DECAY * this.period + (1 - PERIOD_DECAY) * Math.min(dt, PERIOD_CLIP * this.period);
     const estimated = odometry?.estimated === true;
-    const step: OdometryStep = { useOdom, delta: null, jumped: false, frozen: false, dt, odom: useOdom ? odomPose : null, gap, estimated: estimated || this.lastEstimated };
+    const step: OdometryStep = { useOdom, delta: null, jumped: false, frozen: false, dt, odom: useOdom ? odomPose : null, gap, estimated: estimated || this.lastEstimated, estimatedPose: estimated };
     this.lastEstimated = estimated;
     if (useOdom && this.lastOdom && odomPose) {
       const delta = between(this.lastOdom, odomPose);
@@ -144,7 +149,7 @@ export class OdometryGuard {
         step.jumped = true;
         step.warning = `odometry step of ${d.toFixed(2)} m, ${((delta.theta * 180) / Math.PI).toFixed(0)}° in ${dt.toFixed(2)} s is not plausible (stalled link catching up, robot picked up, or wheels slipping): the scan decides`;
       }
-      if (this.anchor && (step.frozen || step.jumped)) this.anchor.doubted = true;
+      if (this.anchor && (step.frozen || step.jumped || step.estimated)) this.anchor.doubted = true;
     }
     if (odomPose) this.lastOdom = { ...odomPose };
     return step;
@@ -196,7 +201,8 @@ export class OdometryGuard {
     this.recentStep = Math.max(RECENT_STEP_DECAY * this.recentStep, Math.hypot(moved.x, moved.y));
     this.recentTurn = Math.max(RECENT_STEP_DECAY * this.recentTurn, Math.abs(moved.theta));
     if (!step.odom || !step.delta) return;
-    if ((agrees && !step.jumped) || !this.anchor) this.anchor = { local: { ...to }, odom: { ...step.odom }, age: 0, doubted: false };
+    // A guessed increment agreeing with the scans says nothing of the odometry: the anchor stays.
+    if ((agrees && !step.jumped && !step.estimated) || !this.anchor) this.anchor = { local: { ...to }, odom: { ...step.odom }, age: 0, doubted: false };
   }
 
   /** No trusted placement this scan (a prediction was kept): the per-second velocity stops; the anchor stays. */

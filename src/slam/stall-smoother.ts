@@ -163,7 +163,8 @@ export class StallSmoother implements SlamEngine {
 
   /**
    * Gives the held scans to the engine: with the caught-up motion spread over them by time when
-   * the odometry moved again (`now`), else with the frozen odometry.
+   * the odometry moved again (`now`), marked `estimated` (a guess the engine checks against the
+   * scans and does not learn from), else with the frozen odometry.
    */
   private release(now: Pose2 | null, nowStamp: number): void {
     const from = this.frozenOdom!;
@@ -177,6 +178,8 @@ export class StallSmoother implements SlamEngine {
       const byTime = Number.isFinite(t0) && span > 0 && h.stamp > t0 && h.stamp < nowStamp;
       const t = byTime ? (h.stamp - t0) / span : (i + 1) / (held.length + 1);
       const pose = motion ? compose(from, partOf(motion, t)) : from;
+      // A spread pose is a guess. Without a catch-up the frozen report stands as it is: the
+      // robot may have been carried (a pick-up), and the engine's own guard must see it frozen.
       this.pass(h.scan, motion ? { stamp: h.stamp, pose, estimated: true } : { stamp: h.stamp, pose });
     });
   }

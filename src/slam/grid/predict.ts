@@ -150,24 +150,33 @@ export class MotionPredictor {
     const { scale, turnScale } = this.calibration.scales(P.odomCalibrationMax);
     const d = step.delta;
     const scaled = { x: d.x * scale, y: d.y * scale, theta: d.theta * turnScale };
+    // A frozen report says little of the motion: "it stood still" is then searched as widely
+    // as having no odometry at all.
+    const learnt = this.error.window(d);
     const odo: Hypothesis = {
       kind: 'odometry',
       pose: compose(local, scaled),
-      window: this.error.window(d),
+      window: step.frozen ? { linear: Math.max(learnt.linear, P.searchLinearNoOdom), angular: Math.max(learnt.angular, P.searchAngularNoOdom) } : learnt,
       prior: step.jumped ? weak : this.error.prior(d),
-      tryQuick: !step.jumped,
+      tryQuick: !step.jumped && !step.frozen,
       ...(step.jumped ? {} : { sigma: this.error.sigma(d) }),
     };
+    const since = this.guard.sinceAnchor(step);
+    const sinceHyp: Hypothesis | null = since
+      ? { kind: 'since-anchor', pose: since.pose, window: this.error.window(since.motion), prior: this.error.prior(since.motion), tryQuick: false, sigma: this.error.sigma(since.motion) }
+      : null;
     if (step.estimated && !step.jumped) {
       // A guessed increment (a stall spread by time): where it puts the robot is one place the
-      // scan may confirm, held no more tightly than the robot keeping on as it did.
+      // scan may confirm, held no more tightly than the robot keeping on as it did. At the
+      // catch-up scan (a measured pose after guessed ones) the odometry's own motion since the
+      // last scan it agreed on comes first: it is measured, the guess before it is not.
       const { sigma: _measured, ...guess } = odo;
+      if (sinceHyp && !step.estimatedPose) out.push(sinceHyp);
       out.push({ ...guess, prior: weak, tryQuick: false }, cvHyp);
       return out;
     }
-    const since = this.guard.sinceAnchor(step);
     if (!step.jumped) out.push(odo);
-    if (since) out.push({ kind: 'since-anchor', pose: since.pose, window: this.error.window(since.motion), prior: this.error.prior(since.motion), tryQuick: false, sigma: this.error.sigma(since.motion) });
+    if (sinceHyp) out.push(sinceHyp);
     if (step.frozen || step.jumped) out.push(cvHyp);
     // Alternatives compete only where the odometry gives reason to doubt it: along a corridor's
     // axis every pose scores alike, and a match would wander if standing still were always a candidate.

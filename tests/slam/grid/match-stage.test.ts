@@ -31,7 +31,7 @@ function expectNear(p: Pose2, q: Pose2, metres: number, radians: number): void {
   expect(angleErr(p.theta, q.theta)).toBeLessThan(radians);
 }
 
-const odomStep = (delta: Pose2 | null, jumped = false): OdometryStep => ({ useOdom: delta !== null, delta, jumped, frozen: false, dt: 0.2, odom: delta, gap: false, estimated: false });
+const odomStep = (delta: Pose2 | null, jumped = false): OdometryStep => ({ useOdom: delta !== null, delta, jumped, frozen: false, dt: 0.2, odom: delta, gap: false, estimated: false, estimatedPose: false });
 const hyp = (pose: Pose2, kind: Hypothesis['kind'] = 'odometry', prior = priorWeights(odomStep({ x: 1, y: 0, theta: 0.5 }), P)): Hypothesis => ({
   kind,
   pose,
