@@ -173,4 +173,61 @@ describe('GridSlam predict stage', () => {
     expect(good.error.rateR).toBe(P.odomPriorSigmaPerMetre);
     expect(good.error.prior(step)).toEqual(base);
   });
+  it('after odometry the stall smoother spread (estimated), the catch-up scan searches the measured motion since the last measured agreement first', () => {
+    const pred = new MotionPredictor(P);
+    let local: Pose2 = { x: 0, y: 0, theta: 0 };
+    let t = 0;
+    // Measured steps of 0.1 m that the scans confirm: the anchor follows them up to x = 0.5.
+    for (let k = 0; k <= 5; k++, t += 0.2) {
+      const step = pred.observe(odom(t, 0.1 * k), t);
+      if (k > 0) {
+        const to = compose(local, step.delta!);
+        pred.trusted(local, to, step, null);
+        local = to;
+      }
+      pred.endScan(t);
+    }
+    // Two held scans with spread guesses (0.6, 0.7); the scans put the robot at 0.65 and 0.8.
+    for (const [guess, matched] of [[0.6, 0.65], [0.7, 0.8]] as const) {
+      const step = pred.observe({ ...odom(t, guess), estimated: true }, t);
+      expect(step.estimated && step.estimatedPose).toBe(true);
+      const hyps = pred.hypotheses(local, step);
+      // A guess: searched with the no-odometry prior, constant velocity next to it.
+      expect(hyps[0]!.prior.translation).toBe(P.priorTranslationWeightNoOdom);
+      expect(hyps.map((h) => h.kind)).toContain('constant-velocity');
+      const to = { x: matched, y: 0, theta: 0 };
+      pred.trusted(local, to, step, { translation: 0.1, rotation: 0 });
+      local = to;
+      pred.endScan(t);
+      t += 0.2;
+    }
+    // The catch-up: measured again at 0.9. Its increment starts from a guess (0.7), so the
+    // odometry's own motion since the anchor (0.5 → 0.9, applied at 0.5) comes first.
+    const step = pred.observe(odom(t, 0.9), t);
+    expect(step.estimated).toBe(true);
+    expect(step.estimatedPose).toBe(false);
+    const hyps = pred.hypotheses(local, step);
+    expect(hyps[0]!.kind).toBe('since-anchor');
+    expectPose(hyps[0]!.pose, { x: 0.9, y: 0, theta: 0 });
+  });
+  it('a frozen report (the odometry repeated itself while the robot had been moving) is searched as widely as no odometry', () => {
+    const pred = new MotionPredictor(P);
+    let local: Pose2 = { x: 0, y: 0, theta: 0 };
+    for (let k = 0; k <= 3; k++) {
+      const step = pred.observe(odom(0.2 * k, 0.1 * k), 0.2 * k);
+      if (k > 0) {
+        const to = compose(local, step.delta!);
+        pred.trusted(local, to, step, null);
+        local = to;
+      }
+      pred.endScan(0.2 * k);
+    }
+    // The very same report again (a stall).
+    const step = pred.observe(odom(0.8, 0.1 * 3), 0.8);
+    expect(step.frozen).toBe(true);
+    const still = pred.hypotheses(local, step).find((h) => h.kind === 'odometry')!;
+    expect(still.window.linear).toBeGreaterThanOrEqual(P.searchLinearNoOdom);
+    expect(still.window.angular).toBeGreaterThanOrEqual(P.searchAngularNoOdom);
+    expect(still.tryQuick).toBe(false);
+  });
 });
