@@ -8,7 +8,8 @@
  *  4. the refined pose lies within the window's radius of the prediction: the window's
  *     half-width is the drift the graph can have accumulated, in any direction; the square
  *     is only what the search covers, and a best match in its corners (√2 farther) is the
- *     maze's other corridor, not this one;
+ *     maze's other corridor, not this one. At the cap (closureWindowMax) the half-width is a
+ *     bound on the work, not a drift estimate: the whole square counts;
  *  5. there is no second peak of similar score elsewhere in the window (identical rooms,
  *     periodic doors: rejected as ambiguous).
  */
@@ -23,6 +24,7 @@ export interface ClosureCheckParams {
   closureMinHitShare: number;
   closureMinOverlap: number;
   closureMinConstraint: number;
+  closureWindowMax: number;
   closureAmbiguityRatio: number;
   closureExclusion: number;
   priorTranslationWeight: number;
@@ -65,7 +67,8 @@ export function verifyClosure(
   const gn = gaussNewtonMatch(field, points, hit.pose, refineOptions(hit.pose, P));
   if (gn.knownScore < P.closureMinHitShare || gn.overlap < P.closureMinOverlap) return { accepted: false, reason: 'low-score', score: gn.knownScore };
   if (minTranslationEigen(gn.information) < P.closureMinConstraint) return { accepted: false, reason: 'degenerate', score: gn.knownScore };
-  if (Math.hypot(gn.pose.x - predicted.x, gn.pose.y - predicted.y) > window.linear) return { accepted: false, reason: 'too-far', score: gn.knownScore };
+  const capped = window.linear >= P.closureWindowMax;
+  if (!capped && Math.hypot(gn.pose.x - predicted.x, gn.pose.y - predicted.y) > window.linear) return { accepted: false, reason: 'too-far', score: gn.knownScore };
   const ex = P.closureExclusion;
   const second = branchAndBound(precomp, points, predicted, {
     window,

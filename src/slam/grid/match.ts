@@ -52,6 +52,7 @@ export type MatchParams = Pick<
   | 'minMatchScore'
   | 'minOverlap'
   | 'closureMinScore'
+  | 'closureWindowMax'
   | 'closureMinHitShare'
   | 'closureMinOverlap'
   | 'closureMinConstraint'

@@ -55,6 +55,11 @@ describe('loop closure verification', () => {
     // Control: the same search with a radius that reaches it accepts the pose.
     const near = verify(s, walls, truth, guess, rng, 1.05);
     expect(near.accepted).toBe(true);
+    // At the cap the half-width bounds the work, not the drift: the whole square counts.
+    const prep = prepareScan(castScan(walls, truth, { sigma: 0.005, rng, rangeMax: 8 }), P.maxRange, P.clearDistance, P.matchPoints);
+    const matcher = { precomp: new Precomputation(s.frozen!), field: frozenField(s.frozen!) };
+    const capped = verifyClosure(matcher, subsample(prep.match, 80), guess, { linear: 0.9, angular: (20 * Math.PI) / 180 }, { ...P, closureWindowMax: 0.9 });
+    expect(capped.accepted).toBe(true);
   });
 
   it('rejects a candidate in a corridor with identical doors every 2.5 m as ambiguous', () => {
