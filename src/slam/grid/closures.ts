@@ -66,17 +66,13 @@ export function closureCandidates(
 /**
  * Search half-windows for a node `graphDistance` metres (through the graph) from the submap:
  * small right after a closure, wide after a long loop, capped; at the caps across segments
- * (no graph path joins them). `drift` scales the growth per metre: how many times worse than
- * configured the odometry's rotation has been (OdometryErrorModel.rotationShare, ≥ 1) — a robot
- * whose heading the odometry misleads drifts faster between closures, so they are searched,
- * and accepted (loop-closure.ts check 4), farther out.
+ * (no graph path joins them).
  */
-export function closureWindow(graphDistance: number, sameSegment: boolean, P: GridSlamParams, drift = 1): SearchWindow {
+export function closureWindow(graphDistance: number, sameSegment: boolean, P: GridSlamParams): SearchWindow {
   const known = sameSegment && Number.isFinite(graphDistance);
-  const k = Math.max(1, drift);
   return {
-    linear: known ? Math.min(P.closureWindowMax, P.closureWindowBase + k * P.closureWindowPerMetre * graphDistance) : P.closureWindowMax,
-    angular: known ? Math.min(P.closureAngularWindow, P.closureAngularBase + k * P.closureAngularPerMetre * graphDistance) : P.closureAngularWindow,
+    linear: known ? Math.min(P.closureWindowMax, P.closureWindowBase + P.closureWindowPerMetre * graphDistance) : P.closureWindowMax,
+    angular: known ? Math.min(P.closureAngularWindow, P.closureAngularBase + P.closureAngularPerMetre * graphDistance) : P.closureAngularWindow,
   };
 }
 
@@ -136,18 +132,15 @@ export class LoopCloser {
     this.schedule = new ClosureScheduler(P);
   }
 
-  /**
-   * Searches closures for node `id` against the finished submaps near it, adding loop edges for
-   * those verified; `drift` widens the windows (closureWindow).
-   */
-  search(id: number, trajectory: Trajectory, submaps: SubmapManager, drift = 1): void {
+  /** Searches closures for node `id` against the finished submaps near it, adding loop edges for those verified. */
+  search(id: number, trajectory: Trajectory, submaps: SubmapManager): void {
     const node = trajectory.nodes[id]!;
     if (node.points.length < 2 * MIN_CLOSURE_POINTS) return;
     const candidates = closureCandidates(node, trajectory.graph.poses[id]!, submaps.all, (s) => trajectory.submapToMap(s), this.P);
     const tries = this.schedule.pick(candidates).map((c) => c.submap);
     if (tries.length === 0) return;
     const dist = this.distances.compute(trajectory.adjacency, trajectory.nodes.length, id, closureHorizon(this.P), tries);
-    for (const s of tries) this.tryClosure(id, s, dist.get(s.index) ?? Infinity, drift, trajectory, submaps);
+    for (const s of tries) this.tryClosure(id, s, dist.get(s.index) ?? Infinity, trajectory, submaps);
   }
 
   /** The optimiser dropped `n` loop edges that still disagreed, and has taken the pending ones into account. */
@@ -158,14 +151,14 @@ export class LoopCloser {
     this.pending = 0;
   }
 
-  private tryClosure(id: number, s: Submap, graphDistance: number, drift: number, trajectory: Trajectory, submaps: SubmapManager): void {
+  private tryClosure(id: number, s: Submap, graphDistance: number, trajectory: Trajectory, submaps: SubmapManager): void {
     const P = this.P;
     const node = trajectory.nodes[id]!;
     const anchor = trajectory.nodes[s.anchorNode]!;
     const poses = trajectory.graph.poses;
     // Where the graph believes the node is, in the submap's frame.
     const predicted = compose(anchor.local, between(poses[s.anchorNode]!, poses[id]!));
-    const window = closureWindow(graphDistance, anchor.segment === node.segment, P, drift);
+    const window = closureWindow(graphDistance, anchor.segment === node.segment, P);
     const matcher = submaps.matcher(s);
     this.stats.tried++;
     const verdict = verifyClosure(matcher, node.points, predicted, window, P);

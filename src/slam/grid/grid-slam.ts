@@ -271,7 +271,7 @@ export class GridSlam implements SlamEngine {
     const id = this.insertNode(u);
     const tc = performance.now();
     this.optimizeSchedule.nodeAdded();
-    if (this.closures.schedule.nodeAdded(this.pathLength)) this.closures.search(id, this.traj, this.submaps, this.predictor.error.rotationShare);
+    if (this.closures.schedule.nodeAdded(this.pathLength)) this.closures.search(id, this.traj, this.submaps);
     u.info.closureMs = performance.now() - tc;
     if (this.optimizeSchedule.due(this.closures.pending, this.pathLength)) {
       const to = performance.now();

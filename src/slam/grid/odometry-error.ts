@@ -61,11 +61,6 @@ export class OdometryErrorModel {
     return this.rotation.rate;
   }
 
-  /** How many times the configured rate the learnt rotation error is (1 while not worse). */
-  get rotationShare(): number {
-    return Math.max(1, this.rotation.share);
-  }
-
   get learnt(): number {
     return this.rotation.learnt;
   }

@@ -107,10 +107,5 @@ describe('GridSlam closure scheduling', () => {
     // Beyond the horizon both windows are at their caps: no need to search the graph farther.
     expect(closureWindow(closureHorizon(P), true, P)).toEqual(caps);
     expect(closureWindow(closureHorizon(P) * 0.9, true, P)).not.toEqual(caps);
-    // Odometry found 3× worse at turning than configured: the windows grow 3× as fast.
-    const drifty = closureWindow(10, true, P, 3);
-    expect(drifty.linear).toBeCloseTo(P.closureWindowBase + 30 * P.closureWindowPerMetre, 12);
-    expect(drifty.angular).toBeCloseTo(Math.min(P.closureAngularWindow, P.closureAngularBase + 30 * P.closureAngularPerMetre), 12);
-    expect(closureWindow(10, true, P, 0.5)).toEqual(mid);
   });
 });
