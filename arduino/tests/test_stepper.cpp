@@ -192,3 +192,128 @@ TEST(the_stop_ramp_is_validated_against_the_limits_a_set_may_ask_for) {
   cfg.maxWheelSpeedMmS = 100;
   CHECK_EQ(stopDecelOf(cfg), kMaxSetAccelMmS2);
 }
+
+TEST(the_step_rate_is_the_commanded_speed_up_to_the_top_rate) {
+  // Steps/s (q4 = steps/s × 16): slow, 0.3 m/s on the thesis robot, fast, the top rate.
+  const int32_t ratesQ[] = {1000 * StepGenerator::kQ, 69846, 10000 * StepGenerator::kQ, StepGenerator::kMaxSpeedQ};
+  for (int32_t q : ratesQ) {
+    Recorder r;
+    StepGenerator g;
+    g.configure(&r, STEP, DIR, false);
+    g.setLimits(StepGenerator::kMaxSpeedQ, 1 << 30);  // at speed on the first tick
+    g.setTarget(q);
+    for (long i = 0; i < 4000; i++, r.tick++) g.tick();
+    int32_t p0 = g.position();
+    for (long i = 0; i < static_cast<long>(StepGenerator::kTickHz); i++, r.tick++) g.tick();
+    double want = q / static_cast<double>(StepGenerator::kQ);
+    CHECK(std::fabs((g.position() - p0) - want) <= 1.0);
+    checkTiming(r);
+  }
+}
+
+TEST(steps_at_1000_per_second_come_every_millisecond_the_first_one_after_dir_is_set) {
+  Recorder r;
+  StepGenerator g;
+  g.configure(&r, STEP, DIR, false);
+  g.setLimits(StepGenerator::kMaxSpeedQ, 1 << 30);
+  g.setTarget(1000 * StepGenerator::kQ);
+  for (int i = 0; i < 400; i++, r.tick++) g.tick();
+  std::vector<long> rises;
+  long dirAt = -1;
+  for (auto& e : r.ev) {
+    if (e.pin == DIR && dirAt < 0) dirAt = e.tick;
+    if (e.pin == STEP && e.level) rises.push_back(e.tick);
+  }
+  // DIR on the first tick, then 40 ticks (1 ms) of phase per step.
+  CHECK_EQ(dirAt, 0);
+  CHECK_EQ(rises.size(), 9u);
+  for (size_t k = 0; k < rises.size(); k++) CHECK_EQ(rises[k], 40 * static_cast<long>(k + 1));
+}
+
+TEST(a_reversal_from_backwards_to_forwards_ramps_at_the_limit_and_stops_at_the_target) {
+  Recorder r;
+  StepGenerator g;
+  g.configure(&r, STEP, DIR, false);
+  const int32_t accelQ = 7276 * StepGenerator::kQ, topQ = 4365 * StepGenerator::kQ;
+  g.setLimits(topQ, accelQ);
+  g.setTarget(-topQ);
+  for (long i = 0; i < 2 * static_cast<long>(StepGenerator::kTickHz); i++) g.tick();
+  CHECK_EQ(g.speedQ(), -topQ);
+  g.setTarget(topQ);
+  int32_t prev = g.speedQ();
+  long ticks = 0;
+  bool ok = true;
+  while (g.speedQ() != topQ && ticks < 2 * static_cast<long>(StepGenerator::kTickHz)) {
+    g.tick();
+    ticks++;
+    int32_t dv = g.speedQ() - prev;
+    ok = ok && dv >= 0 && dv <= accelQ / static_cast<int32_t>(StepGenerator::kTickHz) + 1 && g.speedQ() <= topQ;
+    prev = g.speedQ();
+  }
+  CHECK(ok);
+  double t = static_cast<double>(ticks) / StepGenerator::kTickHz;
+  CHECK(t > 1.19 && t < 1.21);  // 2 · 4365 / 7276 s
+}
+
+TEST(from_rest_the_speed_is_exactly_the_acceleration_times_the_time_rounded_down) {
+  // After a tick at its target the generator starts a new ramp from nothing: no remainder
+  // of an earlier ramp makes it faster than the limit. 39999 q4/s² is the worst case: one
+  // unit short of a q4 step per tick.
+  const int32_t accels[] = {39999, 7276 * StepGenerator::kQ, 123457};
+  for (int32_t a : accels) {
+    Recorder r;
+    StepGenerator g;
+    g.configure(&r, STEP, DIR, false);
+    g.setLimits(StepGenerator::kMaxSpeedQ, a);
+    g.setTarget(777);  // a first ramp, whose remainder is left over when it arrives
+    for (int i = 0; i < 40000 && g.speedQ() != 777; i++) g.tick();
+    g.tick();  // one tick at the target
+    g.setTarget(StepGenerator::kMaxSpeedQ);
+    bool exact = true;
+    for (long n = 1; n <= 2000; n++) {
+      g.tick();
+      int64_t want = 777 + static_cast<int64_t>(a) * n / StepGenerator::kTickHz;
+      exact = exact && g.speedQ() == want;
+    }
+    CHECK(exact);
+  }
+}
+
+TEST(dir_changes_only_when_the_wheel_changes_direction_and_even_the_slowest_speed_steps_its_way) {
+  Recorder r;
+  StepGenerator g;
+  g.configure(&r, STEP, DIR, false);
+  g.setLimits(StepGenerator::kMaxSpeedQ, 1 << 30);
+  auto run = [&](long ticks) {
+    for (long i = 0; i < ticks; i++, r.tick++) g.tick();
+  };
+  auto dirWrites = [&]() {
+    int n = 0;
+    for (auto& e : r.ev) n += e.pin == DIR;
+    return n;
+  };
+  run(1000);  // at rest from power-on: DIR is not touched
+  CHECK_EQ(dirWrites(), 0);
+  g.setTarget(1000 * StepGenerator::kQ);
+  run(4000);
+  g.setTarget(0);  // stop and start again the same way: one DIR write in all
+  run(4000);
+  g.setTarget(1000 * StepGenerator::kQ);
+  run(4000);
+  CHECK_EQ(dirWrites(), 1);
+  g.setTarget(-1000 * StepGenerator::kQ);  // backwards, stop, backwards: one more
+  run(4000);
+  g.setTarget(0);
+  run(4000);
+  g.setTarget(-1000 * StepGenerator::kQ);
+  run(4000);
+  CHECK_EQ(dirWrites(), 2);
+  // The slowest forward speed (1 q4, a step per 16 s) after running backwards: forwards.
+  g.setTarget(1);
+  int32_t p0 = g.position();
+  run(17 * static_cast<long>(StepGenerator::kTickHz));
+  // (one or two steps: the phase already held part of a step from the backward run)
+  CHECK(g.position() - p0 >= 1 && g.position() - p0 <= 2);
+  CHECK_EQ(dirWrites(), 3);
+  checkTiming(r);
+}

@@ -52,6 +52,12 @@ TEST(tx_queue_takes_whole_frames_up_to_exactly_its_size) {
   q.drain(one);
   CHECK_EQ(one.got.size(), 1u);
   CHECK_EQ(q.used(), 1u);
+  // The frame's last byte goes at the next drain, not when another frame comes.
+  one.room = 10;
+  q.drain(one);
+  CHECK_EQ(one.got.size(), 2u);
+  CHECK_EQ(one.got.back(), 0x32);
+  CHECK_EQ(q.used(), 0u);
 }
 
 TEST(tx_queue_writes_only_what_the_port_takes_and_keeps_byte_order_across_the_wrap) {
@@ -112,4 +118,38 @@ TEST(motor_pi_stops_at_zero_target_and_saturates_without_winding_up) {
   CHECK_EQ(r.update(301, 301, 0.0f), 166);
   // Any positive target runs the motor: 1 rpm is 0.55 counts, rounded to 1.
   CHECK_EQ(r.update(1, 1, 0.0f), 1);
+}
+
+// Anti-windup at its exact edges, with gains that keep the arithmetic exact in float
+// (kp = ki = 1, no feed-forward unless said): the integrator holds from the moment the
+// duty reaches full (255) or zero, and only for errors that would push it further.
+TEST(motor_pi_integrator_holds_exactly_at_full_and_zero_duty_and_moves_just_inside) {
+  const PiGains g = {1.0f, 1.0f, 0.0f};
+  // Full duty exactly, error pushing up: not integrated, so a zero error next gives 0.
+  MotorPi full(g);
+  CHECK_EQ(full.update(300, 130, 0.5f), 255);  // 170 + 1 · (0 + 85) = 255.0
+  CHECK_EQ(full.update(300, 300, 0.0f), 0);
+  // Zero duty exactly, error pushing down: not integrated either.
+  MotorPi zero(g);
+  CHECK_EQ(zero.update(300, 200, 0.5f), 150);  // 100 + 50; integrator 50
+  CHECK_EQ(zero.update(300, 325, 1.0f), 0);    // -25 + (50 - 25) = 0.0
+  CHECK_EQ(zero.update(300, 300, 0.0f), 50);
+  // Just above zero duty (1.0), pushing down: still inside the range, integrated.
+  MotorPi low(g);
+  CHECK_EQ(low.update(300, 296, 1.0f), 8);  // 4 + 4; integrator 4
+  CHECK_EQ(low.update(300, 301, 2.0f), 1);  // -1 + (4 - 2) = 1.0; integrator 2
+  CHECK_EQ(low.update(300, 300, 0.0f), 2);
+  // Saturated high with a small error (0.5 rpm) pushing up: held.
+  MotorPi small(g);
+  CHECK_EQ(small.update(300, 299, 253.0f), 254);  // 1 + 253; integrator 253
+  CHECK_EQ(small.update(300, 299.5f, 2.0f), 255);  // 0.5 + 254 = 254.5 < 255: integrator 254
+  CHECK_EQ(small.update(300, 299.5f, 2.0f), 255);  // 0.5 + 255 = 255.5: held at 254
+  CHECK_EQ(small.update(300, 300, 0.0f), 254);
+  // Below zero duty with a small error (1 rpm) pushing up: integrated (it helps). The
+  // integrator went negative while a higher target's feed-forward kept the duty positive.
+  MotorPi rising({1.0f, 1.0f, 1.0f});
+  CHECK_EQ(rising.update(200, 250, 1.0f), 100);  // 200 - 50 + (0 - 50); integrator -50
+  CHECK_EQ(rising.update(200, 260, 1.0f), 30);   // 200 - 60 + (-50 - 60); integrator -110
+  CHECK_EQ(rising.update(10, 9, 4.0f), 0);       // 10 + 1 + (-110 + 4) < 0; integrator -106
+  CHECK_EQ(rising.update(200, 200, 0.0f), 94);
 }

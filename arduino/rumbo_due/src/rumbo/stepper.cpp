@@ -47,9 +47,13 @@ void StepGenerator::tick() {
     ramp_ = 0;
   }
 
+  uint32_t v = static_cast<uint32_t>(speed_ < 0 ? -speed_ : speed_);
   if (stepHigh_) {  // end of a pulse: one tick high
     pins_->write(stepPin_, false);
     stepHigh_ = false;
+    // This tick's time still counts towards the next step (else every step would take a
+    // tick longer than the speed says: 10 % slow at 0.3 m/s, a third at the top rate).
+    phase_ += v;
     return;
   }
   int8_t want = speed_ > 0 ? 1 : (speed_ < 0 ? -1 : dir_);
@@ -58,7 +62,6 @@ void StepGenerator::tick() {
     dir_ = want;
     return;
   }
-  uint32_t v = static_cast<uint32_t>(speed_ < 0 ? -speed_ : speed_);
   phase_ += v;
   const uint32_t full = kTickHz * kQ;
   if (phase_ >= full) {
