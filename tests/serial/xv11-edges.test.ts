@@ -79,6 +79,23 @@ describe('XV-11 frame validity', () => {
     expect(isValidFrame(rawFrame(0xfa, 19200, [r, r, r, r]))).toBe(false);
   });
 
+  it('a frame cut by one byte is not valid even when the missing byte would be 0; nor one with a wrong start byte and a matching checksum', () => {
+    // A frame whose checksum's high byte is 0: cut after byte 20, it would read as whole.
+    let f = encodeFrame(0, 300, mm(0));
+    for (let d = 1; f[21] !== 0; d++) f = encodeFrame(0, 300, mm(d));
+    expect(isValidFrame(f)).toBe(true);
+    expect(isValidFrame(f.subarray(0, 21))).toBe(false);
+    const buf = new Uint8Array(22);
+    buf.set(f.subarray(0, 21), 1);
+    expect(isValidFrame(buf, 1)).toBe(false);
+    const r: [number, number, number, number] = [0xe8, 0x03, 200, 0];
+    const wrongStart = rawFrame(0xa0, 19200, [r, r, r, r]);
+    wrongStart[0] = 0xfb;
+    const c = checksumByHand(wrongStart);
+    [wrongStart[20], wrongStart[21]] = [c & 0xff, c >> 8];
+    expect(isValidFrame(wrongStart)).toBe(false);
+  });
+
   it('parses four readings and the speed of a frame inside a buffer', () => {
     const buf = new Uint8Array(30).fill(0x55);
     encodeFrame(12, 301.5, mm(2500), buf, 3);
