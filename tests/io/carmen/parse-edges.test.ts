@@ -24,7 +24,7 @@ describe('CARMEN counts, coordinates and readings at their limits', () => {
     expect(parse(`FLASER 0 ${POSES} 1 h 1`)).toMatchObject({ type: 'FLASER', ranges: new Float32Array(0) });
     expect(err(`FLASER 1.5 1 ${POSES} 1 h 1`)).toBe("line 7: FLASER: field 'num_readings': expected a count 0..20000, got '1.5'");
     const full = `FLASER 20000 ${Array(20000).fill('1').join(' ')} ${POSES} 1 h 1`;
-    expect((parse(full) as Extract<CarmenRecord, { type: 'FLASER' }>).ranges.length).toBe(20000);
+    expect((parse(full) as Extract<CarmenRecord, { type: 'FLASER' | 'RLASER' }>).ranges.length).toBe(20000);
     expect(err(`ROBOTLASER1 0 0 0 0 0 0 0 1 1 -1 ${POSES} 0 0 0 0 0 1 h 1`)).toBe(
       "line 7: ROBOTLASER1: field 'num_remissions': expected a count 0..20000, got '-1'",
     );
