@@ -125,3 +125,60 @@ describe('CARMEN comments, PARAM forms and message names', () => {
     expect(formatCarmenError({ line: 3, field: 'x', message: 'boom' })).toBe("line 3: field 'x': boom");
   });
 });
+
+describe('CARMEN errors name the field at every position', () => {
+  // Each line's fields in order; a bad value in any one of them is reported under its name.
+  const layouts: [string, string[]][] = [
+    ['FLASER', ['num_readings', 'range[0]', 'x', 'y', 'theta', 'odom_x', 'odom_y', 'odom_theta', 'ipc_timestamp', 'host', 'logger_timestamp']],
+    ['ODOM', ['x', 'y', 'theta', 'tv', 'rv', 'accel', 'ipc_timestamp', 'host', 'logger_timestamp']],
+    ['TRUEPOS', ['true_x', 'true_y', 'true_theta', 'odom_x', 'odom_y', 'odom_theta', 'ipc_timestamp', 'host', 'logger_timestamp']],
+    [
+      'ROBOTLASER1',
+      ['laser_type', 'start_angle', 'field_of_view', 'angular_resolution', 'maximum_range', 'accuracy', 'remission_mode', 'num_readings', 'range[0]', 'num_remissions', 'remission[0]',
+        'laser_pose_x', 'laser_pose_y', 'laser_pose_theta', 'robot_pose_x', 'robot_pose_y', 'robot_pose_theta', 'tv', 'rv', 'forward_safety_dist', 'side_safety_dist', 'turn_axis',
+        'ipc_timestamp', 'host', 'logger_timestamp'],
+    ],
+  ];
+  it('FLASER, ODOM, TRUEPOS and ROBOTLASER1, field by field', () => {
+    for (const [kind, fields] of layouts) {
+      const good: string[] = fields.map((f) => (f.startsWith('num_') ? '1' : f === 'host' ? 'h' : '0.5'));
+      expect(err(`${kind} ${good.join(' ')}`)).toBe('parsed');
+      fields.forEach((field, i) => {
+        if (field === 'host') return; // any word is a host
+        const bad = good.slice();
+        bad[i] = 'zz';
+        expect(err(`${kind} ${bad.join(' ')}`)).toBe(`line 7: ${kind}: field '${field}': expected a number, got 'zz'`);
+      });
+    }
+  });
+
+  it('runs of spaces and tabs separate fields like one space; a comment keeps its inner spaces', () => {
+    expect(parse('ODOM 1  2\t\t3 \t0 0 0   4 h 5')).toMatchObject({ pose: { x: 1, y: 2, theta: 3 }, stamp: 4, loggerStamp: 5 });
+    expect(parse('# a b')).toEqual({ type: 'COMMENT', text: 'a b' });
+    expect(parse('PARAM a b c h 7')).toEqual({ type: 'PARAM', name: 'a', value: 'b c', stamp: 7, host: 'h', loggerStamp: 7 });
+  });
+
+  it('the beam timing PARAM quotes at most 40 characters of a value, 20 of a field', () => {
+    const long = 'y'.repeat(30);
+    const fails = (v: string): string => {
+      try {
+        laserTimingOf(v, 4);
+      } catch (e) {
+        return (e as Error).message;
+      }
+      return 'parsed';
+    };
+    expect(fails(`1 2 ${long}`)).toBe(`line 4: PARAM: field 'param_value': rumbo_laser_timing expects '<time_increment> <scan_time>', got '${`1 2 ${long}`.slice(0, 40)}'`);
+    expect(fails(`${long} 0.2`)).toBe(`line 4: PARAM: field 'time_increment': expected a number, got '${long.slice(0, 20)}'`);
+    expect(fails(`0.1 ${long}`)).toBe(`line 4: PARAM: field 'scan_time': expected a time ≥ 0 [s], got '${long.slice(0, 20)}'`);
+  });
+
+  it('a parse error is a CarmenParseError by name too (what a stack trace or String(e) shows)', () => {
+    try {
+      parseCarmenLine('ODOM x', 2);
+      expect.unreachable();
+    } catch (e) {
+      expect(String(e)).toBe("CarmenParseError: line 2: ODOM: field 'x': expected a number, got 'x'");
+    }
+  });
+});
