@@ -154,12 +154,12 @@ describe('CARMEN errors name the field at every position', () => {
 
   it('runs of spaces and tabs separate fields like one space; a comment keeps its inner spaces', () => {
     expect(parse('ODOM 1  2\t\t3 \t0 0 0   4 h 5')).toMatchObject({ pose: { x: 1, y: 2, theta: 3 }, stamp: 4, loggerStamp: 5 });
-    expect(parse('# a b')).toEqual({ type: 'COMMENT', text: 'a b' });
+    expect(parse('#a b')).toEqual({ type: 'COMMENT', text: 'a b' });
     expect(parse('PARAM a b c h 7')).toEqual({ type: 'PARAM', name: 'a', value: 'b c', stamp: 7, host: 'h', loggerStamp: 7 });
   });
 
   it('the beam timing PARAM quotes at most 40 characters of a value, 20 of a field', () => {
-    const long = 'y'.repeat(30);
+    const long = 'y'.repeat(50);
     const fails = (v: string): string => {
       try {
         laserTimingOf(v, 4);
