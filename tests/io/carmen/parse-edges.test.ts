@@ -18,6 +18,15 @@ const err = (line: string, lineNo = 7): string => {
 };
 const parse = (line: string): CarmenRecord => parseCarmenLine(line, 1)!;
 const POSES = '0 0 0 0 0 0';
+/** The beam timing PARAM's error message for value `v` (4 beams), or 'parsed'. */
+const fails = (v: string): string => {
+  try {
+    laserTimingOf(v, 4);
+  } catch (e) {
+    return (e as Error).message;
+  }
+  return 'parsed';
+};
 
 describe('CARMEN counts, coordinates and readings at their limits', () => {
   it('a reading count is a whole number 0..20000', () => {
@@ -93,14 +102,6 @@ describe('CARMEN comments, PARAM forms and message names', () => {
   it('the beam timing PARAM: |time_increment| ≤ 1 s, scan_time ≥ 0, two values', () => {
     expect(laserTimingOf('-1 0', 4)).toEqual({ timeIncrement: -1, scanTime: 0 });
     expect(laserTimingOf(' 1   0.2 ', 4)).toEqual({ timeIncrement: 1, scanTime: 0.2 });
-    const fails = (v: string): string => {
-      try {
-        laserTimingOf(v, 4);
-      } catch (e) {
-        return (e as Error).message;
-      }
-      return 'parsed';
-    };
     expect(fails('1.5 0.2')).toBe("line 4: PARAM: field 'time_increment': |time_increment| of 1.5 s between two beams is not a laser");
     expect(fails('-1.01 0.2')).toMatch(/^line 4: PARAM: field 'time_increment': \|time_increment\| of -1\.01 s/);
     expect(fails('0.001 -0.001')).toBe("line 4: PARAM: field 'scan_time': expected a time ≥ 0 [s], got '-0.001'");
@@ -160,14 +161,6 @@ describe('CARMEN errors name the field at every position', () => {
 
   it('the beam timing PARAM quotes at most 40 characters of a value, 20 of a field', () => {
     const long = 'y'.repeat(50);
-    const fails = (v: string): string => {
-      try {
-        laserTimingOf(v, 4);
-      } catch (e) {
-        return (e as Error).message;
-      }
-      return 'parsed';
-    };
     expect(fails(`1 2 ${long}`)).toBe(`line 4: PARAM: field 'param_value': rumbo_laser_timing expects '<time_increment> <scan_time>', got '${`1 2 ${long}`.slice(0, 40)}'`);
     expect(fails(`${long} 0.2`)).toBe(`line 4: PARAM: field 'time_increment': expected a number, got '${long.slice(0, 20)}'`);
     expect(fails(`0.1 ${long}`)).toBe(`line 4: PARAM: field 'scan_time': expected a time ≥ 0 [s], got '${long.slice(0, 20)}'`);
