@@ -32,8 +32,8 @@ export const DEFAULT_SAFETY: Readonly<SafetyOptions> = Object.freeze({
   // One LDS revolution at 5 Hz.
   latency: DEFAULT_SCAN_PERIOD,
   turnAwayRate: 0.8,
-  // One second of a 5 Hz LDS: a blind spot of one revolution is covered, and a second of
-  // odometry drift (millimetres) is far below the margin.
+  // One second of a 5 Hz LDS: a blind spot of one revolution is covered, and what the pose
+  // estimate drifts in a second (millimetres) is far below the margin.
   memoryScans: 5,
 });
 
