@@ -89,6 +89,11 @@ export function isFinitePose(p: Pose2): boolean {
   return Number.isFinite(p.x) && Number.isFinite(p.y) && Number.isFinite(p.theta);
 }
 
+/** The step is wheel motion the odometry measured: plausible, not frozen, not a wrapper's guess (it may teach error models). */
+export function measuredStep(step: OdometryStep): boolean {
+  return step.delta !== null && !step.jumped && !step.frozen && !step.estimated;
+}
+
 /** Motion of a step in metres plus radians (the odometry error models' unit). */
 export function stepMotion(step: Pose2): number {
   return Math.hypot(step.x, step.y) + Math.abs(step.theta);

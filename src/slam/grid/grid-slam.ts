@@ -27,6 +27,7 @@ import { OptimizeSchedule, optimizeAndPrune } from './optimize.js';
 import { resolveGridSlamParams, type GridSlamParams } from './params.js';
 import type { PoseEdge } from './pose-graph.js';
 import { MotionPredictor, type OdometryStep } from './predict.js';
+import { measuredStep } from '../odometry-guard.js';
 import { prepareScan, subsample } from './scan-points.js';
 import { SubmapManager } from './submaps.js';
 import { nodeDue, Trajectory, type StepDoubt } from './trajectory.js';
@@ -256,7 +257,7 @@ export class GridSlam implements SlamEngine {
     u.info.corrected = true;
     const confident = !littleOverlap && result.score >= P.quickMatchScore && result.from === 'odometry';
     // Calibration learns from confident matches of plain odometry steps only.
-    if (step.delta && !step.jumped && !step.frozen && !step.estimated && confident) this.predictor.calibrate(this.local, result.pose, step.delta);
+    if (measuredStep(step) && confident) this.predictor.calibrate(this.local, result.pose, step.delta!);
     let odometryError = null;
     const target = this.submaps.matchTarget;
     if (confident && step.delta && !step.jumped && !step.frozen && target?.grid) {

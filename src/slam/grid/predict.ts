@@ -23,7 +23,7 @@ import { between, compose, type Pose2 } from '../../core/pose.js';
 import type { Odometry } from '../../core/types.js';
 import type { PriorWeights, SearchWindow } from './match-grid.js';
 import { OdometryErrorModel, type OdometryErrorParams, type StepSigma } from './odometry-error.js';
-import { OdometryGuard, type OdometryStep } from '../odometry-guard.js';
+import { measuredStep, OdometryGuard, type OdometryStep } from '../odometry-guard.js';
 import type { GridSlamParams } from './params.js';
 
 export type PredictParams = Pick<
@@ -201,7 +201,7 @@ export class MotionPredictor {
    */
   trusted(from: Pose2, to: Pose2, step: OdometryStep, odometryError: { translation: number; rotation: number } | null): void {
     const agrees = step.delta !== null && this.error.agrees(step.delta, between(from, to));
-    if (odometryError && step.delta && !step.jumped && !step.frozen && !step.estimated) this.error.learn(step.delta, odometryError);
+    if (odometryError && measuredStep(step)) this.error.learn(step.delta!, odometryError);
     this.guard.trusted(from, to, step, agrees);
   }
 
