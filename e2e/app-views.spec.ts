@@ -76,14 +76,24 @@ test('manual driving: holding S backs the robot up (no planner ever reverses)', 
   await page.getByRole('button', { name: 'Play' }).click();
   await expect.poll(() => page.evaluate(() => (window as unknown as W).rumbo.run.truePose !== null)).toBe(true);
   await page.locator('#canvas2d').focus();
+  const pose = async () => (await page.evaluate(() => (window as unknown as W).rumbo.run.truePose))!;
   await page.keyboard.down('s');
-  const before = (await page.evaluate(() => (window as unknown as W).rumbo.run.truePose))!;
-  await page.waitForTimeout(2500);
-  const after = (await page.evaluate(() => (window as unknown as W).rumbo.run.truePose))!;
+  // The planner may have begun its first turn before the key reaches the Pilot's worker, and the
+  // wheels ramp from what they did: measure from a moment after the key is down, along the
+  // heading the robot then has (teleop's S is a straight reverse).
+  await page.waitForTimeout(800);
+  const before = await pose();
+  let after = before;
+  await expect
+    .poll(async () => {
+      after = await pose();
+      return (after.x - before.x) * Math.cos(before.theta) + (after.y - before.y) * Math.sin(before.theta);
+    }, { timeout: 6000, message: `moved from ${JSON.stringify(before)} to ${JSON.stringify(after)}` })
+    .toBeLessThan(-0.1);
   await page.keyboard.up('s');
   await page.getByRole('button', { name: 'Pause' }).click();
-  const along = (after.x - before.x) * Math.cos(before.theta) + (after.y - before.y) * Math.sin(before.theta);
-  expect(along, `moved from ${JSON.stringify(before)} to ${JSON.stringify(after)}`).toBeLessThan(-0.1);
+  // Straight back: the heading stayed where it was.
+  expect(Math.abs(Math.atan2(Math.sin(after.theta - before.theta), Math.cos(after.theta - before.theta)))).toBeLessThan(0.2);
 });
 
 test('settings: seed SLAM with the bug planner and thesis noise runs and draws its line map', async ({ page }) => {
