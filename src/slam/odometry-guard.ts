@@ -80,6 +80,20 @@ const GAP_PERIODS = 3;
 /** Memory of the typical scan period, per scan; one sample counts at most this many times the current value. */
 const PERIOD_DECAY = 0.9;
 const PERIOD_CLIP = 3;
+
+/** The typical time between scans, and whether a scan came after a gap (GAP_PERIODS of it). */
+export class ScanPeriod {
+  /** Typical time between scans [s] (0 until known). */
+  private period = 0;
+
+  /** Takes the time since the last scan [s]; true when it is a gap. */
+  observe(dt: number): boolean {
+    const gap = this.period > 0 && dt > GAP_PERIODS * this.period;
+    if (dt > 0) this.period = this.period === 0 ? dt : PERIOD_DECAY * this.period + (1 - PERIOD_DECAY) * Math.min(dt, PERIOD_CLIP * this.period);
+    return gap;
+  }
+}
+
 /** Constant velocity is per second when the two steps' durations are within this ratio, else per scan. */
 const SANE_DT_RATIO = 2;
 
@@ -123,8 +137,7 @@ export class OdometryGuard {
   /** Longest trusted step of late [m] and largest turn [rad] (decaying maxima). */
   private recentStep = 0;
   private recentTurn = 0;
-  /** Typical time between scans [s] (0 until known). */
-  private period = 0;
+  private readonly period = new ScanPeriod();
 
   constructor(private readonly P: OdometryGuardParams) {}
 
@@ -135,8 +148,7 @@ export class OdometryGuard {
     if (odomPose && (odomPose.x !== 0 || odomPose.y !== 0 || odomPose.theta !== 0)) this.sawOdometryMotion = true;
     const useOdom = P.odometry === 'use' ? odomPose !== null : P.odometry === 'ignore' ? false : odomPose !== null && this.sawOdometryMotion;
     const dt = Number.isFinite(this.lastStamp) && Number.isFinite(stamp) ? stamp - this.lastStamp : 0;
-    const gap = this.period > 0 && dt > GAP_PERIODS * this.period;
-    if (dt > 0) this.period = this.period === 0 ? dt : PERIOD_DECAY * this.period + (1 - PERIOD_DECAY) * Math.min(dt, PERIOD_CLIP * this.period);
+    const gap = this.period.observe(dt);
     const estimated = odometry?.estimated === true;
     const step: OdometryStep = { useOdom, delta: null, jumped: false, frozen: false, dt, odom: useOdom ? odomPose : null, gap, estimated: estimated || this.lastEstimated, estimatedPose: estimated };
     this.lastEstimated = estimated;

@@ -10,7 +10,10 @@
  * velocity, and trajectory() has every scan.
  *
  * A frozen odometry with scans that do not change is a robot standing still, and odometry that
- * never moved is no odometry: nothing is held.
+ * never moved is no odometry: nothing is held. Nor is a frozen report after a gap in the scans
+ * (several scan periods lost): a robot picked up and put down, whose odometry saw nothing of
+ * the carry. The engine must see that frozen at once, not as the start of a stall whose next
+ * ordinary step could pass for a catch-up.
  * A hold longer than MAX_HELD scans is no stall: the scans go to the engine with the frozen
  * odometry, and its own guard (odometry-guard.ts) decides.
  */
@@ -18,6 +21,7 @@ import type { SlamEngine, SlamMap, SlamUpdate } from '../core/contracts.js';
 import { between, compose, type Pose2 } from '../core/pose.js';
 import { deskewScan, motionTwist, twistPose } from '../core/deskew.js';
 import { isSwept, type Odometry, type Scan } from '../core/types.js';
+import { ScanPeriod } from './odometry-guard.js';
 
 /** Longest stall smoothed [scans]: real link stalls last 1–6 scans; longer, the robot has stopped or the link is gone. */
 const MAX_HELD = 8;
@@ -87,6 +91,7 @@ export class StallSmoother implements SlamEngine {
   /** The engine's last two poses, for the constant-velocity pose reported while scans are held. */
   private prevPose: Pose2 | null = null;
   private lastPose: Pose2 | null = null;
+  private readonly period = new ScanPeriod();
 
   constructor(readonly inner: SlamEngine) {
     this.name = inner.name;
@@ -100,9 +105,10 @@ export class StallSmoother implements SlamEngine {
     const odom = odometry?.pose && Number.isFinite(odometry.pose.x) && Number.isFinite(odometry.pose.y) && Number.isFinite(odometry.pose.theta) ? odometry.pose : null;
     const frozen = odom !== null && this.lastOdom !== null && samePose(odom, this.lastOdom);
     if (odom !== null && this.lastOdom !== null && !frozen) this.sawMotion = true;
+    const afterGap = this.lastScan !== null && this.period.observe(scan.stamp - this.lastScan.stamp);
     // Moving when the scans differ both as measured and with the last one deskewed (a swept scan differs from a still one after it while the robot stops).
     const moving =
-      frozen && this.sawMotion && this.held.length === 0 && this.lastScan !== null && changedShare(this.lastScan, scan) >= MOVING_SHARE && changedShare(this.still(this.lastScan), scan) >= MOVING_SHARE;
+      frozen && this.sawMotion && this.held.length === 0 && this.lastScan !== null && !afterGap && changedShare(this.lastScan, scan) >= MOVING_SHARE && changedShare(this.still(this.lastScan), scan) >= MOVING_SHARE;
     this.lastStep = odom !== null && this.lastOdom !== null && this.lastScan !== null ? { motion: between(this.lastOdom, odom), dt: scan.stamp - this.lastScan.stamp } : null;
     this.lastScan = scan;
     if (frozen && this.sawMotion && (moving || this.held.length > 0) && this.held.length < MAX_HELD) {

@@ -231,6 +231,25 @@ describe('SLAM on faulty odometry', () => {
     expect(strayShare(grid.map.grid(), room, path[0]!)).toBeLessThan(0.02);
   });
 
+  it('carried 2 m and turned round, then put down: found at once, not taken for a stall', () => {
+    const path = tour(160);
+    const odom = noisyOdometry(path);
+    const samples = plain(path, odom);
+    // Scans 56–104 never arrive (carried round two corners); the odometry sees none of it.
+    const [up, down] = [55, 105];
+    const carried = between(path[up]!, path[down]!);
+    expect(Math.hypot(carried.x, carried.y)).toBeGreaterThan(2);
+    expect(Math.abs(carried.theta)).toBeGreaterThan(2.5);
+    const fixed = samples.filter((_, k) => k <= up || k >= down).map((s, i, arr) => (i <= up ? s : { ...s, odom: compose(arr[up]!.odom!, between(odom[down]!, s.odom!)) }));
+    const grid = createSlam('grid');
+    const r = run(grid, fixed);
+    // The put-down scan is not held as the start of a stall (the next ordinary step is no catch-up).
+    expect(r.notes[up + 1]).not.toMatch(/held until it catches up/);
+    expect(r.notes.join(' ')).not.toMatch(/started map segment/);
+    expect(worstError(r.est, r.truth, up + 4)).toBeLessThan(0.05);
+    expect(strayShare(grid.map.grid(), room, path[0]!)).toBeLessThan(0.02);
+  });
+
   it('odometry missing altogether (all zeros, or not a number) runs on scans alone and says so', () => {
     const path = tour(80);
     for (const odom of [{ x: 0, y: 0, theta: 0 }, { x: NaN, y: NaN, theta: NaN }]) {

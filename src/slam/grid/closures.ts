@@ -65,15 +65,18 @@ export function closureCandidates(
 
 /**
  * Search half-windows for a node `graphDistance` metres (through the graph) from the submap:
- * small right after a closure, wide after a long loop, capped; at the caps across segments
- * (no graph path joins them).
+ * small right after a closure, wide after a long loop, capped. Across segments that no graph
+ * path joins yet (a segment starts where the engine lost itself: after a pick-up, at a guess of
+ * where it was put down), the linear cap and any heading: the guess may be turned round.
  */
 export function closureWindow(graphDistance: number, sameSegment: boolean, P: GridSlamParams): SearchWindow {
-  const known = sameSegment && Number.isFinite(graphDistance);
-  return {
-    linear: known ? Math.min(P.closureWindowMax, P.closureWindowBase + P.closureWindowPerMetre * graphDistance) : P.closureWindowMax,
-    angular: known ? Math.min(P.closureAngularWindow, P.closureAngularBase + P.closureAngularPerMetre * graphDistance) : P.closureAngularWindow,
-  };
+  if (Number.isFinite(graphDistance)) {
+    return {
+      linear: Math.min(P.closureWindowMax, P.closureWindowBase + P.closureWindowPerMetre * graphDistance),
+      angular: Math.min(P.closureAngularWindow, P.closureAngularBase + P.closureAngularPerMetre * graphDistance),
+    };
+  }
+  return { linear: P.closureWindowMax, angular: sameSegment ? P.closureAngularWindow : Math.PI };
 }
 
 /** Graph distance [m] beyond which both windows are at their caps (no need to search farther). */

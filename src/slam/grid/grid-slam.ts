@@ -60,6 +60,11 @@ class GridSlamMap implements SlamMap {
   }
 }
 
+/** Scans were lost, and the odometry did not measure the motion across the gap (frozen, or a guess): picked up? */
+function mayBeCarried(step: OdometryStep): boolean {
+  return step.gap && (step.frozen || step.estimatedPose);
+}
+
 export class GridSlam implements SlamEngine {
   readonly name = 'grid';
   readonly params: GridSlamParams;
@@ -208,7 +213,8 @@ export class GridSlam implements SlamEngine {
       u.notes.push(`first scan of map segment ${this.submaps.segment}`);
     } else {
       const tm = performance.now();
-      const outcome = matchScan(target, u.scan.match, { hypotheses, local: this.local, lost: this.health.lost, implausible: step.jumped }, this.params);
+      const carried = mayBeCarried(step) || this.health.carried;
+      const outcome = matchScan(target, u.scan.match, { hypotheses, local: this.local, lost: this.health.lost, implausible: step.jumped, carried }, this.params);
       u.info.matchMs = performance.now() - tm;
       if (outcome.note) u.notes.push(outcome.note);
       this.judge(u, step, likely, kept, outcome.result, outcome.quick);
@@ -240,6 +246,7 @@ export class GridSlam implements SlamEngine {
     this.noteDoubt('scan-only', null);
     this.advance(likely);
     this.predictor.untrusted();
+    if (mayBeCarried(step)) this.health.carryRejected();
     const state = this.health.rejected(step.jumped, P.lostAfter);
     if (state === 'lost') u.warnings.push(`lost: ${this.health.failures} scan(s) did not match; searching a wider window`);
     else if (state === 'new-segment') {

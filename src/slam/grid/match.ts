@@ -82,6 +82,13 @@ export interface MatchRequest {
   lost: boolean;
   /** The odometry step was implausible: if no hypothesis matches, search wide at once. */
   implausible: boolean;
+  /**
+   * The robot may have been picked up and put down: scans were lost and the odometry did not
+   * measure the motion across the gap (frozen, or a guess). A stall after a pause looks the
+   * same, so the hypotheses are tracked first; but only a match on seen map counts, and if none
+   * the wide search decides, over the loop-closure cap and any heading.
+   */
+  carried?: boolean;
 }
 
 export interface MatchOutcome {
@@ -176,18 +183,27 @@ export function matchLocal(g: ProbabilityGrid, pts: Float64Array, o: LocalMatchO
  * walls and on seen cells, a well-constrained match, no second peak of similar score elsewhere).
  * The first centre that verifies wins; null when none does.
  */
-export function relocalize(target: Submap, pts: Float64Array, centres: Pose2[], P: MatchParams): MatchResult | null {
+export function relocalize(target: Submap, pts: Float64Array, centres: Pose2[], P: MatchParams, window: SearchWindow = RELOCALIZE_WINDOW): MatchResult | null {
   if (!target.grid || pts.length < 2 * MIN_MATCH_POINTS) return null;
   const matcher = { precomp: new Precomputation(target.bytes()), field: matchFields(target.grid).fine };
   const few = subsample(pts, CLOSURE_POINTS);
-  for (const centre of centres) {
-    const v = verifyClosure(matcher, few, centre, RELOCALIZE_WINDOW, P);
+  for (const centre of distinctCentres(centres, target.grid.resolution)) {
+    const v = verifyClosure(matcher, few, centre, window, P);
     if (!v.accepted) continue;
     const gn = { prior: v.pose, translationWeight: P.priorTranslationWeight, rotationWeight: P.priorRotationWeight, iterations: P.gaussNewtonIterations };
     const gf = gaussNewtonMatch(matchFields(target.grid).fine, pts, v.pose, gn);
     return { pose: gf.pose, score: gf.knownScore, overlap: gf.overlap, quick: false, from: 'wide-search', information: gf.information };
   }
   return null;
+}
+
+/** The centres without repeats (hypotheses often coincide with the last pose): each wide search costs. */
+function distinctCentres(centres: Pose2[], resolution: number): Pose2[] {
+  const out: Pose2[] = [];
+  for (const c of centres) {
+    if (!out.some((o) => Math.hypot(o.x - c.x, o.y - c.y) < resolution && Math.abs(angleDiff(o.theta, c.theta)) < CORRELATIVE_ANGLE_STEP_MIN)) out.push(c);
+  }
+  return out;
 }
 
 function covered(h: Hypothesis, searched: Hypothesis[]): boolean {
@@ -238,6 +254,7 @@ export function matchScan(target: Submap, pts: Float64Array, req: MatchRequest, 
   let note: string | undefined;
   // Lost: only a wide search's place, moved by odometry, is worth tracking (the next scan confirms it).
   const hypotheses = req.lost ? req.hypotheses.filter((h) => h.kind === 'relocalised') : req.hypotheses;
+  const strict = req.lost || req.carried === true;
   if (hypotheses.length > 0) {
     const t = track(grid, pts, hypotheses, P);
     best = t.best && t.bestOf ? robustPrior(grid, pts, t.best, t.bestOf, P) : t.best;
@@ -261,11 +278,14 @@ export function matchScan(target: Submap, pts: Float64Array, req: MatchRequest, 
   }
   const seen = best !== null && best.overlap >= P.minOverlap;
   // When lost, only a match on seen map counts: looking into new space says nothing of where the robot is.
-  const good = best !== null && (seen ? best.score >= P.minMatchScore : !req.lost);
-  if (req.lost && !good) best = null;
-  if (!good && (req.lost || req.implausible)) {
+  // After a possible carry a passable score is not enough: a wrong place scores 0.5–0.7 (bench faults).
+  const needed = req.carried ? P.quickMatchScore : P.minMatchScore;
+  const good = best !== null && (seen ? best.score >= needed : !strict);
+  if (strict && !good) best = null;
+  if (!good && (strict || req.implausible)) {
     const centres = [...req.hypotheses.map((h) => h.pose), req.local];
-    const r = relocalize(target, pts, centres, P);
+    const window = req.carried ? { linear: P.closureWindowMax, angular: Math.PI } : RELOCALIZE_WINDOW;
+    const r = relocalize(target, pts, centres, P, window);
     if (r && r.score >= (best?.score ?? 0) + RELOCALIZE_MARGIN) {
       return { result: r, quick: false, note: `a wide search found a verified place (score ${r.score.toFixed(2)}): the next scan must confirm it` };
     }
@@ -295,12 +315,15 @@ export class LostDetector {
   matched(): void {
     this.failures = 0;
     this.lost = false;
+    this.carried = false;
   }
 
-  /** Something other than a failed match says the tracked pose cannot be trusted (a kidnap). */
-  suspect(lostAfter: number): void {
-    this.lost = true;
-    this.failures = Math.max(this.failures, lostAfter);
+  /** Lost since a scan that may have been carried: the wide search keeps the carry's window. */
+  carried = false;
+
+  /** A scan after a possible carry was rejected: until a match, search as widely as for it. */
+  carryRejected(): void {
+    this.carried = true;
   }
 
   /**

@@ -95,7 +95,7 @@ describe('GridSlam closure scheduling', () => {
     expect(ids(closureCandidates(node, { x: 19, y: 0, theta: 0 }, subs, identity, P))).toEqual([3]);
   });
 
-  it('sizes the search window by the graph distance, capped, and at the caps across segments', () => {
+  it('sizes the search window by the graph distance, capped; across segments no path joins, any heading', () => {
     const near = closureWindow(0, true, P);
     expect(near).toEqual({ linear: P.closureWindowBase, angular: P.closureAngularBase });
     const mid = closureWindow(10, true, P);
@@ -103,7 +103,10 @@ describe('GridSlam closure scheduling', () => {
     const caps = { linear: P.closureWindowMax, angular: P.closureAngularWindow };
     expect(closureWindow(1000, true, P)).toEqual(caps);
     expect(closureWindow(Infinity, true, P)).toEqual(caps);
-    expect(closureWindow(1, false, P)).toEqual(caps);
+    // Segments joined by a closure: the path through it counts as within one segment.
+    expect(closureWindow(10, false, P)).toEqual(mid);
+    // Not joined yet (a segment starts at a guess of where a carried robot was put down): it may be turned round.
+    expect(closureWindow(Infinity, false, P)).toEqual({ linear: P.closureWindowMax, angular: Math.PI });
     // Beyond the horizon both windows are at their caps: no need to search the graph farther.
     expect(closureWindow(closureHorizon(P), true, P)).toEqual(caps);
     expect(closureWindow(closureHorizon(P) * 0.9, true, P)).not.toEqual(caps);
