@@ -50,10 +50,14 @@ export function parseJsonText(text: string): { ok: true; value: unknown } | { ok
     // V8 parses nested arrays recursively: a deep enough nest overflows the stack, not the syntax.
     if (!(e instanceof SyntaxError)) return { ok: false, error: { path: '', message: 'JSON nested too deeply to be a scene' } };
     const msg = (e as Error).message;
+    // V8 says "… in JSON at position N"; Firefox "JSON.parse: … at line L column C of the JSON data".
     const m = /at position (\d+)/.exec(msg);
-    const pos = m ? Number(m[1]) : text.length;
-    const { line, column } = lineCol(text, pos);
-    const what = msg.replace(/\s*in JSON at position \d+.*$/, '').replace(/^JSON\.parse: /, '');
+    const lc = m ? null : /at line (\d+) column (\d+) of the JSON data/.exec(msg);
+    const { line, column } = lc ? { line: Number(lc[1]), column: Number(lc[2]) } : lineCol(text, m ? Number(m[1]) : text.length);
+    const what = msg
+      .replace(/\s*in JSON at position \d+.*$/, '')
+      .replace(/\s*at line \d+ column \d+ of the JSON data$/, '')
+      .replace(/^JSON\.parse: /, '');
     return { ok: false, error: { path: '', message: `JSON syntax error at line ${line}, column ${column}: ${what}` } };
   }
 }

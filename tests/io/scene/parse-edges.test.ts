@@ -222,12 +222,11 @@ describe('JSON syntax errors', () => {
     expect(errors('{"name": "ab\ncd"}')).toEqual(['JSON syntax error at line 1, column 13: Bad control character in string literal']);
   });
 
-  it('drop a "JSON.parse: " prefix (the form Firefox writes)', () => {
+  it('reads the place from the form Firefox writes ("JSON.parse: … at line L column C of the JSON data")', () => {
     vi.spyOn(JSON, 'parse').mockImplementation(() => {
-      throw new SyntaxError("JSON.parse: expected property name or '}' at line 1 column 2 of the JSON data");
+      throw new SyntaxError("JSON.parse: expected property name or '}' at line 2 column 3 of the JSON data");
     });
-    const [e] = errors('{,}');
-    expect(e).toMatch(/^JSON syntax error at line \d+, column \d+: expected property name or '\}' at line 1 column 2 of the JSON data$/);
+    expect(errors('{\n ,}')).toEqual(["JSON syntax error at line 2, column 3: expected property name or '}'"]);
   });
 
   it('a parser that runs out of stack is a nesting error, not a crash', () => {
