@@ -187,7 +187,7 @@ export function relocalize(target: Submap, pts: Float64Array, centres: Pose2[], 
   if (!target.grid || pts.length < 2 * MIN_MATCH_POINTS) return null;
   const matcher = { precomp: new Precomputation(target.bytes()), field: matchFields(target.grid).fine };
   const few = subsample(pts, CLOSURE_POINTS);
-  for (const centre of distinctCentres(centres, target.grid.resolution)) {
+  for (const centre of distinctCentres(centres, window)) {
     const v = verifyClosure(matcher, few, centre, window, P);
     if (!v.accepted) continue;
     const gn = { prior: v.pose, translationWeight: P.priorTranslationWeight, rotationWeight: P.priorRotationWeight, iterations: P.gaussNewtonIterations };
@@ -197,12 +197,14 @@ export function relocalize(target: Submap, pts: Float64Array, centres: Pose2[], 
   return null;
 }
 
-/** The centres without repeats (hypotheses often coincide with the last pose): each wide search costs. */
-function distinctCentres(centres: Pose2[], resolution: number): Pose2[] {
+/**
+ * The centres whose windows are not mostly searched already (hypotheses often lie close to the
+ * last pose, and a wide window around one covers the others): each wide search costs.
+ */
+function distinctCentres(centres: Pose2[], window: SearchWindow): Pose2[] {
   const out: Pose2[] = [];
-  for (const c of centres) {
-    if (!out.some((o) => Math.hypot(o.x - c.x, o.y - c.y) < resolution && Math.abs(angleDiff(o.theta, c.theta)) < CORRELATIVE_ANGLE_STEP_MIN)) out.push(c);
-  }
+  const near = (a: Pose2, b: Pose2) => Math.hypot(a.x - b.x, a.y - b.y) <= COVERED_SHARE * window.linear && (window.angular >= Math.PI || Math.abs(angleDiff(a.theta, b.theta)) <= COVERED_SHARE * window.angular);
+  for (const c of centres) if (!out.some((o) => near(o, c))) out.push(c);
   return out;
 }
 
@@ -260,8 +262,10 @@ export function matchScan(target: Submap, pts: Float64Array, req: MatchRequest, 
     best = t.best && t.bestOf ? robustPrior(grid, pts, t.best, t.bestOf, P) : t.best;
     quick = t.quick;
     const h = t.bestOf;
-    if (!req.lost && best && h && best.overlap >= P.minOverlap && best.score < P.minMatchScore) {
-      // Every hypothesis was off by more than its window (a slip): one retry over a wider one, trusting it less.
+    if (!strict && best && h && best.overlap >= P.minOverlap && best.score < P.minMatchScore) {
+      // Every hypothesis was off by more than its window (a slip): one retry over a wider one,
+      // trusting it less. Not after a possible carry: the verified wide search does that job
+      // (a loosely anchored retry took a corridor junction 86° off for the put-down place).
       const wide = { linear: h.window.linear * RETRY_WIDEN, angular: Math.min(RETRY_MAX_ANGULAR, h.window.angular * RETRY_WIDEN) };
       const weak = { translation: h.prior.translation * RETRY_PRIOR_SHARE, rotation: h.prior.rotation * RETRY_PRIOR_SHARE };
       const retry = matchLocal(grid, pts, { predicted: h.pose, window: wide, prior: weak, tryQuick: false }, P);
