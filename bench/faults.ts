@@ -49,10 +49,8 @@ function longRangeScene(): Scene {
   return makeScene({
     name: 'Long-range hall',
     walls,
-    // Start and goal either side of the wall, 0.8 m from it: the way back runs within 2 m of the
-    // way out for its whole length, so every profile has revisits to score (it had almost none).
-    start: { x: 2, y: 9.2, theta: 0 },
-    goal: { x: 2, y: 10.8 },
+    start: { x: 2, y: 6, theta: 0 },
+    goal: { x: 2, y: 14 },
     lidar: { beams: 361, rangeMax: 40, rateHz: 5 },
   });
 }
