@@ -87,9 +87,6 @@ export function closureHorizon(P: GridSlamParams): number {
   );
 }
 
-/** Any-heading searches across segments not yet joined: one per this much path [m] (see LoopCloser.search). */
-const FAR_TRY_EVERY_METRES = 3;
-
 /** When to search (about once per closureEveryMetres, or every closureEveryNodes nodes) and which candidates. */
 export class ClosureScheduler {
   private nodesSinceSearch = 0;
@@ -133,8 +130,6 @@ export class LoopCloser {
   pending = 0;
   readonly schedule: ClosureScheduler;
   private readonly distances = new GraphDistances();
-  /** Path length [m] at the last any-heading try across segments no graph path joins. */
-  private lastFarTry = -Infinity;
 
   constructor(private readonly P: GridSlamParams) {
     this.schedule = new ClosureScheduler(P);
@@ -148,16 +143,7 @@ export class LoopCloser {
     const tries = this.schedule.pick(candidates).map((c) => c.submap);
     if (tries.length === 0) return;
     const dist = this.distances.compute(trajectory.adjacency, trajectory.nodes.length, id, closureHorizon(this.P), tries);
-    for (const s of tries) {
-      const d = dist.get(s.index) ?? Infinity;
-      if (!Number.isFinite(d) && trajectory.nodes[s.anchorNode]!.segment !== node.segment) {
-        // Any heading over the linear cap costs ~50× a search near the graph's belief (0.36 s
-        // against 7 ms on Intel): one such try per FAR_TRY_EVERY_METRES of path.
-        if (node.path - this.lastFarTry < FAR_TRY_EVERY_METRES) continue;
-        this.lastFarTry = node.path;
-      }
-      this.tryClosure(id, s, d, trajectory, submaps);
-    }
+    for (const s of tries) this.tryClosure(id, s, dist.get(s.index) ?? Infinity, trajectory, submaps);
   }
 
   /** The optimiser dropped `n` loop edges that still disagreed, and has taken the pending ones into account. */
