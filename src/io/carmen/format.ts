@@ -35,7 +35,8 @@ function num(v: number): string {
 }
 
 function f32(v: number): string {
-  if (!Number.isFinite(v)) return num(v);
+  // Zeros too: toPrecision drops the sign of -0.
+  if (!Number.isFinite(v) || v === 0) return num(v);
   for (let k = 3; k < 10; k++) {
     const s = Number(v.toPrecision(k));
     if (Math.fround(s) === v) return String(s);
