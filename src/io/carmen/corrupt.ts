@@ -150,7 +150,8 @@ export class OdometryCorrupter {
     for (const r of this.pending) {
       const s = stampOf(r);
       const span = nextStamp - this.lastStamp;
-      const t = s === undefined || !(span > 0) ? 0 : Math.min(1, Math.max(0, (s - this.lastStamp) / span));
+      // span is infinite when the filter lost every scan before this one (lastStamp is still -∞).
+      const t = s === undefined || !(span > 0) || span === Infinity ? 0 : Math.min(1, Math.max(0, (s - this.lastStamp) / span));
       out.push(this.applyDrift(r, lerpDrift(this.lastDrift, next, t)));
     }
     this.pending = [];
