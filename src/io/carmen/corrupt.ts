@@ -72,7 +72,10 @@ export function corruptIncrement(a: Pose2, b: Pose2, o: CorruptOptions, rng: Rng
   return { x: c * x - s * y, y: s * x + c * y, theta: wrapAngle(turnOut) };
 }
 
-/** Turning on the spot still slips the wheels a little: as if driving this far per radian [m]. */
+/**
+ * Turning adds to the distance error as if driving this far per radian [m]. On the spot there is
+ * no direction of travel to slip along, so a pure turn gets heading noise only.
+ */
 const MIN_TURN_LEVER_M = 0.1;
 
 /**
