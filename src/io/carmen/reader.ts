@@ -94,12 +94,15 @@ export async function* maybeGunzip(source: ByteSource, guard = new InflateGuard(
   let gz: Gunzip | null = null;
   let out: Uint8Array[] = [];
   let head: Uint8Array | null = new Uint8Array(0); // bytes held until the magic can be checked
+  const last4 = new Uint8Array(4); // the last compressed bytes: a whole member ends with its size
   const push = (slice: Uint8Array, final: boolean): void => {
     try {
       gz!.push(slice, final);
     } catch (e) {
       throw gzipFailure(guard, e, final);
     }
+    last4.copyWithin(0, Math.min(4, slice.length));
+    last4.set(slice.subarray(Math.max(0, slice.length - 4)), 4 - Math.min(4, slice.length));
     guard.compressed += slice.length;
     for (const o of out) guard.inflated += o.length;
     guard.check();
@@ -135,6 +138,9 @@ export async function* maybeGunzip(source: ByteSource, guard = new InflateGuard(
   if (head && head.length) yield head;
   if (gz) {
     push(new Uint8Array(0), true);
+    // fflate takes data cut inside the gzip header for an empty member; a whole empty one has
+    // at least 20 bytes and ends with size 0.
+    if (guard.inflated === 0 && (guard.compressed < 20 || last4.some((b) => b !== 0))) throw gzipFailure(guard, 'cut', true);
     yield* out;
   }
 }
