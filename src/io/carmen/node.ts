@@ -43,7 +43,13 @@ export function createCarmenFileWriter(path: string, batch?: OutputBatch): Carme
   const sink: Writable = path.endsWith('.gz') ? createGzip() : file;
   if (sink !== file) sink.pipe(file);
   const failed: Error[] = [];
-  file.on('error', (e) => failed.push(e));
+  file.on('error', (e) => {
+    failed.push(e);
+    // A pipe does not pass its destination's error back: the gzip stream would fill and never
+    // drain, and a write waiting for it would wait for ever. Failing it wakes that wait.
+    if (sink !== file) sink.destroy(e);
+  });
+  if (sink !== file) sink.on('error', () => undefined); // the file's error, already in `failed`
   let buf: string[] = [];
   const flush = async (): Promise<void> => {
     if (failed[0]) throw failed[0];
