@@ -229,6 +229,13 @@ describe('JSON syntax errors', () => {
     expect(errors('{\n ,}')).toEqual(["JSON syntax error at line 2, column 3: expected property name or '}'"]);
   });
 
+  it('takes Firefox\'s line and column of more than one digit', () => {
+    vi.spyOn(JSON, 'parse').mockImplementation(() => {
+      throw new SyntaxError('JSON.parse: unexpected character at line 12 column 34 of the JSON data');
+    });
+    expect(errors('{}')).toEqual(['JSON syntax error at line 12, column 34: unexpected character']);
+  });
+
   it('a parser that runs out of stack is a nesting error, not a crash', () => {
     vi.spyOn(JSON, 'parse').mockImplementation(() => {
       throw new RangeError('Maximum call stack size exceeded');
