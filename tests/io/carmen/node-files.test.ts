@@ -7,6 +7,7 @@ import { formatCarmenRecord } from '../../../src/io/carmen/format.js';
 import { createCarmenFileWriter, openCarmenFile, readCarmenFile, readCarmenFileEntries } from '../../../src/io/carmen/node.js';
 import type { CarmenRecord } from '../../../src/io/carmen/types.js';
 import { OutputBatch } from '../../../src/io/files/node.js';
+import { failure } from '../failure.js';
 
 let dir = '';
 beforeEach(() => {
@@ -39,15 +40,6 @@ async function readAll(path: string): Promise<CarmenRecord[]> {
   const out: CarmenRecord[] = [];
   for await (const r of readCarmenFile(path)) out.push(r);
   return out;
-}
-
-async function failure(run: () => Promise<unknown>): Promise<Error> {
-  try {
-    await run();
-  } catch (e) {
-    return e as Error;
-  }
-  throw new Error('expected a failure');
 }
 
 describe('CARMEN files on disk', () => {

@@ -3,6 +3,7 @@ import { describe, expect, it } from 'vitest';
 import { MAX_INFLATE_RATIO, MAX_LOG_LINE_CHARS, MIN_INFLATE_CHECK_BYTES } from '../../../src/core/limits.js';
 import { CarmenStreamError, carmenLines, maybeGunzip, readCarmenEntries, type ByteSource } from '../../../src/io/carmen/reader.js';
 import type { CarmenRecord } from '../../../src/io/carmen/types.js';
+import { failure } from '../failure.js';
 
 const enc = (s: string): Uint8Array => new TextEncoder().encode(s);
 const odom = (t: number): string => `ODOM 0 0 0 0 0 0 ${t} h ${t}`;
@@ -18,15 +19,6 @@ async function entries(source: ByteSource): Promise<{ line: number; record: Carm
   const out: { line: number; record: CarmenRecord }[] = [];
   for await (const e of readCarmenEntries(source)) out.push(e);
   return out;
-}
-
-async function failure(run: () => Promise<unknown>): Promise<Error> {
-  try {
-    await run();
-  } catch (e) {
-    return e as Error;
-  }
-  throw new Error('expected a failure');
 }
 
 async function inflated(gz: Uint8Array): Promise<number> {
