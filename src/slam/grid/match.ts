@@ -315,15 +315,14 @@ export function judgeMatch(result: MatchResult | null, P: Pick<GridSlamParams, '
 export class LostDetector {
   failures = 0;
   lost = false;
+  /** Lost since a scan that may have been carried: the wide search keeps the carry's window. */
+  carried = false;
 
   matched(): void {
     this.failures = 0;
     this.lost = false;
     this.carried = false;
   }
-
-  /** Lost since a scan that may have been carried: the wide search keeps the carry's window. */
-  carried = false;
 
   /** A scan after a possible carry was rejected: until a match, search as widely as for it. */
   carryRejected(): void {
