@@ -7,3 +7,13 @@ export async function failure(run: () => Promise<unknown>): Promise<Error> {
   }
   throw new Error('expected a failure');
 }
+
+/** The message a call throws, or 'parsed' when it returns. */
+export function thrownMessage(run: () => unknown): string {
+  try {
+    run();
+  } catch (e) {
+    return (e as Error).message;
+  }
+  return 'parsed';
+}

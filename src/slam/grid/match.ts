@@ -203,15 +203,18 @@ export function relocalize(target: Submap, pts: Float64Array, centres: Pose2[], 
  */
 function distinctCentres(centres: Pose2[], window: SearchWindow): Pose2[] {
   const out: Pose2[] = [];
-  const near = (a: Pose2, b: Pose2) => Math.hypot(a.x - b.x, a.y - b.y) <= COVERED_SHARE * window.linear && (window.angular >= Math.PI || Math.abs(angleDiff(a.theta, b.theta)) <= COVERED_SHARE * window.angular);
-  for (const c of centres) if (!out.some((o) => near(o, c))) out.push(c);
+  for (const c of centres) if (!out.some((o) => within(c, o, window))) out.push(c);
   return out;
 }
 
+/** `p` lies within COVERED_SHARE of the window around `centre` (a full turn covers every heading). */
+function within(p: Pose2, centre: Pose2, window: SearchWindow): boolean {
+  if (Math.hypot(p.x - centre.x, p.y - centre.y) > COVERED_SHARE * window.linear) return false;
+  return window.angular >= Math.PI || Math.abs(angleDiff(p.theta, centre.theta)) <= COVERED_SHARE * window.angular;
+}
+
 function covered(h: Hypothesis, searched: Hypothesis[]): boolean {
-  return searched.some(
-    (s) => Math.hypot(h.pose.x - s.pose.x, h.pose.y - s.pose.y) <= COVERED_SHARE * s.window.linear && Math.abs(angleDiff(h.pose.theta, s.pose.theta)) <= COVERED_SHARE * s.window.angular,
-  );
+  return searched.some((s) => within(h.pose, s.pose, s.window));
 }
 
 /**

@@ -4,6 +4,7 @@ import { MAX_LOG_LINE_CHARS } from '../../../src/core/limits.js';
 import { escapeLogText, formatCarmenRecord } from '../../../src/io/carmen/format.js';
 import { parseCarmenLine } from '../../../src/io/carmen/parse.js';
 import { CarmenStreamError, readCarmenEntries } from '../../../src/io/carmen/reader.js';
+import { thrownMessage } from '../failure.js';
 
 async function read(chunks: Uint8Array[]): Promise<{ lines: number[]; error: Error | null }> {
   const lines: number[] = [];
@@ -48,14 +49,7 @@ describe('CARMEN reader limits', () => {
 });
 
 describe('CARMEN line fields', () => {
-  const err = (line: string): string => {
-    try {
-      parseCarmenLine(line, 3);
-    } catch (e) {
-      return (e as Error).message;
-    }
-    return 'parsed';
-  };
+  const err = (line: string): string => thrownMessage(() => parseCarmenLine(line, 3));
 
   it('nan and inf are refused in any number; a reading that overflows float32 too', () => {
     expect(err('ODOM nan 0 0 0 0 0 1 h 1')).toBe("line 3: ODOM: field 'x': expected a finite number, got 'nan'");

@@ -7,26 +7,13 @@
 import { describe, expect, it } from 'vitest';
 import { formatCarmenError, laserTimingOf, parseCarmenLine } from '../../../src/io/carmen/parse.js';
 import type { CarmenRecord } from '../../../src/io/carmen/types.js';
+import { thrownMessage } from '../failure.js';
 
-const err = (line: string, lineNo = 7): string => {
-  try {
-    parseCarmenLine(line, lineNo);
-  } catch (e) {
-    return (e as Error).message;
-  }
-  return 'parsed';
-};
+const err = (line: string, lineNo = 7): string => thrownMessage(() => parseCarmenLine(line, lineNo));
 const parse = (line: string): CarmenRecord => parseCarmenLine(line, 1)!;
 const POSES = '0 0 0 0 0 0';
 /** The beam timing PARAM's error message for value `v` (4 beams), or 'parsed'. */
-const fails = (v: string): string => {
-  try {
-    laserTimingOf(v, 4);
-  } catch (e) {
-    return (e as Error).message;
-  }
-  return 'parsed';
-};
+const fails = (v: string): string => thrownMessage(() => laserTimingOf(v, 4));
 
 describe('CARMEN counts, coordinates and readings at their limits', () => {
   it('a reading count is a whole number 0..20000', () => {
