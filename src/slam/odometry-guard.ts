@@ -184,12 +184,12 @@ export class OdometryGuard {
    * After a freeze or an implausible step: the odometry's motion since the scan where it last
    * agreed, applied to that scan's pose (null when there is no such doubt, or it is too old).
    */
-  sinceAnchor(step: OdometryStep): { pose: Pose2; motion: Pose2 } | null {
+  sinceAnchor(step: OdometryStep): { pose: Pose2; motion: Pose2; from: Pose2 } | null {
     const a = this.anchor;
     // Age 1: set at the previous scan, the same place as the odometry candidate.
     if (!a || !step.odom || !a.doubted || a.age <= 1 || a.age > MAX_ANCHOR_AGE) return null;
     const motion = between(a.odom, step.odom);
-    return { pose: compose(a.local, motion), motion };
+    return { pose: compose(a.local, motion), motion, from: a.local };
   }
 
   /** A wide search placed this scan at `local`: offered, moved by odometry, to the next scan (once). */
@@ -208,9 +208,10 @@ export class OdometryGuard {
 
   /**
    * The scans placed the robot from `from` to `to`: constant velocity follows, and the anchor
-   * moves to this scan when the odometry's own step agreed (`agrees`), or when there is none yet.
+   * moves to this scan when the odometry's own step agreed (`agrees`), or its measured motion
+   * since the anchor did (`sinceAgrees`: a catch-up confirmed), or when there is none yet.
    */
-  trusted(from: Pose2, to: Pose2, step: OdometryStep, agrees: boolean): void {
+  trusted(from: Pose2, to: Pose2, step: OdometryStep, agrees: boolean, sinceAgrees = false): void {
     const moved = between(from, to);
     this.lastStep = moved;
     this.lastStepDt = step.dt > 0 ? step.dt : 0;
@@ -219,7 +220,7 @@ export class OdometryGuard {
     this.recentTurn = Math.max(RECENT_STEP_DECAY * this.recentTurn, Math.abs(moved.theta));
     if (!step.odom || !step.delta) return;
     // A guessed increment agreeing with the scans says nothing of the odometry: the anchor stays.
-    if ((agrees && !step.jumped && !step.estimated) || !this.anchor) this.anchor = { local: { ...to }, odom: { ...step.odom }, age: 0, doubted: false };
+    if ((agrees && !step.jumped && !step.estimated) || sinceAgrees || !this.anchor) this.anchor = { local: { ...to }, odom: { ...step.odom }, age: 0, doubted: false };
   }
 
   /** No trusted placement this scan (a prediction was kept): the per-second velocity stops; the anchor stays. */

@@ -25,23 +25,25 @@ import { ScanPeriod } from './odometry-guard.js';
 
 /** Longest stall smoothed [scans]: real link stalls last 1–6 scans; longer, the robot has stopped or the link is gone. */
 const MAX_HELD = 8;
-/** Turning counts as this much travel [m/rad] when steps are compared (a body radius or so). */
-const TURN_LENGTH = 0.3;
 /** Memory of the typical step (exponential average, per unfrozen step). */
 const STEP_MEMORY = 0.2;
 /**
- * A catch-up after k held scans carries about k + 1 steps of motion; one that carries less than
- * this share of that is no catch-up (a robot picked up and set down reports nothing for the carry,
+ * A catch-up after k held scans carries about k + 1 steps of motion, in travel or in turn (a
+ * stall over a turn on the spot carries little travel); one that carries less than this share
+ * of that in both is no catch-up (a robot picked up and set down reports nothing for the carry,
  * then ordinary steps): the held scans keep the frozen odometry and the engine's guard decides.
  */
 const CATCH_UP_SHARE = 0.6;
-
-const stepSize = (m: Pose2): number => Math.hypot(m.x, m.y) + TURN_LENGTH * Math.abs(m.theta);
+/** A turn this large [rad] after held scans is a catch-up however little the robot turns per step (straight corridors). */
+const CATCH_UP_TURN = 0.35;
 
 /** A beam "changed" when its range moved by more than this [m] (several σ of an LDS's noise at a few metres). */
 const BEAM_CHANGE = 0.05;
 /** The scans show motion when at least this share of the beams seen in both changed. */
 const MOVING_SHARE = 0.15;
+
+/** The exponential average of the steps so far with one more (STEP_MEMORY), the first as it is. */
+const average = (mean: number, x: number): number => (Number.isNaN(mean) ? x : mean + STEP_MEMORY * (x - mean));
 
 interface Held {
   scan: Scan;
@@ -86,8 +88,8 @@ export class StallSmoother implements SlamEngine {
   private lastStamp = NaN;
   /** Odometry has moved at least once (odometry that never moves is no odometry: nothing to smooth). */
   private sawMotion = false;
-  /** Typical odometry step while it moves (stepSize, averaged), NaN before the first. */
-  private typicalStep = NaN;
+  /** Typical odometry step while it moves (travel [m] and turn [rad], each averaged), NaN before the first. */
+  private typical = { travel: NaN, turn: NaN };
   /** The engine's last two poses, for the constant-velocity pose reported while scans are held. */
   private prevPose: Pose2 | null = null;
   private lastPose: Pose2 | null = null;
@@ -120,8 +122,8 @@ export class StallSmoother implements SlamEngine {
       if (frozen) this.release(null, scan.stamp); // held too long: a stop, not a stall
       else this.release(odom && this.isCatchUp(odom) ? odom : null, scan.stamp);
     } else if (odom && this.lastOdom && !frozen) {
-      const d = stepSize(between(this.lastOdom, odom));
-      this.typicalStep = Number.isNaN(this.typicalStep) ? d : this.typicalStep + STEP_MEMORY * (d - this.typicalStep);
+      const d = between(this.lastOdom, odom);
+      this.typical = { travel: average(this.typical.travel, Math.hypot(d.x, d.y)), turn: average(this.typical.turn, Math.abs(d.theta)) };
     }
     if (odom) this.lastOdom = { ...odom };
     return this.pass(scan, odometry);
@@ -129,8 +131,11 @@ export class StallSmoother implements SlamEngine {
 
   /** Whether the odometry's move after the held scans carries their motion too (see CATCH_UP_SHARE). */
   private isCatchUp(now: Pose2): boolean {
-    if (!(this.typicalStep > 0)) return true;
-    return stepSize(between(this.frozenOdom!, now)) >= CATCH_UP_SHARE * (this.held.length + 1) * this.typicalStep;
+    const { travel, turn } = this.typical;
+    if (!(travel > 0) && !(turn > 0)) return true;
+    const m = between(this.frozenOdom!, now);
+    const steps = CATCH_UP_SHARE * (this.held.length + 1);
+    return (travel > 0 && Math.hypot(m.x, m.y) >= steps * travel) || Math.abs(m.theta) >= Math.max(steps * (turn > 0 ? turn : 0), CATCH_UP_TURN);
   }
 
   pose(): Pose2 {

@@ -85,6 +85,17 @@ describe('StallSmoother on what real links do', () => {
     expect(got[6]!.x).toBeCloseTo(0.5, 9);
   });
 
+  it('a stall over a turn on the spot (key frames 1 m apart, then 0.35 m and 90° in one step) is a catch-up too', () => {
+    // Intel, stall seed 1: little travel against 1 m steps, so the turn was taken for a pick-up
+    // and the held scans went on with the frozen report; constant velocity then turned them 75° wrong.
+    const odoms = [0, 1, 2, 3, 4].map((k) => ({ x: k, y: 0, theta: 0 }));
+    odoms.push(odoms[4]!, odoms[4]!, { x: 4.35, y: 0, theta: Math.PI / 2 });
+    const got = feed(odoms);
+    expect(got.length).toBe(8);
+    expect(got[5]!.theta).toBeCloseTo(Math.PI / 6, 6);
+    expect(got[6]!.theta).toBeCloseTo(Math.PI / 3, 6);
+  });
+
   it('odometry that never moved is no odometry: nothing is held', () => {
     const got = feed(Array.from({ length: 6 }, () => I()));
     expect(got.length).toBe(6);

@@ -270,7 +270,7 @@ export class GridSlam implements SlamEngine {
     if (confident && step.delta && !step.jumped && !step.frozen && target?.grid) {
       odometryError = odometryResidual(target.grid, u.scan.match, result.pose, compose(this.local, step.delta), P);
     }
-    this.predictor.trusted(this.local, result.pose, step, odometryError);
+    this.predictor.trusted(this.local, result.pose, step, odometryError, result.from);
     if (result.from === 'relocalised') this.noteDoubt('relocalised', result.information ?? null);
     else if (result.from !== 'odometry' || step.jumped || step.frozen) this.noteDoubt('scan-only', result.information ?? null);
     else if (this.doubt && result.information) this.doubt.information = result.information;

@@ -199,10 +199,22 @@ export class MotionPredictor {
    * the odometry's error is learnt from a confident match (`odometryError`, null when not
    * confident), and the anchor moves to this scan when the odometry's own step agreed with the match.
    */
-  trusted(from: Pose2, to: Pose2, step: OdometryStep, odometryError: { translation: number; rotation: number } | null): void {
+  trusted(from: Pose2, to: Pose2, step: OdometryStep, odometryError: { translation: number; rotation: number } | null, kind?: string): void {
     const agrees = step.delta !== null && this.error.agrees(step.delta, between(from, to));
     if (odometryError && measuredStep(step)) this.error.learn(step.delta!, odometryError);
-    this.guard.trusted(from, to, step, agrees);
+    this.guard.trusted(from, to, step, agrees, kind === 'since-anchor' && this.sinceAnchorAgrees(to, step));
+  }
+
+  /**
+   * The scan confirmed the odometry's measured motion since the anchor (this scan's report is
+   * measured, not a stall's guess): the odometry is back in step with the scans here, whatever
+   * its last increment looked like (a catch-up is implausible as one step by design).
+   */
+  private sinceAnchorAgrees(to: Pose2, step: OdometryStep): boolean {
+    if (step.estimatedPose) return false;
+    const since = this.guard.sinceAnchor(step);
+    if (!since) return false;
+    return this.error.agrees(since.motion, between(since.from, to));
   }
 
   /** No trusted match this scan (kept a prediction): constant velocity stops; the anchor stays where odometry last agreed. */
