@@ -4,8 +4,9 @@
  * within a window sized by the graph distance between them, and every candidate must pass
  * verifyClosure. Accepted closures become loop edges waiting for the optimiser.
  */
-import { between, compose, type Pose2 } from '../../core/pose.js';
+import { between, compose, inverse, type Pose2 } from '../../core/pose.js';
 import { GraphDistances } from './graph-distance.js';
+import type { PoseEdge } from './pose-graph.js';
 import { verifyClosure } from './loop-closure.js';
 import type { SearchWindow } from './match-grid.js';
 import type { GridSlamParams } from './params.js';
@@ -119,6 +120,55 @@ export class ClosureScheduler {
   }
 }
 
+/**
+ * A first closure between two segments that no graph path joins waits for a second one that
+ * agrees on where the one segment lies in the other (within these [m], [rad] at the second
+ * node), from a node this far along the path [m] from the first: one verified match with the
+ * whole loop-closure window and any heading still finds a corridor's twin (ACES ‘stream’
+ * seed 3: a segment joined 5.65 m along a corridor, revisits 4.8 m), two independent ones seldom.
+ */
+const JOIN_AGREE_LINEAR = 0.3;
+const JOIN_AGREE_ANGULAR = (4 * Math.PI) / 180;
+const JOIN_MIN_SEPARATION = 0.5;
+/** Unconfirmed joins kept (the oldest is forgotten). */
+const JOIN_CANDIDATES = 8;
+
+type LoopEdge = Omit<PoseEdge, 'enabled' | 'kind'>;
+
+interface JoinCandidate {
+  edge: LoopEdge;
+  segments: string;
+  /** Where the closure puts the node's segment: the map pose that takes its graph poses to the other segment's frame. */
+  correction: Pose2;
+  path: number;
+}
+
+/** Closures between segments no graph path joins, each waiting for a second that agrees (see JOIN_AGREE_LINEAR). */
+export class SegmentJoins {
+  private waiting: JoinCandidate[] = [];
+
+  /**
+   * A verified closure `edge` between two segments (`segments` names the pair), with the graph
+   * poses of its two nodes now and the path length at the node: the earlier closure it agrees
+   * with (both then become edges), or null when none does yet (this one waits).
+   */
+  offer(edge: LoopEdge, segments: string, fromPose: Pose2, toPose: Pose2, path: number): LoopEdge | null {
+    const correction = compose(compose(fromPose, edge.z), inverse(toPose));
+    const agreeing = this.waiting.find((j) => {
+      if (j.segments !== segments || Math.abs(path - j.path) < JOIN_MIN_SEPARATION) return false;
+      const d = between(compose(j.correction, toPose), compose(correction, toPose));
+      return Math.hypot(d.x, d.y) <= JOIN_AGREE_LINEAR && Math.abs(d.theta) <= JOIN_AGREE_ANGULAR;
+    });
+    if (agreeing) {
+      this.waiting = this.waiting.filter((j) => j.segments !== segments);
+      return agreeing.edge;
+    }
+    this.waiting.push({ edge, segments, correction, path });
+    if (this.waiting.length > JOIN_CANDIDATES) this.waiting.shift();
+    return null;
+  }
+}
+
 /** The stage's state: schedule, statistics and the closures found since the last optimisation. */
 export class LoopCloser {
   readonly stats: ClosureStats = { 'no-match': 0, 'low-score': 0, degenerate: 0, 'too-far': 0, ambiguous: 0, residual: 0, tried: 0 };
@@ -130,6 +180,7 @@ export class LoopCloser {
   pending = 0;
   readonly schedule: ClosureScheduler;
   private readonly distances = new GraphDistances();
+  private readonly joins = new SegmentJoins();
 
   constructor(private readonly P: GridSlamParams) {
     this.schedule = new ClosureScheduler(P);
@@ -170,16 +221,27 @@ export class LoopCloser {
       this.stats[verdict.reason]++;
       return;
     }
-    trajectory.addLoopEdge({
+    const edge = {
       from: s.anchorNode,
       to: id,
       z: between(anchor.local, verdict.pose),
       infoXY: 1 / (P.loopSigmaXY * P.loopSigmaXY),
       infoTheta: 1 / (P.loopSigmaTheta * P.loopSigmaTheta),
       huber: P.huberDelta,
-    });
+    };
+    if (!Number.isFinite(graphDistance) && anchor.segment !== node.segment) {
+      const first = this.joins.offer(edge, `${anchor.segment}>${node.segment}`, poses[edge.from]!, poses[id]!, node.path);
+      if (!first) return;
+      this.add(first, trajectory);
+    }
+    this.add(edge, trajectory);
     s.lastClosurePath = node.path;
+  }
+
+  private add(edge: LoopEdge, trajectory: Trajectory): void {
+    trajectory.addLoopEdge(edge);
     this.pending++;
     this.accepted++;
   }
 }
+

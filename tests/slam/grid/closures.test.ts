@@ -1,6 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import { Rng } from '../../../src/core/rng.js';
-import { ClosureScheduler, closureCandidates, closureHorizon, closureWindow } from '../../../src/slam/grid/closures.js';
+import { ClosureScheduler, closureCandidates, closureHorizon, closureWindow, SegmentJoins } from '../../../src/slam/grid/closures.js';
+import { between, compose, type Pose2 } from '../../../src/core/pose.js';
 import { GraphDistances } from '../../../src/slam/grid/graph-distance.js';
 import { DEFAULT_GRID_SLAM_PARAMS as P } from '../../../src/slam/grid/params.js';
 import { prepareScan } from '../../../src/slam/grid/scan-points.js';
@@ -110,5 +111,34 @@ describe('GridSlam closure scheduling', () => {
     // Beyond the horizon both windows are at their caps: no need to search the graph farther.
     expect(closureWindow(closureHorizon(P), true, P)).toEqual(caps);
     expect(closureWindow(closureHorizon(P) * 0.9, true, P)).not.toEqual(caps);
+  });
+
+  it('joins two segments only when a second closure from elsewhere agrees on where the one lies in the other', () => {
+    // Segment 1's graph frame is off from segment 0's by `truth`: true closures measure that;
+    // a corridor's twin (ACES stream seed 3) puts segment 1 5.65 m along the corridor.
+    const truth: Pose2 = { x: 1.2, y: -0.8, theta: 0.6 };
+    const twin: Pose2 = compose(truth, { x: 5.65, y: 0, theta: 0 });
+    const anchor: Pose2 = { x: 3, y: 1, theta: 0.2 };
+    const closure = (shift: Pose2, node: Pose2) => ({ from: 4, to: 40, z: between(anchor, compose(shift, node)), infoXY: 1, infoTheta: 1, huber: 1 });
+    const joins = new SegmentJoins();
+    const n1 = { x: 2, y: 2, theta: 1 }, n2 = { x: 2.8, y: 2.3, theta: 1.1 }, n3 = { x: 3.5, y: 2.5, theta: 1.2 };
+    const wrong = closure(twin, n1);
+    // The first closure waits; the second from a node 0.4 m on is not independent of it.
+    expect(joins.offer(wrong, '0>1', anchor, n1, 10)).toBeNull();
+    expect(joins.offer(closure(truth, n2), '0>1', anchor, n2, 10.4)).toBeNull();
+    // A true one a metre on agrees with the true one waiting, not with the twin: the true one is returned to be added too.
+    const right = closure(truth, n3);
+    expect(joins.offer(right, '0>1', anchor, n3, 11.4)?.z).toEqual(closure(truth, n2).z);
+    // Once joined, the waiting ones of that pair are gone: another twin waits again, in vain.
+    expect(joins.offer(closure(twin, n2), '0>1', anchor, n2, 13)).toBeNull();
+    // Agreement is per pair of segments: a closure between other segments does not confirm.
+    const other = new SegmentJoins();
+    expect(other.offer(closure(truth, n1), '0>2', anchor, n1, 10)).toBeNull();
+    expect(other.offer(closure(truth, n3), '0>1', anchor, n3, 12)).toBeNull();
+    // Near the tolerance: 0.2 m apart agree, 0.5 m do not.
+    const near = new SegmentJoins();
+    near.offer(closure(truth, n1), '0>1', anchor, n1, 0);
+    expect(near.offer(closure(compose(truth, { x: 0.5, y: 0, theta: 0 }), n3), '0>1', anchor, n3, 2)).toBeNull();
+    expect(near.offer(closure(compose(truth, { x: 0.2, y: 0, theta: 0 }), n3), '0>1', anchor, n3, 2)).not.toBeNull();
   });
 });
