@@ -121,11 +121,12 @@ export class ClosureScheduler {
 }
 
 /**
- * A first closure between two segments that no graph path joins waits for a second one that
- * agrees on where the one segment lies in the other (within these [m], [rad] at the second
- * node), from a node this far along the path [m] from the first: one verified match with the
- * whole loop-closure window and any heading still finds a corridor's twin (ACES ‘stream’
- * seed 3: a segment joined 5.65 m along a corridor, revisits 4.8 m), two independent ones seldom.
+ * A closure searched with the whole loop-closure window (after a loop longer than the graph
+ * horizon, or between segments no graph path joins) waits for a second one that agrees on the
+ * correction it asks of the graph (within these [m], [rad] at the second node), from a node
+ * this far along the path [m] from the first: one verified match in a 4 m window still finds a
+ * corridor's twin (ACES ‘stream’ seed 3: a segment joined 5.65 m along a corridor,
+ * revisits 4.8 m; seed 2: a loop closed 0.77 m along one, 0.44 m), two independent ones seldom.
  */
 const JOIN_AGREE_LINEAR = 0.3;
 const JOIN_AGREE_ANGULAR = (4 * Math.PI) / 180;
@@ -143,12 +144,12 @@ interface JoinCandidate {
   path: number;
 }
 
-/** Closures between segments no graph path joins, each waiting for a second that agrees (see JOIN_AGREE_LINEAR). */
+/** Closures searched with the whole window, each waiting for a second that agrees (see JOIN_AGREE_LINEAR). */
 export class SegmentJoins {
   private waiting: JoinCandidate[] = [];
 
   /**
-   * A verified closure `edge` between two segments (`segments` names the pair), with the graph
+   * A verified closure `edge` between two segments (`segments` names the pair, maybe the same one twice), with the graph
    * poses of its two nodes now and the path length at the node: the earlier closure it agrees
    * with (both then become edges), or null when none does yet (this one waits).
    */
@@ -229,7 +230,9 @@ export class LoopCloser {
       infoTheta: 1 / (P.loopSigmaTheta * P.loopSigmaTheta),
       huber: P.huberDelta,
     };
-    if (!Number.isFinite(graphDistance) && anchor.segment !== node.segment) {
+    // Beyond the graph-distance horizon (the window at its caps) or across unjoined segments, one
+    // verified match is not enough: it waits for a second that agrees (SegmentJoins).
+    if (!Number.isFinite(graphDistance)) {
       const first = this.joins.offer(edge, `${anchor.segment}>${node.segment}`, poses[edge.from]!, poses[id]!, node.path);
       if (!first) return;
       this.add(first, trajectory);
