@@ -1,7 +1,7 @@
 /**
  * Wall segments to an occupancy grid: every cell a wall passes through is occupied, all
- * others free (a fully known map). The metrics plan the shortest path on it ("the true
- * map"); tests use it as a perfect SLAM map.
+ * others free (a fully known map). Tests use it as a perfect SLAM map and as "the true
+ * map" to plan the shortest path on (src/pilot/shortest.ts rasterises its own window).
  */
 import type { Pose2 } from '../core/pose.js';
 import type { OccupancyGrid } from '../core/types.js';
@@ -37,8 +37,10 @@ export function rasterizeWalls(
   }
   const originX = Math.floor((minX - padding) / resolution) * resolution;
   const originY = Math.floor((minY - padding) / resolution) * resolution;
-  const width = Math.ceil((maxX + padding - originX) / resolution);
-  const height = Math.ceil((maxY + padding - originY) / resolution);
+  // Up to and including the cell of the farthest point: with no padding a wall on the edge
+  // (or a horizontal one) would otherwise fall outside (ceil of an exact multiple: 0 rows).
+  const width = Math.floor((maxX + padding - originX) / resolution) + 1;
+  const height = Math.floor((maxY + padding - originY) / resolution) + 1;
   const data = new Int8Array(width * height);
   for (const [x1, y1, x2, y2] of tw) {
     const len = Math.hypot(x2! - x1!, y2! - y1!);
