@@ -144,6 +144,9 @@ describe('GridSlam predict stage at its edges', () => {
     }
 
     it('moves to a catch-up the scans confirmed from the motion since the anchor', () => {
+      // ACES, stall seed 2: two stalls a scan apart, the first caught up by an implausible step.
+      // Anchored still before the first, the second catch-up was too old to be offered, and the
+      // chained guesses of the held scans put the robot 110° wrong for the rest of the run.
       const h = secondCatchUp({ x: 1.0, y: 0, theta: 0 }, 'since-anchor');
       expect(h.kind).toBe('since-anchor');
       expectPose(h.pose, { x: 1.9, y: 0, theta: 0 });

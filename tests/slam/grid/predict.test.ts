@@ -210,37 +210,6 @@ describe('GridSlam predict stage', () => {
     expect(hyps[0]!.kind).toBe('since-anchor');
     expectPose(hyps[0]!.pose, { x: 0.9, y: 0, theta: 0 });
   });
-  it('a catch-up the scans confirmed from the motion since the anchor anchors there: the next stall is caught up from it', () => {
-    // ACES, stall seed 2: two stalls a scan apart, the first caught up by an implausible step.
-    // Anchored still before the first, the second catch-up was too old to be offered, and the
-    // chained guesses of the held scans put the robot 110° wrong for the rest of the run.
-    const pred = new MotionPredictor(P);
-    let local: Pose2 = { x: 0, y: 0, theta: 0 };
-    let t = 0;
-    const scan = (o: { stamp: number; pose: Pose2; estimated?: boolean }, to: Pose2 | null, kind?: string) => {
-      const step = pred.observe(o, t);
-      const hyps = pred.hypotheses(local, step);
-      if (to) {
-        pred.trusted(local, to, step, null, kind);
-        local = to;
-      }
-      pred.endScan(t);
-      t += 0.2;
-      return { step, hyps };
-    };
-    for (let k = 0; k <= 5; k++) scan(odom(t, 0.1 * k), k > 0 ? { x: 0.1 * k, y: 0, theta: 0 } : null);
-    // Stall 1: two spread guesses, then the catch-up (0.5 → 1.0 in one step: implausible).
-    scan({ ...odom(t, 0.6), estimated: true }, { x: 0.6, y: 0, theta: 0 });
-    scan({ ...odom(t, 0.7), estimated: true }, { x: 0.7, y: 0, theta: 0 });
-    const first = scan(odom(t, 1.0), { x: 1.0, y: 0, theta: 0 }, 'since-anchor');
-    expect(first.hyps[0]!.kind).toBe('since-anchor');
-    // Stall 2 right after: eight spread guesses of 0.1 m, then the catch-up at 1.9.
-    for (let k = 1; k <= 8; k++) scan({ ...odom(t, 1.0 + 0.1 * k), estimated: true }, { x: 1.0 + 0.1 * k, y: 0, theta: 0 });
-    const second = scan(odom(t, 1.9), null);
-    expect(second.hyps[0]!.kind).toBe('since-anchor');
-    expectPose(second.hyps[0]!.pose, { x: 1.9, y: 0, theta: 0 });
-  });
-
   it('a frozen report (the odometry repeated itself while the robot had been moving) is searched as widely as no odometry', () => {
     const pred = new MotionPredictor(P);
     let local: Pose2 = { x: 0, y: 0, theta: 0 };
