@@ -64,6 +64,10 @@ describe('GridSlam predict stage at its edges', () => {
     expect(s.useOdom).toBe(false);
     // 0.3 s at the last trusted step's velocity (it took 0.2 s): 1.5 steps.
     expectPose(blind.pred.predict(blind.local, s).pose, compose(blind.local, { x: 0.15, y: 0.03, theta: 0.075 }));
+    // A stamp 50 ms back (a jittering driver): no motion, not a step backwards.
+    const back = blind.pred.observe({ stamp: blind.t - 0.05, pose: blind.odom }, blind.t - 0.05);
+    expect(back.dt).toBeLessThan(0);
+    expectPose(blind.pred.predict(blind.local, back).pose, blind.local);
 
     const moving = driven(3, { x: 0.1, y: 0.02, theta: 0.05 });
     const jump = moving.pred.observe({ stamp: moving.t + 0.2, pose: compose(moving.odom, { x: 3, y: 0, theta: 0 }) }, moving.t + 0.2);
