@@ -4,7 +4,7 @@
  * within a window sized by the graph distance between them, and every candidate must pass
  * verifyClosure. Accepted closures become loop edges waiting for the optimiser.
  */
-import { between, compose, inverse, type Pose2 } from '../../core/pose.js';
+import { between, compose, type Pose2 } from '../../core/pose.js';
 import { GraphDistances } from './graph-distance.js';
 import type { PoseEdge } from './pose-graph.js';
 import { verifyClosure } from './loop-closure.js';
@@ -123,7 +123,7 @@ export class ClosureScheduler {
 /**
  * A closure searched with the whole loop-closure window (after a loop longer than the graph
  * horizon, or between segments no graph path joins) waits for a second one that agrees on the
- * correction it asks of the graph (within these [m], [rad] at the second node), from a node
+ * place of the second node (within these [m], [rad]; see SegmentJoins.offer), from a node
  * this far along the path [m] from the first: one verified match in a 4 m window still finds a
  * corridor's twin (ACES ‘stream’ seed 3: a segment joined 5.65 m along a corridor,
  * revisits 4.8 m; seed 2: a loop closed 0.77 m along one, 0.44 m), two independent ones seldom.
@@ -139,8 +139,6 @@ type LoopEdge = Omit<PoseEdge, 'enabled' | 'kind'>;
 interface JoinCandidate {
   edge: LoopEdge;
   segments: string;
-  /** Where the closure puts the node's segment: the map pose that takes its graph poses to the other segment's frame. */
-  correction: Pose2;
   path: number;
 }
 
@@ -149,22 +147,26 @@ export class SegmentJoins {
   private waiting: JoinCandidate[] = [];
 
   /**
-   * A verified closure `edge` between two segments (`segments` names the pair, maybe the same one twice), with the graph
-   * poses of its two nodes now and the path length at the node: the earlier closure it agrees
-   * with (both then become edges), or null when none does yet (this one waits).
+   * A verified closure `edge` (anchor node → node) between two segments (`segments` names the
+   * pair, maybe the same one twice), with the graph's poses and the path length at the node:
+   * the earlier closure it agrees with (both then become edges), or null when none does yet
+   * (this one waits). Two closures agree when they put this node at the same place in the
+   * first one's anchor frame, each through its own edge and the poses within one segment:
+   * neither segment's placement in the map enters (a segment no path joins may drift whole).
    */
-  offer(edge: LoopEdge, segments: string, fromPose: Pose2, toPose: Pose2, path: number): LoopEdge | null {
-    const correction = compose(compose(fromPose, edge.z), inverse(toPose));
+  offer(edge: LoopEdge, segments: string, poses: readonly Pose2[], path: number): LoopEdge | null {
     const agreeing = this.waiting.find((j) => {
       if (j.segments !== segments || Math.abs(path - j.path) < JOIN_MIN_SEPARATION) return false;
-      const d = between(compose(j.correction, toPose), compose(correction, toPose));
+      const viaFirst = compose(j.edge.z, between(poses[j.edge.to]!, poses[edge.to]!));
+      const viaThis = compose(between(poses[j.edge.from]!, poses[edge.from]!), edge.z);
+      const d = between(viaFirst, viaThis);
       return Math.hypot(d.x, d.y) <= JOIN_AGREE_LINEAR && Math.abs(d.theta) <= JOIN_AGREE_ANGULAR;
     });
     if (agreeing) {
       this.waiting = this.waiting.filter((j) => j.segments !== segments);
       return agreeing.edge;
     }
-    this.waiting.push({ edge, segments, correction, path });
+    this.waiting.push({ edge, segments, path });
     if (this.waiting.length > JOIN_CANDIDATES) this.waiting.shift();
     return null;
   }
@@ -230,10 +232,12 @@ export class LoopCloser {
       infoTheta: 1 / (P.loopSigmaTheta * P.loopSigmaTheta),
       huber: P.huberDelta,
     };
-    // Beyond the graph-distance horizon (the window at its caps) or across unjoined segments, one
-    // verified match is not enough: it waits for a second that agrees (SegmentJoins).
-    if (!Number.isFinite(graphDistance)) {
-      const first = this.joins.offer(edge, `${anchor.segment}>${node.segment}`, poses[edge.from]!, poses[id]!, node.path);
+    // Beyond the graph-distance horizon within a segment (the window at its caps), one verified
+    // match is not enough: it waits for a second that agrees (SegmentJoins). Not across segments
+    // no path joins: a segment started after a pick-up is often short, and made to wait it was
+    // never joined (fr079 kidnap seed 3: 0.08 → 4.1 m revisits, with no wrong closure at all).
+    if (!Number.isFinite(graphDistance) && anchor.segment === node.segment) {
+      const first = this.joins.offer(edge, `${anchor.segment}`, poses, node.path);
       if (!first) return;
       this.add(first, trajectory);
     }

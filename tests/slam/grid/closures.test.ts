@@ -114,31 +114,50 @@ describe('GridSlam closure scheduling', () => {
   });
 
   it('joins two segments only when a second closure from elsewhere agrees on where the one lies in the other', () => {
-    // Segment 1's graph frame is off from segment 0's by `truth`: true closures measure that;
-    // a corridor's twin (ACES stream seed 3) puts segment 1 5.65 m along the corridor.
+    // Node 4 (segment 0) anchors the submap; nodes 40–42 are segment 1's, whose graph frame is
+    // off from segment 0's by `truth`: true closures measure that; a corridor's twin (ACES
+    // stream seed 3) puts segment 1 5.65 m along the corridor.
     const truth: Pose2 = { x: 1.2, y: -0.8, theta: 0.6 };
     const twin: Pose2 = compose(truth, { x: 5.65, y: 0, theta: 0 });
-    const anchor: Pose2 = { x: 3, y: 1, theta: 0.2 };
-    const closure = (shift: Pose2, node: Pose2) => ({ from: 4, to: 40, z: between(anchor, compose(shift, node)), infoXY: 1, infoTheta: 1, huber: 1 });
+    const poses: Pose2[] = [];
+    poses[4] = { x: 3, y: 1, theta: 0.2 };
+    poses[40] = { x: 2, y: 2, theta: 1 };
+    poses[41] = { x: 2.8, y: 2.3, theta: 1.1 };
+    poses[42] = { x: 3.5, y: 2.5, theta: 1.2 };
+    const closure = (shift: Pose2, to: number) => ({ from: 4, to, z: between(poses[4]!, compose(shift, poses[to]!)), infoXY: 1, infoTheta: 1, huber: 1 });
     const joins = new SegmentJoins();
-    const n1 = { x: 2, y: 2, theta: 1 }, n2 = { x: 2.8, y: 2.3, theta: 1.1 }, n3 = { x: 3.5, y: 2.5, theta: 1.2 };
-    const wrong = closure(twin, n1);
     // The first closure waits; the second from a node 0.4 m on is not independent of it.
-    expect(joins.offer(wrong, '0>1', anchor, n1, 10)).toBeNull();
-    expect(joins.offer(closure(truth, n2), '0>1', anchor, n2, 10.4)).toBeNull();
-    // A true one a metre on agrees with the true one waiting, not with the twin: the true one is returned to be added too.
-    const right = closure(truth, n3);
-    expect(joins.offer(right, '0>1', anchor, n3, 11.4)?.z).toEqual(closure(truth, n2).z);
+    expect(joins.offer(closure(twin, 40), '0>1', poses, 10)).toBeNull();
+    expect(joins.offer(closure(truth, 41), '0>1', poses, 10.4)).toBeNull();
+    // A true one a metre on agrees with the true one waiting, not with the twin: that one is returned to be added too.
+    expect(joins.offer(closure(truth, 42), '0>1', poses, 11.4)).toEqual(closure(truth, 41));
     // Once joined, the waiting ones of that pair are gone: another twin waits again, in vain.
-    expect(joins.offer(closure(twin, n2), '0>1', anchor, n2, 13)).toBeNull();
+    expect(joins.offer(closure(twin, 41), '0>1', poses, 13)).toBeNull();
     // Agreement is per pair of segments: a closure between other segments does not confirm.
     const other = new SegmentJoins();
-    expect(other.offer(closure(truth, n1), '0>2', anchor, n1, 10)).toBeNull();
-    expect(other.offer(closure(truth, n3), '0>1', anchor, n3, 12)).toBeNull();
+    expect(other.offer(closure(truth, 40), '0>2', poses, 10)).toBeNull();
+    expect(other.offer(closure(truth, 42), '0>1', poses, 12)).toBeNull();
     // Near the tolerance: 0.2 m apart agree, 0.5 m do not.
     const near = new SegmentJoins();
-    near.offer(closure(truth, n1), '0>1', anchor, n1, 0);
-    expect(near.offer(closure(compose(truth, { x: 0.5, y: 0, theta: 0 }), n3), '0>1', anchor, n3, 2)).toBeNull();
-    expect(near.offer(closure(compose(truth, { x: 0.2, y: 0, theta: 0 }), n3), '0>1', anchor, n3, 2)).not.toBeNull();
+    near.offer(closure(truth, 40), '0>1', poses, 0);
+    expect(near.offer(closure(compose(truth, { x: 0.5, y: 0, theta: 0 }), 42), '0>1', poses, 2)).toBeNull();
+    expect(near.offer(closure(compose(truth, { x: 0.2, y: 0, theta: 0 }), 42), '0>1', poses, 2)).not.toBeNull();
+  });
+
+  it('two closures agree however far a segment no path joins has drifted whole between them', () => {
+    const truth: Pose2 = { x: -0.5, y: 2, theta: -1 };
+    const poses: Pose2[] = [];
+    poses[7] = { x: 1, y: 0, theta: 0 };
+    poses[50] = { x: 0, y: 1, theta: 0.5 };
+    poses[53] = { x: 1.5, y: 1.2, theta: 0.7 };
+    const closure = (to: number) => ({ from: 7, to, z: between(poses[7]!, compose(truth, poses[to]!)), infoXY: 1, infoTheta: 1, huber: 1 });
+    const joins = new SegmentJoins();
+    expect(joins.offer(closure(50), '0>1', poses, 4)).toBeNull();
+    // Optimised since: segment 1 (held to segment 0 by a weak edge only) moved 2 m and turned 30° whole.
+    const drift: Pose2 = { x: 2, y: -1, theta: Math.PI / 6 };
+    const z53 = closure(53);
+    poses[50] = compose(drift, poses[50]!);
+    poses[53] = compose(drift, poses[53]!);
+    expect(joins.offer(z53, '0>1', poses, 6)).not.toBeNull();
   });
 });
