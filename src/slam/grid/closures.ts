@@ -121,12 +121,11 @@ export class ClosureScheduler {
 }
 
 /**
- * A closure searched with the whole loop-closure window (after a loop longer than the graph
- * horizon, or between segments no graph path joins) waits for a second one that agrees on the
- * place of the second node (within these [m], [rad]; see SegmentJoins.offer), from a node
- * this far along the path [m] from the first: one verified match in a 4 m window still finds a
- * corridor's twin (ACES ‘stream’ seed 3: a segment joined 5.65 m along a corridor,
- * revisits 4.8 m; seed 2: a loop closed 0.77 m along one, 0.44 m), two independent ones seldom.
+ * A closure searched with the whole loop-closure window within a segment (after a loop longer
+ * than the graph horizon) waits for a second one that agrees on the place of the second node
+ * (within these [m], [rad]; see FarClosures.offer), from a node this far along the path [m] from
+ * the first: one verified match in a 4 m window still finds a corridor's twin (ACES 'stream'
+ * seed 2: a loop closed 0.77 m along a corridor, revisits 0.44 m), two independent ones seldom.
  */
 const JOIN_AGREE_LINEAR = 0.3;
 const JOIN_AGREE_ANGULAR = (4 * Math.PI) / 180;
@@ -143,16 +142,16 @@ interface JoinCandidate {
 }
 
 /** Closures searched with the whole window, each waiting for a second that agrees (see JOIN_AGREE_LINEAR). */
-export class SegmentJoins {
+export class FarClosures {
   private waiting: JoinCandidate[] = [];
 
   /**
-   * A verified closure `edge` (anchor node → node) between two segments (`segments` names the
-   * pair, maybe the same one twice), with the graph's poses and the path length at the node:
+   * A verified closure `edge` (anchor node → node) in the part of the graph named `segments`
+   * (a segment, or a pair of them), with the graph's poses and the path length at the node:
    * the earlier closure it agrees with (both then become edges), or null when none does yet
    * (this one waits). Two closures agree when they put this node at the same place in the
-   * first one's anchor frame, each through its own edge and the poses within one segment:
-   * neither segment's placement in the map enters (a segment no path joins may drift whole).
+   * first one's anchor frame, each through its own edge and the graph's relative poses: where
+   * the graph places the whole (a segment no path joins may drift) does not enter.
    */
   offer(edge: LoopEdge, segments: string, poses: readonly Pose2[], path: number): LoopEdge | null {
     const agreeing = this.waiting.find((j) => {
@@ -183,7 +182,7 @@ export class LoopCloser {
   pending = 0;
   readonly schedule: ClosureScheduler;
   private readonly distances = new GraphDistances();
-  private readonly joins = new SegmentJoins();
+  private readonly far = new FarClosures();
 
   constructor(private readonly P: GridSlamParams) {
     this.schedule = new ClosureScheduler(P);
@@ -233,11 +232,11 @@ export class LoopCloser {
       huber: P.huberDelta,
     };
     // Beyond the graph-distance horizon within a segment (the window at its caps), one verified
-    // match is not enough: it waits for a second that agrees (SegmentJoins). Not across segments
+    // match is not enough: it waits for a second that agrees (FarClosures). Not across segments
     // no path joins: a segment started after a pick-up is often short, and made to wait it was
     // never joined (fr079 kidnap seed 3: 0.08 → 4.1 m revisits, with no wrong closure at all).
     if (!Number.isFinite(graphDistance) && anchor.segment === node.segment) {
-      const first = this.joins.offer(edge, `${anchor.segment}`, poses, node.path);
+      const first = this.far.offer(edge, `${anchor.segment}`, poses, node.path);
       if (!first) return;
       this.add(first, trajectory);
     }
@@ -251,4 +250,3 @@ export class LoopCloser {
     this.accepted++;
   }
 }
-

@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { Rng } from '../../../src/core/rng.js';
-import { ClosureScheduler, closureCandidates, closureHorizon, closureWindow, SegmentJoins } from '../../../src/slam/grid/closures.js';
+import { ClosureScheduler, closureCandidates, closureHorizon, closureWindow, FarClosures } from '../../../src/slam/grid/closures.js';
 import { between, compose, type Pose2 } from '../../../src/core/pose.js';
 import { GraphDistances } from '../../../src/slam/grid/graph-distance.js';
 import { DEFAULT_GRID_SLAM_PARAMS as P } from '../../../src/slam/grid/params.js';
@@ -125,7 +125,7 @@ describe('GridSlam closure scheduling', () => {
     poses[41] = { x: 2.8, y: 2.3, theta: 1.1 };
     poses[42] = { x: 3.5, y: 2.5, theta: 1.2 };
     const closure = (shift: Pose2, to: number) => ({ from: 4, to, z: between(poses[4]!, compose(shift, poses[to]!)), infoXY: 1, infoTheta: 1, huber: 1 });
-    const joins = new SegmentJoins();
+    const joins = new FarClosures();
     // The first closure waits; the second from a node 0.4 m on is not independent of it.
     expect(joins.offer(closure(twin, 40), '0>1', poses, 10)).toBeNull();
     expect(joins.offer(closure(truth, 41), '0>1', poses, 10.4)).toBeNull();
@@ -134,11 +134,11 @@ describe('GridSlam closure scheduling', () => {
     // Once joined, the waiting ones of that pair are gone: another twin waits again, in vain.
     expect(joins.offer(closure(twin, 41), '0>1', poses, 13)).toBeNull();
     // Agreement is per pair of segments: a closure between other segments does not confirm.
-    const other = new SegmentJoins();
+    const other = new FarClosures();
     expect(other.offer(closure(truth, 40), '0>2', poses, 10)).toBeNull();
     expect(other.offer(closure(truth, 42), '0>1', poses, 12)).toBeNull();
     // Near the tolerance: 0.2 m apart agree, 0.5 m do not.
-    const near = new SegmentJoins();
+    const near = new FarClosures();
     near.offer(closure(truth, 40), '0>1', poses, 0);
     expect(near.offer(closure(compose(truth, { x: 0.5, y: 0, theta: 0 }), 42), '0>1', poses, 2)).toBeNull();
     expect(near.offer(closure(compose(truth, { x: 0.2, y: 0, theta: 0 }), 42), '0>1', poses, 2)).not.toBeNull();
@@ -151,7 +151,7 @@ describe('GridSlam closure scheduling', () => {
     poses[50] = { x: 0, y: 1, theta: 0.5 };
     poses[53] = { x: 1.5, y: 1.2, theta: 0.7 };
     const closure = (to: number) => ({ from: 7, to, z: between(poses[7]!, compose(truth, poses[to]!)), infoXY: 1, infoTheta: 1, huber: 1 });
-    const joins = new SegmentJoins();
+    const joins = new FarClosures();
     expect(joins.offer(closure(50), '0>1', poses, 4)).toBeNull();
     // Optimised since: segment 1 (held to segment 0 by a weak edge only) moved 2 m and turned 30° whole.
     const drift: Pose2 = { x: 2, y: -1, theta: Math.PI / 6 };
