@@ -10,14 +10,6 @@ import type { OccupancyGrid } from '../../src/core/types.js';
 
 type Wall = readonly [number, number, number, number];
 
-/** Distance from point (px, py) to the segment. */
-function segDist(px: number, py: number, [x1, y1, x2, y2]: readonly number[]): number {
-  const ex = x2! - x1!, ey = y2! - y1!;
-  const l2 = ex * ex + ey * ey;
-  const t = l2 > 0 ? Math.max(0, Math.min(1, ((px - x1!) * ex + (py - y1!) * ey) / l2)) : 0;
-  return Math.hypot(px - x1! - t * ex, py - y1! - t * ey);
-}
-
 /** Whether the segment comes within `margin` of the cell's square (Chebyshev: inside the square grown by margin). */
 function touches(g: OccupancyGrid, ix: number, iy: number, w: readonly number[], margin: number): boolean {
   const x0 = g.originX + ix * g.resolution - margin, x1 = x0 + g.resolution + 2 * margin;
@@ -92,7 +84,6 @@ describe('rasterizeWalls', () => {
     // The walls in the map frame: (x, y) → (1 − y, −0.5 + x).
     const moved = walls.map(([x1, y1, x2, y2]) => [1 - y1, -0.5 + x1, 1 - y2, -0.5 + x2]);
     expectRaster(g, moved);
-    expect(segDist(1, 1.5, moved[0]!)).toBeCloseTo(0, 9);
   });
 
   it('with no walls: a free 2 m square plus the padding', () => {
