@@ -214,7 +214,7 @@ export class GridSlam implements SlamEngine {
     } else {
       const tm = performance.now();
       const carried = mayBeCarried(step) || this.health.carried;
-      const outcome = matchScan(target, u.scan.match, { hypotheses, local: this.local, lost: this.health.lost, implausible: step.jumped, carried }, this.params);
+      const outcome = matchScan(target, u.scan.match, { hypotheses, local: this.local, lost: this.health.lost, implausible: step.jumped, carried, afterRejected: this.health.failures > 0 }, this.params);
       u.info.matchMs = performance.now() - tm;
       if (outcome.note) u.notes.push(outcome.note);
       this.judge(u, step, likely, kept, outcome.result, outcome.quick);

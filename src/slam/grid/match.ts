@@ -89,6 +89,11 @@ export interface MatchRequest {
    * the wide search decides, over the loop-closure cap and any heading.
    */
   carried?: boolean;
+  /**
+   * The previous scan was rejected, so the pose this scan is predicted from is a guess (a
+   * hypothesis the scans did not confirm): a loosely anchored retry must match clearly well.
+   */
+  afterRejected?: boolean;
 }
 
 export interface MatchOutcome {
@@ -201,7 +206,7 @@ export function relocalize(target: Submap, pts: Float64Array, centres: Pose2[], 
  * The centres whose windows are not mostly searched already (hypotheses often lie close to the
  * last pose, and a wide window around one covers the others): each wide search costs.
  */
-function distinctCentres(centres: Pose2[], window: SearchWindow): Pose2[] {
+export function distinctCentres(centres: Pose2[], window: SearchWindow): Pose2[] {
   const out: Pose2[] = [];
   for (const c of centres) if (!out.some((o) => within(c, o, window))) out.push(c);
   return out;
@@ -222,7 +227,7 @@ function covered(h: Hypothesis, searched: Hypothesis[]): boolean {
  * (little overlap says nothing about where the scan is); else the higher score, by more than a
  * tie (a near tie goes to `a`, the more likely hypothesis).
  */
-function better(b: MatchResult, a: MatchResult | null, P: MatchParams): boolean {
+export function better(b: MatchResult, a: MatchResult | null, P: Pick<MatchParams, 'minOverlap'>): boolean {
   if (!a) return true;
   const aSeen = a.overlap >= P.minOverlap;
   const bSeen = b.overlap >= P.minOverlap;
@@ -274,7 +279,7 @@ export function matchScan(target: Submap, pts: Float64Array, req: MatchRequest, 
       const retry = matchLocal(grid, pts, { predicted: h.pose, window: wide, prior: weak, tryQuick: false }, P);
       // A wide, loosely anchored search finds something passable almost anywhere (0.57 in a cluttered
       // room 1 m off): it must match well, and clearly well after an implausible step.
-      const needed = req.implausible ? P.quickMatchScore : Math.max(P.minMatchScore, RETRY_MIN_SCORE);
+      const needed = req.implausible || req.afterRejected ? P.quickMatchScore : Math.max(P.minMatchScore, RETRY_MIN_SCORE);
       if (retry && retry.score > best.score && retry.score >= needed && retry.overlap >= P.minOverlap) {
         best = { ...retry, from: h.kind };
         note = 'matched on a wider search (odometry off by more than the window)';
