@@ -121,17 +121,26 @@ export class ClosureScheduler {
 }
 
 /**
- * A closure searched with the whole loop-closure window within a segment (after a loop longer
- * than the graph horizon) waits for a second one that agrees on the place of the second node
- * (within these [m], [rad]; see FarClosures.offer), from a node this far along the path [m] from
- * the first: one verified match in a 4 m window still finds a corridor's twin (ACES 'stream'
- * seed 2: a loop closed 0.77 m along a corridor, revisits 0.44 m), two independent ones seldom.
+ * A closure searched with the whole loop-closure window (within a segment after a loop longer
+ * than the graph horizon, or joining segments no graph path joins) waits for a second one that
+ * agrees on the place of the second node (within these [m], [rad]; see FarClosures.offer),
+ * from a node this far along the path [m] from the first: one verified match in a 4 m window
+ * still finds a corridor's twin (ACES 'stream' seed 2: a loop closed 0.77 m along a corridor,
+ * revisits 0.44 m; fr079 'kidnap' seed 2: two segments joined 15.6 m and 180° off), two
+ * independent ones seldom.
  */
 const JOIN_AGREE_LINEAR = 0.3;
 const JOIN_AGREE_ANGULAR = (4 * Math.PI) / 180;
 const JOIN_MIN_SEPARATION = 0.5;
 /** Unconfirmed joins kept (the oldest is forgotten). */
 const JOIN_CANDIDATES = 8;
+/**
+ * A waiting closure is tested where it puts each later node (see FarClosures.toConfirm): within
+ * this window, twice the agreement tolerance, so that a true one is confirmed wherever the
+ * graph still places the unjoined part. Tried until the node is this far along the path [m].
+ */
+const CONFIRM_WINDOW: SearchWindow = { linear: 2 * JOIN_AGREE_LINEAR, angular: 2 * JOIN_AGREE_ANGULAR };
+const CONFIRM_WITHIN_PATH = 6;
 
 type LoopEdge = Omit<PoseEdge, 'enabled' | 'kind'>;
 
@@ -139,6 +148,66 @@ interface JoinCandidate {
   edge: LoopEdge;
   segments: string;
   path: number;
+  /** The submap it matched in. */
+  submap: Submap;
+}
+
+/** A waiting closure to test at a later node: in which submap, and where it puts the node (submap frame). */
+export interface Confirmation {
+  submap: Submap;
+  predicted: Pose2;
+}
+
+/** A search placed by something other than the graph: its centre (submap frame) and window. */
+interface Placed {
+  predicted: Pose2;
+  window: SearchWindow;
+}
+
+/**
+ * Segments no graph path joins are placed by weak edges only: the graph's guess of where one
+ * lies in another may be metres and any angle off (a carried robot turned while it was in the
+ * air), so a closure near that guess never comes. Every this many closure searches, while the
+ * node's segment is joined to no other, one finished submap of the segments it is not joined to
+ * (in rotation) is searched whole, at any heading: Cartographer's global constraint search.
+ * What it finds waits for a second closure like any other joint.
+ */
+const GLOBAL_EVERY = 4;
+
+/** Which map segments closures have joined (union-find over segment ids). */
+export class SegmentJoins {
+  private readonly parent: number[] = [];
+
+  private root(a: number): number {
+    let r = a;
+    while ((this.parent[r] ?? r) !== r) r = this.parent[r]!;
+    // Path halving would do; full compression keeps later finds at one step.
+    let x = a;
+    while (x !== r) {
+      const next = this.parent[x] ?? x;
+      this.parent[x] = r;
+      x = next;
+    }
+    return r;
+  }
+
+  join(a: number, b: number): void {
+    const ra = this.root(a), rb = this.root(b);
+    if (ra !== rb) this.parent[Math.max(ra, rb)] = Math.min(ra, rb);
+  }
+
+  joined(a: number, b: number): boolean {
+    return this.root(a) === this.root(b);
+  }
+}
+
+/** The whole of a submap (any heading), as a window centred on it in its own frame. */
+export function wholeSubmap(s: Submap, P: Pick<GridSlamParams, 'closureWindowMax'>): Placed {
+  const f = s.bytes();
+  const c = s.center();
+  const halfExtent = (Math.max(f.width, f.height) * f.resolution) / 2;
+  // At least the cap: a window at the cap is a bound on the work, not on the drift (verifyClosure).
+  return { predicted: { x: c.x, y: c.y, theta: 0 }, window: { linear: Math.max(P.closureWindowMax, halfExtent), angular: Math.PI } };
 }
 
 /** Closures searched with the whole window, each waiting for a second that agrees (see JOIN_AGREE_LINEAR). */
@@ -153,7 +222,7 @@ export class FarClosures {
    * first one's anchor frame, each through its own edge and the graph's relative poses: where
    * the graph places the whole (a segment no path joins may drift) does not enter.
    */
-  offer(edge: LoopEdge, segments: string, poses: readonly Pose2[], path: number): LoopEdge | null {
+  offer(edge: LoopEdge, segments: string, poses: readonly Pose2[], path: number, submap: Submap): LoopEdge | null {
     const agreeing = this.waiting.find((j) => {
       if (j.segments !== segments || Math.abs(path - j.path) < JOIN_MIN_SEPARATION) return false;
       const viaFirst = compose(j.edge.z, between(poses[j.edge.to]!, poses[edge.to]!));
@@ -165,9 +234,28 @@ export class FarClosures {
       this.waiting = this.waiting.filter((j) => j.segments !== segments);
       return agreeing.edge;
     }
-    this.waiting.push({ edge, segments, path });
+    this.waiting.push({ edge, segments, path, submap });
     if (this.waiting.length > JOIN_CANDIDATES) this.waiting.shift();
     return null;
+  }
+
+  /**
+   * The waiting closures a node (`id`, `path` metres along, in `segment`) can confirm: each one
+   * whose second node is in that segment, from JOIN_MIN_SEPARATION to CONFIRM_WITHIN_PATH along
+   * the path, with where it puts the node in its submap's frame (its anchor's local pose, its
+   * edge, then the graph's motion since its node: all within the node's own segment).
+   * Unjoined, the graph's own placement of the node may be metres off; this is where the first
+   * closure says the node must be if it was right.
+   */
+  toConfirm(id: number, segment: number, path: number, nodes: readonly TrajectoryNode[], poses: readonly Pose2[]): Confirmation[] {
+    const out: Confirmation[] = [];
+    for (const j of this.waiting) {
+      const along = path - j.path;
+      if (nodes[j.edge.to]!.segment !== segment || along < JOIN_MIN_SEPARATION || along > CONFIRM_WITHIN_PATH) continue;
+      const anchor = nodes[j.edge.from]!;
+      out.push({ submap: j.submap, predicted: compose(anchor.local, compose(j.edge.z, between(poses[j.edge.to]!, poses[id]!))) });
+    }
+    return out;
   }
 }
 
@@ -183,6 +271,9 @@ export class LoopCloser {
   readonly schedule: ClosureScheduler;
   private readonly distances = new GraphDistances();
   private readonly far = new FarClosures();
+  private readonly joins = new SegmentJoins();
+  private searchesSinceGlobal = 0;
+  private globalCursor = 0;
 
   constructor(private readonly P: GridSlamParams) {
     this.schedule = new ClosureScheduler(P);
@@ -192,6 +283,11 @@ export class LoopCloser {
   search(id: number, trajectory: Trajectory, submaps: SubmapManager): void {
     const node = trajectory.nodes[id]!;
     if (node.points.length < 2 * MIN_CLOSURE_POINTS) return;
+    // Waiting closures first, each tested where it puts this node: the graph cannot say where an unjoined part is.
+    for (const c of this.far.toConfirm(id, node.segment, node.path, trajectory.nodes, trajectory.graph.poses)) {
+      this.tryClosure(id, c.submap, Infinity, trajectory, submaps, { predicted: c.predicted, window: CONFIRM_WINDOW });
+    }
+    this.globalSearch(id, trajectory, submaps);
     const candidates = closureCandidates(node, trajectory.graph.poses[id]!, submaps.all, (s) => trajectory.submapToMap(s), this.P);
     const tries = this.schedule.pick(candidates).map((c) => c.submap);
     if (tries.length === 0) return;
@@ -207,14 +303,26 @@ export class LoopCloser {
     this.pending = 0;
   }
 
-  private tryClosure(id: number, s: Submap, graphDistance: number, trajectory: Trajectory, submaps: SubmapManager): void {
+  /** Now and then, a whole submap of a segment this node's is not joined to (see GLOBAL_EVERY). */
+  private globalSearch(id: number, trajectory: Trajectory, submaps: SubmapManager): void {
+    const segment = trajectory.nodes[id]!.segment;
+    if (++this.searchesSinceGlobal < GLOBAL_EVERY) return;
+    const others = submaps.all.filter((s) => s.finished && s.frozen!.width > 0 && !this.joins.joined(s.segment, segment));
+    if (others.length === 0) return;
+    this.searchesSinceGlobal = 0;
+    const s = others[this.globalCursor++ % others.length]!;
+    this.tryClosure(id, s, Infinity, trajectory, submaps, wholeSubmap(s, this.P));
+  }
+
+  /** One candidate: `placed` searches where it says (a waiting closure's place, a whole submap), not where the graph does. */
+  private tryClosure(id: number, s: Submap, graphDistance: number, trajectory: Trajectory, submaps: SubmapManager, placed?: Placed): void {
     const P = this.P;
     const node = trajectory.nodes[id]!;
     const anchor = trajectory.nodes[s.anchorNode]!;
     const poses = trajectory.graph.poses;
     // Where the graph believes the node is, in the submap's frame.
-    const predicted = compose(anchor.local, between(poses[s.anchorNode]!, poses[id]!));
-    const window = closureWindow(graphDistance, anchor.segment === node.segment, P);
+    const predicted = placed?.predicted ?? compose(anchor.local, between(poses[s.anchorNode]!, poses[id]!));
+    const window = placed?.window ?? closureWindow(graphDistance, anchor.segment === node.segment, P);
     const matcher = submaps.matcher(s);
     this.stats.tried++;
     const verdict = verifyClosure(matcher, node.points, predicted, window, P);
@@ -231,12 +339,12 @@ export class LoopCloser {
       infoTheta: 1 / (P.loopSigmaTheta * P.loopSigmaTheta),
       huber: P.huberDelta,
     };
-    // Beyond the graph-distance horizon within a segment (the window at its caps), one verified
-    // match is not enough: it waits for a second that agrees (FarClosures). Not across segments
-    // no path joins: a segment started after a pick-up is often short, and made to wait it was
-    // never joined (fr079 kidnap seed 3: 0.08 → 4.1 m revisits, with no wrong closure at all).
-    if (!Number.isFinite(graphDistance) && anchor.segment === node.segment) {
-      const first = this.far.offer(edge, `${anchor.segment}`, poses, node.path);
+    // Beyond the graph-distance horizon, or across segments no path joins (the window at its
+    // caps), one verified match is not enough: it waits for a second that agrees (FarClosures),
+    // which later nodes look for where this one puts them.
+    if (!Number.isFinite(graphDistance)) {
+      const pair = anchor.segment === node.segment ? `${node.segment}` : `${anchor.segment}-${node.segment}`;
+      const first = this.far.offer(edge, pair, poses, node.path, s);
       if (!first) return;
       this.add(first, trajectory);
     }
@@ -246,6 +354,7 @@ export class LoopCloser {
 
   private add(edge: LoopEdge, trajectory: Trajectory): void {
     trajectory.addLoopEdge(edge);
+    this.joins.join(trajectory.nodes[edge.from]!.segment, trajectory.nodes[edge.to]!.segment);
     this.pending++;
     this.accepted++;
   }

@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { Rng } from '../../../src/core/rng.js';
-import { ClosureScheduler, closureCandidates, closureHorizon, closureWindow, FarClosures } from '../../../src/slam/grid/closures.js';
+import { ClosureScheduler, closureCandidates, closureHorizon, closureWindow, FarClosures, SegmentJoins, wholeSubmap } from '../../../src/slam/grid/closures.js';
 import { between, compose, type Pose2 } from '../../../src/core/pose.js';
 import { GraphDistances } from '../../../src/slam/grid/graph-distance.js';
 import { DEFAULT_GRID_SLAM_PARAMS as P } from '../../../src/slam/grid/params.js';
@@ -20,6 +20,9 @@ function floyd(n: number, edges: [number, number, number][]): number[][] {
   for (let k = 0; k < n; k++) for (let i = 0; i < n; i++) for (let j = 0; j < n; j++) if (d[i]![k]! + d[k]![j]! < d[i]![j]!) d[i]![j] = d[i]![k]! + d[k]![j]!;
   return d;
 }
+
+/** The submap a closure matched in: FarClosures only hands it back. */
+const sm = new Submap(3, P.resolution, 0);
 
 describe('GridSlam graph distances', () => {
   it('match a brute-force shortest path on random graphs (chains with shortcuts, gaps, cut-offs)', () => {
@@ -127,21 +130,21 @@ describe('GridSlam closure scheduling', () => {
     const closure = (shift: Pose2, to: number) => ({ from: 4, to, z: between(poses[4]!, compose(shift, poses[to]!)), infoXY: 1, infoTheta: 1, huber: 1 });
     const joins = new FarClosures();
     // The first closure waits; the second from a node 0.4 m on is not independent of it.
-    expect(joins.offer(closure(twin, 40), '0>1', poses, 10)).toBeNull();
-    expect(joins.offer(closure(truth, 41), '0>1', poses, 10.4)).toBeNull();
+    expect(joins.offer(closure(twin, 40), '0>1', poses, 10, sm)).toBeNull();
+    expect(joins.offer(closure(truth, 41), '0>1', poses, 10.4, sm)).toBeNull();
     // A true one a metre on agrees with the true one waiting, not with the twin: that one is returned to be added too.
-    expect(joins.offer(closure(truth, 42), '0>1', poses, 11.4)).toEqual(closure(truth, 41));
+    expect(joins.offer(closure(truth, 42), '0>1', poses, 11.4, sm)).toEqual(closure(truth, 41));
     // Once joined, the waiting ones of that pair are gone: another twin waits again, in vain.
-    expect(joins.offer(closure(twin, 41), '0>1', poses, 13)).toBeNull();
+    expect(joins.offer(closure(twin, 41), '0>1', poses, 13, sm)).toBeNull();
     // Agreement is per pair of segments: a closure between other segments does not confirm.
     const other = new FarClosures();
-    expect(other.offer(closure(truth, 40), '0>2', poses, 10)).toBeNull();
-    expect(other.offer(closure(truth, 42), '0>1', poses, 12)).toBeNull();
+    expect(other.offer(closure(truth, 40), '0>2', poses, 10, sm)).toBeNull();
+    expect(other.offer(closure(truth, 42), '0>1', poses, 12, sm)).toBeNull();
     // Near the tolerance: 0.2 m apart agree, 0.5 m do not.
     const near = new FarClosures();
-    near.offer(closure(truth, 40), '0>1', poses, 0);
-    expect(near.offer(closure(compose(truth, { x: 0.5, y: 0, theta: 0 }), 42), '0>1', poses, 2)).toBeNull();
-    expect(near.offer(closure(compose(truth, { x: 0.2, y: 0, theta: 0 }), 42), '0>1', poses, 2)).not.toBeNull();
+    near.offer(closure(truth, 40), '0>1', poses, 0, sm);
+    expect(near.offer(closure(compose(truth, { x: 0.5, y: 0, theta: 0 }), 42), '0>1', poses, 2, sm)).toBeNull();
+    expect(near.offer(closure(compose(truth, { x: 0.2, y: 0, theta: 0 }), 42), '0>1', poses, 2, sm)).not.toBeNull();
   });
 
   it('two closures agree however far a segment no path joins has drifted whole between them', () => {
@@ -152,12 +155,77 @@ describe('GridSlam closure scheduling', () => {
     poses[53] = { x: 1.5, y: 1.2, theta: 0.7 };
     const closure = (to: number) => ({ from: 7, to, z: between(poses[7]!, compose(truth, poses[to]!)), infoXY: 1, infoTheta: 1, huber: 1 });
     const joins = new FarClosures();
-    expect(joins.offer(closure(50), '0>1', poses, 4)).toBeNull();
+    expect(joins.offer(closure(50), '0>1', poses, 4, sm)).toBeNull();
     // Optimised since: segment 1 (held to segment 0 by a weak edge only) moved 2 m and turned 30° whole.
     const drift: Pose2 = { x: 2, y: -1, theta: Math.PI / 6 };
     const z53 = closure(53);
     poses[50] = compose(drift, poses[50]!);
     poses[53] = compose(drift, poses[53]!);
-    expect(joins.offer(z53, '0>1', poses, 6)).not.toBeNull();
+    expect(joins.offer(z53, '0>1', poses, 6, sm)).not.toBeNull();
+  });
+
+  it('a waiting closure is tested at later nodes where it puts them, not where the graph does', () => {
+    // Node 4 (segment 0) anchors the submap; segment 1 (nodes 40–44) lies `truth` off in the graph.
+    const truth: Pose2 = { x: 1.2, y: -0.8, theta: 0.6 };
+    const poses: Pose2[] = [];
+    const nodes: TrajectoryNode[] = [];
+    const node = (id: number, segment: number, path: number, pose: Pose2) => {
+      poses[id] = pose;
+      nodes[id] = { local: compose({ x: 0.3, y: -0.2, theta: 0.1 }, pose), stamp: id, path, segment, points: new Float64Array(0), submaps: [] };
+    };
+    node(4, 0, 2, { x: 3, y: 1, theta: 0.2 });
+    node(40, 1, 10, { x: 2, y: 2, theta: 1 });
+    node(41, 1, 10.3, { x: 2.2, y: 2.2, theta: 1 });
+    node(42, 1, 11.4, { x: 3.5, y: 2.5, theta: 1.2 });
+    node(43, 1, 16.5, { x: 7, y: 4, theta: 1.5 });
+    node(44, 2, 11.5, { x: 0, y: 0, theta: 0 });
+    // The closure measures node 40 in the anchor's local frame, as a true one would.
+    const trueLocal = (to: number) => compose(nodes[4]!.local, between(poses[4]!, compose(truth, poses[to]!)));
+    const joins = new FarClosures();
+    expect(joins.offer({ from: 4, to: 40, z: between(nodes[4]!.local, trueLocal(40)), infoXY: 1, infoTheta: 1, huber: 1 }, '0-1', poses, 10, sm)).toBeNull();
+    // Node 42, a metre on in the same segment: predicted where the truth puts it, in the submap's frame.
+    const c = joins.toConfirm(42, 1, 11.4, nodes, poses);
+    expect(c).toHaveLength(1);
+    expect(c[0]!.submap).toBe(sm);
+    const d = between(c[0]!.predicted, trueLocal(42));
+    expect(Math.hypot(d.x, d.y)).toBeLessThan(1e-9);
+    expect(Math.abs(d.theta)).toBeLessThan(1e-9);
+    // Not too close to the first (not independent), not long after it, not from another segment.
+    expect(joins.toConfirm(41, 1, 10.3, nodes, poses)).toEqual([]);
+    expect(joins.toConfirm(43, 1, 16.5, nodes, poses)).toEqual([]);
+    expect(joins.toConfirm(44, 2, 11.5, nodes, poses)).toEqual([]);
+  });
+
+  it('knows which segments closures have joined, through any chain of joins', () => {
+    const j = new SegmentJoins();
+    expect(j.joined(2, 2)).toBe(true);
+    expect(j.joined(0, 1)).toBe(false);
+    j.join(3, 1);
+    j.join(5, 4);
+    expect(j.joined(1, 3)).toBe(true);
+    expect(j.joined(3, 4)).toBe(false);
+    j.join(4, 1); // 5–4 and 3–1 now one
+    for (const [a, b] of [[5, 3], [1, 5], [4, 3]] as const) expect(j.joined(a, b)).toBe(true);
+    expect(j.joined(0, 5)).toBe(false);
+    expect(j.joined(2, 4)).toBe(false);
+  });
+
+  it('a global search covers the whole submap at any heading (at least the loop-closure cap)', () => {
+    const rng = new Rng(3);
+    const s = new Submap(0, P.resolution, 0);
+    const pose = { x: 0.5, y: 0.2, theta: 0.3 };
+    const prep = prepareScan(castScan(box(-4, -1, 6, 2), pose, { sigma: 0.005, rng, rangeMax: 12 }), 12, P.clearDistance, P.matchPoints);
+    insertScan(s.grid!, pose, prep.hits, prep.clears, ++s.insertions, P);
+    s.finish();
+    const g = wholeSubmap(s, P);
+    expect(g.window.angular).toBe(Math.PI);
+    const f = s.frozen!;
+    // Centred on what it has seen, reaching its farthest cells (10 m wide: beyond the 4 m cap).
+    expect(g.predicted.x).toBeCloseTo(f.originX + (f.width * f.resolution) / 2, 9);
+    expect(g.predicted.y).toBeCloseTo(f.originY + (f.height * f.resolution) / 2, 9);
+    expect(g.window.linear).toBeCloseTo((Math.max(f.width, f.height) * f.resolution) / 2, 9);
+    expect(g.window.linear).toBeGreaterThan(4.9);
+    const small = wholeSubmap(s, { closureWindowMax: 20 });
+    expect(small.window.linear).toBe(20);
   });
 });

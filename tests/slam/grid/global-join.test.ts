@@ -1,0 +1,60 @@
+// A robot carried to a room it has not mapped yet starts a new map segment, placed by a guess
+// that is metres and half a turn off; when it later drives into the first room, the two
+// segments must be joined although no search near the guess could find the place.
+import { describe, expect, it } from 'vitest';
+import { between, compose, type Pose2 } from '../../../src/core/pose.js';
+import { Rng } from '../../../src/core/rng.js';
+import { GridSlam, type GridSlamInfo } from '../../../src/slam/grid/index.js';
+import { castScan, type Wall } from './synthetic.js';
+
+/**
+ * Room A (4 × 4 m, x 0–4) and room B (5 × 3 m, x 8–13), each with its own furniture, joined by a
+ * corridor at y 1.5–2.5. (Two rooms of the same size and shape are another matter: put down in
+ * the one it has not seen, the robot re-localises in the other; see docs/grid-slam.md.)
+ */
+function twoRooms(): Wall[] {
+  return [
+    // A, with doorway east.
+    [0, 0, 4, 0], [0, 4, 4, 4], [0, 0, 0, 4], [4, 0, 4, 1.5], [4, 2.5, 4, 4],
+    // B, with doorway west.
+    [8, 0.5, 13, 0.5], [8, 3.5, 13, 3.5], [13, 0.5, 13, 3.5], [8, 0.5, 8, 1.5], [8, 2.5, 8, 3.5],
+    [4, 1.5, 8, 1.5],
+    [4, 2.5, 8, 2.5],
+    // A's furniture: a table and a shelf; B's: a pillar and a sofa at an angle.
+    [1, 0.6, 1.8, 0.6], [1.8, 0.6, 1.8, 1.0], [0.3, 3.2, 1.5, 3.5], [2.8, 3.0, 3.4, 3.0], [2.8, 3.0, 2.8, 3.6],
+    [9.5, 0.9, 9.9, 0.9], [9.9, 0.9, 9.9, 1.3], [11.3, 3.2, 12.5, 2.6],
+  ];
+}
+
+describe('GridSlam joining a segment that started where the robot was put down', () => {
+  it('finds the first room again from the second, metres and a quarter turn from where the new segment was placed', () => {
+    const walls = twoRooms();
+    const truth: Pose2[] = [];
+    // Room A: northwards along x = 2.
+    for (let k = 0; k <= 24; k++) truth.push({ x: 2 + 0.05 * Math.sin(k / 4), y: 0.8 + 0.1 * k, theta: Math.PI / 2 });
+    const carriedAt = truth.length;
+    // Put down in B facing west, then driven west through the corridor into A, to x = 1. The
+    // odometry, blind to the carry, goes on northwards: the new segment runs off the building.
+    for (let k = 0; k <= 110; k++) truth.push({ x: 12 - 0.1 * k, y: 2 + 0.15 * Math.sin(k / 9), theta: Math.PI + 0.06 * Math.cos(k / 9) });
+    const rng = new Rng(12);
+    const slam = new GridSlam();
+    let odom: Pose2 = { x: 0, y: 0, theta: 0 };
+    const infos: GridSlamInfo[] = [];
+    let stamp = 0;
+    for (let k = 0; k < truth.length; k++) {
+      // Wheels in the air: the odometry misses the carry, and 5 s of scans are lost.
+      if (k > 0 && k !== carriedAt) odom = compose(odom, between(truth[k - 1]!, truth[k]!));
+      stamp += k === carriedAt ? 5 : 0.2;
+      const u = slam.update(castScan(walls, truth[k]!, { sigma: 0.005, rng, stamp, rangeMax: 8 }), { stamp, pose: odom });
+      infos.push(u.info as GridSlamInfo);
+    }
+    // The carry was noticed and B could not be found in A's map: a new segment.
+    expect(infos.some((i) => /started map segment 1/.test(i.warning ?? ''))).toBe(true);
+    // Back in A, the end of the run sits where the truth says relative to its start.
+    const traj = slam.trajectory();
+    const est = between(traj[0]!, traj[traj.length - 1]!);
+    const tru = between(truth[0]!, truth[truth.length - 1]!);
+    expect(Math.hypot(est.x - tru.x, est.y - tru.y)).toBeLessThan(0.1);
+    expect(Math.abs(Math.atan2(Math.sin(est.theta - tru.theta), Math.cos(est.theta - tru.theta)))).toBeLessThan(0.03);
+  });
+});
