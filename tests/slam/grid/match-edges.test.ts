@@ -103,6 +103,9 @@ describe('GridSlam match stage at its edges', () => {
     expect(distinctCentres([c, at(0, 0.29)], w)).toEqual([c]);
     expect(distinctCentres([c, at(0, 0.31)], w)).toHaveLength(2);
     expect(distinctCentres([c, at(0.2, 3)], { linear: 2, angular: Math.PI })).toEqual([c]);
+    // The share scales the window: ±0.15 rad of a ±0.5 rad window.
+    expect(distinctCentres([c, at(0, 0.14)], { linear: 2, angular: 0.5 })).toEqual([c]);
+    expect(distinctCentres([c, at(0, 0.2)], { linear: 2, angular: 0.5 })).toHaveLength(2);
     expect(distinctCentres([c, at(0.2, 3), at(5, 0)], w)).toEqual([c, at(0.2, 3), at(5, 0)]);
   });
 
@@ -173,8 +176,28 @@ describe('GridSlam match stage at its edges', () => {
     expect(reloc.note ?? '').not.toMatch(/re-localised/);
   });
 
-  it('a match that touches exactly the minimum overlap is judged by its score', () => {
+  it('a match that touches exactly the minimum overlap is judged by its score, and the minimum score is enough', () => {
     expect(judgeMatch({ pose: truth, score: 0.3, overlap: P.minOverlap, quick: false }, P)).toEqual({ accepted: false, littleOverlap: false });
+    expect(judgeMatch({ pose: truth, score: P.minMatchScore, overlap: 0.9, quick: false }, P)).toEqual({ accepted: true, littleOverlap: false });
+  });
+
+  it('a scan into new space is kept on its prediction while tracking, but says nothing after a possible carry', () => {
+    // The submap saw a 30° wedge: most of the scan falls on cells it never saw.
+    const wedge = submapOf(walls, [truth], new Rng(6), { fov: (30 * Math.PI) / 180, beams: 31 });
+    const predicted = compose(truth, { x: 0.01, y: 0, theta: 0 });
+    const tracking = matchScan(wedge, pts, { hypotheses: [hyp(predicted)], local: predicted, lost: false, implausible: true }, P);
+    expect(tracking.result!.overlap).toBeLessThan(P.minOverlap);
+    expect(judgeMatch(tracking.result, P)).toEqual({ accepted: true, littleOverlap: true });
+    expect(tracking.result!.from).toBe('odometry'); // not replaced by a wide search
+    const carried = matchScan(wedge, pts, { hypotheses: [hyp(predicted)], local: predicted, lost: false, implausible: false, carried: true }, P);
+    expect(carried.result === null || carried.result.from === 'wide-search').toBe(true);
+  });
+
+  it('a lost robot that finds no verified place reports no quick match', () => {
+    const elsewhere = points([[-3, -3, 3, -3], [3, -3, 3, 3]], { x: 0, y: 0, theta: 0 }, new Rng(7));
+    const out = matchScan(submap, elsewhere, { hypotheses: [hyp(truth)], local: truth, lost: true, implausible: false }, P);
+    expect(out.result).toBeNull();
+    expect(out.quick).toBe(false);
   });
 
   it('remembers a possible carry until a scan matches', () => {
