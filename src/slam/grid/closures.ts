@@ -158,10 +158,11 @@ export interface Confirmation {
   predicted: Pose2;
 }
 
-/** A search placed by something other than the graph: its centre (submap frame) and window. */
+/** A search placed by something other than the graph: its centre (submap frame), window, and any stricter share of points on walls. */
 interface Placed {
   predicted: Pose2;
   window: SearchWindow;
+  minHitShare?: number;
 }
 
 /**
@@ -173,6 +174,15 @@ interface Placed {
  * What it finds waits for a second closure like any other joint.
  */
 const GLOBAL_EVERY = 4;
+/**
+ * A whole submap at any heading is many more poses than a 4 m window (ACES's key-framed submaps
+ * span 30 m): the more poses tried, the better the best lookalike scores, so a global search's
+ * match must put more of its points on walls than closureMinHitShare asks of a windowed one
+ * (Cartographer likewise asks global localisation for a higher score). ACES 'turn' seed 2 joined
+ * two segments 180° turned round in a corridor at 0.873, confirmed 2 m on at 0.882 (revisits
+ * 0.92 → 20 m); true global finds on Intel scored 0.93–0.94.
+ */
+const GLOBAL_MIN_HIT_SHARE = 0.9;
 
 /** Which map segments closures have joined (union-find over segment ids). */
 export class SegmentJoins {
@@ -207,7 +217,7 @@ export function wholeSubmap(s: Submap, P: Pick<GridSlamParams, 'closureWindowMax
   const c = s.center();
   const halfExtent = (Math.max(f.width, f.height) * f.resolution) / 2;
   // At least the cap: a window at the cap is a bound on the work, not on the drift (verifyClosure).
-  return { predicted: { x: c.x, y: c.y, theta: 0 }, window: { linear: Math.max(P.closureWindowMax, halfExtent), angular: Math.PI } };
+  return { predicted: { x: c.x, y: c.y, theta: 0 }, window: { linear: Math.max(P.closureWindowMax, halfExtent), angular: Math.PI }, minHitShare: GLOBAL_MIN_HIT_SHARE };
 }
 
 /** Closures searched with the whole window, each waiting for a second that agrees (see JOIN_AGREE_LINEAR). */
@@ -325,7 +335,8 @@ export class LoopCloser {
     const window = placed?.window ?? closureWindow(graphDistance, anchor.segment === node.segment, P);
     const matcher = submaps.matcher(s);
     this.stats.tried++;
-    const verdict = verifyClosure(matcher, node.points, predicted, window, P);
+    const checks = placed?.minHitShare === undefined ? P : { ...P, closureMinHitShare: Math.max(P.closureMinHitShare, placed.minHitShare) };
+    const verdict = verifyClosure(matcher, node.points, predicted, window, checks);
     if (!verdict.accepted) {
       if (verdict.reason !== 'no-match') this.rejected++;
       this.stats[verdict.reason]++;

@@ -219,6 +219,8 @@ describe('GridSlam closure scheduling', () => {
     s.finish();
     const g = wholeSubmap(s, P);
     expect(g.window.angular).toBe(Math.PI);
+    // Many more poses than a window: more of the points must lie on walls.
+    expect(g.minHitShare).toBeGreaterThan(P.closureMinHitShare);
     const f = s.frozen!;
     // Centred on what it has seen, reaching its farthest cells (10 m wide: beyond the 4 m cap).
     expect(g.predicted.x).toBeCloseTo(f.originX + (f.width * f.resolution) / 2, 9);
