@@ -66,3 +66,43 @@ describe('Pilot stuck recovery', () => {
     expect(planner.resets).toBe(2);
   });
 });
+
+describe('StuckDetector at its bounds', () => {
+  // Powers of two, so that "exactly minProgress" is exact.
+  const o = { window: 10, minProgress: 0.25, maxRecoveries: 2 };
+
+  it('a move of exactly minProgress is progress, a hair less is not', () => {
+    const d = new StuckDetector(o);
+    d.update(0, { x: 0, y: 0 }, 4);
+    expect(d.update(5, { x: 0.25, y: 0 }, 4)).toEqual({ kind: 'ok' }); // progress: the window restarts at t = 5
+    expect(d.update(14, { x: 0.25, y: 0 }, 4)).toEqual({ kind: 'ok' }); // 9 s since
+    expect(d.update(15, { x: 0.25, y: 0 }, 4)).toEqual({ kind: 'replan', count: 1 });
+    const e = new StuckDetector(o);
+    e.update(0, { x: 0, y: 0 }, 4);
+    e.update(5, { x: 0.2499, y: 0 }, 4);
+    expect(e.update(10, { x: 0.2499, y: 0 }, 4)).toEqual({ kind: 'replan', count: 1 });
+  });
+
+  it('getting minProgress closer to the goal is progress too, without moving that far', () => {
+    // The goal distance is the planner's, along the way: it can shrink more than the robot moved.
+    const d = new StuckDetector(o);
+    d.update(0, { x: 0, y: 0 }, 4);
+    // At the end of the window, exactly minProgress closer: progress, the window restarts.
+    expect(d.update(10, { x: 0.01, y: 0 }, 3.75)).toEqual({ kind: 'ok' });
+    expect(d.update(19, { x: 0.02, y: 0 }, 3.5000001)).toEqual({ kind: 'ok' });
+    expect(d.update(20, { x: 0.02, y: 0 }, 3.5000001)).toEqual({ kind: 'replan', count: 1 });
+  });
+
+  it('reset forgets both the place and the replans counted', () => {
+    const d = new StuckDetector(o);
+    d.update(0, { x: 0, y: 0 }, 4);
+    expect(d.update(10, { x: 0, y: 0 }, 4)).toEqual({ kind: 'replan', count: 1 });
+    expect(d.update(20, { x: 0, y: 0 }, 4)).toEqual({ kind: 'replan', count: 2 });
+    d.reset();
+    // Still in the same place: a new anchor from now, and the count starts again (without the
+    // reset this would be the third stuck window in a row: give up).
+    expect(d.update(21, { x: 0, y: 0 }, 4)).toEqual({ kind: 'ok' });
+    expect(d.update(30, { x: 0, y: 0 }, 4)).toEqual({ kind: 'ok' });
+    expect(d.update(31, { x: 0, y: 0 }, 4)).toEqual({ kind: 'replan', count: 1 });
+  });
+});
