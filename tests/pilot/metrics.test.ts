@@ -14,7 +14,7 @@ describe('Pilot metrics', () => {
     m.addStuckReplan();
     expect(m.stepCount).toBe(3);
     expect(m.collisions).toBe(2);
-    const s = m.snapshot(1.5, { x: 6, y: 9 }, { x: 1, y: 2, theta: 0 }, { x: 0, y: 5, theta: 0 }, { x: 3, y: 5, theta: 0 });
+    const s = m.snapshot(1.5, { x: 6, y: 9 }, { x: 1, y: 2, theta: 0 }, { x: 1, y: 5, theta: 0 }, { x: 3, y: 5, theta: 0 });
     expect(s).toEqual({
       time: 1.5,
       steps: 3,
@@ -26,16 +26,16 @@ describe('Pilot metrics', () => {
       safetyInterventions: 2,
       stuckReplans: 1,
       poseErrorM: Math.hypot(2, 3),
-      odometryErrorM: 3,
+      odometryErrorM: 2,
     });
   });
 
   it('fall back to the estimate without ground truth, and to no goal distance without a goal', () => {
     const m = new MetricsCounter();
-    m.addStep(1, { x: 0, y: 0, theta: 0 });
-    m.addStep(3, { x: 0, y: 2, theta: 0 });
-    m.addStep(5, { x: 1.5, y: 4, theta: 0 });
-    const s = m.snapshot(0.6, { x: 1.5, y: 0 }, { x: 1.5, y: 4, theta: 0 }, { x: 9, y: 9, theta: 0 }, undefined);
+    m.addStep(1, { x: 1, y: 0, theta: 0 });
+    m.addStep(3, { x: 1, y: 2, theta: 0 });
+    m.addStep(5, { x: 2.5, y: 4, theta: 0 });
+    const s = m.snapshot(0.6, { x: 2.5, y: 0 }, { x: 2.5, y: 4, theta: 0 }, { x: 9, y: 9, theta: 0 }, undefined);
     expect(s.pathLengthM).toBeCloseTo(4.5, 12);
     expect(s.goalDistanceM).toBe(4);
     expect(s.estGoalDistanceM).toBe(4);
@@ -43,7 +43,7 @@ describe('Pilot metrics', () => {
     expect(s.slamMsMean).toBe(3);
     expect('poseErrorM' in s).toBe(false);
     expect('odometryErrorM' in s).toBe(false);
-    const none = m.snapshot(0.6, null, { x: 1.5, y: 4, theta: 0 }, { x: 0, y: 0, theta: 0 }, { x: 1, y: 4, theta: 0 });
+    const none = m.snapshot(0.6, null, { x: 2.5, y: 4, theta: 0 }, { x: 0, y: 0, theta: 0 }, { x: 1, y: 4, theta: 0 });
     expect(none.goalDistanceM).toBe(Infinity);
     expect(none.estGoalDistanceM).toBe(Infinity);
   });
