@@ -175,6 +175,14 @@ interface Placed {
  */
 const GLOBAL_EVERY = 4;
 /**
+ * After a global search that verifies nothing the next one waits twice as long, up to this many
+ * closure searches (about 24 m of path): a whole submap costs (ACES's, 30 m across, a tenth of
+ * a second), and a segment far from the others finds nothing for a long while (ACES 'real'
+ * seed 1: 6.5 → 34 s CPU without this). A verified find, a join or a new segment starts again
+ * from GLOBAL_EVERY.
+ */
+const GLOBAL_EVERY_MAX = 32;
+/**
  * A whole submap at any heading is many more poses than a 4 m window (ACES's key-framed submaps
  * span 30 m): the more poses tried, the better the best lookalike scores, so a global search's
  * match must put more of its points on walls than closureMinHitShare asks of a windowed one
@@ -284,6 +292,9 @@ export class LoopCloser {
   private readonly joins = new SegmentJoins();
   private searchesSinceGlobal = 0;
   private globalCursor = 0;
+  /** Closure searches between global searches now (GLOBAL_EVERY, doubling up to GLOBAL_EVERY_MAX), and for which segment. */
+  private globalInterval = GLOBAL_EVERY;
+  private globalSegment = -1;
 
   constructor(private readonly P: GridSlamParams) {
     this.schedule = new ClosureScheduler(P);
@@ -316,16 +327,24 @@ export class LoopCloser {
   /** Now and then, a whole submap of a segment this node's is not joined to (see GLOBAL_EVERY). */
   private globalSearch(id: number, trajectory: Trajectory, submaps: SubmapManager): void {
     const segment = trajectory.nodes[id]!.segment;
-    if (++this.searchesSinceGlobal < GLOBAL_EVERY) return;
+    if (segment !== this.globalSegment) {
+      this.globalSegment = segment;
+      this.globalInterval = GLOBAL_EVERY;
+    }
+    if (++this.searchesSinceGlobal < this.globalInterval) return;
     const others = submaps.all.filter((s) => s.finished && s.frozen!.width > 0 && !this.joins.joined(s.segment, segment));
     if (others.length === 0) return;
     this.searchesSinceGlobal = 0;
     const s = others[this.globalCursor++ % others.length]!;
-    this.tryClosure(id, s, Infinity, trajectory, submaps, wholeSubmap(s, this.P));
+    const found = this.tryClosure(id, s, Infinity, trajectory, submaps, wholeSubmap(s, this.P));
+    this.globalInterval = found ? GLOBAL_EVERY : Math.min(GLOBAL_EVERY_MAX, 2 * this.globalInterval);
   }
 
-  /** One candidate: `placed` searches where it says (a waiting closure's place, a whole submap), not where the graph does. */
-  private tryClosure(id: number, s: Submap, graphDistance: number, trajectory: Trajectory, submaps: SubmapManager, placed?: Placed): void {
+  /**
+   * One candidate: `placed` searches where it says (a waiting closure's place, a whole submap),
+   * not where the graph does. True when the match verified (added, or waiting for a second).
+   */
+  private tryClosure(id: number, s: Submap, graphDistance: number, trajectory: Trajectory, submaps: SubmapManager, placed?: Placed): boolean {
     const P = this.P;
     const node = trajectory.nodes[id]!;
     const anchor = trajectory.nodes[s.anchorNode]!;
@@ -340,7 +359,7 @@ export class LoopCloser {
     if (!verdict.accepted) {
       if (verdict.reason !== 'no-match') this.rejected++;
       this.stats[verdict.reason]++;
-      return;
+      return false;
     }
     const edge = {
       from: s.anchorNode,
@@ -356,16 +375,19 @@ export class LoopCloser {
     if (!Number.isFinite(graphDistance)) {
       const pair = anchor.segment === node.segment ? `${node.segment}` : `${anchor.segment}-${node.segment}`;
       const first = this.far.offer(edge, pair, poses, node.path, s);
-      if (!first) return;
+      if (!first) return true;
       this.add(first, trajectory);
     }
     this.add(edge, trajectory);
     s.lastClosurePath = node.path;
+    return true;
   }
 
   private add(edge: LoopEdge, trajectory: Trajectory): void {
     trajectory.addLoopEdge(edge);
-    this.joins.join(trajectory.nodes[edge.from]!.segment, trajectory.nodes[edge.to]!.segment);
+    const a = trajectory.nodes[edge.from]!.segment, b = trajectory.nodes[edge.to]!.segment;
+    if (a !== b) this.globalInterval = GLOBAL_EVERY;
+    this.joins.join(a, b);
     this.pending++;
     this.accepted++;
   }
