@@ -169,9 +169,9 @@ interface Placed {
  * Segments no graph path joins are placed by weak edges only: the graph's guess of where one
  * lies in another may be metres and any angle off (a carried robot turned while it was in the
  * air), so a closure near that guess never comes. Every this many closure searches, while the
- * node's segment is joined to no other, one finished submap of the segments it is not joined to
- * (in rotation) is searched whole, at any heading: Cartographer's global constraint search.
- * What it finds waits for a second closure like any other joint.
+ * node's segment is not joined to every other, one finished submap of the segments it is not
+ * joined to (in rotation) is searched whole, at any heading: Cartographer's global constraint
+ * search. What it finds waits for a second closure like any other join.
  */
 const GLOBAL_EVERY = 4;
 /**
@@ -188,7 +188,7 @@ const GLOBAL_EVERY_MAX = 32;
  * match must put more of its points on walls than closureMinHitShare asks of a windowed one
  * (Cartographer likewise asks global localisation for a higher score). ACES 'turn' seed 2 joined
  * two segments 180° turned round in a corridor at 0.873, confirmed 2 m on at 0.882 (revisits
- * 0.92 → 20 m); true global finds on Intel scored 0.93–0.94.
+ * 0.92 → 20 m); true global finds on Intel and fr079 scored 0.93–1.00.
  */
 const GLOBAL_MIN_HIT_SHARE = 0.9;
 

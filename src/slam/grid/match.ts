@@ -278,7 +278,8 @@ export function matchScan(target: Submap, pts: Float64Array, req: MatchRequest, 
       const weak = { translation: h.prior.translation * RETRY_PRIOR_SHARE, rotation: h.prior.rotation * RETRY_PRIOR_SHARE };
       const retry = matchLocal(grid, pts, { predicted: h.pose, window: wide, prior: weak, tryQuick: false }, P);
       // A wide, loosely anchored search finds something passable almost anywhere (0.57 in a cluttered
-      // room 1 m off): it must match well, and clearly well after an implausible step.
+      // room 1 m off): it must match well, and clearly well after an implausible step or a
+      // rejected scan (ACES kidnap seed 3: 180° turned round in a corridor at 0.72).
       const needed = req.implausible || req.afterRejected ? P.quickMatchScore : Math.max(P.minMatchScore, RETRY_MIN_SCORE);
       if (retry && retry.score > best.score && retry.score >= needed && retry.overlap >= P.minOverlap) {
         best = { ...retry, from: h.kind };
