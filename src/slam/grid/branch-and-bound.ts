@@ -111,6 +111,16 @@ interface Lattice {
   wCells: number;
   /** cells[(a·n + k)·2 + {0, 1}]: cell of point k at angle index a. */
   cells: Int32Array;
+  /**
+   * Per angle, the points that stay on the padded levels at every offset of the window, as
+   * indices into a level at zero offset (inner[a·n .. a·n + innerCount[a])): their lookups need
+   * no bounds check. The others (edge, same layout) are checked; points off the grid at every
+   * offset are left out (they score 0 anyway).
+   */
+  inner: Int32Array;
+  innerCount: Int32Array;
+  edge: Int32Array;
+  edgeCount: Int32Array;
 }
 
 function lattice(pc: Precomputation, pts: Float64Array, center: Pose2, window: SearchWindow): Lattice {
@@ -138,21 +148,41 @@ function lattice(pc: Precomputation, pts: Float64Array, center: Pose2, window: S
       cells[(a * n + k) * 2 + 1] = Math.floor((center.y + s * px + c * py - pc.originY) * inv);
     }
   }
-  return { n, dTheta, nAng, wCells, cells };
+  // Which points need a bounds check: a lookup is valid for x in [−PAD, width) (likewise y). A
+  // point off the grid at every offset scores 0 at every leaf, so it is left out of the bounds too.
+  const inner = new Int32Array(numA * n);
+  const innerCount = new Int32Array(numA);
+  const edge = new Int32Array(numA * n);
+  const edgeCount = new Int32Array(numA);
+  const { width: gw, height: gh, stride } = pc;
+  for (let a = 0; a < numA; a++) {
+    let ni = 0, ne = 0;
+    for (let k = 0; k < n; k++) {
+      const x = cells[(a * n + k) * 2]!, y = cells[(a * n + k) * 2 + 1]!;
+      if (x + wCells < 0 || y + wCells < 0 || x - wCells >= gw || y - wCells >= gh) continue;
+      if (x - wCells >= -PAD && y - wCells >= -PAD && x + wCells < gw && y + wCells < gh) inner[a * n + ni++] = (y + PAD) * stride + x + PAD;
+      else edge[a * n + ne++] = k;
+    }
+    innerCount[a] = ni;
+    edgeCount[a] = ne;
+  }
+  return { n, dTheta, nAng, wCells, cells, inner, innerCount, edge, edgeCount };
 }
 
 /** Upper bound (exact at level 0) of the mean probability of a candidate at angle index a, offset (ox, oy) cells. */
 function candidateScore(pc: Precomputation, lat: Lattice, level: number, a: number, ox: number, oy: number): number {
   const L = pc.levels[level]!;
-  const { n, cells } = lat;
+  const { n, cells, inner, edge } = lat;
   const stride = pc.stride;
   const w = pc.width;
   const h = pc.height;
   let sum = 0;
-  const base = a * n * 2;
-  for (let k = 0; k < n; k++) {
-    const x = cells[base + 2 * k]! + ox;
-    const y = cells[base + 2 * k + 1]! + oy;
+  const shift = oy * stride + ox;
+  for (let i = a * n, end = i + lat.innerCount[a]!; i < end; i++) sum += L[inner[i]! + shift]!;
+  for (let i = a * n, end = i + lat.edgeCount[a]!; i < end; i++) {
+    const k = edge[i]!;
+    const x = cells[(a * n + k) * 2]! + ox;
+    const y = cells[(a * n + k) * 2 + 1]! + oy;
     if (x < -PAD || y < -PAD || x >= w || y >= h) continue;
     sum += L[(y + PAD) * stride + x + PAD]!;
   }
@@ -207,10 +237,10 @@ export function branchAndBound(pc: Precomputation, pts: Float64Array, center: Po
       }
       const half = 1 << (level - 1);
       const kids: Candidate[] = [];
-      for (const dy of [0, half]) {
+      for (let dy = 0; dy <= half; dy += half) {
         const oy = cd.oy + dy;
         if (oy > wCells) continue;
-        for (const dx of [0, half]) {
+        for (let dx = 0; dx <= half; dx += half) {
           const ox = cd.ox + dx;
           if (ox > wCells) continue;
           kids.push({ a: cd.a, ox, oy, score: candidateScore(pc, lat, level - 1, cd.a, ox, oy) });
