@@ -70,6 +70,10 @@ describe('nearestCell', () => {
     const path = nearestCell(g.width, g.height, g.start, g.accept, g.through, 4)!;
     expect(path).toHaveLength(5);
     expect(eightConnected(path, g.width)).toBe(true);
+    // Nor back round a row start: the cell before the first of a row ends the row above.
+    const left = grid(['....*', 'S....']);
+    expect(nearestCell(left.width, left.height, left.start, left.accept, left.through, 3)).toBeNull();
+    expect(nearestCell(left.width, left.height, left.start, left.accept, left.through, 4)).toHaveLength(5);
     // Nor off the top or bottom: a 1-row grid has no neighbours above or below.
     const line = grid(['*...S']);
     expect(nearestCell(line.width, line.height, line.start, line.accept, line.through, 3)).toBeNull();
