@@ -218,6 +218,13 @@ function within(p: Pose2, centre: Pose2, window: SearchWindow): boolean {
   return window.angular >= Math.PI || Math.abs(angleDiff(p.theta, centre.theta)) <= COVERED_SHARE * window.angular;
 }
 
+/** `p` lies in the window searched around hypothesis `h` (a square of translations, an arc of headings). */
+function withinWindow(p: Pose2 | undefined, h: Hypothesis): boolean {
+  if (!p) return false;
+  const inside = Math.max(Math.abs(p.x - h.pose.x), Math.abs(p.y - h.pose.y)) <= h.window.linear;
+  return inside && Math.abs(angleDiff(p.theta, h.pose.theta)) <= h.window.angular;
+}
+
 function covered(h: Hypothesis, searched: Hypothesis[]): boolean {
   return searched.some((s) => within(h.pose, s.pose, s.window));
 }
@@ -279,8 +286,12 @@ export function matchScan(target: Submap, pts: Float64Array, req: MatchRequest, 
       const retry = matchLocal(grid, pts, { predicted: h.pose, window: wide, prior: weak, tryQuick: false }, P);
       // A wide, loosely anchored search finds something passable almost anywhere (0.57 in a cluttered
       // room 1 m off): it must match well, and clearly well after an implausible step or a
-      // rejected scan (ACES kidnap seed 3: 180° turned round in a corridor at 0.72).
-      const needed = req.implausible || req.afterRejected ? P.quickMatchScore : Math.max(P.minMatchScore, RETRY_MIN_SCORE);
+      // rejected scan (ACES kidnap seed 3: 180° turned round in a corridor at 0.72). Within the
+      // hypothesis's own window it is that search done better (its correlative step missed the
+      // peak, or a local optimum held it): the usual score will do (ACES turn seed 2: three scans in
+      // a row 0.2 m and 3° from their retries, each rejected at 0.34–0.48, and the robot lost).
+      const inWindow = withinWindow(retry?.pose, h);
+      const needed = inWindow ? P.minMatchScore : req.implausible || req.afterRejected ? P.quickMatchScore : Math.max(P.minMatchScore, RETRY_MIN_SCORE);
       if (retry && retry.score > best.score && retry.score >= needed && retry.overlap >= P.minOverlap) {
         best = { ...retry, from: h.kind };
         note = 'matched on a wider search (odometry off by more than the window)';

@@ -167,6 +167,27 @@ describe('GridSlam match stage at its edges', () => {
     expect(judgeMatch(after.result, P).accepted).toBe(false);
   });
 
+  it('a retry that lands inside the hypothesis window needs only the usual score, also after a rejected scan', () => {
+    // Three walls the submap never saw: the right pose scores 0.57, below the 0.7 a wide retry needs elsewhere.
+    const extra: Wall[] = [[-0.5, -0.5, 1.6, -0.5], [2.0, -0.2, 2.0, 1.2], [0.2, 1.0, 1.4, 1.3]];
+    const cluttered = points([...walls, ...extra], truth, new Rng(5));
+    // 0.2 m off (inside the 0.3 m window) under a firm prior: the tracking search stops short of the peak.
+    const off = compose(truth, { x: 0.2, y: -0.1, theta: 0.05 });
+    const firm = { translation: 5, rotation: 5 };
+    for (const afterRejected of [false, true]) {
+      const out = matchScan(submap, cluttered, { hypotheses: [hyp(off, 'odometry', false, firm)], local: off, lost: false, implausible: false, afterRejected }, P);
+      expect(out.note).toMatch(/wider search/);
+      expect(out.result!.score).toBeLessThan(0.7);
+      expect(judgeMatch(out.result, P).accepted).toBe(true);
+      expect(dist(out.result!.pose, truth)).toBeLessThan(0.05);
+    }
+    // The same scan found by a retry outside the window (0.45 m off) is not taken at that score.
+    const far = compose(truth, { x: 0.45, y: 0.3, theta: 0 });
+    const outside = matchScan(submap, cluttered, { hypotheses: [hyp(far, 'odometry', false, firm)], local: far, lost: false, implausible: false }, P);
+    expect(outside.note ?? '').not.toMatch(/wider search/);
+    expect(judgeMatch(outside.result, P).accepted).toBe(false);
+  });
+
   it('names the hypothesis that matched only when its match is good enough to keep', () => {
     const off = compose(truth, { x: 1.5, y: -1.2, theta: 1.2 }); // beyond the retry's window too
     const out = matchScan(submap, pts, { hypotheses: [hyp(off, 'constant-velocity', false)], local: off, lost: false, implausible: false }, P);
