@@ -294,7 +294,7 @@ export function matchScan(target: Submap, pts: Float64Array, req: MatchRequest, 
       const needed = inWindow ? P.minMatchScore : req.implausible || req.afterRejected ? P.quickMatchScore : Math.max(P.minMatchScore, RETRY_MIN_SCORE);
       if (retry && retry.score > best.score && retry.score >= needed && retry.overlap >= P.minOverlap) {
         best = { ...retry, from: h.kind };
-        note = 'matched on a wider search (odometry off by more than the window)';
+        note = inWindow ? 'matched on a wider search, within the first window (the first search stopped short of the peak)' : 'matched on a wider search (odometry off by more than the window)';
       }
     }
     if (best?.from === 'relocalised' && best.score >= P.minMatchScore) note ??= `re-localised in the map (score ${best.score.toFixed(2)}, confirmed by a second scan)`;
