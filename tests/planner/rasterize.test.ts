@@ -55,6 +55,9 @@ describe('rasterizeWalls', () => {
       [0.3, 0.2, 2.7, 1.9],
       [2.9, 0.1, 3.1, 1.95],
       [-0.4, 1.5, -0.4, 1.5001],
+      // Through the origin, ends opposite: the sampling must follow the wall's length, not where its ends lie.
+      [-1.5, 0.02, 1.5, -0.02],
+      [-0.02, -1.5, 0.02, 1.5],
     ];
     for (const res of [0.05, 0.1, 0.25]) expectRaster(rasterizeWalls(walls, res), walls);
   });
