@@ -13,6 +13,7 @@ import type { GridSlamParams } from './params.js';
 import type { Submap } from './submap.js';
 import type { SubmapManager } from './submaps.js';
 import type { Trajectory, TrajectoryNode } from './trajectory.js';
+import { alignJoinedPart, SegmentJoins } from './segment-joins.js';
 
 export interface ClosureCandidate {
   submap: Submap;
@@ -192,33 +193,6 @@ const GLOBAL_EVERY_MAX = 32;
  */
 const GLOBAL_MIN_HIT_SHARE = 0.9;
 
-/** Which map segments closures have joined (union-find over segment ids). */
-export class SegmentJoins {
-  private readonly parent: number[] = [];
-
-  private root(a: number): number {
-    let r = a;
-    while ((this.parent[r] ?? r) !== r) r = this.parent[r]!;
-    // Path halving would do; full compression keeps later finds at one step.
-    let x = a;
-    while (x !== r) {
-      const next = this.parent[x] ?? x;
-      this.parent[x] = r;
-      x = next;
-    }
-    return r;
-  }
-
-  join(a: number, b: number): void {
-    const ra = this.root(a), rb = this.root(b);
-    if (ra !== rb) this.parent[Math.max(ra, rb)] = Math.min(ra, rb);
-  }
-
-  joined(a: number, b: number): boolean {
-    return this.root(a) === this.root(b);
-  }
-}
-
 /** The whole of a submap (any heading), as a window centred on it in its own frame. */
 export function wholeSubmap(s: Submap, P: Pick<GridSlamParams, 'closureWindowMax'>): Placed {
   const f = s.bytes();
@@ -384,8 +358,14 @@ export class LoopCloser {
   }
 
   private add(edge: LoopEdge, trajectory: Trajectory): void {
-    trajectory.addLoopEdge(edge);
     const a = trajectory.nodes[edge.from]!.segment, b = trajectory.nodes[edge.to]!.segment;
+    if (!this.joins.joined(a, b)) {
+      // The part not holding the gauge (the larger root) moves onto the other.
+      const ra = this.joins.rootOf(a), rb = this.joins.rootOf(b);
+      const moved = Math.max(ra, rb);
+      alignJoinedPart(edge, trajectory, (seg) => this.joins.rootOf(seg) === moved);
+    }
+    trajectory.addLoopEdge(edge);
     if (a !== b) this.globalInterval = GLOBAL_EVERY;
     this.joins.join(a, b);
     this.pending++;

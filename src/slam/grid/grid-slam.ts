@@ -88,6 +88,8 @@ export class GridSlam implements SlamEngine {
   private hadOdometry: boolean | null = null;
   /** How the motion since the last node is known, when odometry did not confirm it (see StepDoubt). */
   private doubt: StepDoubt | null = null;
+  /** The scan that began the current run of rejected scans (-1 while tracking holds), kept until a match or a new segment's first node. */
+  private failingSince = -1;
 
   constructor(options: Partial<GridSlamParams> | Record<string, unknown> = {}) {
     const P = resolveGridSlamParams(options as Record<string, unknown>);
@@ -209,7 +211,9 @@ export class GridSlam implements SlamEngine {
       // A fresh segment (after being lost for good) starts from this scan.
       this.advance(likely);
       this.predictor.untrusted();
-      this.insertNode(u);
+      const id = this.insertNode(u);
+      if (this.failingSince >= 0) this.traj.rereference(this.failingSince, id);
+      this.failingSince = -1;
       u.notes.push(`first scan of map segment ${this.submaps.segment}`);
     } else {
       const tm = performance.now();
@@ -228,7 +232,7 @@ export class GridSlam implements SlamEngine {
     u.info.score = result ? result.score : 0;
     u.info.overlap = result ? result.overlap : 0;
     u.info.hypothesis = result?.from ?? 'none';
-    const { accepted, littleOverlap } = judgeMatch(result, P);
+    const { accepted, littleOverlap } = judgeMatch(result, P, this.health.failures > 0);
     if (littleOverlap) u.notes.push(`little overlap with the map (${(result!.overlap * 100).toFixed(0)} % of points): trusting the prediction more`);
     if (result?.from === 'wide-search') {
       // One scan is not enough to jump elsewhere in the map: kept out, the next scan confirms or not.
@@ -244,6 +248,7 @@ export class GridSlam implements SlamEngine {
     u.info.corrected = false;
     u.notes.push(result ? `match score ${result.score.toFixed(2)} < ${P.minMatchScore}: scan not inserted, kept ${kept}` : 'no match found: scan not inserted');
     this.noteDoubt('scan-only', null);
+    if (this.failingSince < 0) this.failingSince = this.traj.scanCount;
     this.advance(likely);
     this.predictor.untrusted();
     if (mayBeCarried(step)) this.health.carryRejected();
@@ -261,6 +266,7 @@ export class GridSlam implements SlamEngine {
   private accept(u: UpdateRecord, step: OdometryStep, result: MatchResult, littleOverlap: boolean): void {
     const P = this.params;
     this.health.matched();
+    this.failingSince = -1;
     u.info.corrected = true;
     const confident = !littleOverlap && result.score >= P.quickMatchScore && result.from === 'odometry';
     // Calibration learns from confident matches of plain odometry steps only.

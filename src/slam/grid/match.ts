@@ -324,10 +324,16 @@ export interface MatchVerdict {
   littleOverlap: boolean;
 }
 
-/** A bad match is not written into the map; one that barely overlaps the map is not judged by its score. */
-export function judgeMatch(result: MatchResult | null, P: Pick<GridSlamParams, 'minOverlap' | 'minMatchScore'>): MatchVerdict {
+/**
+ * A bad match is not written into the map; one that barely overlaps the map is not judged by its
+ * score, and is kept on its prediction only while tracking holds (`afterRejected` false). After a
+ * rejected scan the prediction is unconfirmed, and a scan that misses the map from it is more
+ * likely misplaced than looking into new space (ACES kidnap seed 3: a freeze hid a 1.1 m, 65°
+ * carry; the scan after the rejected one fell 92 % on unseen cells and grew a wrong map there).
+ */
+export function judgeMatch(result: MatchResult | null, P: Pick<GridSlamParams, 'minOverlap' | 'minMatchScore'>, afterRejected = false): MatchVerdict {
   const littleOverlap = result !== null && result.overlap < P.minOverlap;
-  const accepted = result !== null && (littleOverlap || !(result.score < P.minMatchScore));
+  const accepted = result !== null && (littleOverlap ? !afterRejected : !(result.score < P.minMatchScore));
   return { accepted, littleOverlap };
 }
 

@@ -154,6 +154,22 @@ export class Trajectory {
     this.scanOffset.push(between(this.nodes[ref]!.local, local));
   }
 
+  /**
+   * Scans `fromScan` on (those kept since the engine began to fail) are placed from node `node`
+   * instead (the first of a new segment): the odometry between them and it is as the local frame
+   * has it, and the event that lost the engine came before them. A later join moves them with
+   * the segment they were seen in, not with the one they could not be matched to.
+   */
+  rereference(fromScan: number, node: number): void {
+    const to = this.nodes[node]!.local;
+    for (let i = Math.max(0, fromScan); i < this.scanNode.length; i++) {
+      const ref = this.scanNode[i]!;
+      if (ref >= node) continue;
+      this.scanOffset[i] = between(to, compose(this.nodes[ref]!.local, this.scanOffset[i]!));
+      this.scanNode[i] = node;
+    }
+  }
+
   /** Map-frame pose of scan `i` (its node's optimised pose ⊕ the offset); the origin before any scan. */
   scanPose(i: number): Pose2 {
     if (i < 0) return { x: 0, y: 0, theta: 0 };

@@ -26,7 +26,46 @@ function twoRooms(): Wall[] {
   ];
 }
 
+/** The carry of the test below: A northwards, then put down in B facing west and driven into A; the odometry blind to the carry. */
+function carryRun(): { truth: Pose2[]; slam: GridSlam; infos: GridSlamInfo[] } {
+  const walls = twoRooms();
+  const truth: Pose2[] = [];
+  for (let k = 0; k <= 24; k++) truth.push({ x: 2 + 0.05 * Math.sin(k / 4), y: 0.8 + 0.1 * k, theta: Math.PI / 2 });
+  const carriedAt = truth.length;
+  for (let k = 0; k <= 110; k++) truth.push({ x: 12 - 0.1 * k, y: 2 + 0.15 * Math.sin(k / 9), theta: Math.PI + 0.06 * Math.cos(k / 9) });
+  const rng = new Rng(12);
+  const slam = new GridSlam();
+  let odom: Pose2 = { x: 0, y: 0, theta: 0 };
+  const infos: GridSlamInfo[] = [];
+  let stamp = 0;
+  for (let k = 0; k < truth.length; k++) {
+    if (k > 0 && k !== carriedAt) odom = compose(odom, between(truth[k - 1]!, truth[k]!));
+    stamp += k === carriedAt ? 5 : 0.2;
+    const u = slam.update(castScan(walls, truth[k]!, { sigma: 0.005, rng, stamp, rangeMax: 8 }), { stamp, pose: odom });
+    infos.push(u.info as GridSlamInfo);
+  }
+  return { truth, slam, infos };
+}
+
 describe('GridSlam joining a segment that started where the robot was put down', () => {
+  it('after the join every scan sits where the truth says: the new segment moved whole, with the scans it could not match before it began', () => {
+    const { truth, slam, infos } = carryRun();
+    const first = infos.findIndex((i) => /first scan of map segment 1/.test(i.note ?? ''));
+    const carried = truth.findIndex((p) => p.x > 5);
+    expect(first).toBeGreaterThan(carried); // some scans after the carry were refused before the segment began
+    const traj = slam.trajectory();
+    let worst = 0;
+    let worstAngle = 0;
+    for (let k = 0; k < truth.length; k++) {
+      // Each scan's pose seen from scan 0, against the truth's.
+      const est = between(traj[0]!, traj[k]!), tru = between(truth[0]!, truth[k]!);
+      worst = Math.max(worst, Math.hypot(est.x - tru.x, est.y - tru.y));
+      worstAngle = Math.max(worstAngle, Math.abs(Math.atan2(Math.sin(est.theta - tru.theta), Math.cos(est.theta - tru.theta))));
+    }
+    expect(worst).toBeLessThan(0.15);
+    expect(worstAngle).toBeLessThan(0.05);
+  });
+
   it('finds the first room again from the second, metres and a quarter turn from where the new segment was placed', () => {
     const walls = twoRooms();
     const truth: Pose2[] = [];

@@ -214,6 +214,20 @@ describe('GridSlam match stage at its edges', () => {
     expect(carried.result === null || carried.result.from === 'wide-search').toBe(true);
   });
 
+  it('after a rejected scan, little overlap is no reason to trust the prediction: the scan stays out', () => {
+    // ACES kidnap seed 3: a freeze hid a 1.1 m, 65° carry; the next scan was rejected, and the one
+    // after it, predicted from the wrong pose, fell 92 % on unseen cells and went into the map there.
+    const wedge = submapOf(walls, [truth], new Rng(6), { fov: (30 * Math.PI) / 180, beams: 31 });
+    const predicted = compose(truth, { x: 0.01, y: 0, theta: 0 });
+    const out = matchScan(wedge, pts, { hypotheses: [hyp(predicted)], local: predicted, lost: false, implausible: false, afterRejected: true }, P);
+    expect(out.result!.overlap).toBeLessThan(P.minOverlap);
+    expect(judgeMatch(out.result, P, true)).toEqual({ accepted: false, littleOverlap: true });
+    expect(judgeMatch(out.result, P, false)).toEqual({ accepted: true, littleOverlap: true });
+    // On seen map the score decides as always, rejected scan or not.
+    expect(judgeMatch({ pose: truth, score: P.minMatchScore, overlap: 0.9, quick: false }, P, true).accepted).toBe(true);
+    expect(judgeMatch({ pose: truth, score: 0.3, overlap: 0.9, quick: false }, P, true).accepted).toBe(false);
+  });
+
   it('a lost robot that finds no verified place reports no quick match', () => {
     const elsewhere = points([[-3, -3, 3, -3], [3, -3, 3, 3]], { x: 0, y: 0, theta: 0 }, new Rng(7));
     const out = matchScan(submap, elsewhere, { hypotheses: [hyp(truth)], local: truth, lost: true, implausible: false }, P);

@@ -1,5 +1,6 @@
 import { describe, expect, it } from 'vitest';
-import { compose } from '../../../src/core/pose.js';
+import { between, compose, type Pose2 } from '../../../src/core/pose.js';
+import { alignJoinedPart } from '../../../src/slam/grid/segment-joins.js';
 import { DEFAULT_GRID_SLAM_PARAMS as P } from '../../../src/slam/grid/params.js';
 import { nodeDue, Trajectory, type NewNode } from '../../../src/slam/grid/trajectory.js';
 
@@ -47,5 +48,49 @@ describe('GridSlam trajectory (insert stage: nodes)', () => {
     expect(p.y).toBeCloseTo(want.y, 12);
     expect(p.theta).toBeCloseTo(want.theta, 12);
     expect(t.scanPose(-1)).toEqual({ x: 0, y: 0, theta: 0 });
+  });
+
+  it('re-references the scans kept since the engine began to fail to the new segment\'s first node: a join moves them with it', () => {
+    const t = new Trajectory(P);
+    t.addNode(node(0));
+    t.recordScan({ x: 0.1, y: 0, theta: 0 }); // tracked
+    t.recordScan({ x: 0.2, y: 0, theta: 0.1 }); // the first refused
+    t.recordScan({ x: 0.3, y: 0.1, theta: 0.2 });
+    const id = t.addNode(node(0.4, 0.2, 1)); // the new segment
+    t.rereference(2, id);
+    // Nothing moved yet...
+    expect(t.scanPose(2).x).toBeCloseTo(0.2, 12);
+    expect(t.scanPose(3).theta).toBeCloseTo(0.2, 12);
+    // ...but when the new segment moves, the refused scans go with it and the tracked one stays.
+    t.graph.poses[id] = { x: 5, y: 5, theta: 1 };
+    const want = compose({ x: 5, y: 5, theta: 1 }, between(node(0.4, 0.2).local, { x: 0.3, y: 0.1, theta: 0.2 }));
+    expect(t.scanPose(3).x).toBeCloseTo(want.x, 12);
+    expect(t.scanPose(3).y).toBeCloseTo(want.y, 12);
+    expect(t.scanPose(1)).toEqual({ x: 0.1, y: 0, theta: 0 });
+  });
+
+  it('a join moves the part that does not hold the gauge rigidly, so that its edge holds exactly', () => {
+    const t = new Trajectory(P);
+    for (let k = 0; k < 3; k++) t.addNode(node(k));
+    for (let k = 3; k < 6; k++) t.addNode(node(k, 0.1 * k, 1));
+    const before = t.graph.poses.map((p) => ({ ...p }));
+    // The edge says node 4 (segment 1) lies 1 m left of node 1, turned 65°, whatever the graph says.
+    const z: Pose2 = { x: 0, y: 1, theta: (65 * Math.PI) / 180 };
+    for (const [from, to] of [[1, 4], [4, 1]] as const) {
+      t.graph.poses.splice(0, 6, ...before.map((p) => ({ ...p })));
+      const edge = from === 1 ? { from, to, z } : { from, to, z: between(z, { x: 0, y: 0, theta: 0 }) };
+      alignJoinedPart(edge, t, (seg) => seg === 1);
+      const got = between(t.graph.poses[1]!, t.graph.poses[4]!);
+      expect(got.x).toBeCloseTo(z.x, 9);
+      expect(got.y).toBeCloseTo(z.y, 9);
+      expect(got.theta).toBeCloseTo(z.theta, 9);
+      for (let k = 0; k < 3; k++) expect(t.graph.poses[k]).toEqual(before[k]); // segment 0 stays
+      // Segment 1 kept its shape.
+      for (let k = 3; k < 5; k++) {
+        const a = between(t.graph.poses[k]!, t.graph.poses[k + 1]!), b = between(before[k]!, before[k + 1]!);
+        expect(a.x).toBeCloseTo(b.x, 9);
+        expect(a.theta).toBeCloseTo(b.theta, 9);
+      }
+    }
   });
 });
