@@ -32,8 +32,15 @@ function referenceCleared(g: PlanningGrid, x: number, y: number, a: number, len:
   const dx = Math.cos(a);
   const dy = Math.sin(a);
   const out: number[] = [];
-  for (let cy = 0; cy < g.height; cy++)
-    for (let cx = 0; cx < g.width; cx++) {
+  // Only the cells around the segment can qualify (their centres lie within 0.35 cell of it).
+  const ex = x + Math.max(len, 0) * dx;
+  const ey = y + Math.max(len, 0) * dy;
+  const x0 = Math.max(0, Math.floor((Math.min(x, ex) - g.originX) / res) - 1);
+  const x1 = Math.min(g.width - 1, Math.floor((Math.max(x, ex) - g.originX) / res) + 1);
+  const y0 = Math.max(0, Math.floor((Math.min(y, ey) - g.originY) / res) - 1);
+  const y1 = Math.min(g.height - 1, Math.floor((Math.max(y, ey) - g.originY) / res) + 1);
+  for (let cy = y0; cy <= y1; cy++)
+    for (let cx = x0; cx <= x1; cx++) {
       const vx = g.originX + (cx + 0.5) * res - x;
       const vy = g.originY + (cy + 0.5) * res - y;
       const along = vx * dx + vy * dy;
@@ -84,32 +91,30 @@ function expectLikeReference(g: PlanningGrid, scans: PlacedScan[], clearRange: n
   expect(want.marks.size).toBeGreaterThan(20);
   const before = new Map([...g.points].map(([i, p]) => [i, [...p]]));
   applyEvidence(g, scans, { scans: 5, clearRange, markRange });
-  let diff = 0;
-  for (let i = 0; i < g.state.length; i++) if (g.state[i] !== want.state[i]) diff++;
-  expect(diff, 'cells differing from the reference').toBe(0);
+  const wrong: string[] = [];
   for (let i = 0; i < g.state.length; i++) {
+    if (g.state[i] !== want.state[i]) wrong.push(`cell ${i}: state ${g.state[i]} for ${want.state[i]}`);
     const got = g.points.get(i);
     const returns = want.marks.get(i);
     // A cell not cleared keeps the points it had, and a marked one gains its returns.
     const old = want.cleared.has(i) ? [] : pairs(before.get(i) ?? []);
     if (!returns) {
-      if (old.length === 0) expect(got, `cell ${i} has no points`).toBeUndefined();
-      else expect(got, `cell ${i} keeps its points`).toEqual(before.get(i));
+      if (old.length === 0 ? got !== undefined : JSON.stringify(got) !== JSON.stringify(before.get(i))) wrong.push(`cell ${i}: points ${JSON.stringify(got)}`);
       continue;
     }
-    expect(got, `points of marked cell ${i}`).toBeDefined();
-    // It keeps its extreme points: every return lies within their bounding box, and every kept point is a return or an old point.
-    const xs = pairs(got!).map((q) => q[0]);
-    const ys = pairs(got!).map((q) => q[1]);
-    for (const [px, py] of returns) {
-      expect(px).toBeGreaterThanOrEqual(Math.min(...xs) - 1e-9);
-      expect(px).toBeLessThanOrEqual(Math.max(...xs) + 1e-9);
-      expect(py).toBeGreaterThanOrEqual(Math.min(...ys) - 1e-9);
-      expect(py).toBeLessThanOrEqual(Math.max(...ys) + 1e-9);
+    if (!got) {
+      wrong.push(`marked cell ${i} has no points`);
+      continue;
     }
+    // It keeps its extreme points: every return lies within their bounding box, and every kept point is a return or an old point.
+    const xs = pairs(got).map((q) => q[0]);
+    const ys = pairs(got).map((q) => q[1]);
+    const [lx, hx, ly, hy] = [Math.min(...xs) - 1e-9, Math.max(...xs) + 1e-9, Math.min(...ys) - 1e-9, Math.max(...ys) + 1e-9];
+    for (const [px, py] of returns) if (px < lx || px > hx || py < ly || py > hy) wrong.push(`cell ${i}: return ${px},${py} outside its points`);
     const known = [...returns, ...old];
-    for (const [gx, gy] of pairs(got!)) expect(known.some(([px, py]) => Math.abs(px - gx) < 1e-9 && Math.abs(py - gy) < 1e-9), `kept point ${gx},${gy}`).toBe(true);
+    for (const [gx, gy] of pairs(got)) if (!known.some(([px, py]) => Math.abs(px - gx) < 1e-9 && Math.abs(py - gy) < 1e-9)) wrong.push(`cell ${i}: kept point ${gx},${gy} unknown`);
   }
+  expect(wrong).toEqual([]);
 }
 
 describe('applyEvidence against the reference', () => {
