@@ -125,6 +125,23 @@ describe('clearanceField', () => {
     expectLikeReference(g);
   });
 
+  it('points away from the grid\'s lower-left corner: the window around them is placed right, with the plain obstacles near them', () => {
+    // Up and to the right (the window starts at x, y > 0), a plain obstacle among the points.
+    const g = grid(60, 40, 0.05);
+    for (let cy = 0; cy < 40; cy++) g.state[cy * 60] = OCCUPIED;
+    g.state[30 * 60 + 50] = OCCUPIED;
+    g.state[26 * 60 + 54] = OCCUPIED;
+    addObstaclePoint(g, 55.3 * 0.05, 30.6 * 0.05);
+    addObstaclePoint(g, 52.1 * 0.05, 23.2 * 0.05);
+    expectLikeReference(g);
+    // Near the left edge, high up (the window ends well short of the right edge).
+    const h = grid(60, 40, 0.05);
+    h.state[28 * 60 + 5] = OCCUPIED;
+    addObstaclePoint(h, 2.4 * 0.05, 27.7 * 0.05);
+    addObstaclePoint(h, 1.2 * 0.05, 22.1 * 0.05);
+    expectLikeReference(h);
+  });
+
   it("a clearance exactly 0.25 m to a measured point is not 'below 0.25': the centres' value stands there", () => {
     // 0.125 m cells. The cell centred at (0.5625, 0.5625); a point exactly 0.25 m to its left, on a
     // cell centre; another in the diagonal neighbour's far corner, 0.251 m away, its cell centre only 0.177 m.
