@@ -54,6 +54,9 @@ describe('OracleSlam', () => {
     const u = slam.update(star(1), { stamp: 1, pose: { x: 0, y: 0, theta: 0 } });
     expect(u.pose).toEqual(poses[2]);
     expect(u.info.corrected).toBe(true);
+    // It says what it is, in the engine list and in each update's note.
+    expect(slam.name).toBe('oracle');
+    expect(u.info.note).toMatch(/oracle.*true pose/);
   });
 
   it('traces each beam: free up to two cells short of the return, the return occupied, the rest unknown', () => {
@@ -124,6 +127,51 @@ describe('OracleSlam', () => {
     expect(at(g2, 1400 + 40, 1000, 50)).toBe(FREE_ONCE);
     // Cells between the two places that neither scan reached stay unknown.
     expect(at(g2, 1250, 1020, 50)).toBe(-1);
+    // Grown south-west too (the old cells shift within the new grid), then seen again from the
+    // start: the evidence kept through both moves adds up.
+    poses.push({ x: -20.012, y: -20.013, theta: 0 });
+    k = 2;
+    slam.update(star(0.4), { stamp: 0.4, pose: poses[2]! });
+    const g3 = slam.map.grid();
+    expect(g3.originX).toBeLessThan(g2.originX);
+    expect(g3.originY).toBeLessThan(g2.originY);
+    expect(at(g3, 1060, 1000, 50)).toBe(HIT_ONCE);
+    expect(at(g3, 1460, 1000, 50)).toBe(HIT_ONCE);
+    k = 0;
+    slam.update(star(0.6), { stamp: 0.6, pose: P0 });
+    expect(at(slam.map.grid(), 1060, 1000, 50)).toBe(Math.round(100 / (1 + Math.exp(-1.8))));
+    expect(at(slam.map.grid(), 1030, 1000, 50)).toBe(Math.round(100 / (1 + Math.exp(0.8))));
+  });
+
+  it('grows toward each side alone, keeping its cells where they were', () => {
+    for (const [dx, dy] of [[-20, 0], [0, 20], [0, -20], [20, 0]] as const) {
+      let k = 0;
+      const poses: Pose2[] = [P0, { x: P0.x + dx, y: P0.y + dy, theta: 0 }];
+      const slam = new OracleSlam(() => poses[k]!, { minX: -50, minY: -50, maxX: 50, maxY: 50, resolution: RES });
+      slam.update(star(0), { stamp: 0, pose: P0 });
+      const before = slam.map.grid();
+      k = 1;
+      slam.update(star(0.2), { stamp: 0.2, pose: poses[1]! });
+      const g = slam.map.grid();
+      expect(g.width * g.height, `toward ${dx}, ${dy}`).toBeGreaterThan(before.width * before.height);
+      // The start's east return and the new place's east return, each where it was seen.
+      expect(at(g, 1060, 1000, 50), `toward ${dx}, ${dy}`).toBe(HIT_ONCE);
+      expect(at(g, 1060 + dx * 20, 1000 + dy * 20, 50), `toward ${dx}, ${dy}`).toBe(HIT_ONCE);
+      expect(at(g, 1030 + dx * 20, 1000 + dy * 20, 50), `toward ${dx}, ${dy}`).toBe(FREE_ONCE);
+    }
+  });
+
+  it('holds a return farther than its growth margin', () => {
+    const slam = new OracleSlam(() => P0, { minX: -50, minY: -50, maxX: 50, maxY: 50, resolution: RES });
+    // One beam each way along x, 12 m and 15 m: beyond the 8 m the grid grows by around the robot.
+    slam.update({ stamp: 0, angleMin: 0, angleIncrement: Math.PI, rangeMin: 0.1, rangeMax: 20, ranges: Float32Array.from([12, 15]) }, { stamp: 0, pose: P0 });
+    const g = slam.map.grid();
+    expect(at(g, 1240, 1000, 50)).toBe(HIT_ONCE); // 12.012 m east
+    expect(at(g, 700, 1000, 50)).toBe(HIT_ONCE); // 14.988 m west
+    slam.update({ stamp: 0.2, angleMin: Math.PI / 2, angleIncrement: Math.PI, rangeMin: 0.1, rangeMax: 20, ranges: Float32Array.from([11, 13]) }, { stamp: 0.2, pose: P0 });
+    const h = slam.map.grid();
+    expect(at(h, 1000, 1220, 50)).toBe(HIT_ONCE); // 11.013 m north
+    expect(at(h, 1000, 740, 50)).toBe(HIT_ONCE); // 12.987 m south
   });
 
   it('never grows past its bounds: returns beyond them are dropped, the beams up to them still trace', () => {
@@ -139,6 +187,10 @@ describe('OracleSlam', () => {
     expect(g.height).toBe(40);
     // Lattice cell 20 is the robot's (bounds corner −1 m); the east beam is free to the edge.
     for (let x = 21; x < 40; x++) expect(at(g, x, 20, 1), `east ${x}`).toBe(FREE_ONCE);
+    // West and south to the first column and row; nothing spills past the east edge into the next row.
+    expect(at(g, 0, 20, 1)).toBe(FREE_ONCE);
+    expect(at(g, 20, 0, 1)).toBe(FREE_ONCE);
+    expect(at(g, 0, 21, 1)).toBe(-1);
     let hits = 0;
     for (const v of g.data) if (v > 50) hits++;
     expect(hits).toBe(0);
