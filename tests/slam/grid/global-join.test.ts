@@ -26,12 +26,14 @@ function twoRooms(): Wall[] {
   ];
 }
 
-/** The carry of the test below: A northwards, then put down in B facing west and driven into A; the odometry blind to the carry. */
+/** The carry both tests below run: A northwards, then put down in B facing west and driven into A; the odometry blind to the carry. */
 function carryRun(): { truth: Pose2[]; slam: GridSlam; infos: GridSlamInfo[] } {
   const walls = twoRooms();
   const truth: Pose2[] = [];
   for (let k = 0; k <= 24; k++) truth.push({ x: 2 + 0.05 * Math.sin(k / 4), y: 0.8 + 0.1 * k, theta: Math.PI / 2 });
   const carriedAt = truth.length;
+  // Put down in B facing west, then driven west through the corridor into A, to x = 1. The
+  // odometry, blind to the carry, goes on northwards: the new segment runs off the building.
   for (let k = 0; k <= 110; k++) truth.push({ x: 12 - 0.1 * k, y: 2 + 0.15 * Math.sin(k / 9), theta: Math.PI + 0.06 * Math.cos(k / 9) });
   const rng = new Rng(12);
   const slam = new GridSlam();
@@ -39,6 +41,7 @@ function carryRun(): { truth: Pose2[]; slam: GridSlam; infos: GridSlamInfo[] } {
   const infos: GridSlamInfo[] = [];
   let stamp = 0;
   for (let k = 0; k < truth.length; k++) {
+    // Wheels in the air: the odometry misses the carry, and 5 s of scans are lost.
     if (k > 0 && k !== carriedAt) odom = compose(odom, between(truth[k - 1]!, truth[k]!));
     stamp += k === carriedAt ? 5 : 0.2;
     const u = slam.update(castScan(walls, truth[k]!, { sigma: 0.005, rng, stamp, rangeMax: 8 }), { stamp, pose: odom });
@@ -67,26 +70,7 @@ describe('GridSlam joining a segment that started where the robot was put down',
   });
 
   it('finds the first room again from the second, metres and a quarter turn from where the new segment was placed', () => {
-    const walls = twoRooms();
-    const truth: Pose2[] = [];
-    // Room A: northwards along x = 2.
-    for (let k = 0; k <= 24; k++) truth.push({ x: 2 + 0.05 * Math.sin(k / 4), y: 0.8 + 0.1 * k, theta: Math.PI / 2 });
-    const carriedAt = truth.length;
-    // Put down in B facing west, then driven west through the corridor into A, to x = 1. The
-    // odometry, blind to the carry, goes on northwards: the new segment runs off the building.
-    for (let k = 0; k <= 110; k++) truth.push({ x: 12 - 0.1 * k, y: 2 + 0.15 * Math.sin(k / 9), theta: Math.PI + 0.06 * Math.cos(k / 9) });
-    const rng = new Rng(12);
-    const slam = new GridSlam();
-    let odom: Pose2 = { x: 0, y: 0, theta: 0 };
-    const infos: GridSlamInfo[] = [];
-    let stamp = 0;
-    for (let k = 0; k < truth.length; k++) {
-      // Wheels in the air: the odometry misses the carry, and 5 s of scans are lost.
-      if (k > 0 && k !== carriedAt) odom = compose(odom, between(truth[k - 1]!, truth[k]!));
-      stamp += k === carriedAt ? 5 : 0.2;
-      const u = slam.update(castScan(walls, truth[k]!, { sigma: 0.005, rng, stamp, rangeMax: 8 }), { stamp, pose: odom });
-      infos.push(u.info as GridSlamInfo);
-    }
+    const { truth, slam, infos } = carryRun();
     // The carry was noticed and B could not be found in A's map: a new segment.
     expect(infos.some((i) => /started map segment 1/.test(i.warning ?? ''))).toBe(true);
     // Back in A, the end of the run sits where the truth says relative to its start.
