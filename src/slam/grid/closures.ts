@@ -14,6 +14,7 @@ import type { Submap } from './submap.js';
 import type { SubmapManager } from './submaps.js';
 import type { Trajectory, TrajectoryNode } from './trajectory.js';
 import { alignJoinedPart, SegmentJoins } from './segment-joins.js';
+import { mostAlike, ringKey } from './place-key.js';
 
 export interface ClosureCandidate {
   submap: Submap;
@@ -170,37 +171,27 @@ interface Placed {
  * Segments no graph path joins are placed by weak edges only: the graph's guess of where one
  * lies in another may be metres and any angle off (a carried robot turned while it was in the
  * air), so a closure near that guess never comes. Every this many closure searches, while the
- * node's segment is not joined to every other, one finished submap of the segments it is not
- * joined to (in rotation) is searched whole, at any heading: Cartographer's global constraint
- * search. What it finds waits for a second closure like any other join.
+ * node's segment is not joined to every other, the finished submaps of the segments it is not
+ * joined to are searched around the node that looks most like this one (place-key.ts), within
+ * the loop-closure cap at any heading: Cartographer's global constraint search, led by place
+ * recognition. Whole submaps searched in rotation instead (one per search) mostly looked where
+ * the robot was not (fr079 'kidnap' seed 2: revisits 0.52 → 0.076 m), and each cost a submap up
+ * to 30 m across. What it finds waits for a second closure like any other join. (Each search
+ * costs 0.05–0.35 s on ACES; the whole-submap searches waited twice as long after each that
+ * found nothing, to spare CPU, and so missed the few metres where a segment met another: the
+ * window searches cost less in all, every fourth time: Intel 'kidnap' seed 1 revisits 3.05 →
+ * 1.67 m, 22.5 → 25.1 s CPU; seed 2 0.261 → 0.234 m, 19.5 → 13.3 s.)
  */
 const GLOBAL_EVERY = 4;
 /**
- * After a global search that verifies nothing the next one waits twice as long, up to this many
- * closure searches (about 24 m of path): a whole submap costs (ACES's, 30 m across, a tenth of
- * a second), and a segment far from the others finds nothing for a long while (ACES 'real'
- * seed 1: 6.5 → 34 s CPU without this). A verified find, a join or a new segment starts again
- * from GLOBAL_EVERY.
- */
-const GLOBAL_EVERY_MAX = 32;
-/**
- * A whole submap at any heading is many more poses than a 4 m window (ACES's key-framed submaps
- * span 30 m): the more poses tried, the better the best lookalike scores, so a global search's
- * match must put more of its points on walls than closureMinHitShare asks of a windowed one
+ * A global search tries many more poses than a closure near the graph's guess (any heading, and
+ * a node that merely looks alike): the more poses tried, the better the best lookalike scores,
+ * so its match must put more of its points on walls than closureMinHitShare asks of the others
  * (Cartographer likewise asks global localisation for a higher score). ACES 'turn' seed 2 joined
  * two segments 180° turned round in a corridor at 0.873, confirmed 2 m on at 0.882 (revisits
  * 0.92 → 20 m); true global finds on Intel and fr079 scored 0.93–1.00.
  */
 const GLOBAL_MIN_HIT_SHARE = 0.9;
-
-/** The whole of a submap (any heading), as a window centred on it in its own frame. */
-export function wholeSubmap(s: Submap, P: Pick<GridSlamParams, 'closureWindowMax'>): Placed {
-  const f = s.bytes();
-  const c = s.center();
-  const halfExtent = (Math.max(f.width, f.height) * f.resolution) / 2;
-  // At least the cap: a window at the cap is a bound on the work, not on the drift (verifyClosure).
-  return { predicted: { x: c.x, y: c.y, theta: 0 }, window: { linear: Math.max(P.closureWindowMax, halfExtent), angular: Math.PI }, minHitShare: GLOBAL_MIN_HIT_SHARE };
-}
 
 /** Closures searched with the whole window, each waiting for a second that agrees (see JOIN_AGREE_LINEAR). */
 export class FarClosures {
@@ -265,10 +256,8 @@ export class LoopCloser {
   private readonly far = new FarClosures();
   private readonly joins = new SegmentJoins();
   private searchesSinceGlobal = 0;
-  private globalCursor = 0;
-  /** Closure searches between global searches now (GLOBAL_EVERY, doubling up to GLOBAL_EVERY_MAX), and for which segment. */
-  private globalInterval = GLOBAL_EVERY;
-  private globalSegment = -1;
+  /** Place keys of the nodes, made when first compared. */
+  private readonly keys = new Map<number, Float32Array>();
 
   constructor(private readonly P: GridSlamParams) {
     this.schedule = new ClosureScheduler(P);
@@ -298,24 +287,31 @@ export class LoopCloser {
     this.pending = 0;
   }
 
-  /** Now and then, a whole submap of a segment this node's is not joined to (see GLOBAL_EVERY). */
+  /** Every GLOBAL_EVERY closure searches, the segments this node's is not joined to, around the node most like it. */
   private globalSearch(id: number, trajectory: Trajectory, submaps: SubmapManager): void {
     const segment = trajectory.nodes[id]!.segment;
-    if (segment !== this.globalSegment) {
-      this.globalSegment = segment;
-      this.globalInterval = GLOBAL_EVERY;
-    }
-    if (++this.searchesSinceGlobal < this.globalInterval) return;
+    if (++this.searchesSinceGlobal < GLOBAL_EVERY) return;
     const others = submaps.all.filter((s) => s.finished && s.frozen!.width > 0 && !this.joins.joined(s.segment, segment));
     if (others.length === 0) return;
     this.searchesSinceGlobal = 0;
-    const s = others[this.globalCursor++ % others.length]!;
-    const found = this.tryClosure(id, s, Infinity, trajectory, submaps, wholeSubmap(s, this.P));
-    this.globalInterval = found ? GLOBAL_EVERY : Math.min(GLOBAL_EVERY_MAX, 2 * this.globalInterval);
+    const { nodes, graph } = trajectory;
+    // Around the node that looks most like this one, where it was in its submap's frame (see GLOBAL_EVERY).
+    const alike = mostAlike(this.key(id, nodes), others, (n) => this.key(n, nodes));
+    if (!alike) return;
+    const { submap: s, node: n } = alike;
+    const predicted = compose(nodes[s.anchorNode]!.local, between(graph.poses[s.anchorNode]!, graph.poses[n]!));
+    const placed = { predicted, window: { linear: this.P.closureWindowMax, angular: Math.PI }, minHitShare: GLOBAL_MIN_HIT_SHARE };
+    this.tryClosure(id, s, Infinity, trajectory, submaps, placed);
+  }
+
+  private key(id: number, nodes: readonly TrajectoryNode[]): Float32Array {
+    let k = this.keys.get(id);
+    if (!k) this.keys.set(id, (k = ringKey(nodes[id]!.points)));
+    return k;
   }
 
   /**
-   * One candidate: `placed` searches where it says (a waiting closure's place, a whole submap),
+   * One candidate: `placed` searches where it says (a waiting closure's place, a global search's),
    * not where the graph does. True when the match verified (added, or waiting for a second).
    */
   private tryClosure(id: number, s: Submap, graphDistance: number, trajectory: Trajectory, submaps: SubmapManager, placed?: Placed): boolean {
@@ -366,7 +362,6 @@ export class LoopCloser {
       alignJoinedPart(edge, trajectory, (seg) => this.joins.rootOf(seg) === moved);
     }
     trajectory.addLoopEdge(edge);
-    if (a !== b) this.globalInterval = GLOBAL_EVERY;
     this.joins.join(a, b);
     this.pending++;
     this.accepted++;

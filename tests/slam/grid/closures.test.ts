@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { Rng } from '../../../src/core/rng.js';
-import { ClosureScheduler, closureCandidates, closureHorizon, closureWindow, FarClosures, wholeSubmap } from '../../../src/slam/grid/closures.js';
+import { ClosureScheduler, closureCandidates, closureHorizon, closureWindow, FarClosures } from '../../../src/slam/grid/closures.js';
 import { SegmentJoins } from '../../../src/slam/grid/segment-joins.js';
 import { between, compose, type Pose2 } from '../../../src/core/pose.js';
 import { GraphDistances } from '../../../src/slam/grid/graph-distance.js';
@@ -209,26 +209,5 @@ describe('GridSlam closure scheduling', () => {
     for (const [a, b] of [[5, 3], [1, 5], [4, 3]] as const) expect(j.joined(a, b)).toBe(true);
     expect(j.joined(0, 5)).toBe(false);
     expect(j.joined(2, 4)).toBe(false);
-  });
-
-  it('a global search covers the whole submap at any heading (at least the loop-closure cap)', () => {
-    const rng = new Rng(3);
-    const s = new Submap(0, P.resolution, 0);
-    const pose = { x: 0.5, y: 0.2, theta: 0.3 };
-    const prep = prepareScan(castScan(box(-4, -1, 6, 2), pose, { sigma: 0.005, rng, rangeMax: 12 }), 12, P.clearDistance, P.matchPoints);
-    insertScan(s.grid!, pose, prep.hits, prep.clears, ++s.insertions, P);
-    s.finish();
-    const g = wholeSubmap(s, P);
-    expect(g.window.angular).toBe(Math.PI);
-    // Many more poses than a window: more of the points must lie on walls.
-    expect(g.minHitShare).toBeGreaterThan(P.closureMinHitShare);
-    const f = s.frozen!;
-    // Centred on what it has seen, reaching its farthest cells (10 m wide: beyond the 4 m cap).
-    expect(g.predicted.x).toBeCloseTo(f.originX + (f.width * f.resolution) / 2, 9);
-    expect(g.predicted.y).toBeCloseTo(f.originY + (f.height * f.resolution) / 2, 9);
-    expect(g.window.linear).toBeCloseTo((Math.max(f.width, f.height) * f.resolution) / 2, 9);
-    expect(g.window.linear).toBeGreaterThan(4.9);
-    const small = wholeSubmap(s, { closureWindowMax: 20 });
-    expect(small.window.linear).toBe(20);
   });
 });

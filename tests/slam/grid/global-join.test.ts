@@ -81,3 +81,38 @@ describe('GridSlam joining a segment that started where the robot was put down',
     expect(Math.abs(Math.atan2(Math.sin(est.theta - tru.theta), Math.cos(est.theta - tru.theta)))).toBeLessThan(0.03);
   });
 });
+
+describe('GridSlam put down in a room it mapped long before', () => {
+  it('finds that room among many finished submaps, by what the scans look like, and joins the new segment to it', () => {
+    const walls = twoRooms();
+    const truth: Pose2[] = [];
+    // From B west through the corridor into A and back to B: small submaps, A's in the middle of many.
+    for (let k = 0; k <= 105; k++) truth.push({ x: 12 - 0.1 * k, y: 2 + 0.1 * Math.sin(k / 8), theta: Math.PI });
+    for (let k = 1; k <= 30; k++) truth.push({ x: 1.5, y: 2, theta: Math.PI - (Math.PI * k) / 30 });
+    for (let k = 1; k <= 105; k++) truth.push({ x: 1.5 + 0.1 * k, y: 2 - 0.1 * Math.sin(k / 8), theta: 0 });
+    const carriedAt = truth.length;
+    // Carried back into A, then driven twice round a circle there.
+    for (let k = 0; k <= 160; k++) {
+      const a = -Math.PI / 2 + (2 * Math.PI * k) / 80;
+      truth.push({ x: 2.2 + 0.9 * Math.cos(a), y: 2 + 0.9 * Math.sin(a), theta: a + Math.PI / 2 });
+    }
+    const rng = new Rng(7);
+    const slam = new GridSlam({ submapScans: 8 });
+    let odom: Pose2 = { x: 0, y: 0, theta: 0 };
+    const infos: GridSlamInfo[] = [];
+    let stamp = 0;
+    for (let k = 0; k < truth.length; k++) {
+      if (k > 0 && k !== carriedAt) odom = compose(odom, between(truth[k - 1]!, truth[k]!));
+      stamp += k === carriedAt ? 5 : 0.2;
+      const u = slam.update(castScan(walls, truth[k]!, { sigma: 0.005, rng, stamp, rangeMax: 8 }), { stamp, pose: odom });
+      infos.push(u.info as GridSlamInfo);
+    }
+    // Not found in the active submaps (B's): a new segment, placed by a guess in B.
+    expect(infos.some((i) => /started map segment 1/.test(i.warning ?? ''))).toBe(true);
+    const traj = slam.trajectory();
+    const est = between(traj[0]!, traj[traj.length - 1]!);
+    const tru = between(truth[0]!, truth[truth.length - 1]!);
+    expect(Math.hypot(est.x - tru.x, est.y - tru.y)).toBeLessThan(0.1);
+    expect(Math.abs(Math.atan2(Math.sin(est.theta - tru.theta), Math.cos(est.theta - tru.theta)))).toBeLessThan(0.03);
+  });
+});
