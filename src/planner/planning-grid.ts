@@ -198,7 +198,8 @@ function cropAround(c: number, lo: number, hi: number, len: number): [number, nu
 export function cellIndex(g: PlanningGrid, p: Point2): number {
   const cx = Math.floor((p.x - g.originX) / g.resolution);
   const cy = Math.floor((p.y - g.originY) / g.resolution);
-  if (cx < 0 || cy < 0 || cx >= g.width || cy >= g.height) return -1;
+  // Written so that a NaN coordinate is outside too (a NaN index would pass every `< 0` check).
+  if (!(cx >= 0 && cy >= 0 && cx < g.width && cy < g.height)) return -1;
   return cy * g.width + cx;
 }
 

@@ -307,6 +307,14 @@ describe('cellIndex and cellCentre', () => {
     expect(cellIndex(g, { x: 1.25, y: 3.5 })).toBe(-1);
     expect(cellIndex(g, { x: 3, y: 3.5 })).toBe(-1);
   });
+
+  it('a point with a NaN or infinite coordinate is outside, and no obstacle is put there', () => {
+    for (const p of [{ x: NaN, y: 2.25 }, { x: 1.25, y: NaN }, { x: Infinity, y: 2.25 }, { x: 1.25, y: -Infinity }]) expect(cellIndex(g, p)).toBe(-1);
+    const h: PlanningGrid = { ...g, state: new Uint8Array(12), points: new Map() };
+    expect(addObstaclePoint(h, NaN, 2.25)).toBe(false);
+    expect(h.points.size).toBe(0);
+    expect([...h.state].every((v) => v === 0)).toBe(true);
+  });
 });
 
 describe('addObstaclePoint', () => {
