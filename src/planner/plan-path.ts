@@ -62,8 +62,19 @@ export function prepareGrid(map: OccupancyGrid, start: Point2, goal: Point2, gri
 }
 
 export function planPath(map: OccupancyGrid, start: Point2, goal: Point2, q: PlanQuery, scans?: readonly PlacedScan[]): PlanResult {
+  // A NaN would spread into the grid's box (no cells at all) and be blamed on the robot.
+  const bad = !finite(start) ? 'start' : !finite(goal) ? 'goal' : null;
+  if (bad) {
+    const p = bad === 'start' ? start : goal;
+    const at = finite(start) ? start : finite(goal) ? goal : { x: map.originX, y: map.originY };
+    const prep = prepareGrid(map, at, at, q.grid, scans);
+    const costMap = inflate(prep.grid, q.inflation, prep.clearance);
+    return { ok: false, code: bad === 'start' ? 'start-blocked' : 'goal-blocked', reason: `the ${bad} (${p.x}, ${p.y}) is not a point on the map`, expanded: 0, costMap };
+  }
   return searchPath(prepareGrid(map, start, goal, q.grid, scans), start, goal, q);
 }
+
+const finite = (p: Point2): boolean => Number.isFinite(p.x) && Number.isFinite(p.y);
 
 const fmt = (p: Point2): string => `(${p.x.toFixed(2)}, ${p.y.toFixed(2)})`;
 
@@ -125,7 +136,9 @@ export function searchPath(prep: PreparedGrid, start: Point2, goal: Point2, q: P
   }
   const cells = prefix.slice(0, -1).concat(r.path);
   const path = shortcutPath(cm, cells, q.preferredClearance);
-  // Start exactly at the robot and end exactly at the goal when the goal cell itself is open.
+  // Start exactly at the robot and end exactly at the goal when the goal cell itself is open
+  // (both in one cell: two points, or the goal would overwrite the start).
+  if (path.length === 1) path.push({ ...path[0]! });
   path[0] = { x: start.x, y: start.y };
   if (target === gi && !beyond) path[path.length - 1] = { x: goal.x, y: goal.y };
   return { ok: true, path, cells, lengthM: pathLength(path), expanded: r.expanded, costMap: cm, goalMovedM, towardGoal: beyond };

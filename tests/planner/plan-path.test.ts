@@ -107,6 +107,30 @@ describe('planPath: the path to a goal in open space', () => {
   });
 });
 
+describe('planPath: start and goal that are not ordinary', () => {
+  it('starts at the robot and ends at the goal when both lie in one cell', () => {
+    const start = { x: 1.51, y: 1.51 };
+    const goal = { x: 1.59, y: 1.58 };
+    const r = found(planPath(boxGrid(3, 3, 0.1), start, goal, query));
+    expect(r.path).toEqual([start, goal]);
+    expect(r.lengthM).toBeCloseTo(Math.hypot(0.08, 0.07), 9);
+  });
+
+  it('a goal or a start that is not a finite point is refused as such, not blamed on the robot', () => {
+    const room = boxGrid(3, 3, 0.1);
+    const q = withGrid({ padding: 0.5 });
+    const g = planPath(room, { x: 1.5, y: 1.5 }, { x: NaN, y: 1 }, q) as Failed;
+    expect(g.ok).toBe(false);
+    expect(g.code).toBe('goal-blocked');
+    expect(g.reason).toBe('the goal (NaN, 1) is not a point on the map');
+    // The cost map still covers the known map, around the robot.
+    expect(g.costMap.grid.width * g.costMap.grid.height).toBeGreaterThan(30 * 30);
+    const s = planPath(room, { x: 1.5, y: Infinity }, { x: 1, y: 1 }, q) as Failed;
+    expect(s.code).toBe('start-blocked');
+    expect(s.reason).toBe('the start (1.5, Infinity) is not a point on the map');
+  });
+});
+
 describe('planPath: a start inside the inflated band or boxed in', () => {
   // A 3 × 3 m room, walls one cell thick (cell centres at 0.05 and 2.95).
   const room = boxGrid(3, 3, 0.1);
