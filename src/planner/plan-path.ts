@@ -10,7 +10,7 @@ import { aStar } from './a-star.js';
 import { applyEvidence, type EvidenceOptions, type PlacedScan } from './evidence.js';
 import { clearanceField, inflate, type CostMap, type InflationOptions } from './inflation.js';
 import { nearestCell } from './nearest-cell.js';
-import { OCCUPIED, cellIndex, toPlanningGrid, type PlanningGrid, type PlanningGridOptions } from './planning-grid.js';
+import { OCCUPIED, cellCentre, cellIndex, toPlanningGrid, type PlanningGrid, type PlanningGridOptions } from './planning-grid.js';
 import { pathLength, shortcutPath } from './shortcut.js';
 
 /** How far from a waypoint toward a goal beyond the window an open cell may be taken instead [m]. */
@@ -42,6 +42,7 @@ export type PlanResult =
       lengthM: number;
       expanded: number;
       costMap: CostMap;
+      /** How far [m] from the goal the path ends: 0 when it ends at the goal, else its cell moved to an open one. */
       goalMovedM: number;
       /** The goal lies beyond the grid (PlanningGridOptions.maxCells): the path ends at a waypoint toward it. */
       towardGoal: boolean;
@@ -118,7 +119,8 @@ export function searchPath(prep: PreparedGrid, start: Point2, goal: Point2, q: P
       return { ok: false, code: 'goal-blocked', reason: `the goal ${fmt(goal)} ${why}`, expanded: 0, costMap: cm };
     }
     target = moved[moved.length - 1]!;
-    goalMovedM = Math.hypot(((target % W) - (gi % W)) * res, (Math.floor(target / W) - Math.floor(gi / W)) * res);
+    const end = cellCentre(pg, target);
+    goalMovedM = Math.hypot(end.x - goal.x, end.y - goal.y);
   }
   const s0 = prefix[prefix.length - 1]!;
   // Blocking by clearance of a cell or more makes a cut corner safe (a-star.ts).

@@ -186,6 +186,10 @@ describe('planPath: a goal inside the inflated band or on an obstacle', () => {
     expect(end.y).toBeCloseTo(0.35, 9);
     expect(r.goalMovedM).toBeCloseTo(Math.hypot(0.2, 0.2), 6);
     expect(r.towardGoal).toBe(false);
+    // Measured from the goal itself, not its cell's centre: from (0.11, 0.11) the same end is 0.34 m away.
+    const off = found(planPath(room, start, { x: 0.11, y: 0.11 }, query));
+    expect(off.path[off.path.length - 1]).toEqual(end);
+    expect(off.goalMovedM).toBeCloseTo(Math.hypot(0.24, 0.24), 6);
   });
 
   it('gives up on a goal in the band with no open cell within goalSlack, saying it is too close to an obstacle', () => {
