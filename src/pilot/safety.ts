@@ -14,6 +14,7 @@ import { DEFAULT_SCAN_PERIOD, type RobotParams } from '../core/params.js';
 import { scanToPoints, type DriveCommand, type Scan } from '../core/types.js';
 import { between, transformPointsInPlace, type Pose2 } from '../core/pose.js';
 import { twistToWheels, wheelsToTwist } from '../core/drive.js';
+import { wrapAngle } from '../core/angle.js';
 
 export interface SafetyOptions {
   /** Kept clear beyond the body radius [m]. */
@@ -111,7 +112,8 @@ function nearestBearing(scan: Scan): number | null {
     const d = scan.ranges[i]!;
     if (Number.isFinite(d) && d < best) {
       best = d;
-      bearing = scan.angleMin + i * scan.angleIncrement;
+      // Wrapped: a scan from 0 to 2π (the simulator's) puts a return on the right at 330°.
+      bearing = wrapAngle(scan.angleMin + i * scan.angleIncrement);
     }
   }
   return bearing;

@@ -267,6 +267,13 @@ describe('applySafety: stopping, and which way it turns away', () => {
     expect(out.cmd.right).toBeCloseTo(0.08, 12);
   });
 
+  it('turns away from a return on the right also in a scan that runs from 0 to 2π (the simulator\'s)', () => {
+    // Beam 330 of a scan from 0: 30° right of the heading, 0.17 m away, inside the disc: turn left.
+    const out = applySafety(go, scan(0, { ...junk, 330: 0.17 }), DEFAULT_ROBOT);
+    expect(out.action).toBe('turned-away');
+    expect(twist(out.cmd).w).toBeCloseTo(0.8, 12);
+  });
+
   it('two returns at the same range: the first beam of the scan decides (here the one on the right: turn left)', () => {
     const out = applySafety(go, scan(-Math.PI, { ...junk, 150: 0.17, 210: 0.17 }), DEFAULT_ROBOT);
     expect(twist(out.cmd).w).toBeCloseTo(0.8, 12);
