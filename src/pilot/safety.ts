@@ -93,8 +93,10 @@ function arcHit(px: number, py: number, r: number, R: number): number {
   const d = Math.hypot(dx, dy);
   // The disc's centre stays on the circle of radius R round (0, R): it sweeps the annulus R ± r.
   if (Math.abs(d - R) >= r) return Infinity;
-  // Already touching: free only if moving away from it (its point is behind the direction of travel).
-  if (px * px + py * py <= r * r) return px > 0 ? 0 : Infinity;
+  // Already touching and ahead: no travel. Touching behind the centre, the disc leaves it and,
+  // on a tight turn, swings back into it: the general case below finds that re-entry (the
+  // contact angle then lies behind the start, and the sweep to it wraps round).
+  if (px > 0 && px * px + py * py <= r * r) return 0;
   // Contact when the chord from the disc's centre to the point is r.
   const cosHalf = Math.min(1, Math.max(-1, (R * R + d * d - r * r) / (2 * R * d)));
   const contact = Math.atan2(dy, dx) - Math.acos(cosHalf);

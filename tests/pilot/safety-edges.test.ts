@@ -375,3 +375,30 @@ describe('RecentObstacles', () => {
     expect(m.update(empty(), origin).length).toBe(0);
   });
 });
+
+describe('freeTravel on a tight arc, with a return already inside the disc behind the centre', () => {
+  /** Travel until the disc, having left (px, py), touches it again: the centre swept along the left arc of radius R in 0.1 mm steps. */
+  function reentry(px: number, py: number, r: number, R: number): number {
+    let left = false;
+    for (let s = 0; s < 2 * Math.PI * R + 0.01; s += 1e-4) {
+      const cx = R * Math.sin(s / R), cy = R - R * Math.cos(s / R);
+      const inside = Math.hypot(px - cx, py - cy) <= r;
+      if (!inside) left = true;
+      else if (left) return s;
+    }
+    return Infinity;
+  }
+
+  it('is the travel until the turning disc swings back into it, not "never"', () => {
+    // v 0.05 m/s, w 0.5 rad/s: a left turn of radius 0.1 m round (0, 0.1); the disc is 0.18 m.
+    const expected = reentry(-0.05, 0.17, 0.18, 0.1);
+    expect(expected).toBeLessThan(0.2);
+    expect(freeTravel([-0.05, 0.17], 0.18, 0.05, 0.5)).toBeCloseTo(expected, 3);
+    // Other points inside the disc and behind, on left turns of 0.1–0.4 m (right ones are mirrored): as the sweep finds.
+    for (const [px, py, R] of [[-0.1, 0.1, 0.2], [-0.02, -0.15, 0.1], [-0.12, 0.05, 0.4], [-0.17, 0, 0.15]] as const) {
+      const w = 0.05 / R;
+      const t = freeTravel([px, py], 0.18, 0.05, w);
+      expect(t).toBeCloseTo(reentry(px, py, 0.18, R), 3);
+    }
+  });
+});
