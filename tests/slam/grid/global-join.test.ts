@@ -26,6 +26,20 @@ function twoRooms(): Wall[] {
   ];
 }
 
+/** Drives `slam` along `truth` in `walls`, one scan every 0.2 s, carried before scan `carriedAt`: the odometry misses the carry, and 5 s of scans are lost. */
+function drive(slam: GridSlam, walls: Wall[], truth: Pose2[], carriedAt: number, rng: Rng): GridSlamInfo[] {
+  let odom: Pose2 = { x: 0, y: 0, theta: 0 };
+  const infos: GridSlamInfo[] = [];
+  let stamp = 0;
+  for (let k = 0; k < truth.length; k++) {
+    if (k > 0 && k !== carriedAt) odom = compose(odom, between(truth[k - 1]!, truth[k]!));
+    stamp += k === carriedAt ? 5 : 0.2;
+    const u = slam.update(castScan(walls, truth[k]!, { sigma: 0.005, rng, stamp, rangeMax: 8 }), { stamp, pose: odom });
+    infos.push(u.info as GridSlamInfo);
+  }
+  return infos;
+}
+
 /** The carry both tests below run: A northwards, then put down in B facing west and driven into A; the odometry blind to the carry. */
 function carryRun(): { truth: Pose2[]; slam: GridSlam; infos: GridSlamInfo[] } {
   const walls = twoRooms();
@@ -35,19 +49,8 @@ function carryRun(): { truth: Pose2[]; slam: GridSlam; infos: GridSlamInfo[] } {
   // Put down in B facing west, then driven west through the corridor into A, to x = 1. The
   // odometry, blind to the carry, goes on northwards: the new segment runs off the building.
   for (let k = 0; k <= 110; k++) truth.push({ x: 12 - 0.1 * k, y: 2 + 0.15 * Math.sin(k / 9), theta: Math.PI + 0.06 * Math.cos(k / 9) });
-  const rng = new Rng(12);
   const slam = new GridSlam();
-  let odom: Pose2 = { x: 0, y: 0, theta: 0 };
-  const infos: GridSlamInfo[] = [];
-  let stamp = 0;
-  for (let k = 0; k < truth.length; k++) {
-    // Wheels in the air: the odometry misses the carry, and 5 s of scans are lost.
-    if (k > 0 && k !== carriedAt) odom = compose(odom, between(truth[k - 1]!, truth[k]!));
-    stamp += k === carriedAt ? 5 : 0.2;
-    const u = slam.update(castScan(walls, truth[k]!, { sigma: 0.005, rng, stamp, rangeMax: 8 }), { stamp, pose: odom });
-    infos.push(u.info as GridSlamInfo);
-  }
-  return { truth, slam, infos };
+  return { truth, slam, infos: drive(slam, walls, truth, carriedAt, new Rng(12)) };
 }
 
 describe('GridSlam joining a segment that started where the robot was put down', () => {
@@ -96,17 +99,8 @@ describe('GridSlam put down in a room it mapped long before', () => {
       const a = -Math.PI / 2 + (2 * Math.PI * k) / 80;
       truth.push({ x: 2.2 + 0.9 * Math.cos(a), y: 2 + 0.9 * Math.sin(a), theta: a + Math.PI / 2 });
     }
-    const rng = new Rng(7);
     const slam = new GridSlam({ submapScans: 8 });
-    let odom: Pose2 = { x: 0, y: 0, theta: 0 };
-    const infos: GridSlamInfo[] = [];
-    let stamp = 0;
-    for (let k = 0; k < truth.length; k++) {
-      if (k > 0 && k !== carriedAt) odom = compose(odom, between(truth[k - 1]!, truth[k]!));
-      stamp += k === carriedAt ? 5 : 0.2;
-      const u = slam.update(castScan(walls, truth[k]!, { sigma: 0.005, rng, stamp, rangeMax: 8 }), { stamp, pose: odom });
-      infos.push(u.info as GridSlamInfo);
-    }
+    const infos = drive(slam, walls, truth, carriedAt, new Rng(7));
     // Not found in the active submaps (B's): a new segment, placed by a guess in B.
     expect(infos.some((i) => /started map segment 1/.test(i.warning ?? ''))).toBe(true);
     const traj = slam.trajectory();
