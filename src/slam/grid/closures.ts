@@ -176,11 +176,12 @@ interface Placed {
  * the loop-closure cap at any heading: Cartographer's global constraint search, led by place
  * recognition. Whole submaps searched in rotation instead (one per search) mostly looked where
  * the robot was not (fr079 'kidnap' seed 2: revisits 0.52 → 0.076 m), and each cost a submap up
- * to 30 m across. What it finds waits for a second closure like any other join. (Each search
- * costs 0.05–0.35 s on ACES; the whole-submap searches waited twice as long after each that
- * found nothing, to spare CPU, and so missed the few metres where a segment met another: the
- * window searches cost less in all, every fourth time: Intel 'kidnap' seed 1 revisits 3.05 →
- * 1.67 m, 22.5 → 25.1 s CPU; seed 2 0.261 → 0.234 m, 19.5 → 13.3 s.)
+ * to 30 m across. What it finds waits for a second closure like any other join. (A window
+ * search costs 0.05–0.35 s on ACES. The whole-submap searches waited twice as long after each
+ * that found nothing, to spare CPU, and so missed the few metres where a segment met another;
+ * window searches every fourth time against window searches with that back-off: Intel
+ * 'kidnap' seed 1 revisits 1.67 m against 3.05 m at 25.1 s CPU against 22.5 s, seed 2 0.234 m
+ * against 0.261 m at 13.3 s against 19.5 s.)
  */
 const GLOBAL_EVERY = 4;
 /**

@@ -2,8 +2,9 @@
  * Place keys: a summary of a scan that does not depend on the heading it was taken at, after
  * Scan Context's ring key (Kim & Kim, IROS 2018): for each ring of range, the share of angular
  * sectors that hold a return. Scans taken at one place have close keys however the robot was
- * turned; the global loop-closure search uses them to choose which far submap to search whole
- * (each such search costs a tenth of a second), and the search itself still verifies.
+ * turned; the global loop-closure search (closures.ts) uses them to choose where in the
+ * segments not joined yet to look (around the most alike node: each such search costs
+ * 0.05–0.35 s), and the search itself still verifies.
  */
 
 import type { Submap } from './submap.js';
