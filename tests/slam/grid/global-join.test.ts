@@ -40,6 +40,15 @@ function drive(slam: GridSlam, walls: Wall[], truth: Pose2[], carriedAt: number,
   return infos;
 }
 
+/** The end of the run sits where the truth says relative to its start: within 0.1 m and 0.03 rad. */
+function expectEndAsTruth(slam: GridSlam, truth: Pose2[]): void {
+  const traj = slam.trajectory();
+  const est = between(traj[0]!, traj[traj.length - 1]!);
+  const tru = between(truth[0]!, truth[truth.length - 1]!);
+  expect(Math.hypot(est.x - tru.x, est.y - tru.y)).toBeLessThan(0.1);
+  expect(Math.abs(Math.atan2(Math.sin(est.theta - tru.theta), Math.cos(est.theta - tru.theta)))).toBeLessThan(0.03);
+}
+
 /** The carry both tests below run: A northwards, then put down in B facing west and driven into A; the odometry blind to the carry. */
 function carryRun(): { truth: Pose2[]; slam: GridSlam; infos: GridSlamInfo[] } {
   const walls = twoRooms();
@@ -77,11 +86,7 @@ describe('GridSlam joining a segment that started where the robot was put down',
     // The carry was noticed and B could not be found in A's map: a new segment.
     expect(infos.some((i) => /started map segment 1/.test(i.warning ?? ''))).toBe(true);
     // Back in A, the end of the run sits where the truth says relative to its start.
-    const traj = slam.trajectory();
-    const est = between(traj[0]!, traj[traj.length - 1]!);
-    const tru = between(truth[0]!, truth[truth.length - 1]!);
-    expect(Math.hypot(est.x - tru.x, est.y - tru.y)).toBeLessThan(0.1);
-    expect(Math.abs(Math.atan2(Math.sin(est.theta - tru.theta), Math.cos(est.theta - tru.theta)))).toBeLessThan(0.03);
+    expectEndAsTruth(slam, truth);
   });
 });
 
@@ -103,10 +108,6 @@ describe('GridSlam put down in a room it mapped long before', () => {
     const infos = drive(slam, walls, truth, carriedAt, new Rng(7));
     // Not found in the active submaps (B's): a new segment, placed by a guess in B.
     expect(infos.some((i) => /started map segment 1/.test(i.warning ?? ''))).toBe(true);
-    const traj = slam.trajectory();
-    const est = between(traj[0]!, traj[traj.length - 1]!);
-    const tru = between(truth[0]!, truth[truth.length - 1]!);
-    expect(Math.hypot(est.x - tru.x, est.y - tru.y)).toBeLessThan(0.1);
-    expect(Math.abs(Math.atan2(Math.sin(est.theta - tru.theta), Math.cos(est.theta - tru.theta)))).toBeLessThan(0.03);
+    expectEndAsTruth(slam, truth);
   });
 });
