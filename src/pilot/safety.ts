@@ -97,8 +97,12 @@ function arcHit(px: number, py: number, r: number, R: number): number {
   // on a tight turn, swings back into it: the general case below finds that re-entry (the
   // contact angle then lies behind the start, and the sweep to it wraps round).
   if (px > 0 && px * px + py * py <= r * r) return 0;
-  // Contact when the chord from the disc's centre to the point is r.
-  const cosHalf = Math.min(1, Math.max(-1, (R * R + d * d - r * r) / (2 * R * d)));
+  // Contact when the chord from the disc's centre to the point is r. A point within r of the
+  // whole circle (R + d ≤ r: nearly turning in place) is never left, so never newly touched:
+  // behind the centre it is ignored, as on a straight line.
+  const cosRaw = (R * R + d * d - r * r) / (2 * R * d);
+  if (cosRaw <= -1) return Infinity;
+  const cosHalf = Math.min(1, cosRaw);
   const contact = Math.atan2(dy, dx) - Math.acos(cosHalf);
   // The robot starts at angle -π/2 round the centre and turns counter-clockwise.
   let swept = contact + Math.PI / 2;

@@ -401,4 +401,11 @@ describe('freeTravel on a tight arc, with a return already inside the disc behin
       expect(t).toBeCloseTo(reentry(px, py, 0.18, R), 3);
     }
   });
+
+  it('a return behind that the disc never leaves (nearly turning in place) is no reason to brake', () => {
+    // v 0.01 m/s, w 0.5 rad/s: radius 0.02 m; (−0.1, 0) is 0.102 m from the turn centre, within
+    // 0.18 m of every point of the centre's circle: the sweep never leaves it.
+    expect(reentry(-0.1, 0, 0.18, 0.02)).toBe(Infinity);
+    expect(freeTravel([-0.1, 0], 0.18, 0.01, 0.5)).toBe(Infinity);
+  });
 });
