@@ -14,7 +14,7 @@ import type { Submap } from './submap.js';
 import type { SubmapManager } from './submaps.js';
 import type { Trajectory, TrajectoryNode } from './trajectory.js';
 import { alignJoinedPart, SegmentJoins } from './segment-joins.js';
-import { mostAlike, ringKey } from './place-key.js';
+import { mostAlike, scanProfile, viewDistance, viewProfile } from './place-key.js';
 
 export interface ClosureCandidate {
   submap: Submap;
@@ -257,8 +257,8 @@ export class LoopCloser {
   private readonly far = new FarClosures();
   private readonly joins = new SegmentJoins();
   private searchesSinceGlobal = 0;
-  /** Place keys of the nodes, made when first compared. */
-  private readonly keys = new Map<number, Float32Array>();
+  /** View profiles of nodes in finished submaps (`submap:node`), cast when first compared. */
+  private readonly views = new Map<string, Float32Array>();
 
   constructor(private readonly P: GridSlamParams) {
     this.schedule = new ClosureScheduler(P);
@@ -288,7 +288,10 @@ export class LoopCloser {
     this.pending = 0;
   }
 
-  /** Every GLOBAL_EVERY closure searches, the segments this node's is not joined to, around the node most like it. */
+  /**
+   * Every GLOBAL_EVERY closure searches, the segments this node's is not joined to, around the
+   * node whose view (place-key.ts) is most like this node's scan.
+   */
   private globalSearch(id: number, trajectory: Trajectory, submaps: SubmapManager): void {
     const segment = trajectory.nodes[id]!.segment;
     if (++this.searchesSinceGlobal < GLOBAL_EVERY) return;
@@ -296,19 +299,22 @@ export class LoopCloser {
     if (others.length === 0) return;
     this.searchesSinceGlobal = 0;
     const { nodes, graph } = trajectory;
-    // Around the node that looks most like this one, where it was in its submap's frame (see GLOBAL_EVERY).
-    const alike = mostAlike(this.key(id, nodes), others, (n) => this.key(n, nodes));
+    const profile = scanProfile(nodes[id]!.points);
+    const alike = mostAlike(others, (s, n) => viewDistance(profile, this.view(s, n, nodes)).cost);
     if (!alike) return;
     const { submap: s, node: n } = alike;
+    // Where that node was in its submap's frame (see GLOBAL_EVERY).
     const predicted = compose(nodes[s.anchorNode]!.local, between(graph.poses[s.anchorNode]!, graph.poses[n]!));
     const placed = { predicted, window: { linear: this.P.closureWindowMax, angular: Math.PI }, minHitShare: GLOBAL_MIN_HIT_SHARE };
     this.tryClosure(id, s, Infinity, trajectory, submaps, placed);
   }
 
-  private key(id: number, nodes: readonly TrajectoryNode[]): Float32Array {
-    let k = this.keys.get(id);
-    if (!k) this.keys.set(id, (k = ringKey(nodes[id]!.points)));
-    return k;
+  /** The view from node `n`'s place in submap `s` (where its scan went in), cast when first asked. */
+  private view(s: Submap, n: number, nodes: readonly TrajectoryNode[]): Float32Array {
+    const k = `${s.index}:${n}`;
+    let v = this.views.get(k);
+    if (!v) this.views.set(k, (v = viewProfile(s.frozen!, nodes[n]!.local.x, nodes[n]!.local.y)));
+    return v;
   }
 
   /**

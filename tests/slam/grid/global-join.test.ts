@@ -26,15 +26,15 @@ function twoRooms(): Wall[] {
   ];
 }
 
-/** Drives `slam` along `truth` in `walls`, one scan every 0.2 s, carried before scan `carriedAt`: the odometry misses the carry, and 5 s of scans are lost. */
-function drive(slam: GridSlam, walls: Wall[], truth: Pose2[], carriedAt: number, rng: Rng): GridSlamInfo[] {
+/** Drives `slam` along `truth` in `walls`, one scan every 0.2 s (a laser of `fov` rad), carried before scan `carriedAt`: the odometry misses the carry, and 5 s of scans are lost. */
+function drive(slam: GridSlam, walls: Wall[], truth: Pose2[], carriedAt: number, rng: Rng, fov = 2 * Math.PI): GridSlamInfo[] {
   let odom: Pose2 = { x: 0, y: 0, theta: 0 };
   const infos: GridSlamInfo[] = [];
   let stamp = 0;
   for (let k = 0; k < truth.length; k++) {
     if (k > 0 && k !== carriedAt) odom = compose(odom, between(truth[k - 1]!, truth[k]!));
     stamp += k === carriedAt ? 5 : 0.2;
-    const u = slam.update(castScan(walls, truth[k]!, { sigma: 0.005, rng, stamp, rangeMax: 8 }), { stamp, pose: odom });
+    const u = slam.update(castScan(walls, truth[k]!, { sigma: 0.005, rng, stamp, rangeMax: 8, fov, beams: fov < 2 * Math.PI ? 181 : 360 }), { stamp, pose: odom });
     infos.push(u.info as GridSlamInfo);
   }
   return infos;
@@ -107,6 +107,35 @@ describe('GridSlam put down in a room it mapped long before', () => {
     const slam = new GridSlam({ submapScans: 8 });
     const infos = drive(slam, walls, truth, carriedAt, new Rng(7));
     // Not found in the active submaps (B's): a new segment, placed by a guess in B.
+    expect(infos.some((i) => /started map segment 1/.test(i.warning ?? ''))).toBe(true);
+    expectEndAsTruth(slam, truth);
+  });
+});
+
+describe('GridSlam with a 180° laser, put down in a room it drove round the other way', () => {
+  it('finds the room by the map it made there, not by the scans it took, and joins the new segment to it', () => {
+    const walls = twoRooms();
+    const truth: Pose2[] = [];
+    const turn = (from: Pose2, to: number, steps: number) => {
+      for (let k = 1; k <= steps; k++) truth.push({ ...from, theta: from.theta + ((to - from.theta) * k) / steps });
+    };
+    // From B west into A, once round a circle there counter-clockwise, and back east to B.
+    for (let k = 0; k <= 89; k++) truth.push({ x: 12 - 0.1 * k, y: 2, theta: Math.PI });
+    turn(truth[truth.length - 1]!, Math.PI / 2, 8);
+    for (let k = 1; k <= 80; k++) {
+      const a = (2 * Math.PI * k) / 80;
+      truth.push({ x: 2.2 + 0.9 * Math.cos(a), y: 2 + 0.9 * Math.sin(a), theta: a + Math.PI / 2 });
+    }
+    turn(truth[truth.length - 1]!, 0, 8);
+    for (let k = 1; k <= 89; k++) truth.push({ x: 3.1 + 0.1 * k, y: 2, theta: 0 });
+    const carriedAt = truth.length;
+    // Carried back into A, then driven twice round the circle clockwise: facing the other way.
+    for (let k = 0; k <= 160; k++) {
+      const a = Math.PI / 2 - (2 * Math.PI * k) / 80;
+      truth.push({ x: 2.2 + 0.9 * Math.cos(a), y: 2 + 0.9 * Math.sin(a), theta: a - Math.PI / 2 });
+    }
+    const slam = new GridSlam();
+    const infos = drive(slam, walls, truth, carriedAt, new Rng(5), Math.PI);
     expect(infos.some((i) => /started map segment 1/.test(i.warning ?? ''))).toBe(true);
     expectEndAsTruth(slam, truth);
   });
