@@ -218,3 +218,33 @@ describe('purePursuit: stopping at vertices', () => {
     expect(end.segment).toBe(1);
   });
 });
+
+describe('purePursuit: the frame does not matter', () => {
+  /** A rigid motion: turned by 0.9 rad, moved by (3, −2). */
+  const T = (p: Point2): Point2 => ({ x: 3 + Math.cos(0.9) * p.x - Math.sin(0.9) * p.y, y: -2 + Math.sin(0.9) * p.x + Math.cos(0.9) * p.y });
+  const cases: [string, { x: number; y: number; theta: number }, Point2[], number, PurePursuitOptions?][] = [
+    ['off a straight path, turned', { x: 0.4, y: 0.12, theta: 0.3 }, line(0, 0, 5, 0), 0],
+    ['across a corner', { x: 0.1, y: -0.03, theta: 0 }, line(0, 0, 0.2, 0, 0.2, 1, 1, 1), 0],
+    ['past the second vertex of a zigzag', { x: 1.05, y: 0.9, theta: 1.2 }, line(0, 0, 1, 0, 1, 1, 2, 1.5, 2, 3), 1],
+    ['near the end', { x: 1.9, y: 0.02, theta: -0.1 }, line(0, 0, 1, 0, 2, 0.05), 0],
+    ['behind the start, facing away', { x: -0.3, y: 0.2, theta: 2.8 }, line(0, 0, 0.5, 0.5, 1.5, 0.5), 0],
+    ['a path of one point', { x: 0.3, y: 0.1, theta: 0.2 }, line(1, 0.5), 0],
+    ['stopping at vertices, one just reached', { x: 0.99, y: 0.008, theta: 0.4 }, line(0, 0, 1, 0, 1.3, 1, 2, 1.2), 0, { ...o, stopAtVertices: true }],
+    ['stopping at vertices, between them', { x: 0.5, y: -0.04, theta: 0.1 }, line(0, 0, 1, 0.1, 1.3, 1), 0, { ...o, stopAtVertices: true }],
+  ];
+  for (const [name, pose, path, from, opts = o] of cases) {
+    it(`${name}: moved and turned with the path, the same command, segment and distances`, () => {
+      const a = purePursuit(pose, path, from, robot, opts);
+      const p = T(pose);
+      const b = purePursuit({ ...p, theta: pose.theta + 0.9 }, path.map(T), from, robot, opts);
+      expect(b.v).toBeCloseTo(a.v, 9);
+      expect(b.w).toBeCloseTo(a.w, 9);
+      expect(b.segment).toBe(a.segment);
+      expect(b.crossTrack).toBeCloseTo(a.crossTrack, 9);
+      expect(b.remaining).toBeCloseTo(a.remaining, 9);
+      const t = T(a.target);
+      expect(b.target.x).toBeCloseTo(t.x, 9);
+      expect(b.target.y).toBeCloseTo(t.y, 9);
+    });
+  }
+});
