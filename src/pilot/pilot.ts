@@ -149,7 +149,7 @@ export class Pilot {
 
   /** The user's wheel command in teleop mode, held until the next call. */
   teleop(cmd: DriveCommand): void {
-    this.teleopCmd = { left: cmd.left, right: cmd.right };
+    this.teleopCmd = Number.isFinite(cmd.left) && Number.isFinite(cmd.right) ? { left: cmd.left, right: cmd.right } : STOP;
   }
 
   get outcome(): PilotOutcome | null {
@@ -173,6 +173,21 @@ export class Pilot {
 
   /** One loop iteration. After an outcome it keeps SLAM running with the wheels stopped. */
   async step(): Promise<PilotFrame> {
+    try {
+      return await this.stepOnce();
+    } catch (e) {
+      // A robot link, SLAM or planner that fails mid-step: the wheels stop before the error goes on.
+      this.lastCmd = STOP;
+      try {
+        this.robot.stop();
+      } catch {
+        // The robot is gone too: nothing to stop.
+      }
+      throw e;
+    }
+  }
+
+  private async stepOnce(): Promise<PilotFrame> {
     const sample = await this.robot.next();
     if (sample.kind === 'disconnected') {
       this.finish('disconnected', `robot gone: ${sample.reason}`);
@@ -242,7 +257,10 @@ export class Pilot {
     else if (!this.planner) d.note = 'no planner';
     else {
       d.out = this.planner.step({ pose: s.est, map: s.upd.map, scan: s.deskewed, goal: this.goal, time: s.time });
-      if (d.out.kind === 'drive') {
+      if (d.out.kind === 'drive' && !(Number.isFinite(d.out.cmd.left) && Number.isFinite(d.out.cmd.right))) {
+        // Never ramp from or towards NaN: one such request would poison every later command.
+        d.note = `${this.planner.name} asked for wheel speeds (${d.out.cmd.left}, ${d.out.cmd.right}) m/s: stopped instead`;
+      } else if (d.out.kind === 'drive') {
         d.requested = d.out.cmd;
         d.note = d.out.note;
       } else if (d.out.kind === 'done') this.finish('reached', `within the planner's tolerance of the goal after ${s.time.toFixed(1)} s`);
@@ -340,7 +358,7 @@ export class Pilot {
       f = await this.step();
       if (f.outcome || untilDone?.(f)) break;
       if (f.time >= maxSeconds || f.step >= maxSteps) {
-        this.finish('timeout', `no outcome within ${maxSeconds} s of simulated time`);
+        this.finish('timeout', f.time >= maxSeconds ? `no outcome within ${maxSeconds} s of simulated time` : `no outcome within ${maxSteps} steps`);
         f = { ...f, outcome: { ...this.result! }, command: { ...STOP } };
         this.lastFrame = f;
         break;
