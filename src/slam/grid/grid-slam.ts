@@ -16,7 +16,7 @@
  * No DOM, no Node APIs: the same code runs in Node and in a Web Worker.
  */
 import type { SlamEngine, SlamMap, SlamUpdate } from '../../core/contracts.js';
-import { between, compose, type Pose2 } from '../../core/pose.js';
+import { between, compose, inverse, type Pose2 } from '../../core/pose.js';
 import type { Segment } from '../../core/segment.js';
 import type { OccupancyGrid, Odometry, Scan } from '../../core/types.js';
 import { LoopCloser, type ClosureStats } from './closures.js';
@@ -90,6 +90,8 @@ export class GridSlam implements SlamEngine {
   private doubt: StepDoubt | null = null;
   /** The scan that began the current run of rejected scans (-1 while tracking holds), kept until a match or a new segment's first node. */
   private failingSince = -1;
+  /** Scan index of the latest step that may have been a carry (−1: none yet). */
+  private carriedAt = -1;
 
   constructor(options: Partial<GridSlamParams> | Record<string, unknown> = {}) {
     const P = resolveGridSlamParams(options as Record<string, unknown>);
@@ -217,16 +219,17 @@ export class GridSlam implements SlamEngine {
       u.notes.push(`first scan of map segment ${this.submaps.segment}`);
     } else {
       const tm = performance.now();
+      if (mayBeCarried(step)) this.carriedAt = this.traj.scanCount;
       const carried = mayBeCarried(step) || this.health.carried;
       const outcome = matchScan(target, u.scan.match, { hypotheses, local: this.local, lost: this.health.lost, implausible: step.jumped, carried, afterRejected: this.health.failures > 0 }, this.params);
       u.info.matchMs = performance.now() - tm;
       if (outcome.note) u.notes.push(outcome.note);
-      this.judge(u, step, likely, kept, outcome.result, outcome.quick);
+      this.judge(u, step, { likely, chained: prediction.pose }, kept, outcome.result, outcome.quick);
     }
   }
 
-  /** Accepts or rejects the match. */
-  private judge(u: UpdateRecord, step: OdometryStep, likely: Pose2, kept: string, result: MatchResult | null, quick: boolean): void {
+  /** Accepts or rejects the match (`likely`: where the robot most likely is; `chained`: where the odometry alone puts it). */
+  private judge(u: UpdateRecord, step: OdometryStep, { likely, chained }: { likely: Pose2; chained: Pose2 }, kept: string, result: MatchResult | null, quick: boolean): void {
     const P = this.params;
     u.info.quick = quick;
     u.info.score = result ? result.score : 0;
@@ -238,7 +241,7 @@ export class GridSlam implements SlamEngine {
       // One scan is not enough to jump elsewhere in the map: kept out, the next scan confirms or not.
       this.predictor.relocalised(result.pose, step);
       this.reject(u, step, likely, kept, null);
-    } else if (accepted) this.accept(u, step, result!, littleOverlap);
+    } else if (accepted) this.accept(u, step, result!, littleOverlap, chained);
     else this.reject(u, step, likely, kept, result);
   }
 
@@ -263,8 +266,12 @@ export class GridSlam implements SlamEngine {
   }
 
   /** A good match: trust it, learn the odometry's error and calibration from it, and make a node when moved enough. */
-  private accept(u: UpdateRecord, step: OdometryStep, result: MatchResult, littleOverlap: boolean): void {
+  private accept(u: UpdateRecord, step: OdometryStep, result: MatchResult, littleOverlap: boolean, chained: Pose2): void {
     const P = this.params;
+    // Confirmed somewhere else: the scans kept out since the engine began to fail (since the
+    // carry, if one came after that) followed the odometry's chain from the wrong place; they
+    // move with the jump, and then with this node.
+    const movedFrom = result.from !== 'relocalised' || this.failingSince < 0 ? -1 : Math.max(this.failingSince, this.carriedAt);
     this.health.matched();
     this.failingSince = -1;
     u.info.corrected = true;
@@ -283,6 +290,7 @@ export class GridSlam implements SlamEngine {
     this.advance(result.pose);
     if (!nodeDue(this.traj.lastNode!, this.local, u.stamp, P)) return;
     const id = this.insertNode(u);
+    if (movedFrom >= 0) this.traj.rereference(movedFrom, id, compose(result.pose, inverse(chained)));
     const tc = performance.now();
     this.optimizeSchedule.nodeAdded();
     if (this.closures.schedule.nodeAdded(this.pathLength)) this.closures.search(id, this.traj, this.submaps);

@@ -156,16 +156,20 @@ export class Trajectory {
 
   /**
    * Scans `fromScan` on (those kept since the engine began to fail) are placed from node `node`
-   * instead (the first of a new segment): the odometry between them and it is as the local frame
-   * has it, and the event that lost the engine came before them. A later join moves them with
-   * the segment they were seen in, not with the one they could not be matched to.
+   * instead (the first of a new segment, or the node where a relocalisation was confirmed): the
+   * odometry between them and it is as the local frame has it, and the event that lost the
+   * engine came before them. `correction` (local frame, applied on the left) moves them first:
+   * the jump a relocalisation made, for scans after a carry that followed the odometry's chain.
+   * A later join moves them with the segment they were seen in, not with the one they could not
+   * be matched to.
    */
-  rereference(fromScan: number, node: number): void {
+  rereference(fromScan: number, node: number, correction?: Pose2): void {
     const to = this.nodes[node]!.local;
     for (let i = Math.max(0, fromScan); i < this.scanNode.length; i++) {
       const ref = this.scanNode[i]!;
       if (ref >= node) continue;
-      this.scanOffset[i] = between(to, compose(this.nodes[ref]!.local, this.scanOffset[i]!));
+      const local = compose(this.nodes[ref]!.local, this.scanOffset[i]!);
+      this.scanOffset[i] = between(to, correction ? compose(correction, local) : local);
       this.scanNode[i] = node;
     }
   }

@@ -257,6 +257,13 @@ describe('GridSlam engine', () => {
       return [p.x - t.x, p.y - t.y];
     })());
     expect(endErr).toBeLessThan(0.05);
+    // The scans kept out of the map after the drop are reported where they were, too: moved with
+    // the relocalisation, not left on the odometry's chain from before the carry (1.6 m, 100° off).
+    for (let k = a.length; k < all.length; k++) {
+      const est = between(traj[0]!, traj[k]!), tru = between(all[0]!, all[k]!);
+      expect(Math.hypot(est.x - tru.x, est.y - tru.y)).toBeLessThan(0.05);
+      expect(Math.abs(Math.atan2(Math.sin(est.theta - tru.theta), Math.cos(est.theta - tru.theta)))).toBeLessThan(0.03);
+    }
     const g = slam.map.grid();
     expect(strayOccupied(g, room, all[0]!, 0.15)).toBeLessThan(0.02 * g.data.filter((v) => v >= 65).length);
   });
