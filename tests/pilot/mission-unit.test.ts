@@ -56,6 +56,17 @@ class StretchedOnline implements SlamEngine {
   }
 }
 
+/** Drives an arc (left wheel slower) for `steps` scans, then done. */
+class Arc implements Planner {
+  readonly name = 'arc';
+  private k = 0;
+  constructor(private readonly steps: number) {}
+  step(): PlannerOutput {
+    return this.k++ >= this.steps ? { kind: 'done' } : { kind: 'drive', cmd: { left: 0.1, right: 0.2 } };
+  }
+  reset(): void {}
+}
+
 describe('runMission: what a mission returns', () => {
   it('names the run, and measures the path, the time, the goal distance and the true trajectory in the world frame', async () => {
     const frames: PilotFrame[] = [];
@@ -112,7 +123,12 @@ describe('runMission: what a mission returns', () => {
     const stopped = await runMission(room(), { planner: new Straight(), slam: 'oracle', skipShortest: true, onFrame: () => ++seen >= 5 });
     expect(stopped.outcome).toBe('stopped');
     expect(stopped.reason).toBe('stopped by the caller');
-    expect(stopped.steps).toBeLessThanOrEqual(6);
+    expect(stopped.steps).toBe(5);
+    // A callback that returns nothing (or anything but true) only watches.
+    let watched = 0;
+    const on = await runMission(room(), { planner: new Straight(), slam: 'oracle', skipShortest: true, maxSeconds: 30, onFrame: () => void watched++ });
+    expect(on.outcome).toBe('reached');
+    expect(watched).toBe(on.steps - 1); // every frame before the outcome
     const slow = await runMission(room(), { planner: new Straight(0.02), slam: 'oracle', skipShortest: true, maxSeconds: 2 });
     expect(slow.outcome).toBe('timeout');
     expect(slow.simSeconds).toBeLessThan(2.5);
@@ -148,5 +164,63 @@ describe('runMission: what a mission returns', () => {
     const r = await runMission(room(true), { planner: new Straight(), slam: 'oracle', maxSeconds: 30, skipShortest: true, faults: { stallRate: 0.5, stallMinScans: 1, stallMaxScans: 2 } });
     expect(r.faultCounts).toBeDefined();
     expect(Object.values(r.faultCounts!).some((v) => v > 0)).toBe(true);
+  });
+
+  it('the true trajectory is each frame\'s true pose carried into the world frame, from a turned start', async () => {
+    const scene = makeScene({ ...room(), start: { x: 4.6, y: 1.5, theta: 0.7 }, goal: { x: 5.5, y: 4 } });
+    const frames: PilotFrame[] = [];
+    const r = await runMission(scene, { planner: new Arc(25), slam: 'oracle', maxSeconds: 30, skipShortest: true, onStep: (f) => frames.push(f) });
+    expect(r.outcome).toBe('reached');
+    const c = Math.cos(0.7), s = Math.sin(0.7);
+    let turned = 0;
+    frames.forEach((f, k) => {
+      const t = f.truth!;
+      turned = Math.max(turned, Math.abs(t.y));
+      expect(r.trueTrajectory[k]!.x).toBeCloseTo(4.6 + c * t.x - s * t.y, 9);
+      expect(r.trueTrajectory[k]!.y).toBeCloseTo(1.5 + s * t.x + c * t.y, 9);
+    });
+    expect(turned).toBeGreaterThan(0.05); // the arc left the start's x axis, so both terms count
+  });
+
+  it('measures its wall-clock time in seconds', async () => {
+    const t0 = performance.now();
+    const r = await runMission(room(), { planner: new Straight(), slam: 'oracle', maxSeconds: 30, skipShortest: true });
+    const elapsed = (performance.now() - t0) / 1000;
+    expect(r.wallSeconds).toBeGreaterThan(0);
+    expect(r.wallSeconds).toBeLessThanOrEqual(elapsed);
+  });
+
+  it("the oracle's map is the walls' box in the map frame and a metre round it", async () => {
+    const maps: SlamMap[] = [];
+    await runMission(room(), { planner: new Arc(2), slam: 'oracle', maxSeconds: 5, skipShortest: true, onStep: (_f, m) => maps.push(m) });
+    const g = maps[0]!.grid();
+    // Walls x 4–6, y 1–4.5 (world); from START facing +y: map x = world y − 2 in [−1, 2.5], map y = 5 − world x in [−1, 1].
+    const box = { minX: g.originX, minY: g.originY, maxX: g.originX + g.width * g.resolution, maxY: g.originY + g.height * g.resolution };
+    expect(box.minX).toBeCloseTo(-2, 1);
+    expect(box.maxX).toBeCloseTo(3.5, 1);
+    expect(box.minY).toBeCloseTo(-2, 1);
+    expect(box.maxY).toBeCloseTo(2, 1);
+    expect(g.resolution).toBe(0.05);
+  });
+
+  it('hands the SLAM and the planner named their options, and the simulator its motion distortion', async () => {
+    const maps: SlamMap[] = [];
+    await runMission(room(), { planner: 'bug', slam: 'grid', slamOptions: { resolution: 0.1 }, maxSeconds: 2, skipShortest: true, onStep: (_f, m) => maps.push(m) });
+    expect(maps[maps.length - 1]!.grid().resolution).toBeCloseTo(0.1, 9);
+    const fast = await runMission(room(), { planner: 'bug', slam: 'oracle', maxSeconds: 30, skipShortest: true });
+    const slow = await runMission(room(), { planner: 'bug', slam: 'oracle', plannerOptions: { speed: 0.08 }, maxSeconds: 60, skipShortest: true });
+    expect(fast.outcome).toBe('reached');
+    expect(slow.outcome).toBe('reached');
+    expect(slow.simSeconds).toBeGreaterThan(1.5 * fast.simSeconds);
+    // Turning on the spot: a swept scan differs from an instantaneous one; this scene's default is instantaneous.
+    const spin: Planner = { name: 'spin', step: () => ({ kind: 'drive', cmd: { left: -0.15, right: 0.15 } }), reset: () => {} };
+    const scans = async (motionDistortion?: boolean): Promise<Float32Array> => {
+      const frames: PilotFrame[] = [];
+      await runMission(room(), { planner: spin, slam: 'oracle', maxSeconds: 2, skipShortest: true, ...(motionDistortion === undefined ? {} : { motionDistortion }), onStep: (f) => frames.push(f) });
+      return frames[6]!.scan.ranges;
+    };
+    const [swept, still, byDefault] = [await scans(true), await scans(false), await scans()];
+    expect([...swept]).not.toEqual([...still]);
+    expect([...byDefault]).toEqual([...still]);
   });
 });
