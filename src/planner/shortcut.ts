@@ -31,18 +31,25 @@ export function segmentCost(cm: CostMap, a: Point2, b: Point2, minClearance: num
   return total;
 }
 
+/** Cost factor a blocked cell of the grid path counts for: more than any free stretch, but finite. */
+const BLOCKED_FACTOR = 1e6;
+
 export function shortcutPath(cm: CostMap, cells: readonly number[], preferredClearance: number): Point2[] {
   const g = cm.grid;
   if (cells.length === 0) return [];
   const pts = cells.map((c) => cellCentre(g, c));
   if (pts.length <= 2) return pts;
-  // Prefix cost and running clearance along the grid path.
+  // Prefix cost and running clearance along the grid path. A blocked cell on the path (a start
+  // or goal inside the inflation: the search may leave or enter it) costs BLOCKED_FACTOR, not
+  // Infinity: with Infinity every stretch from the start cost Infinity, and any shortcut from it,
+  // through walls too, cost "no more" (and stretches after it cost NaN).
+  const factor = (cell: number): number => Math.min(cm.cost[cell]!, BLOCKED_FACTOR);
   const prefix = new Float64Array(pts.length);
   for (let k = 1; k < pts.length; k++) {
     const a = pts[k - 1]!;
     const b = pts[k]!;
     const step = Math.hypot(b.x - a.x, b.y - a.y);
-    prefix[k] = prefix[k - 1]! + step * 0.5 * (cm.cost[cells[k - 1]!]! + cm.cost[cells[k]!]!);
+    prefix[k] = prefix[k - 1]! + step * 0.5 * (factor(cells[k - 1]!) + factor(cells[k]!));
   }
   const out: Point2[] = [pts[0]!];
   let i = 0;
@@ -54,7 +61,7 @@ export function shortcutPath(cm: CostMap, cells: readonly number[], preferredCle
       const need = Math.min(preferredClearance, minClear);
       const c = segmentCost(cm, pts[i]!, pts[j]!, need - 1e-6);
       // A small tolerance: the straight line samples cells differently from the grid path.
-      if (c <= (prefix[j]! - prefix[i]!) * 1.0001 + 1e-9) best = j;
+      if (c !== Infinity && c <= (prefix[j]! - prefix[i]!) * 1.0001 + 1e-9) best = j;
       else if (c === Infinity) break;
     }
     out.push(pts[best]!);

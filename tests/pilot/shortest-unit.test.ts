@@ -177,6 +177,22 @@ describe('shortestPath: the window around start and goal', () => {
     if (!r.ok) expect(r.code).toBe('no-path');
   });
 
+  it('a start inside a wall’s inflated band: round the wall’s end, never through it', () => {
+    // 0.1 m from a wall (blocked within 0.2 m) that hangs from y = −5 to 0.5 between start and goal.
+    const walls: Wall[] = [...room(-5, -5, 5, 5), [2, -5, 2, 0.5]];
+    const r = shortestPath(scene(walls, { x: 1.9, y: 0 }, { x: 4, y: 0 }));
+    const L = lengthOf(r);
+    expect(L).toBeGreaterThan(roundEnd({ x: 1.9, y: 0 }, { x: 4, y: 0 }, { x: 2, y: 0.5 }, BLOCKED) - 0.15);
+    if (r.ok) for (const p of r.path) expect(p.y > 0.5 || Math.abs(p.x - 2) > 0.05).toBe(true);
+    // The same from far enough out to start free: the path from inside is no shorter than that one less the step out.
+    expect(L).toBeGreaterThan(lengthOf(shortestPath(scene(walls, { x: 1.7, y: 0 }, { x: 4, y: 0 }))) - 0.25);
+  });
+
+  it('a start inside a closed cage, its goal far outside: unreachable, not a line through the cage', () => {
+    const r = shortestPath(scene([...room(-20, -20, 20, 20), ...room(9, 9, 11, 11)], { x: 9.1, y: 10 }, { x: 0, y: 0 }));
+    expect(r.ok).toBe(false);
+  });
+
   it('a goal on a wall: goal-blocked at once, with the comfortable margin, from the first window', () => {
     const r = shortestPath(scene([...room(-20, -20, 20, 20), [5, -1, 5, 1]], { x: 0, y: 0 }, { x: 5, y: 0 }));
     expect(r.ok).toBe(false);

@@ -107,3 +107,25 @@ describe('shortcutPath', () => {
     expect(pathLength(path)).toBeLessThan(18 * RES);
   });
 });
+
+describe('shortcutPath from a start inside the inflation', () => {
+  it('never cuts through a wall: the blocked start steps out along the grid path, then shortcuts resume', () => {
+    // A wall (cost Infinity) along column 20 from row 0 to 30; the start cell (18, 10) is blocked
+    // too (inside the wall's inflation), the grid path goes up, round the wall's end at row 31, down.
+    const cm = costMap(40, 40, (cx, cy) => (cx === 20 && cy <= 30) || (cx === 18 && cy === 10) ? { cost: Infinity } : undefined);
+    const w = cm.grid.width;
+    const cells: number[] = [];
+    for (let cy = 10; cy <= 32; cy++) cells.push(cy * w + 18);
+    for (let cx = 19; cx <= 22; cx++) cells.push(32 * w + cx);
+    for (let cy = 31; cy >= 10; cy--) cells.push(cy * w + 22);
+    const path = shortcutPath(cm, cells, 0);
+    const start = cellCentre(cm.grid, cells[0]!), goal = cellCentre(cm.grid, cells[cells.length - 1]!);
+    expect(path[0]).toEqual(start);
+    expect(path[path.length - 1]).toEqual(goal);
+    // Every leg after the first (which leaves the blocked start cell) is clear of the wall.
+    for (let k = 1; k + 1 < path.length; k++) expect(segmentCost(cm, path[k]!, path[k + 1]!, 0)).toBeLessThan(Infinity);
+    // Round the wall's end, not through it: longer than the straight line, shorter than the grid path.
+    expect(pathLength(path)).toBeGreaterThan(2 * (31 - 10) * RES);
+    expect(pathLength(path)).toBeLessThan((cells.length - 1) * RES + 1e-9);
+  });
+});
