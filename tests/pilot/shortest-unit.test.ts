@@ -145,6 +145,16 @@ describe('shortestPath: the window around start and goal', () => {
     expect(k % 2 === 0 ? b.maxY - b.minY : b.maxX - b.minX).toBeLessThan(14);
   });
 
+  it.each([0, 1, 2, 3])('a wall across the whole first window (turned %i quarters): no path there, neither end enclosed, so it grows', (k) => {
+    const walls = [...room(-10, -10, 10, 10), [2, -10, 2, 8] as Wall].map((w) => turnWall(k, w));
+    const start = turn(k, { x: 0, y: 0 });
+    const goal = turn(k, { x: 4, y: 0 });
+    const r = shortestPath(scene(walls, start, goal));
+    const expected = roundEnd(start, goal, turn(k, { x: 2, y: 8 }), BLOCKED);
+    expect(lengthOf(r) / expected).toBeGreaterThan(0.99);
+    expect(lengthOf(r) / expected).toBeLessThan(1.05);
+  });
+
   it('a wall given end first and a diagonal goal: still round its far end', () => {
     const r = shortestPath(scene([...room(-10, -10, 10, 10), [2, 3, 2, -10]], { x: 0, y: 0 }, { x: 4, y: -1 }));
     const expected = roundEnd({ x: 0, y: 0 }, { x: 4, y: -1 }, { x: 2, y: 3 }, BLOCKED);
