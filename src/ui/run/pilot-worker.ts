@@ -168,7 +168,15 @@ let looping = false;
 let anchor = { wall: 0, sim: 0 };
 
 function fail(message: string): void {
-  if (session) session.running = false;
+  if (session) {
+    session.running = false;
+    // Whatever failed (the Pilot stops the wheels on its own errors; a recorder's comes after), the wheels stop.
+    try {
+      session.robot.stop();
+    } catch {
+      // The robot is gone: nothing to stop.
+    }
+  }
   post({ type: 'error', message });
 }
 
