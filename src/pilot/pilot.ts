@@ -149,7 +149,7 @@ export class Pilot {
 
   /** The user's wheel command in teleop mode, held until the next call. */
   teleop(cmd: DriveCommand): void {
-    this.teleopCmd = Number.isFinite(cmd.left) && Number.isFinite(cmd.right) ? { left: cmd.left, right: cmd.right } : STOP;
+    this.teleopCmd = finite(cmd) ? { left: cmd.left, right: cmd.right } : STOP;
   }
 
   get outcome(): PilotOutcome | null {
@@ -257,12 +257,12 @@ export class Pilot {
     else if (!this.planner) d.note = 'no planner';
     else {
       d.out = this.planner.step({ pose: s.est, map: s.upd.map, scan: s.deskewed, goal: this.goal, time: s.time });
-      if (d.out.kind === 'drive' && !(Number.isFinite(d.out.cmd.left) && Number.isFinite(d.out.cmd.right))) {
-        // Never ramp from or towards NaN: one such request would poison every later command.
-        d.note = `${this.planner.name} asked for wheel speeds (${d.out.cmd.left}, ${d.out.cmd.right}) m/s: stopped instead`;
-      } else if (d.out.kind === 'drive') {
+      if (d.out.kind === 'drive' && finite(d.out.cmd)) {
         d.requested = d.out.cmd;
         d.note = d.out.note;
+      } else if (d.out.kind === 'drive') {
+        // Never ramp from or towards NaN: one such request would poison every later command.
+        d.note = `${this.planner.name} asked for wheel speeds (${d.out.cmd.left}, ${d.out.cmd.right}) m/s: stopped instead`;
       } else if (d.out.kind === 'done') this.finish('reached', `within the planner's tolerance of the goal after ${s.time.toFixed(1)} s`);
       else this.finish('unreachable', d.out.why);
     }
@@ -367,6 +367,9 @@ export class Pilot {
     return f;
   }
 }
+
+/** Both wheel speeds are numbers (not NaN nor infinite). */
+const finite = (c: DriveCommand): boolean => Number.isFinite(c.left) && Number.isFinite(c.right);
 
 /** A world-frame point (scene coordinates) in the map frame of a run that started at `start`. */
 export function worldToMap(start: Pose2, p: Point2): Point2 {
