@@ -6,7 +6,8 @@
  * true shortest path of a disc of that radius.
  *
  * The work follows the path, not the scene's bounding box: the walls are rasterised only in a
- * window around start and goal, which grows until it holds the ellipse of every point p with
+ * window around start and goal (their box, 1 m + twice the clearance a side, the walls' raster
+ * reaching the clearance + two cells past it), which grows until it holds the ellipse of every point p with
  * |p − start| + |p − goal| ≤ the length found (no shorter path can leave it), or the whole
  * scene. When there is no path in a window, it grows only if both the start's and the goal's
  * free regions reach its edge: an enclosed goal is known unreachable from the first window that

@@ -123,6 +123,26 @@ describe('shortestPath: the window around start and goal', () => {
     expect(b.maxX).toBeLessThan(5.5);
   });
 
+  it('a clear straight line is found in its first window: 1 m + twice the clearance round start and goal, no more', () => {
+    const r = shortestPath(scene(room(-10, -10, 10, 10), { x: 0, y: 0 }, { x: 3, y: 0 }));
+    expect(lengthOf(r)).toBeCloseTo(3, 6);
+    // The window (1.4 m round the segment), the walls' reach past it (0.3 m), the planner's 0.5 m padding.
+    const b = gridBox(r);
+    for (const [got, want] of [[b.minX, -2.2], [b.minY, -2.2], [b.maxX, 5.2], [b.maxY, 2.2]] as const) expect(Math.abs(got - want)).toBeLessThan(0.06);
+  });
+
+  it.each([0, 1, 2, 3])('a wall 0.12 m outside the first window (turned %i quarters) still blocks the window’s cells within the clearance of it', (k) => {
+    // The first window spans y ∈ [−1.4, 1.4]; the wall runs along y = 1.52, so cells of the window's top row are 0.15 m from it.
+    const walls = [...room(-10, -10, 10, 10), [-1, 1.52, 4, 1.52] as Wall].map((w) => turnWall(k, w));
+    const r = shortestPath(scene(walls, turn(k, { x: 0, y: 0 }), turn(k, { x: 3, y: 0 })));
+    expect(lengthOf(r)).toBeCloseTo(3, 6);
+    const g = r.costMap.grid;
+    const costAt = (p: Point2): number => r.costMap.cost[Math.floor((p.y - g.originY) / g.resolution) * g.width + Math.floor((p.x - g.originX) / g.resolution)]!;
+    expect(costAt(turn(k, { x: 1.5, y: 1.37 }))).toBe(Infinity);
+    // …and the window's cells further than the clearance from every wall stay open.
+    expect(Number.isFinite(costAt(turn(k, { x: 1.5, y: 1.2 })))).toBe(true);
+  });
+
   it.each([0, 1, 2, 3])('a wall end 3 m off the segment (turned %i quarters): the window grows round the detour', (k) => {
     const walls = [...room(-10, -10, 10, 10), [2, -10, 2, 3] as Wall].map((w) => turnWall(k, w));
     const start = turn(k, { x: 0, y: 0 });
@@ -223,6 +243,12 @@ describe('shortestPath: coarse cells and the cell budget', () => {
     expect(g.resolution).toBeLessThan(0.056);
     expect(g.width * g.height).toBeLessThan(1.1 * MAX_SHORTEST_CELLS);
     expect(g.width * g.height).toBeGreaterThan(0.9 * MAX_SHORTEST_CELLS);
+    // The budget is for the walls' raster: the window (76 m a side) and the walls' reach past it
+    // (0.2 m + two cells), the planner's padding of 0.5 m a side coming on top.
+    const side = (n: number): number => n * g.resolution - 2 * 0.5;
+    const raster = (side(g.width) * side(g.height)) / g.resolution ** 2;
+    expect(raster).toBeLessThan(1.004 * MAX_SHORTEST_CELLS);
+    expect(raster).toBeGreaterThan(0.996 * MAX_SHORTEST_CELLS);
   });
 
   it('a 300 m diagonal: not computed, and the message says the window and the budget', () => {
