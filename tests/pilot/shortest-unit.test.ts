@@ -175,6 +175,16 @@ describe('shortestPath: the window around start and goal', () => {
     expect(lengthOf(r) / expected).toBeLessThan(1.05);
   });
 
+  it('a robot 1 m wide: no path in the first window, even round its padding, so the window grows and finds one', () => {
+    // Blocked within 0.55 m: the planner's 0.5 m ring of unknown cells round the window is cut
+    // where the wall leaves the window, so the first window has no path at all.
+    const walls = [...room(-10, -10, 10, 10), [2, -10, 2, 6] as Wall];
+    const r = shortestPath(scene(walls, { x: 0, y: 0 }, { x: 4, y: 0 }, 0.5));
+    const expected = roundEnd({ x: 0, y: 0 }, { x: 4, y: 0 }, { x: 2, y: 6 }, 0.55);
+    expect(lengthOf(r) / expected).toBeGreaterThan(0.99);
+    expect(lengthOf(r) / expected).toBeLessThan(1.05);
+  });
+
   it('a wall given end first and a diagonal goal: still round its far end', () => {
     const r = shortestPath(scene([...room(-10, -10, 10, 10), [2, 3, 2, -10]], { x: 0, y: 0 }, { x: 4, y: -1 }));
     const expected = roundEnd({ x: 0, y: 0 }, { x: 4, y: -1 }, { x: 2, y: 3 }, BLOCKED);
