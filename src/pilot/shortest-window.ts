@@ -77,8 +77,14 @@ export function clipSegment(w: Wall, b: Box): [number, number, number, number] |
 
 /** The walls inside `box` as an occupancy grid of `res` cells (all other cells free), aligned to multiples of res. */
 export function rasterizeBox(walls: readonly Wall[], box: Box, res: number): OccupancyGrid {
-  const originX = Math.floor(box.minX / res) * res;
-  const originY = Math.floor(box.minY / res) * res;
+  // floor(v / res) · res can round to just above v (14.35 at 5 cm: 14.350000000000001), and a
+  // wall on the box's edge would fall off the grid.
+  const below = (v: number): number => {
+    const o = Math.floor(v / res) * res;
+    return o > v ? o - res : o;
+  };
+  const originX = below(box.minX);
+  const originY = below(box.minY);
   const width = Math.max(1, Math.ceil((box.maxX - originX) / res));
   const height = Math.max(1, Math.ceil((box.maxY - originY) / res));
   const data = new Int8Array(width * height);

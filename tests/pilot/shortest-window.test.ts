@@ -329,8 +329,12 @@ function segDist(p: Point2, s: readonly [number, number, number, number]): numbe
  */
 function expectRaster(g: OccupancyGrid, walls: readonly Wall[], b: Box, res: number): void {
   expect(g.resolution).toBe(res);
-  expect(g.originX).toBe(Math.floor(b.minX / res) * res);
-  expect(g.originY).toBe(Math.floor(b.minY / res) * res);
+  // the origin is a multiple of the cell (to rounding), at or below the box's corner, less than a cell below it
+  for (const [o, min] of [[g.originX, b.minX], [g.originY, b.minY]] as const) {
+    expect(Math.abs(o / res - Math.round(o / res))).toBeLessThan(1e-6);
+    expect(o).toBeLessThanOrEqual(min);
+    expect(min - o).toBeLessThan(res);
+  }
   // the cells cover the box, with no column or row wholly beyond it
   expect(g.originX + g.width * res).toBeGreaterThanOrEqual(b.maxX - 1e-9);
   expect(g.originY + g.height * res).toBeGreaterThanOrEqual(b.maxY - 1e-9);
@@ -519,18 +523,29 @@ describe('rasterizeBox', () => {
     const d = rasterizeBox([[-1.9, 1.9, 1.9, -1.9]], b, res);
     for (let k = 0; k < 16; k++) expect(cellAt(d, k, 15 - k), `anti-diagonal cell ${k}`).toBe(100);
   });
-  it('a wall on the left edge of a box whose rounded origin lands a hair inside it is never drawn at the far side', () => {
-    // 14.35 / 0.05 rounds to 287 exactly, and 287 × 0.05 = 14.350000000000001 > 14.35: the
-    // wall on x = minX lies just left of the first column
-    const b = box(14.35, 0, 15, 0.5);
+  it('a wall on the left or bottom edge of a box whose rounded origin would land a hair inside it is drawn, in the cell holding it', () => {
+    // 14.35 / 0.05 rounds to 287 exactly, and 287 × 0.05 = 14.350000000000001 > 14.35: an origin
+    // taken so would leave the wall on x = minX just left of the first column, off the grid.
     const res = 0.05;
+    /** The occupied cells' columns (or rows) hold the coordinate v, to rounding; there is at least one. */
+    const holds = (g: OccupancyGrid, axis: 0 | 1, v: number): void => {
+      const cells = occupiedCells(g);
+      expect(cells.length).toBeGreaterThan(0);
+      const origin = axis === 0 ? g.originX : g.originY;
+      for (const c of cells) {
+        expect(origin + c[axis]! * res).toBeLessThanOrEqual(v + 1e-9);
+        expect(origin + (c[axis]! + 1) * res).toBeGreaterThanOrEqual(v - 1e-9);
+      }
+    };
+    const b = box(14.35, 0, 15, 0.5);
     const walls: Wall[] = [[14.35, 0.1, 14.35, 0.4]];
     const g = rasterizeBox(walls, b, res);
     expectRaster(g, walls, b, res);
+    holds(g, 0, 14.35);
     for (let cy = 0; cy < g.height; cy++) expect(cellAt(g, g.width - 1, cy), `row ${cy}`).toBe(0);
-    // a hair further in, it is in the first column
-    const h = rasterizeBox([[14.36, 0.1, 14.36, 0.4]], b, res);
-    expect(new Set(occupiedCells(h).map(([x]) => x))).toEqual(new Set([0]));
+    holds(rasterizeBox([[14.4, 14.35, 14.9, 14.35]], box(14.35, 14.35, 15, 15), res), 1, 14.35);
+    // a hair further in, likewise
+    holds(rasterizeBox([[14.36, 0.1, 14.36, 0.4]], b, res), 0, 14.36);
   });
   it('a grid of one row or one column', () => {
     const row = rasterizeBox([[0.3, 0.2, 3.7, 0.2]], box(0, 0, 4, 0.4), 0.5);
