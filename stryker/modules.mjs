@@ -10,5 +10,5 @@ export const MODULES = {
   carmen: { mutate: ['src/io/carmen/**/*.ts', '!src/io/carmen/index.ts'], tests: ['tests/io/carmen/**/*.test.ts', 'tests/eval/**/*.test.ts'] },
   planner: { mutate: ['src/planner/**/*.ts', '!src/planner/index.ts'], tests: ['tests/planner/**/*.test.ts'] },
   pilot: { mutate: ['src/pilot/**/*.ts'], tests: ['tests/pilot/**/*.test.ts'] },
-  'grid-predict-match': { mutate: ['src/slam/grid/predict.ts', 'src/slam/grid/match.ts'], tests: ['tests/slam/grid/**/*.test.ts'] },
+  'grid-predict-match': { mutate: ['src/slam/grid/predict.ts', 'src/slam/grid/match.ts', 'src/slam/grid/scan-consistency.ts'], tests: ['tests/slam/grid/**/*.test.ts'] },
 };

@@ -96,6 +96,16 @@ export class ScanPeriod {
 
 /** Constant velocity is per second when the two steps' durations are within this ratio, else per scan. */
 const SANE_DT_RATIO = 2;
+/**
+ * Up to this ratio the other reading is offered too, and the scan decides: one lost scan doubles a
+ * step's time, give or take the stamps' jitter, so at a ratio near 2 "the same step" and "the same
+ * speed" are both plausible (ACES `kidnap` seed 1, scan 37: carried on at its speed over 4.9 s, one
+ * scan lost; per scan put it 1 m down the corridor of 2, where "it stood still" then matched best).
+ * Beyond, the scans came after a gap (GAP_PERIODS).
+ */
+const OTHER_DT_RATIO = 3;
+/** The readings are one when the durations are this close (ratio within 1 ± this). */
+const SAME_DT = 0.25;
 
 const ZERO: Pose2 = Object.freeze({ x: 0, y: 0, theta: 0 });
 
@@ -174,8 +184,22 @@ export class OdometryGuard {
 
   /** The robot kept doing what it did: the last trusted step again (per second when the stamps allow). */
   constantVelocity(local: Pose2, dt: number): Pose2 {
-    const ratio = this.lastStepDt > 0 && dt > 0 ? dt / this.lastStepDt : 1;
-    const k = ratio > 1 / SANE_DT_RATIO && ratio < SANE_DT_RATIO ? ratio : 1;
+    const ratio = this.dtRatio(dt);
+    return this.lastStepTimes(local, ratio > 1 / SANE_DT_RATIO && ratio < SANE_DT_RATIO ? ratio : 1);
+  }
+
+  /** The other reading of constant velocity (per scan where the first is per second, or the reverse), when both are plausible and differ; else null. */
+  constantVelocityOther(local: Pose2, dt: number): Pose2 | null {
+    const ratio = this.dtRatio(dt);
+    if (Math.abs(ratio - 1) <= SAME_DT || ratio <= 1 / OTHER_DT_RATIO || ratio >= OTHER_DT_RATIO) return null;
+    return this.lastStepTimes(local, ratio > 1 / SANE_DT_RATIO && ratio < SANE_DT_RATIO ? 1 : ratio);
+  }
+
+  private dtRatio(dt: number): number {
+    return this.lastStepDt > 0 && dt > 0 ? dt / this.lastStepDt : 1;
+  }
+
+  private lastStepTimes(local: Pose2, k: number): Pose2 {
     const s = this.lastStep;
     return compose(local, { x: s.x * k, y: s.y * k, theta: s.theta * k });
   }

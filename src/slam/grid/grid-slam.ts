@@ -84,6 +84,8 @@ export class GridSlam implements SlamEngine {
   private pathLength = 0;
   /** The last scan's ranges, to recognise a repeated revolution. */
   private lastRanges: Float32Array | null = null;
+  /** The last scan's points (robot frame) when it was matched and inserted, else null. */
+  private previousPoints: Float64Array | null = null;
   /** Whether the last scan had odometry (a change is worth a note). */
   private hadOdometry: boolean | null = null;
   /** How the motion since the last node is known, when odometry did not confirm it (see StepDoubt). */
@@ -132,6 +134,8 @@ export class GridSlam implements SlamEngine {
     } else {
       this.track(u, step, repeated);
     }
+    // The next scan's hypotheses answer to this one only if it was matched and put into the map.
+    this.previousPoints = u.info.corrected && !repeated ? u.scan.match : null;
     return this.finishUpdate(u);
   }
 
@@ -221,7 +225,8 @@ export class GridSlam implements SlamEngine {
       const tm = performance.now();
       if (mayBeCarried(step)) this.carriedAt = this.traj.scanCount;
       const carried = mayBeCarried(step) || this.health.carried;
-      const outcome = matchScan(target, u.scan.match, { hypotheses, local: this.local, lost: this.health.lost, implausible: step.jumped, carried, afterRejected: this.health.failures > 0 }, this.params);
+      const previous = this.previousPoints ? { pose: this.local, points: this.previousPoints } : undefined;
+      const outcome = matchScan(target, u.scan.match, { hypotheses, local: this.local, lost: this.health.lost, implausible: step.jumped, carried, afterRejected: this.health.failures > 0, previous }, this.params);
       u.info.matchMs = performance.now() - tm;
       if (outcome.note) u.notes.push(outcome.note);
       this.judge(u, step, { likely, chained: prediction.pose }, kept, outcome.result, outcome.quick);

@@ -5,7 +5,8 @@
  *  - tracking: Gauss-Newton from the first hypothesis alone when it is a plausible odometry
  *    prediction in the right basin (the quick path); else, for each hypothesis, a coarse
  *    correlative search over its window, then Gauss-Newton on the coarse and the fine grid with
- *    its prior; the best score wins, a near tie goes to the more likely hypothesis. One retry
+ *    its prior; the best score wins, a near tie goes to the more likely hypothesis, unless the
+ *    previous scan agrees with another good match and not with it (scan-consistency.ts). One retry
  *    over a wider window, trusting the prediction less, when even the best scores badly;
  *  - relocalising (when lost, or when no hypothesis matched): branch and bound over a wide
  *    window, accepted only when the match is verified like a loop closure (most points on walls,
@@ -27,6 +28,7 @@ import type { PriorWeights, SearchWindow } from './match-grid.js';
 import type { GridSlamParams } from './params.js';
 import type { Hypothesis, OdometryStep } from './predict.js';
 import type { ProbabilityGrid } from './probability-grid.js';
+import { witnessed, type PreviousScan } from './scan-consistency.js';
 import { subsample } from './scan-points.js';
 import type { Submap } from './submap.js';
 
@@ -94,6 +96,8 @@ export interface MatchRequest {
    * hypothesis the scans did not confirm): a loosely anchored retry must match clearly well.
    */
   afterRejected?: boolean;
+  /** The previous scan (its pose in the local frame, robot-frame points) when it was matched: hypotheses that compete must agree with it. */
+  previous?: PreviousScan;
 }
 
 export interface MatchOutcome {
@@ -246,21 +250,25 @@ export function better(b: MatchResult, a: MatchResult | null, P: Pick<MatchParam
  * Tracking: each hypothesis searched in its window (the first may take the quick path); the best
  * result wins (see better).
  */
-function track(grid: ProbabilityGrid, pts: Float64Array, hypotheses: Hypothesis[], P: MatchParams): { best: MatchResult | null; bestOf: Hypothesis | null; quick: boolean } {
+function track(grid: ProbabilityGrid, pts: Float64Array, hypotheses: Hypothesis[], P: MatchParams, previous?: PreviousScan): { best: MatchResult | null; bestOf: Hypothesis | null; quick: boolean } {
   let best: MatchResult | null = null;
   let bestOf: Hypothesis | null = null;
   const searched: Hypothesis[] = [];
+  const good: { pose: Pose2; r: MatchResult; h: Hypothesis }[] = [];
   for (const h of hypotheses) {
     if (covered(h, searched)) continue;
     const r = matchLocal(grid, pts, { predicted: h.pose, window: h.window, prior: h.prior, tryQuick: searched.length === 0 && h.tryQuick }, P);
     searched.push(h);
     if (r?.quick) return { best: { ...r, from: h.kind }, bestOf: h, quick: true };
+    if (r && r.overlap >= P.minOverlap && r.score >= P.minMatchScore) good.push({ pose: r.pose, r: { ...r, from: h.kind }, h });
     if (r && better(r, best, P)) {
       best = { ...r, from: h.kind };
       bestOf = h;
     }
   }
-  return { best, bestOf, quick: false };
+  // Good matches at different places: the previous scan may say which (scan-consistency.ts).
+  const agreed = previous && best ? witnessed(good, best.pose, pts, previous) : null;
+  return agreed ? { best: agreed.r, bestOf: agreed.h, quick: false } : { best, bestOf, quick: false };
 }
 
 /** The whole stage: track the points (robot frame, packed) against the target submap, or relocalise. */
@@ -273,7 +281,7 @@ export function matchScan(target: Submap, pts: Float64Array, req: MatchRequest, 
   const hypotheses = req.lost ? req.hypotheses.filter((h) => h.kind === 'relocalised') : req.hypotheses;
   const strict = req.lost || req.carried === true;
   if (hypotheses.length > 0) {
-    const t = track(grid, pts, hypotheses, P);
+    const t = track(grid, pts, hypotheses, P, req.lost || req.afterRejected ? undefined : req.previous);
     best = t.best && t.bestOf ? robustPrior(grid, pts, t.best, t.bestOf, P) : t.best;
     quick = t.quick;
     const h = t.bestOf;

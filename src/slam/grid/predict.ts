@@ -140,11 +140,14 @@ export class MotionPredictor {
     const weak: PriorWeights = { translation: P.priorTranslationWeightNoOdom, rotation: P.priorRotationWeightNoOdom };
     const out: Hypothesis[] = [];
     const cvHyp: Hypothesis = { kind: 'constant-velocity', pose: this.guard.constantVelocity(local, step.dt), window: this.motionWindow(), prior: weak, tryQuick: false };
+    const other = this.guard.constantVelocityOther(local, step.dt);
+    // Constant velocity per scan and per second, when the stamps leave both plausible.
+    const cv: Hypothesis[] = other ? [cvHyp, { ...cvHyp, pose: other }] : [cvHyp];
     const still: Hypothesis = { kind: 'stationary', pose: { ...local }, window: { linear: P.searchLinear, angular: P.searchAngular }, prior: weak, tryQuick: false };
     const reloc = this.guard.takePending(step);
     if (reloc) out.push({ kind: 'relocalised', pose: reloc.pose, window: this.error.window(reloc.motion), prior: this.error.prior(reloc.motion), tryQuick: false });
     if (!step.useOdom || !step.delta || !step.odom) {
-      out.push(cvHyp, still);
+      out.push(...cv, still);
       return out;
     }
     const { scale, turnScale } = this.calibration.scales(P.odomCalibrationMax);
@@ -172,12 +175,12 @@ export class MotionPredictor {
       // last scan it agreed on comes first: it is measured, the guess before it is not.
       const { sigma: _measured, ...guess } = odo;
       if (sinceHyp && !step.estimatedPose) out.push(sinceHyp);
-      out.push({ ...guess, prior: weak, tryQuick: false }, cvHyp);
+      out.push({ ...guess, prior: weak, tryQuick: false }, ...cv);
       return out;
     }
     if (!step.jumped) out.push(odo);
     if (sinceHyp) out.push(sinceHyp);
-    if (step.frozen || step.jumped) out.push(cvHyp);
+    if (step.frozen || step.jumped) out.push(...cv);
     // Alternatives compete only where the odometry gives reason to doubt it: along a corridor's
     // axis every pose scores alike, and a match would wander if standing still were always a candidate.
     if (step.jumped) out.push(odo, still);

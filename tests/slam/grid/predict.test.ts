@@ -72,13 +72,30 @@ describe('GridSlam predict stage', () => {
     const next = feed(pred, [odom(0.5, 0)]);
     expect(next.dt).toBeCloseTo(0.3, 12);
     expectPose(pred.predict(local, next).pose, compose(local, { x: 0.09, y: 0, theta: 0.03 }));
-    // Without odometry the hypotheses are constant velocity (per second here: the stamps are sane), then standing still.
+    // Without odometry the hypotheses are constant velocity (per second first: the stamps are sane;
+    // then per scan, the step 1.5 times as long as the last), then standing still.
     const hyps = pred.hypotheses(local, next);
-    expect(hyps.map((h) => h.kind)).toEqual(['constant-velocity', 'stationary']);
+    expect(hyps.map((h) => h.kind)).toEqual(['constant-velocity', 'constant-velocity', 'stationary']);
     expectPose(hyps[0]!.pose, compose(local, { x: 0.09, y: 0, theta: 0.03 }));
+    expectPose(hyps[1]!.pose, compose(local, { x: 0.06, y: 0, theta: 0.02 }));
     // A kept prediction (untrusted) stops the constant-velocity guess.
     pred.untrusted();
     expectPose(pred.predict(local, next).pose, local);
+  });
+
+  it.each([
+    ['a step as long as the last: one reading', 0.2, [0.06]],
+    ['one scan lost (2.0 periods): the same step, and the same speed over twice the time', 0.4, [0.06, 0.12]],
+    ['a stamp that jitters (2.2 periods): the same step first, then the same speed', 0.44, [0.06, 0.132]],
+    ['three periods or more (a gap): the same step only', 0.6, [0.06]],
+  ] as const)('constant velocity without odometry, %s', (_, dt, expected) => {
+    const pred = new MotionPredictor(P);
+    const step = feed(pred, [odom(0, 0), odom(0.2, 0)]);
+    pred.trusted({ x: 0, y: 0, theta: 0 }, { x: 0.06, y: 0, theta: 0 }, { ...step, dt: 0.2 }, null);
+    const next = feed(pred, [odom(0.2 + dt, 0)]);
+    const local = { x: 1, y: 2, theta: 0 };
+    const cv = pred.hypotheses(local, next).filter((h) => h.kind === 'constant-velocity');
+    expect(cv.map((h) => h.pose.x - local.x).map((x) => +x.toFixed(6))).toEqual(expected);
   });
 
   it("'ignore' never uses odometry, 'use' trusts it even before it moves; broken poses count as none", () => {
