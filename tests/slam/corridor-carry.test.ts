@@ -9,22 +9,10 @@ import { describe, expect, it } from 'vitest';
 import { between, compose, type Pose2 } from '../../src/core/pose.js';
 import { Rng } from '../../src/core/rng.js';
 import { createSlam } from '../../src/slam/index.js';
-import { castScan, type Wall } from './grid/synthetic.js';
+import { castScan, corridorWithDoors, type Wall } from './grid/synthetic.js';
 
 /** A 40 m corridor 2.4 m wide with door recesses at irregular places on both sides. */
-function corridor(): Wall[] {
-  const walls: Wall[] = [[0, -1.2, 0, 1.2], [40, -1.2, 40, 1.2]];
-  for (const [side, doors] of [[-1.2, [3.1, 7.4, 12.9, 16.2, 22.8, 27.5, 33.3]], [1.2, [5.2, 9.8, 14.1, 19.6, 25.0, 30.7, 36.2]]] as const) {
-    let x = 0;
-    const s = Math.sign(side);
-    for (const d of doors) {
-      walls.push([x, side, d, side], [d, side, d, side + s * 0.3], [d, side + s * 0.3, d + 0.9, side + s * 0.3], [d + 0.9, side + s * 0.3, d + 0.9, side]);
-      x = d + 0.9;
-    }
-    walls.push([x, side, 40, side]);
-  }
-  return walls;
-}
+const corridor = (): Wall[] => corridorWithDoors(40, [3.1, 7.4, 12.9, 16.2, 22.8, 27.5, 33.3], [5.2, 9.8, 14.1, 19.6, 25.0, 30.7, 36.2]);
 
 describe('carried along a corridor, odometry blind to the carry', () => {
   it.each([1, 2, 3])('the put-down scan is placed where the robot was put down, not where it was picked up (seed %i)', (seed) => {

@@ -14,22 +14,10 @@ import type { Hypothesis, OdometryStep } from '../../../src/slam/grid/predict.js
 import { seeThroughShare, witnessed } from '../../../src/slam/grid/scan-consistency.js';
 import { prepareScan } from '../../../src/slam/grid/scan-points.js';
 import { Submap } from '../../../src/slam/grid/submap.js';
-import { castScan, type Wall } from './synthetic.js';
+import { castScan, corridorWithDoors, type Wall } from './synthetic.js';
 
 /** A 20 m corridor 2.4 m wide, door recesses at irregular places on both sides. */
-function corridor(): Wall[] {
-  const walls: Wall[] = [[0, -1.2, 0, 1.2], [20, -1.2, 20, 1.2]];
-  for (const [side, doors] of [[-1.2, [2.1, 6.4, 9.9, 15.2]], [1.2, [3.7, 8.8, 12.1, 17.6]]] as const) {
-    let x = 0;
-    const s = Math.sign(side);
-    for (const d of doors) {
-      walls.push([x, side, d, side], [d, side, d, side + s * 0.3], [d, side + s * 0.3, d + 0.9, side + s * 0.3], [d + 0.9, side + s * 0.3, d + 0.9, side]);
-      x = d + 0.9;
-    }
-    walls.push([x, side, 20, side]);
-  }
-  return walls;
-}
+const corridor = (): Wall[] => corridorWithDoors(20, [2.1, 6.4, 9.9, 15.2], [3.7, 8.8, 12.1, 17.6]);
 
 const walls = corridor();
 /** A 180° front laser, 1° beams, 8 m: the shared logs' kind. */

@@ -68,3 +68,21 @@ export function clutteredRoom(): Wall[] {
     [-1.5, 1.0, -0.8, 1.0],
   ];
 }
+
+/**
+ * A corridor along x from 0 to `length`, 2.4 m wide and closed at both ends, with door recesses
+ * (0.9 m wide, 0.3 m deep) starting at the given x on the right (y = −1.2) and left (y = 1.2) walls.
+ */
+export function corridorWithDoors(length: number, right: readonly number[], left: readonly number[]): Wall[] {
+  const walls: Wall[] = [[0, -1.2, 0, 1.2], [length, -1.2, length, 1.2]];
+  for (const [side, doors] of [[-1.2, right], [1.2, left]] as const) {
+    let x = 0;
+    const s = Math.sign(side);
+    for (const d of doors) {
+      walls.push([x, side, d, side], [d, side, d, side + s * 0.3], [d, side + s * 0.3, d + 0.9, side + s * 0.3], [d + 0.9, side + s * 0.3, d + 0.9, side]);
+      x = d + 0.9;
+    }
+    walls.push([x, side, length, side]);
+  }
+  return walls;
+}
