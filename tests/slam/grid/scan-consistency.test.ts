@@ -120,3 +120,93 @@ describe('witnessed: which good match the previous scan picks over the best scor
     expect(pick?.name).toBe(offShare < truthShare ? 'off' : 'truth');
   });
 });
+
+describe('seeThroughShare on points laid out by hand', () => {
+  /** Points at bearings `from`, `from + step`, … [°], at the given ranges [m]. */
+  const fan = (from: number, step: number, ranges: number[]): Float64Array => {
+    const out = new Float64Array(2 * ranges.length);
+    ranges.forEach((r, k) => {
+      const a = ((from + k * step) * Math.PI) / 180;
+      out[2 * k] = r * Math.cos(a);
+      out[2 * k + 1] = r * Math.sin(a);
+    });
+    return out;
+  };
+  const still = { x: 0, y: 0, theta: 0 };
+
+  it('a scan that sees 1 m further everywhere looks through every point of one that saw 2 m: half of all compared', () => {
+    const near = fan(-30, 1, Array(61).fill(2));
+    const far = fan(-30, 1, Array(61).fill(3));
+    // Each way, the first bearing has no return on its near side: 60 compared each way; only the far scan looks through.
+    expect(seeThroughShare(near, far, still)).toBeCloseTo(0.5, 12);
+    expect(seeThroughShare(far, near, still)).toBeCloseTo(0.5, 12);
+    // Within the tolerance (5 cm + 3 % of the range) nothing is seen through.
+    expect(seeThroughShare(near, fan(-30, 1, Array(61).fill(2.1)), still)).toBe(0);
+  });
+
+  it('a full turn of returns (bearings across ±180°) is compared all round, in any order given', () => {
+    const ring = (r: number): Float64Array => fan(0, 2, Array(180).fill(r));
+    expect(seeThroughShare(ring(2), ring(3), still)).toBeCloseTo(0.5, 12);
+    // The same points given in another order (the second half first) compare the same.
+    const shuffled = (p: Float64Array): Float64Array => Float64Array.from([...p.slice(180), ...p.slice(0, 180)]);
+    expect(seeThroughShare(shuffled(ring(2)), shuffled(ring(3)), still)).toBeCloseTo(0.5, 12);
+  });
+
+  it('the motion turns the points: a scan turned 10° back is the same scan turned', () => {
+    const ranges = Array.from({ length: 61 }, (_, k) => 2 + 0.5 * Math.sin(k / 5));
+    const a = fan(-30, 1, ranges);
+    const b = fan(-40, 1, ranges);
+    // b is a seen from a robot turned 10° to the left: joined by that turn, the two agree.
+    expect(seeThroughShare(a, b, { x: 0.5, y: 0, theta: 0 })).toBeGreaterThan(0.05);
+    expect(seeThroughShare(a, b, { x: 0, y: 0, theta: (10 * Math.PI) / 180 })).toBe(0);
+    expect(seeThroughShare(a, b, still)).toBeGreaterThan(0.1);
+  });
+
+  it('returns more than 3° apart bracket nothing: a sparse scan says nothing (NaN)', () => {
+    const dense = fan(-30, 1, Array(61).fill(2));
+    const sparse = fan(-30, 5, Array(13).fill(3));
+    // Dense points fall between sparse returns 5° apart: none compared; sparse ones in the dense scan: 12.
+    expect(seeThroughShare(dense, sparse, still)).toBeNaN();
+  });
+
+  it('twenty points compared are enough to judge, nineteen are not', () => {
+    // n points 1° apart both ways: each way the first has no near-side neighbour, so 2 (n − 1) compared.
+    const judge = (n: number): number => seeThroughShare(fan(0, 1, Array(n).fill(2)), fan(0, 1, Array(n).fill(3)), still);
+    expect(judge(11)).toBeCloseTo(0.5, 12); // 20 compared
+    expect(judge(10)).toBeNaN(); // 18 compared
+  });
+});
+
+describe('witnessed: edges', () => {
+  const rng = new Rng(13);
+  const a = { x: 4, y: 0.1, theta: 0.02 };
+  const b = { x: 6, y: -0.1, theta: -0.03 };
+  const previous = { pose: a, points: points(a, rng) };
+  const current = points(b, rng);
+
+  it('one good match, at another place, agreeing: still nothing to choose between (null)', () => {
+    expect(witnessed([{ pose: b }], a, current, previous)).toBeNull();
+  });
+
+  it('the best seen through more than twice as often as another that disagrees too: no choice (null)', () => {
+    const sideways = { ...b, y: b.y + 0.3 };
+    const ahead = { ...b, x: b.x + 0.5 };
+    const own = seeThroughShare(previous.points, current, between(a, sideways));
+    const other = seeThroughShare(previous.points, current, between(a, ahead));
+    expect(other).toBeGreaterThan(0.05);
+    expect(own).toBeGreaterThan(2 * other);
+    expect(witnessed([{ pose: sideways }, { pose: ahead }], sideways, current, previous)).toBeNull();
+  });
+
+  it.each([
+    ['along x', { x: 0.19, y: 0 }, { x: 0.21, y: 0 }],
+    ['along y', { x: 0, y: -0.19 }, { x: 0, y: -0.21 }],
+  ])('a match 0.19 m from the best is the same place, 0.21 m another (%s)', (_, near, far) => {
+    // The best is the truth moved off; the other candidate is the truth, which the previous scan agrees with.
+    const off = (d: { x: number; y: number }): Pose2 => ({ x: b.x + d.x, y: b.y + d.y, theta: b.theta });
+    const truth = { pose: b };
+    expect(seeThroughShare(previous.points, current, between(a, off(far)))).toBeGreaterThan(0.05);
+    expect(witnessed([{ pose: off(near) }, truth], off(near), current, previous)).toBeNull();
+    expect(witnessed([{ pose: off(far) }, truth], off(far), current, previous)).toBe(truth);
+  });
+});
