@@ -56,7 +56,9 @@ describe('seeThroughShare', () => {
 });
 
 describe('the match stage asks the previous scan when hypotheses compete', () => {
-  it('carried 2 m on with the odometry frozen: the hypothesis the previous scan agrees with wins', () => {
+  // On a synthetic submap the truth also scores best (the real logs' maps are what make
+  // standing still score higher: kidnap-real.test.ts); here the previous scan must not spoil it.
+  it('carried 2 m on with the odometry frozen: the match the previous scan agrees with, the truth, is kept', () => {
     const rng = new Rng(9);
     // The submap saw the corridor from 0.5 m to 4 m along it, many times: the first stretch is well known.
     const s = new Submap(0, P.resolution, 0);
