@@ -28,7 +28,7 @@ import type { PriorWeights, SearchWindow } from './match-grid.js';
 import type { GridSlamParams } from './params.js';
 import type { Hypothesis, OdometryStep } from './predict.js';
 import type { ProbabilityGrid } from './probability-grid.js';
-import { witnessed, type PreviousScan } from './scan-consistency.js';
+import { witness, witnessed, type PreviousScan } from './scan-consistency.js';
 import { subsample } from './scan-points.js';
 import type { Submap } from './submap.js';
 
@@ -267,7 +267,7 @@ function track(grid: ProbabilityGrid, pts: Float64Array, hypotheses: Hypothesis[
     }
   }
   // Good matches at different places: the previous scan may say which (scan-consistency.ts).
-  const agreed = previous && best ? witnessed(good, best.pose, pts, previous) : null;
+  const agreed = previous && best ? witnessed(good, best.pose, witness(previous, pts)) : null;
   return agreed ? { best: agreed.r, bestOf: agreed.h, quick: false } : { best, bestOf, quick: false };
 }
 

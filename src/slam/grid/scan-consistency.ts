@@ -101,17 +101,22 @@ export interface PreviousScan {
 /**
  * Among candidates (good matches of hypotheses), the one to take instead of the best-scoring
  * pose `best`: at another place, agreed with by the previous scan while `best` is clearly not;
- * the least looked-through such one. Null: keep the best score.
+ * the least looked-through such one. `seenThrough(pose)`: the share of points looked through
+ * when the previous scan is joined to this one at `pose` (see `witness`). Null: keep the best.
  */
-export function witnessed<T extends { pose: Pose2 }>(candidates: readonly T[], best: Pose2, current: Float64Array, previous: PreviousScan): T | null {
+export function witnessed<T extends { pose: Pose2 }>(candidates: readonly T[], best: Pose2, seenThrough: (pose: Pose2) => number): T | null {
   if (candidates.length < 2) return null;
-  const share = (p: Pose2): number => seeThroughShare(previous.points, current, between(previous.pose, p));
-  const own = share(best);
+  const own = seenThrough(best);
   let out: { c: T; s: number } | null = null;
   for (const c of candidates) {
     if (Math.hypot(c.pose.x - best.x, c.pose.y - best.y) < DISTINCT_PLACE) continue;
-    const s = share(c.pose);
+    const s = seenThrough(c.pose);
     if (s <= AGREES && own - s >= MARGIN && own >= RATIO * s && (!out || s < out.s)) out = { c, s };
   }
   return out?.c ?? null;
+}
+
+/** The previous scan's judge for this scan's candidate poses (the local frame): the share seen through. */
+export function witness(previous: PreviousScan, current: Float64Array): (pose: Pose2) => number {
+  return (pose) => seeThroughShare(previous.points, current, between(previous.pose, pose));
 }

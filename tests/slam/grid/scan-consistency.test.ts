@@ -11,7 +11,7 @@ import { insertScan } from '../../../src/slam/grid/insert-scan.js';
 import { matchScan, priorWeights } from '../../../src/slam/grid/match.js';
 import { DEFAULT_GRID_SLAM_PARAMS as P } from '../../../src/slam/grid/params.js';
 import type { Hypothesis, OdometryStep } from '../../../src/slam/grid/predict.js';
-import { seeThroughShare, witnessed } from '../../../src/slam/grid/scan-consistency.js';
+import { seeThroughShare, witness, witnessed } from '../../../src/slam/grid/scan-consistency.js';
 import { prepareScan } from '../../../src/slam/grid/scan-points.js';
 import { Submap } from '../../../src/slam/grid/submap.js';
 import { castScan, corridorWithDoors, type Wall } from './synthetic.js';
@@ -96,29 +96,29 @@ describe('witnessed: which good match the previous scan picks over the best scor
   const truth = { name: 'truth', pose: b };
 
   it('the best stood still, the truth 2 m on agrees with the previous scan: the truth', () => {
-    expect(witnessed([still, truth], still.pose, current, previous)?.name).toBe('truth');
+    expect(witnessed([still, truth], still.pose, witness(previous, current))?.name).toBe('truth');
   });
 
   it('the best is the truth: kept (null), whatever else matched', () => {
-    expect(witnessed([still, truth], truth.pose, current, previous)).toBeNull();
+    expect(witnessed([still, truth], truth.pose, witness(previous, current))).toBeNull();
   });
 
   it('one good match only, or the others at the same place (< 0.2 m): nothing to pick', () => {
-    expect(witnessed([still], still.pose, current, previous)).toBeNull();
-    expect(witnessed([still, { name: 'near', pose: { ...a, x: a.x + 0.1 } }], still.pose, current, previous)).toBeNull();
+    expect(witnessed([still], still.pose, witness(previous, current))).toBeNull();
+    expect(witnessed([still, { name: 'near', pose: { ...a, x: a.x + 0.1 } }], still.pose, witness(previous, current))).toBeNull();
   });
 
   it('when the previous scan agrees with neither, it does not judge', () => {
     const halfway = { name: 'halfway', pose: compose(a, { x: 1, y: -0.1, theta: -0.05 }) };
     expect(seeThroughShare(previous.points, current, between(a, halfway.pose))).toBeGreaterThan(0.05);
-    expect(witnessed([still, halfway], still.pose, current, previous)).toBeNull();
+    expect(witnessed([still, halfway], still.pose, witness(previous, current))).toBeNull();
   });
 
   it('of two agreeing, the one seen through least', () => {
     const off = { name: 'off', pose: compose(b, { x: 0.25, y: 0, theta: 0 }) };
     const offShare = seeThroughShare(previous.points, current, between(a, off.pose));
     const truthShare = seeThroughShare(previous.points, current, between(a, b));
-    const pick = witnessed([still, off, truth], still.pose, current, previous);
+    const pick = witnessed([still, off, truth], still.pose, witness(previous, current));
     expect(pick?.name).toBe(offShare < truthShare ? 'off' : 'truth');
   });
 });
@@ -187,7 +187,7 @@ describe('witnessed: edges', () => {
   const current = points(b, rng);
 
   it('one good match, at another place, agreeing: still nothing to choose between (null)', () => {
-    expect(witnessed([{ pose: b }], a, current, previous)).toBeNull();
+    expect(witnessed([{ pose: b }], a, witness(previous, current))).toBeNull();
   });
 
   it('the best seen through more than twice as often as another that disagrees too: no choice (null)', () => {
@@ -197,7 +197,7 @@ describe('witnessed: edges', () => {
     const other = seeThroughShare(previous.points, current, between(a, ahead));
     expect(other).toBeGreaterThan(0.05);
     expect(own).toBeGreaterThan(2 * other);
-    expect(witnessed([{ pose: sideways }, { pose: ahead }], sideways, current, previous)).toBeNull();
+    expect(witnessed([{ pose: sideways }, { pose: ahead }], sideways, witness(previous, current))).toBeNull();
   });
 
   it.each([
@@ -208,7 +208,77 @@ describe('witnessed: edges', () => {
     const off = (d: { x: number; y: number }): Pose2 => ({ x: b.x + d.x, y: b.y + d.y, theta: b.theta });
     const truth = { pose: b };
     expect(seeThroughShare(previous.points, current, between(a, off(far)))).toBeGreaterThan(0.05);
-    expect(witnessed([{ pose: off(near) }, truth], off(near), current, previous)).toBeNull();
-    expect(witnessed([{ pose: off(far) }, truth], off(far), current, previous)).toBe(truth);
+    expect(witnessed([{ pose: off(near) }, truth], off(near), witness(previous, current))).toBeNull();
+    expect(witnessed([{ pose: off(far) }, truth], off(far), witness(previous, current))).toBe(truth);
+  });
+});
+
+describe('witnessed: the rule, on shares given', () => {
+  const at = (x: number, y = 0): Pose2 => ({ x, y, theta: 0 });
+  /** Candidates at x = 1, 2, 3 … with the shares given; the best at x = 0. */
+  const pick = (own: number, ...shares: number[]): number | null => {
+    const table = new Map<number, number>([[0, own], ...shares.map((s, k) => [k + 1, s] as [number, number])]);
+    const cands = shares.map((_, k) => ({ k: k + 1, pose: at(k + 1) }));
+    return witnessed([{ k: 0, pose: at(0) }, ...cands], at(0), (p) => table.get(p.x)!)?.k ?? null;
+  };
+
+  it.each([
+    ['agrees, the best twice as seen through and 1.5 points more', 0.1, [0.02], 1],
+    ['agrees at exactly 5 %', 0.2, [0.05], 1],
+    ['seen through 5.1 %: does not agree', 0.2, [0.051], null],
+    ['only 1 point less seen through (0.02 against 0.01)', 0.02, [0.01], null],
+    ['exactly 1.5 points less and twice (0.03 against 0.015)', 0.03, [0.015], 1],
+    ['1.5 points less but not twice (0.045 against 0.03)', 0.045, [0.03], null],
+    ['exactly twice (0.08 against 0.04)', 0.08, [0.04], 1],
+    ['of two that agree, the one seen through least, wherever it stands', 0.3, [0.04, 0.01, 0.03], 2],
+    ['of two that agree equally, the first', 0.3, [0.02, 0.02], 1],
+  ] as const)('%s', (_, own, shares, expected) => {
+    expect(pick(own, ...shares)).toBe(expected);
+  });
+
+  it('the best itself, or one within 0.2 m of it, is never the other place', () => {
+    const shares = new Map([[0, 0.5], [0.15, 0]]);
+    const near = [{ pose: at(0) }, { pose: at(0.15) }];
+    expect(witnessed(near, at(0), (p) => shares.get(p.x)!)).toBeNull();
+    const diag = [{ pose: at(0) }, { pose: { x: 0.15, y: 0.15, theta: 0 } }];
+    expect(witnessed(diag, at(0), (p) => (p.x === 0 ? 0.5 : 0))).toBe(diag[1]);
+  });
+});
+
+describe('seeThroughShare against a brute-force reference', () => {
+  /** The share by definition: for each point, the other scan's nearest returns on either side in bearing (≤ 3° apart). */
+  function reference(previous: Float64Array, current: Float64Array, m: Pose2): number {
+    const inv = inverse(m);
+    let compared = 0;
+    let through = 0;
+    const oneWay = (from: Float64Array, pose: Pose2, other: Float64Array): void => {
+      const bearings: { b: number; r: number }[] = [];
+      for (let k = 0; k < other.length; k += 2) bearings.push({ b: Math.atan2(other[k + 1]!, other[k]!), r: Math.hypot(other[k]!, other[k + 1]!) });
+      for (let k = 0; k < from.length; k += 2) {
+        const p = compose(inverse(pose), { x: from[k]!, y: from[k + 1]!, theta: 0 });
+        const b = Math.atan2(p.y, p.x);
+        const r = Math.hypot(p.x, p.y);
+        // Nearest at or after the bearing, and nearest strictly before it.
+        const after = bearings.filter((q) => q.b >= b).sort((u, v) => u.b - v.b)[0];
+        const before = bearings.filter((q) => q.b < b).sort((u, v) => v.b - u.b)[0];
+        if (!after || !before || after.b - before.b > (3 * Math.PI) / 180) continue;
+        compared++;
+        if (Math.min(after.r, before.r) > r + 0.05 + 0.03 * r) through++;
+      }
+    };
+    oneWay(previous, m, current);
+    oneWay(current, inv, previous);
+    return compared < 20 ? NaN : through / compared;
+  }
+
+  it.each([1, 2, 3])('an LDS all round (bearings 0–359°, as such a laser reports them), in a furnished room, seed %i', (seed) => {
+    const rng = new Rng(seed);
+    const room: Wall[] = [[-3, -2, 3, -2], [3, -2, 3, 2], [3, 2, -3, 2], [-3, 2, -3, -2], [0.5, -0.5, 1.2, -0.5], [1.2, -0.5, 1.2, 0.4], [-1.5, 0.8, -0.7, 1.4]];
+    const lds = (p: Pose2): Float64Array => prepareScan(castScan(room, p, { beams: 360, rangeMax: 6, sigma: 0.01, rng }), P.maxRange, P.clearDistance, P.matchPoints).match;
+    const a = { x: -1, y: -0.5, theta: 0.3 };
+    const b = { x: -0.4, y: -0.3, theta: 0.6 };
+    const pa = lds(a);
+    const pb = lds(b);
+    for (const m of [between(a, b), { x: 0, y: 0, theta: 0 }, { x: 0.3, y: -0.2, theta: 0.1 }]) expect(seeThroughShare(pa, pb, m)).toBeCloseTo(reference(pa, pb, m), 12);
   });
 });
