@@ -165,7 +165,7 @@ describe('shortestPath: the window around start and goal', () => {
     expect(k % 2 === 0 ? b.maxY - b.minY : b.maxX - b.minX).toBeLessThan(14);
   });
 
-  it.each([0, 1, 2, 3])('a wall across the whole first window (turned %i quarters): no path there, neither end enclosed, so it grows', (k) => {
+  it.each([0, 1, 2, 3])('a wall across the whole first window (turned %i quarters): the way round its clipped end, through the padding, is too long to stop at, so it grows', (k) => {
     const walls = [...room(-10, -10, 10, 10), [2, -10, 2, 8] as Wall].map((w) => turnWall(k, w));
     const start = turn(k, { x: 0, y: 0 });
     const goal = turn(k, { x: 4, y: 0 });

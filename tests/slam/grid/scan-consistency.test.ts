@@ -86,12 +86,16 @@ describe('the match stage asks the previous scan when hypotheses compete', () =>
   });
 });
 
-describe('witnessed: which good match the previous scan picks over the best score', () => {
-  const rng = new Rng(11);
+/** The previous scan at a, this one 2 m on at b (noise from `seed`). */
+function twoScans(seed: number): { a: Pose2; b: Pose2; previous: { pose: Pose2; points: Float64Array }; current: Float64Array } {
+  const rng = new Rng(seed);
   const a = { x: 4, y: 0.1, theta: 0.02 };
   const b = { x: 6, y: -0.1, theta: -0.03 };
-  const previous = { pose: a, points: points(a, rng) };
-  const current = points(b, rng);
+  return { a, b, previous: { pose: a, points: points(a, rng) }, current: points(b, rng) };
+}
+
+describe('witnessed: which good match the previous scan picks over the best score', () => {
+  const { a, b, previous, current } = twoScans(11);
   const still = { name: 'still', pose: { ...a } };
   const truth = { name: 'truth', pose: b };
 
@@ -180,11 +184,7 @@ describe('seeThroughShare on points laid out by hand', () => {
 });
 
 describe('witnessed: edges', () => {
-  const rng = new Rng(13);
-  const a = { x: 4, y: 0.1, theta: 0.02 };
-  const b = { x: 6, y: -0.1, theta: -0.03 };
-  const previous = { pose: a, points: points(a, rng) };
-  const current = points(b, rng);
+  const { a, b, previous, current } = twoScans(13);
 
   it('one good match, at another place, agreeing: still nothing to choose between (null)', () => {
     expect(witnessed([{ pose: b }], a, witness(previous, current))).toBeNull();
