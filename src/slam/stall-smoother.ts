@@ -89,7 +89,7 @@ export class StallSmoother implements SlamEngine {
   /** Odometry has moved at least once (odometry that never moves is no odometry: nothing to smooth). */
   private sawMotion = false;
   /** Typical odometry step while it moves (travel [m] and turn [rad], each averaged), NaN before the first. */
-  private typical = { travel: NaN, turn: NaN };
+  private typical = { travel: NaN, turn: NaN, speed: NaN };
   /** The engine's last two poses, for the constant-velocity pose reported while scans are held. */
   private prevPose: Pose2 | null = null;
   private lastPose: Pose2 | null = null;
@@ -120,22 +120,36 @@ export class StallSmoother implements SlamEngine {
     }
     if (this.held.length > 0) {
       if (frozen) this.release(null, scan.stamp); // held too long: a stop, not a stall
-      else this.release(odom && this.isCatchUp(odom) ? odom : null, scan.stamp);
+      else this.release(odom && this.isCatchUp(odom, scan.stamp) ? odom : null, scan.stamp);
     } else if (odom && this.lastOdom && !frozen) {
       const d = between(this.lastOdom, odom);
-      this.typical = { travel: average(this.typical.travel, Math.hypot(d.x, d.y)), turn: average(this.typical.turn, Math.abs(d.theta)) };
+      const dt = this.lastStep?.dt ?? 0;
+      const t = this.typical;
+      const travel = Math.hypot(d.x, d.y);
+      this.typical = { travel: average(t.travel, travel), turn: average(t.turn, Math.abs(d.theta)), speed: dt > 0 ? average(t.speed, travel / dt) : t.speed };
     }
     if (odom) this.lastOdom = { ...odom };
     return this.pass(scan, odometry);
   }
 
-  /** Whether the odometry's move after the held scans carries their motion too (see CATCH_UP_SHARE). */
-  private isCatchUp(now: Pose2): boolean {
-    const { travel, turn } = this.typical;
+  /**
+   * Whether the odometry's move after the held scans carries their motion too: at least
+   * CATCH_UP_SHARE of the k + 1 typical steps, and halfway from one ordinary step to them, by
+   * steps and (when the stamps allow) by time at the typical speed. After one held scan that is
+   * 1.5 steps, and more when the held scans came late (Intel `kidnap` seed 4, scan 875: 7.4 s for a
+   * scan every 3.7 s, a carry; then an ordinary 1.16 m step, which a typical 0.77 m step × 1.2 passed).
+   */
+  private isCatchUp(now: Pose2, nowStamp: number): boolean {
+    const { travel, turn, speed } = this.typical;
     if (!(travel > 0) && !(turn > 0)) return true;
     const m = between(this.frozenOdom!, now);
-    const steps = CATCH_UP_SHARE * (this.held.length + 1);
-    return (travel > 0 && Math.hypot(m.x, m.y) >= steps * travel) || Math.abs(m.theta) >= Math.max(steps * (turn > 0 ? turn : 0), CATCH_UP_TURN);
+    const k = this.held.length;
+    const steps = Math.max(CATCH_UP_SHARE * (k + 1), (k + 2) / 2);
+    let needTravel = steps * travel;
+    const span = nowStamp - this.lastStamp;
+    const ordinary = nowStamp - this.held[k - 1]!.stamp;
+    if (speed > 0 && span > 0 && ordinary > 0 && ordinary <= span) needTravel = Math.max(needTravel, speed * Math.max(CATCH_UP_SHARE * span, (span + ordinary) / 2));
+    return (travel > 0 && Math.hypot(m.x, m.y) >= needTravel) || Math.abs(m.theta) >= Math.max(steps * (turn > 0 ? turn : 0), CATCH_UP_TURN);
   }
 
   pose(): Pose2 {

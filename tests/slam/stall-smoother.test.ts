@@ -58,10 +58,10 @@ function scanAt(k: number): Scan {
   return { stamp: 0.2 * k, angleMin: 0, angleIncrement: (2 * Math.PI) / 90, rangeMin: 0.1, rangeMax: 6, ranges };
 }
 
-function feed(odoms: Pose2[]): Pose2[] {
+function feed(odoms: Pose2[], stamps: number[] = odoms.map((_, k) => 0.2 * k)): Pose2[] {
   const inner = new Recorder();
   const s = new StallSmoother(inner);
-  odoms.forEach((p, k) => s.update(scanAt(k), { stamp: 0.2 * k, pose: p }));
+  odoms.forEach((p, k) => s.update({ ...scanAt(k), stamp: stamps[k]! }, { stamp: stamps[k]!, pose: p }));
   return inner.got;
 }
 
@@ -83,6 +83,28 @@ describe('StallSmoother on what real links do', () => {
     // The held scan keeps the frozen odometry rather than half of the next ordinary step.
     expect(got[5]!.x).toBeCloseTo(0.4, 9);
     expect(got[6]!.x).toBeCloseTo(0.5, 9);
+  });
+
+  it('after one held scan, a step a little longer than usual is no catch-up; one carrying two steps is', () => {
+    // Key frames 1 m apart; one scan reports no motion; then 1.3 m, where a catch-up would carry 2 m.
+    const odoms = [0, 1, 2, 3, 4].map((k) => straight(10 * k));
+    const got = feed([...odoms, odoms[4]!, straight(53)]);
+    expect(got[5]!.x).toBeCloseTo(4, 9); // frozen report handed on, nothing spread
+    const caught = feed([...odoms, odoms[4]!, straight(60)]);
+    expect(caught[5]!.x).toBeCloseTo(5, 6); // the 2 m spread over both scans
+  });
+
+  it('a held scan that came late (scans lost: a carry) is no catch-up when the odometry then moves an ordinary step', () => {
+    // Intel kidnap seed 4, scan 875: 1 m steps every 3.7 s; the held scan 7.4 s after the last,
+    // then a 1.6 m step in 3.7 s. By steps (1.5 needed) that passed; by time the held scan's
+    // 7.4 s alone would have carried 2 m, the step is the robot's own.
+    const stamps = [0, 3.7, 7.4, 11.1, 14.8, 22.2, 25.9];
+    const odoms = [0, 1, 2, 3, 4].map((k) => straight(10 * k));
+    const got = feed([...odoms, odoms[4]!, straight(56)], stamps);
+    expect(got[5]!.x).toBeCloseTo(4, 9);
+    // The same held scan followed by what its time and the step's carry (3 m): a catch-up, spread by time.
+    const caught = feed([...odoms, odoms[4]!, straight(70)], stamps);
+    expect(caught[5]!.x).toBeCloseTo(4 + (3 * 7.4) / 11.1, 6);
   });
 
   it('a stall over a turn on the spot (key frames 1 m apart, then 0.35 m and 90° in one step) is a catch-up too', () => {

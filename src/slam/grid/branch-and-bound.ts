@@ -96,8 +96,14 @@ export interface BranchAndBoundOptions {
   window: SearchWindow;
   /** Only a pose scoring above this (mean probability, unknown = 0) is returned. */
   minScore: number;
-  /** Skips leaf poses (x, y, θ) for which it returns true: how a second peak is looked for. */
+  /** Skips leaf poses (x, y, θ) for which it returns true. */
   exclude?: (x: number, y: number, theta: number) => boolean;
+  /**
+   * Skips leaf poses within r [m] of (x, y), and leaves whole blocks of translations inside that
+   * disc unexplored: how a second peak is looked for away from the first, whose neighbourhood
+   * scores almost as well at every level and would otherwise be searched to the last leaf.
+   */
+  excludeDisc?: { x: number; y: number; r: number };
 }
 
 /** A search's candidate lattice: every point's cell for every angle, at zero offset. */
@@ -210,7 +216,7 @@ function topCandidates(pc: Precomputation, lat: Lattice, top: number): Candidate
  * beats minScore.
  */
 export function branchAndBound(pc: Precomputation, pts: Float64Array, center: Pose2, o: BranchAndBoundOptions): BnbResult | null {
-  const { minScore, exclude } = o;
+  const { minScore, exclude, excludeDisc: disc } = o;
   if (pts.length >> 1 === 0 || pc.width === 0) return null;
   const lat = lattice(pc, pts, center, o.window);
   const { wCells } = lat;
@@ -220,6 +226,13 @@ export function branchAndBound(pc: Precomputation, pts: Float64Array, center: Po
     y: center.y + cd.oy * res,
     theta: center.theta + (cd.a - lat.nAng) * lat.dTheta,
   });
+  const inDisc = (x: number, y: number): boolean => Math.hypot(x - disc!.x, y - disc!.y) < disc!.r;
+  // Every translation of the block (2^level offsets from ox, oy, within the window) is in the disc: its four corners are.
+  const blockInDisc = (cd: Candidate, level: number): boolean => {
+    const x0 = center.x + cd.ox * res, x1 = center.x + Math.min(wCells, cd.ox + (1 << level) - 1) * res;
+    const y0 = center.y + cd.oy * res, y1 = center.y + Math.min(wCells, cd.oy + (1 << level) - 1) * res;
+    return inDisc(x0, y0) && inDisc(x1, y0) && inDisc(x0, y1) && inDisc(x1, y1);
+  };
   let best: Candidate | null = null;
   let bestScore = minScore;
   // Depth first, best child first; a subtree is pruned once its bound cannot beat the best leaf.
@@ -227,14 +240,13 @@ export function branchAndBound(pc: Precomputation, pts: Float64Array, center: Po
     for (const cd of list) {
       if (cd.score <= bestScore) break;
       if (level === 0) {
-        if (exclude) {
-          const p = leafPose(cd);
-          if (exclude(p.x, p.y, p.theta)) continue;
-        }
+        const p = leafPose(cd);
+        if (exclude?.(p.x, p.y, p.theta) || (disc && inDisc(p.x, p.y))) continue;
         best = cd;
         bestScore = cd.score;
         break;
       }
+      if (disc && blockInDisc(cd, level)) continue;
       const half = 1 << (level - 1);
       const kids: Candidate[] = [];
       for (let dy = 0; dy <= half; dy += half) {

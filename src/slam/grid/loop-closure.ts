@@ -73,7 +73,7 @@ export function verifyClosure(
   const second = branchAndBound(precomp, points, predicted, {
     window,
     minScore: hit.score * P.closureAmbiguityRatio,
-    exclude: (x, y) => Math.hypot(x - gn.pose.x, y - gn.pose.y) < ex,
+    excludeDisc: { x: gn.pose.x, y: gn.pose.y, r: ex },
   });
   if (second) return { accepted: false, reason: 'ambiguous', score: gn.knownScore };
   return { accepted: true, pose: gn.pose, score: gn.knownScore };

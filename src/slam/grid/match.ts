@@ -194,7 +194,7 @@ export function matchLocal(g: ProbabilityGrid, pts: Float64Array, o: LocalMatchO
  */
 export function relocalize(target: Submap, pts: Float64Array, centres: Pose2[], P: MatchParams, window: SearchWindow = RELOCALIZE_WINDOW): MatchResult | null {
   if (!target.grid || pts.length < 2 * MIN_MATCH_POINTS) return null;
-  const matcher = { precomp: new Precomputation(target.bytes()), field: matchFields(target.grid).fine };
+  const matcher = { precomp: target.livePrecomputation((g) => new Precomputation(g)), field: matchFields(target.grid).fine };
   const few = subsample(pts, CLOSURE_POINTS);
   for (const centre of distinctCentres(centres, window)) {
     const v = verifyClosure(matcher, few, centre, window, P);

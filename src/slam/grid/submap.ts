@@ -47,6 +47,8 @@ export class Submap {
   insertions = 0;
   /** Cached matcher data (built lazily for loop closure, evicted LRU by the engine). */
   cache: SubmapMatcher | null = null;
+  /** The live grid's branch-and-bound grids and the insertion they were built after (see livePrecomputation). */
+  private live: { insertions: number; precomp: Precomputation } | null = null;
 
   constructor(index: number, resolution: number, segment: number) {
     this.index = index;
@@ -75,6 +77,16 @@ export class Submap {
     if (!this.grid) return;
     this.frozen = cropToBytes(this.grid);
     this.grid = null;
+    this.live = null;
+  }
+
+  /**
+   * Branch-and-bound grids of the submap as it is now (`make` builds them from its bytes), kept
+   * until the next insertion: a lost engine searches the same live submap scan after scan.
+   */
+  livePrecomputation(make: (g: FrozenGrid) => Precomputation): Precomputation {
+    if (this.live?.insertions !== this.insertions) this.live = { insertions: this.insertions, precomp: make(this.bytes()) };
+    return this.live.precomp;
   }
 
   /** Bytes-per-cell view of the submap (live or frozen), cropped, for rendering and matching. */
@@ -87,6 +99,7 @@ export class Submap {
     let b = this.frozen ? this.frozen.data.byteLength : 0;
     if (this.grid) b += this.grid.width * this.grid.height * LIVE_CELL_BYTES + this.grid.coarse.byteLength;
     if (this.cache) b += this.cache.precomp.memoryBytes() + this.cache.field.values.byteLength;
+    if (this.live) b += this.live.precomp.memoryBytes();
     return b;
   }
 }

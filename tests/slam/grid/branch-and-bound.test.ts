@@ -72,6 +72,35 @@ describe('branchAndBound', () => {
     expect(nonZero).toBeGreaterThan(45);
   });
 
+  it('a disc left out prunes whole blocks inside it and finds what leaving out its leaves one by one finds', () => {
+    const rng = new Rng(13);
+    let found = 0;
+    for (let t = 0; t < 30; t++) {
+      const width = 30 + Math.floor(rng.uniform() * 60), height = 30 + Math.floor(rng.uniform() * 60);
+      const data = new Uint8Array(width * height);
+      for (let i = 0; i < data.length; i++) data[i] = rng.uniform() < 0.4 ? 0 : 1 + Math.floor(rng.uniform() * 254);
+      const f: FrozenGrid = { width, height, originX: -0.7, originY: 1.3, resolution: RES, data };
+      const pts = new Float64Array(30);
+      for (let k = 0; k < 15; k++) {
+        const r = 0.2 + rng.uniform() * 3, a = rng.uniform() * 2 * Math.PI;
+        pts[2 * k] = r * Math.cos(a);
+        pts[2 * k + 1] = r * Math.sin(a);
+      }
+      const pc = new Precomputation(f);
+      const center = { x: f.originX + (width * RES) / 2, y: f.originY + (height * RES) / 2, theta: rng.uniform() * 6 - 3 };
+      const window = { linear: 0.3 + rng.uniform() * 1.5, angular: [0.1, 0.5, Math.PI][t % 3]! };
+      const first = branchAndBound(pc, pts, center, { window, minScore: 0 })!;
+      const disc = { x: first.pose.x, y: first.pose.y, r: 0.2 + rng.uniform() * 0.6 };
+      const minScore = first.score * 0.8;
+      const byLeaf = branchAndBound(pc, pts, center, { window, minScore, exclude: (x, y) => Math.hypot(x - disc.x, y - disc.y) < disc.r });
+      const byDisc = branchAndBound(pc, pts, center, { window, minScore, excludeDisc: disc });
+      expect(byDisc?.score, `case ${t}`).toBe(byLeaf?.score);
+      if (byDisc) expect(Math.hypot(byDisc.pose.x - disc.x, byDisc.pose.y - disc.y)).toBeGreaterThanOrEqual(disc.r);
+      found += byDisc ? 1 : 0;
+    }
+    expect(found).toBeGreaterThan(10);
+  });
+
   it('returns nothing when no pose beats the minimum score, and a pose scoring what it says otherwise', () => {
     const width = 40, height = 40;
     const data = new Uint8Array(width * height);

@@ -3,6 +3,7 @@ import type { Pose2 } from '../../../src/core/pose.js';
 import { DEFAULT_GRID_SLAM_PARAMS } from '../../../src/slam/grid/params.js';
 import { prepareScan } from '../../../src/slam/grid/scan-points.js';
 import { SubmapManager } from '../../../src/slam/grid/submaps.js';
+import { Precomputation } from '../../../src/slam/grid/branch-and-bound.js';
 import { box, castScan } from './synthetic.js';
 
 const P = { ...DEFAULT_GRID_SLAM_PARAMS, submapScans: 6, submapPathLength: 100 };
@@ -82,5 +83,30 @@ describe('GridSlam submap life cycle', () => {
     expect(finished.filter((s) => s.cache).length).toBe(24);
     expect(finished[finished.length - 24]!.cache).not.toBeNull();
     expect(finished[finished.length - 23]!.cache).toBeNull();
+  });
+});
+
+describe('GridSlam live submap search grids', () => {
+  it('are built once while nothing is inserted (a lost engine searches the same submap scan after scan), again after an insertion, and dropped when it finishes', () => {
+    const { m, locals } = drive(4);
+    const live = m.matchTarget!;
+    let built = 0;
+    const make = (g: Parameters<Parameters<typeof live.livePrecomputation>[0]>[0]) => (built++, new Precomputation(g));
+    const a = live.livePrecomputation(make);
+    expect(live.livePrecomputation(make)).toBe(a);
+    expect(built).toBe(1);
+    // Its grids are the submap as it is now: the same levels as built from scratch.
+    expect(a.levels[0]).toEqual(new Precomputation(live.bytes()).levels[0]);
+    const before = live.memoryBytes();
+    const local = { x: -0.6, y: 0.1, theta: 0.2 };
+    locals.push(local);
+    m.insert(4, local, prepareScan(castScan(room, local), P.maxRange, P.clearDistance, P.matchPoints), 0.4);
+    const b = live.livePrecomputation(make);
+    expect(built).toBe(2);
+    expect(b).not.toBe(a);
+    expect(b.levels[0]).toEqual(new Precomputation(live.bytes()).levels[0]);
+    expect(before).toBeGreaterThan(0);
+    live.finish();
+    expect(live.memoryBytes()).toBeLessThan(b.memoryBytes());
   });
 });
