@@ -88,7 +88,7 @@ export class StallSmoother implements SlamEngine {
   private lastStamp = NaN;
   /** Odometry has moved at least once (odometry that never moves is no odometry: nothing to smooth). */
   private sawMotion = false;
-  /** Typical odometry step while it moves (travel [m] and turn [rad], each averaged), NaN before the first. */
+  /** Typical odometry step while it moves (travel [m], turn [rad], and travel per second [m/s], each averaged), NaN before the first. */
   private typical = { travel: NaN, turn: NaN, speed: NaN };
   /** The engine's last two poses, for the constant-velocity pose reported while scans are held. */
   private prevPose: Pose2 | null = null;
