@@ -4,9 +4,8 @@
  * within a window sized by the graph distance between them, and every candidate must pass
  * verifyClosure. Accepted closures become loop edges waiting for the optimiser.
  */
-import { between, compose, type Pose2 } from '../../core/pose.js';
+import { between, compose, inverse, type Pose2 } from '../../core/pose.js';
 import { GraphDistances } from './graph-distance.js';
-import type { PoseEdge } from './pose-graph.js';
 import { verifyClosure } from './loop-closure.js';
 import type { SearchWindow } from './match-grid.js';
 import type { GridSlamParams } from './params.js';
@@ -14,6 +13,9 @@ import type { Submap } from './submap.js';
 import type { SubmapManager } from './submaps.js';
 import type { Trajectory, TrajectoryNode } from './trajectory.js';
 import { alignJoinedPart, SegmentJoins } from './segment-joins.js';
+import { CONFIRM_WINDOW, FarClosures, type LoopEdge } from './far-closures.js';
+import { agreementAt, cellMapOf, cellMapOfFrozen, mapsDisagree, type PlacedMap } from './map-agreement.js';
+import { matchFields } from './probability-grid.js';
 import { mostAlike, scanProfile, viewDistance, viewProfile } from './place-key.js';
 
 export interface ClosureCandidate {
@@ -29,6 +31,8 @@ export interface ClosureStats {
   degenerate: number;
   'too-far': number;
   ambiguous: number;
+  /** Two agreeing matches would join two map parts that disagree where both have seen (map-agreement.ts). */
+  'maps-disagree': number;
   residual: number;
   tried: number;
 }
@@ -122,44 +126,6 @@ export class ClosureScheduler {
   }
 }
 
-/**
- * A closure searched with the whole loop-closure window (within a segment after a loop longer
- * than the graph horizon, or joining segments no graph path joins) waits for a second one that
- * agrees on the place of the second node (within these [m], [rad]; see FarClosures.offer),
- * from a node this far along the path [m] from the first: one verified match in a 4 m window
- * still finds a corridor's twin (ACES 'stream' seed 2: a loop closed 0.77 m along a corridor,
- * revisits 0.44 m; fr079 'kidnap' seed 2: two segments joined 15.6 m and 180° off), two
- * independent ones seldom.
- */
-const JOIN_AGREE_LINEAR = 0.3;
-const JOIN_AGREE_ANGULAR = (4 * Math.PI) / 180;
-const JOIN_MIN_SEPARATION = 0.5;
-/** Unconfirmed joins kept (the oldest is forgotten). */
-const JOIN_CANDIDATES = 8;
-/**
- * A waiting closure is tested where it puts each later node (see FarClosures.toConfirm): within
- * this window, twice the agreement tolerance, so that a true one is confirmed wherever the
- * graph still places the unjoined part. Tried until the node is this far along the path [m].
- */
-const CONFIRM_WINDOW: SearchWindow = { linear: 2 * JOIN_AGREE_LINEAR, angular: 2 * JOIN_AGREE_ANGULAR };
-const CONFIRM_WITHIN_PATH = 6;
-
-type LoopEdge = Omit<PoseEdge, 'enabled' | 'kind'>;
-
-interface JoinCandidate {
-  edge: LoopEdge;
-  segments: string;
-  path: number;
-  /** The submap it matched in. */
-  submap: Submap;
-}
-
-/** A waiting closure to test at a later node: in which submap, and where it puts the node (submap frame). */
-export interface Confirmation {
-  submap: Submap;
-  predicted: Pose2;
-}
-
 /** A search placed by something other than the graph: its centre (submap frame), window, and any stricter share of points on walls. */
 interface Placed {
   predicted: Pose2;
@@ -194,58 +160,9 @@ const GLOBAL_EVERY = 4;
  */
 const GLOBAL_MIN_HIT_SHARE = 0.9;
 
-/** Closures searched with the whole window, each waiting for a second that agrees (see JOIN_AGREE_LINEAR). */
-export class FarClosures {
-  private waiting: JoinCandidate[] = [];
-
-  /**
-   * A verified closure `edge` (anchor node → node) in the part of the graph named `segments`
-   * (a segment, or a pair of them), with the graph's poses and the path length at the node:
-   * the earlier closure it agrees with (both then become edges), or null when none does yet
-   * (this one waits). Two closures agree when they put this node at the same place in the
-   * first one's anchor frame, each through its own edge and the graph's relative poses: where
-   * the graph places the whole (a segment no path joins may drift) does not enter.
-   */
-  offer(edge: LoopEdge, segments: string, poses: readonly Pose2[], path: number, submap: Submap): LoopEdge | null {
-    const agreeing = this.waiting.find((j) => {
-      if (j.segments !== segments || Math.abs(path - j.path) < JOIN_MIN_SEPARATION) return false;
-      const viaFirst = compose(j.edge.z, between(poses[j.edge.to]!, poses[edge.to]!));
-      const viaThis = compose(between(poses[j.edge.from]!, poses[edge.from]!), edge.z);
-      const d = between(viaFirst, viaThis);
-      return Math.hypot(d.x, d.y) <= JOIN_AGREE_LINEAR && Math.abs(d.theta) <= JOIN_AGREE_ANGULAR;
-    });
-    if (agreeing) {
-      this.waiting = this.waiting.filter((j) => j.segments !== segments);
-      return agreeing.edge;
-    }
-    this.waiting.push({ edge, segments, path, submap });
-    if (this.waiting.length > JOIN_CANDIDATES) this.waiting.shift();
-    return null;
-  }
-
-  /**
-   * The waiting closures a node (`id`, `path` metres along, in `segment`) can confirm: each one
-   * whose second node is in that segment, from JOIN_MIN_SEPARATION to CONFIRM_WITHIN_PATH along
-   * the path, with where it puts the node in its submap's frame (its anchor's local pose, its
-   * edge, then the graph's motion since its node: all within the node's own segment).
-   * Unjoined, the graph's own placement of the node may be metres off; this is where the first
-   * closure says the node must be if it was right.
-   */
-  toConfirm(id: number, segment: number, path: number, nodes: readonly TrajectoryNode[], poses: readonly Pose2[]): Confirmation[] {
-    const out: Confirmation[] = [];
-    for (const j of this.waiting) {
-      const along = path - j.path;
-      if (nodes[j.edge.to]!.segment !== segment || along < JOIN_MIN_SEPARATION || along > CONFIRM_WITHIN_PATH) continue;
-      const anchor = nodes[j.edge.from]!;
-      out.push({ submap: j.submap, predicted: compose(anchor.local, compose(j.edge.z, between(poses[j.edge.to]!, poses[id]!))) });
-    }
-    return out;
-  }
-}
-
 /** The stage's state: schedule, statistics and the closures found since the last optimisation. */
 export class LoopCloser {
-  readonly stats: ClosureStats = { 'no-match': 0, 'low-score': 0, degenerate: 0, 'too-far': 0, ambiguous: 0, residual: 0, tried: 0 };
+  readonly stats: ClosureStats = { 'no-match': 0, 'low-score': 0, degenerate: 0, 'too-far': 0, ambiguous: 0, 'maps-disagree': 0, residual: 0, tried: 0 };
   /** Loop edges acting now (accepted, not dropped by the optimiser). */
   accepted = 0;
   /** Candidates that failed verification, plus loop edges the optimiser dropped. */
@@ -353,11 +270,42 @@ export class LoopCloser {
       const pair = anchor.segment === node.segment ? `${node.segment}` : `${anchor.segment}-${node.segment}`;
       const first = this.far.offer(edge, pair, poses, node.path, s);
       if (!first) return true;
+      if (!this.joins.joined(anchor.segment, node.segment) && !this.partsAgree(edge, trajectory, submaps)) {
+        // Both matches put the node at a lookalike: the parts' maps say so (see map-agreement.ts).
+        this.rejected++;
+        this.stats['maps-disagree']++;
+        return false;
+      }
       this.add(first, trajectory);
     }
     this.add(edge, trajectory);
     s.lastClosurePath = node.path;
     return true;
+  }
+
+  /**
+   * Whether the two parts joining `edge` would bring together agree where both have seen: the
+   * node's part moved as the join would move it, against the anchor's, near the join's place.
+   */
+  private partsAgree(edge: LoopEdge, trajectory: Trajectory, submaps: SubmapManager): boolean {
+    const poses = trajectory.graph.poses;
+    const move = compose(compose(poses[edge.from]!, edge.z), inverse(poses[edge.to]!));
+    const part = (node: number, moved: boolean): PlacedMap[] => {
+      const root = this.joins.rootOf(trajectory.nodes[node]!.segment);
+      const out: PlacedMap[] = [];
+      for (const s of submaps.all) {
+        if (this.joins.rootOf(s.segment) !== root) continue;
+        const { grid, frozen } = s;
+        const toMap = trajectory.submapToMap(s);
+        const toCommon = moved ? compose(move, toMap) : toMap;
+        if (grid) out.push({ extent: grid, toCommon, cells: () => cellMapOf(matchFields(grid).fine) });
+        else if (frozen && frozen.width > 0) out.push({ extent: frozen, toCommon, cells: () => cellMapOfFrozen(frozen) });
+      }
+      return out;
+    };
+    // The join's place: the node where the edge puts it, in the anchor's part's frame.
+    const at = compose(poses[edge.from]!, edge.z);
+    return !mapsDisagree(agreementAt(part(edge.from, false), part(edge.to, true), at));
   }
 
   private add(edge: LoopEdge, trajectory: Trajectory): void {

@@ -1,6 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import { Rng } from '../../../src/core/rng.js';
-import { ClosureScheduler, closureCandidates, closureHorizon, closureWindow, FarClosures } from '../../../src/slam/grid/closures.js';
+import { ClosureScheduler, closureCandidates, closureHorizon, closureWindow } from '../../../src/slam/grid/closures.js';
+import { FarClosures } from '../../../src/slam/grid/far-closures.js';
 import { SegmentJoins } from '../../../src/slam/grid/segment-joins.js';
 import { between, compose, type Pose2 } from '../../../src/core/pose.js';
 import { GraphDistances } from '../../../src/slam/grid/graph-distance.js';

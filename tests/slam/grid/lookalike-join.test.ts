@@ -1,0 +1,38 @@
+/**
+ * A carried robot in a hall that looks alike turned round (issue 10, `rumbo bench faults`'
+ * long-range hall, `kidnap` seed 1): three carries along a lane find no place the scans can tell
+ * apart from its neighbours (the lane is alike along its axis), and each starts a new map
+ * segment. The third, driven back west along the upper lane, looks like the lower lane driven
+ * east: the global search matched segment 0 there at 0.91 on walls, a second scan a metre on
+ * confirmed it at 0.80, and the segments were joined 19 m off and 177° turned; the run ended
+ * with an ATE of 5.95 m against the odometry's 1.67. The maps behind the two segments say what
+ * the two scans could not: placed by that join, 12–17 % of one's walls stand on the other's
+ * free floor.
+ */
+import { beforeAll, describe, expect, it } from 'vitest';
+import { mkdtempSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { loadLog, odometryScore, runEngine, type LoadedLog } from '../../../bench/_grid-common.js';
+import { longRangeLog } from '../../../bench/faults.js';
+import { DeskewingSlam } from '../../../src/slam/deskewing.js';
+import { GridSlam } from '../../../src/slam/grid/index.js';
+import { StallSmoother } from '../../../src/slam/stall-smoother.js';
+
+let log: LoadedLog;
+
+beforeAll(async () => {
+  const out = join(mkdtempSync(join(tmpdir(), 'rumbo-lookalike-')), 'sim-long-kidnap-1.log');
+  await longRangeLog(out, 'kidnap', 1);
+  log = await loadLog(out);
+}, 120_000);
+
+describe('joining map segments in a building that repeats itself', () => {
+  it('refuses the join at the turned twin, and ends no worse than the odometry', () => {
+    // createSlam('grid')'s stack, with a hand on the engine inside.
+    const grid = new GridSlam();
+    const r = runEngine(new StallSmoother(new DeskewingSlam(grid)), log);
+    expect(grid.closureStats['maps-disagree']).toBeGreaterThan(0);
+    expect(r.score.ate.rmse).toBeLessThan(odometryScore(log).ate.rmse);
+  }, 120_000);
+});
