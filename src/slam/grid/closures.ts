@@ -14,7 +14,7 @@ import type { SubmapManager } from './submaps.js';
 import type { Trajectory, TrajectoryNode } from './trajectory.js';
 import { alignJoinedPart, SegmentJoins } from './segment-joins.js';
 import { CONFIRM_WINDOW, FarClosures, type LoopEdge } from './far-closures.js';
-import { agreementAt, cellMapOf, cellMapOfFrozen, mapsDisagree, type PlacedMap } from './map-agreement.js';
+import { agreementAt, cellMapOf, cellMapOfFrozen, mapsDisagree, type MapAgreement, type PlacedMap } from './map-agreement.js';
 import { matchFields } from './probability-grid.js';
 import { mostAlike, scanProfile, viewDistance, viewProfile } from './place-key.js';
 
@@ -174,6 +174,8 @@ export class LoopCloser {
   private readonly far = new FarClosures();
   private readonly joins = new SegmentJoins();
   private searchesSinceGlobal = 0;
+  /** What this search has to tell the user (see search). */
+  private notes: string[] = [];
   /** View profiles of nodes in finished submaps (`submap:node`), cast when first compared. */
   private readonly views = new Map<string, Float32Array>();
 
@@ -181,10 +183,14 @@ export class LoopCloser {
     this.schedule = new ClosureScheduler(P);
   }
 
-  /** Searches closures for node `id` against the finished submaps near it, adding loop edges for those verified. */
-  search(id: number, trajectory: Trajectory, submaps: SubmapManager): void {
+  /**
+   * Searches closures for node `id` against the finished submaps near it, adding loop edges for
+   * those verified. Returns what the user should hear of (a join refused), usually nothing.
+   */
+  search(id: number, trajectory: Trajectory, submaps: SubmapManager): string[] {
+    this.notes = [];
     const node = trajectory.nodes[id]!;
-    if (node.points.length < 2 * MIN_CLOSURE_POINTS) return;
+    if (node.points.length < 2 * MIN_CLOSURE_POINTS) return this.notes;
     // Waiting closures first, each tested where it puts this node: the graph cannot say where an unjoined part is.
     for (const c of this.far.toConfirm(id, node.segment, node.path, trajectory.nodes, trajectory.graph.poses)) {
       this.tryClosure(id, c.submap, Infinity, trajectory, submaps, { predicted: c.predicted, window: CONFIRM_WINDOW });
@@ -192,9 +198,11 @@ export class LoopCloser {
     this.globalSearch(id, trajectory, submaps);
     const candidates = closureCandidates(node, trajectory.graph.poses[id]!, submaps.all, (s) => trajectory.submapToMap(s), this.P);
     const tries = this.schedule.pick(candidates).map((c) => c.submap);
-    if (tries.length === 0) return;
-    const dist = this.distances.compute(trajectory.adjacency, trajectory.nodes.length, id, closureHorizon(this.P), tries);
-    for (const s of tries) this.tryClosure(id, s, dist.get(s.index) ?? Infinity, trajectory, submaps);
+    if (tries.length > 0) {
+      const dist = this.distances.compute(trajectory.adjacency, trajectory.nodes.length, id, closureHorizon(this.P), tries);
+      for (const s of tries) this.tryClosure(id, s, dist.get(s.index) ?? Infinity, trajectory, submaps);
+    }
+    return this.notes;
   }
 
   /** The optimiser dropped `n` loop edges that still disagreed, and has taken the pending ones into account. */
@@ -270,10 +278,13 @@ export class LoopCloser {
       const pair = anchor.segment === node.segment ? `${node.segment}` : `${anchor.segment}-${node.segment}`;
       const first = this.far.offer(edge, pair, poses, node.path, s);
       if (!first) return true;
-      if (!this.joins.joined(anchor.segment, node.segment) && !this.partsAgree(edge, trajectory, submaps)) {
+      const agreement = this.joins.joined(anchor.segment, node.segment) ? null : this.partsAgreement(edge, trajectory, submaps);
+      if (agreement && mapsDisagree(agreement)) {
         // Both matches put the node at a lookalike: the parts' maps say so (see map-agreement.ts).
         this.rejected++;
         this.stats['maps-disagree']++;
+        const share = (100 * agreement.conflict) / (agreement.agree + agreement.conflict);
+        this.notes.push(`map segments ${anchor.segment} and ${node.segment} look alike here, but their maps disagree (${share.toFixed(0)} % of the walls compared stand on the other's free floor): not joined`);
         return false;
       }
       this.add(first, trajectory);
@@ -284,10 +295,10 @@ export class LoopCloser {
   }
 
   /**
-   * Whether the two parts joining `edge` would bring together agree where both have seen: the
+   * How the two parts joining `edge` would bring together agree where both have seen: the
    * node's part moved as the join would move it, against the anchor's, near the join's place.
    */
-  private partsAgree(edge: LoopEdge, trajectory: Trajectory, submaps: SubmapManager): boolean {
+  private partsAgreement(edge: LoopEdge, trajectory: Trajectory, submaps: SubmapManager): MapAgreement {
     const poses = trajectory.graph.poses;
     const move = compose(compose(poses[edge.from]!, edge.z), inverse(poses[edge.to]!));
     const part = (node: number, moved: boolean): PlacedMap[] => {
@@ -305,7 +316,7 @@ export class LoopCloser {
     };
     // The join's place: the node where the edge puts it, in the anchor's part's frame.
     const at = compose(poses[edge.from]!, edge.z);
-    return !mapsDisagree(agreementAt(part(edge.from, false), part(edge.to, true), at));
+    return agreementAt(part(edge.from, false), part(edge.to, true), at);
   }
 
   private add(edge: LoopEdge, trajectory: Trajectory): void {

@@ -298,7 +298,7 @@ export class GridSlam implements SlamEngine {
     if (movedFrom >= 0) this.traj.rereference(movedFrom, id, compose(result.pose, inverse(chained)));
     const tc = performance.now();
     this.optimizeSchedule.nodeAdded();
-    if (this.closures.schedule.nodeAdded(this.pathLength)) this.closures.search(id, this.traj, this.submaps);
+    if (this.closures.schedule.nodeAdded(this.pathLength)) u.notes.push(...this.closures.search(id, this.traj, this.submaps));
     u.info.closureMs = performance.now() - tc;
     if (this.optimizeSchedule.due(this.closures.pending, this.pathLength)) {
       const to = performance.now();

@@ -13,7 +13,8 @@ import { beforeAll, describe, expect, it } from 'vitest';
 import { mkdtempSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { loadLog, odometryScore, runEngine, type LoadedLog } from '../../../bench/_grid-common.js';
+import { loadLog, odometryScore, type LoadedLog } from '../../../bench/_grid-common.js';
+import { scoreTrajectory } from '../../../src/eval/index.js';
 import { longRangeLog } from '../../../bench/faults.js';
 import { DeskewingSlam } from '../../../src/slam/deskewing.js';
 import { GridSlam } from '../../../src/slam/grid/index.js';
@@ -31,8 +32,16 @@ describe('joining map segments in a building that repeats itself', () => {
   it('refuses the join at the turned twin, and ends no worse than the odometry', () => {
     // createSlam('grid')'s stack, with a hand on the engine inside.
     const grid = new GridSlam();
-    const r = runEngine(new StallSmoother(new DeskewingSlam(grid)), log);
+    const slam = new StallSmoother(new DeskewingSlam(grid));
+    const refused: string[] = [];
+    for (let i = 0; i < log.scans.length; i++) {
+      const note = slam.update(log.scans[i]!, log.odometry[i]!).info.note;
+      if (note?.includes('look alike here')) refused.push(note);
+    }
     expect(grid.closureStats['maps-disagree']).toBeGreaterThan(0);
-    expect(r.score.ate.rmse).toBeLessThan(odometryScore(log).ate.rmse);
+    // The user hears of it: which segments, and how badly their maps disagree.
+    expect(refused.length).toBeGreaterThan(0);
+    expect(refused[0]).toMatch(/map segments \d+ and \d+ look alike here, but their maps disagree \(\d+ % of the walls/);
+    expect(scoreTrajectory(slam.trajectory(), log.truth).ate.rmse).toBeLessThan(odometryScore(log).ate.rmse);
   }, 120_000);
 });
