@@ -256,7 +256,14 @@ export class LoopCloser {
     const window = placed?.window ?? closureWindow(graphDistance, anchor.segment === node.segment, P);
     const matcher = submaps.matcher(s);
     this.stats.tried++;
-    const checks = placed?.minHitShare === undefined ? P : { ...P, closureMinHitShare: Math.max(P.closureMinHitShare, placed.minHitShare) };
+    // Across parts no closure has joined, a rival must also match (loop-closure.ts, hasRival):
+    // such a closure acts only once a second agrees and the parts' maps agree at the join, and a
+    // flank of the right peak taken for a rival kept segments apart (Intel `kidnap` seed 1,
+    // revisits 0.81 → 0.31 m). Within a part a closure acts at once: the score alone decides
+    // (as the only rule everywhere, Intel `kidnap` seed 1 went to 11.9 m).
+    const across = !this.joins.joined(anchor.segment, node.segment);
+    const strict = placed?.minHitShare === undefined ? P : { ...P, closureMinHitShare: Math.max(P.closureMinHitShare, placed.minHitShare) };
+    const checks = across && P.rivalAcrossParts === 'match' ? { ...strict, closureRivalMustMatch: true } : strict;
     const verdict = verifyClosure(matcher, node.points, predicted, window, checks);
     if (!verdict.accepted) {
       if (verdict.reason !== 'no-match') this.rejected++;

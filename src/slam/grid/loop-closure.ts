@@ -15,7 +15,7 @@
  */
 import type { Pose2 } from '../../core/pose.js';
 import { branchAndBound } from './branch-and-bound.js';
-import { gaussNewtonMatch, minTranslationEigen, type GaussNewtonOptions } from './gauss-newton-matcher.js';
+import { gaussNewtonMatch, minTranslationEigen, type GaussNewtonOptions, type GaussNewtonResult } from './gauss-newton-matcher.js';
 import type { SearchWindow } from './match-grid.js';
 import type { SubmapMatcher } from './submap.js';
 
@@ -27,6 +27,8 @@ export interface ClosureCheckParams {
   closureWindowMax: number;
   closureAmbiguityRatio: number;
   closureExclusion: number;
+  /** A rival must also put nearly as many points on walls, refined (see hasRival); else branch and bound's score alone decides. */
+  closureRivalMustMatch?: boolean;
   priorTranslationWeight: number;
   priorRotationWeight: number;
   gaussNewtonIterations: number;
@@ -45,6 +47,38 @@ const BNB_BOUND_SHARE = 0.95;
 /** Gauss-Newton refinement of a closure candidate: the weak default priors, pulling toward `prior`. */
 function refineOptions(prior: Pose2, P: ClosureCheckParams): GaussNewtonOptions {
   return { prior, translationWeight: P.priorTranslationWeight, rotationWeight: P.priorRotationWeight, iterations: P.gaussNewtonIterations };
+}
+
+/**
+ * A rival is another place (farther than closureExclusion from the best) that branch and bound
+ * scores at least closureAmbiguityRatio of the best. With closureRivalMustMatch it must also,
+ * refined, stay that far and put at least that share of the best's points on walls: branch and
+ * bound's best pose outside the exclusion disc is often the flank of the same peak (0.5–0.6 m
+ * along a corridor), and refined it puts far fewer points on walls (Intel `kidnap` seed 1:
+ * 0.74–0.77 against 0.95–1.00). Up to MAX_RIVALS such poses are tried, each excluded from the
+ * next search.
+ */
+const MAX_RIVALS = 3;
+
+function hasRival(matcher: SubmapMatcher, points: Float64Array, predicted: Pose2, window: SearchWindow, bestScore: number, best: GaussNewtonResult, P: ClosureCheckParams): boolean {
+  const ex = P.closureExclusion;
+  const tried: Pose2[] = [];
+  const near = (x: number, y: number) => tried.some((q) => Math.hypot(x - q.x, y - q.y) <= ex);
+  for (let k = 0; k < MAX_RIVALS; k++) {
+    const second = branchAndBound(matcher.precomp, points, predicted, {
+      window,
+      minScore: bestScore * P.closureAmbiguityRatio,
+      excludeDisc: { x: best.pose.x, y: best.pose.y, r: ex },
+      ...(tried.length > 0 ? { exclude: near } : {}),
+    });
+    if (!second) return false;
+    if (!P.closureRivalMustMatch) return true;
+    const g = gaussNewtonMatch(matcher.field, points, second.pose, refineOptions(second.pose, P));
+    const elsewhere = Math.hypot(g.pose.x - best.pose.x, g.pose.y - best.pose.y) > ex;
+    if (elsewhere && g.knownScore >= best.knownScore * P.closureAmbiguityRatio && g.overlap >= P.closureMinOverlap) return true;
+    tried.push(second.pose);
+  }
+  return false;
 }
 
 /**
@@ -69,12 +103,6 @@ export function verifyClosure(
   if (minTranslationEigen(gn.information) < P.closureMinConstraint) return { accepted: false, reason: 'degenerate', score: gn.knownScore };
   const capped = window.linear >= P.closureWindowMax;
   if (!capped && Math.hypot(gn.pose.x - predicted.x, gn.pose.y - predicted.y) > window.linear) return { accepted: false, reason: 'too-far', score: gn.knownScore };
-  const ex = P.closureExclusion;
-  const second = branchAndBound(precomp, points, predicted, {
-    window,
-    minScore: hit.score * P.closureAmbiguityRatio,
-    excludeDisc: { x: gn.pose.x, y: gn.pose.y, r: ex },
-  });
-  if (second) return { accepted: false, reason: 'ambiguous', score: gn.knownScore };
+  if (hasRival(matcher, points, predicted, window, hit.score, gn, P)) return { accepted: false, reason: 'ambiguous', score: gn.knownScore };
   return { accepted: true, pose: gn.pose, score: gn.knownScore };
 }

@@ -74,6 +74,7 @@ export const GRID_SLAM_PARAM_RULES: ParamRules = {
   closureMinOverlap: SHARE,
   closureAmbiguityRatio: SHARE,
   closureExclusion: { min: 0, max: 100 },
+  rivalAcrossParts: { oneOf: ['score', 'match'] },
   closureMinConstraint: { min: 0, max: 1e6 },
   closureMaxResidual: { min: 0, max: 100 },
   closureMaxResidualAngle: ANGLE,

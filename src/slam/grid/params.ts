@@ -126,6 +126,12 @@ export interface GridSlamParams {
   /** A second peak this close to the best one (ratio) farther than closureExclusion makes the match ambiguous. */
   closureAmbiguityRatio: number;
   closureExclusion: number;
+  /**
+   * Across map parts no closure has joined, what makes a second peak a rival: its branch-and-bound
+   * score alone ('score'), or that too and, refined, as many points on walls ('match'; see
+   * loop-closure.ts, hasRival). Within a part the score alone decides.
+   */
+  rivalAcrossParts: 'score' | 'match';
   /** Smallest eigenvalue of the translation information per point; below it the match slides (corridor). */
   closureMinConstraint: number;
   /** Loop edges whose residual after optimisation exceeds these are dropped [m], [rad]. */
@@ -251,6 +257,7 @@ export const DEFAULT_GRID_SLAM_PARAMS: Readonly<GridSlamParams> = Object.freeze(
   // corridor with evenly spaced pillars slipped one wrong closure through (bench grid-sim).
   closureAmbiguityRatio: 0.85,
   closureExclusion: 0.5,
+  rivalAcrossParts: 'match',
   closureMinConstraint: 0.02,
   closureMaxResidual: 0.3,
   closureMaxResidualAngle: (4 * Math.PI) / 180,

@@ -6,8 +6,9 @@
  * east: the global search matched segment 0 there at 0.91 on walls, a second scan a metre on
  * confirmed it at 0.80, and the segments were joined 19 m off and 177° turned; the run ended
  * with an ATE of 5.95 m against the odometry's 1.67. The maps behind the two segments say what
- * the two scans could not: placed by that join, 12–17 % of one's walls stand on the other's
- * free floor.
+ * the two scans could not: placed by that join, 14 % of their walls stand on the other's free
+ * floor. (Since rivals across segments must match too, the segments are joined right before
+ * the twin comes up: 0.63 m.)
  */
 import { beforeAll, describe, expect, it } from 'vitest';
 import { mkdtempSync } from 'node:fs';
@@ -18,6 +19,7 @@ import { scoreTrajectory } from '../../../src/eval/index.js';
 import { longRangeLog } from '../../../bench/faults.js';
 import { DeskewingSlam } from '../../../src/slam/deskewing.js';
 import { GridSlam } from '../../../src/slam/grid/index.js';
+import { createSlam } from '../../../src/slam/index.js';
 import { StallSmoother } from '../../../src/slam/stall-smoother.js';
 
 let log: LoadedLog;
@@ -29,9 +31,17 @@ beforeAll(async () => {
 }, 120_000);
 
 describe('joining map segments in a building that repeats itself', () => {
-  it('refuses the join at the turned twin, and ends no worse than the odometry', () => {
+  it('ends no worse than the odometry', () => {
+    const slam = createSlam('grid');
+    for (let i = 0; i < log.scans.length; i++) slam.update(log.scans[i]!, log.odometry[i]!);
+    expect(scoreTrajectory(slam.trajectory(), log.truth).ate.rmse).toBeLessThan(odometryScore(log).ate.rmse);
+  }, 120_000);
+
+  it('refuses the join at the turned twin when it comes up', () => {
+    // With rivals judged by score alone across segments (the eleventh round's rule), segment 3
+    // is not joined where it truly is before the twin comes up; the maps must refuse the twin.
     // createSlam('grid')'s stack, with a hand on the engine inside.
-    const grid = new GridSlam();
+    const grid = new GridSlam({ rivalAcrossParts: 'score' });
     const slam = new StallSmoother(new DeskewingSlam(grid));
     const refused: string[] = [];
     for (let i = 0; i < log.scans.length; i++) {

@@ -7,7 +7,7 @@ import { DEFAULT_GRID_SLAM_PARAMS as P } from '../../../src/slam/grid/params.js'
 import { prepareScan, subsample } from '../../../src/slam/grid/scan-points.js';
 import { frozenField, Submap } from '../../../src/slam/grid/submap.js';
 import { insertScan } from '../../../src/slam/grid/insert-scan.js';
-import { box, castScan, clutteredRoom, type Wall } from './synthetic.js';
+import { box, castScan, clutteredRoom, corridorWithDoors, type Wall } from './synthetic.js';
 import { angleErr } from './helpers.js';
 
 /** A finished submap built from scans of `walls` at `poses`. */
@@ -99,5 +99,45 @@ describe('loop closure verification', () => {
     const s = submapOf(walls, [{ x: 2, y: 2, theta: 0 }, { x: 3, y: 1.5, theta: 2 }], rng);
     const v = verify(s, walls, { x: 2.5, y: 2.1, theta: 0.2 }, { x: 2.7, y: 2.0, theta: 0.25 }, rng, 1);
     expect(v.accepted).toBe(true);
+  });
+
+  it('the flank of the right peak is no rival when a rival must match too; a twin still is', () => {
+    // A corridor with doors at irregular places, seen by a 180° laser turned 28° off its axis:
+    // branch and bound's best pose outside the exclusion disc scores within 85 % of the best,
+    // but refined it is no place the scan could be.
+    const rng = new Rng(7);
+    const walls = corridorWithDoors(12, [1.5, 5, 8.2], [3, 6.5, 10]);
+    const s = submapOf(walls, [0, 2, 4, 6, 8, 10].map((x) => ({ x, y: 0, theta: 0 })), rng);
+    const truth = { x: 2.136, y: -0.124, theta: 0.496 };
+    const guess = { x: 2.369, y: -0.231, theta: 0.434 };
+    const scan = castScan(walls, truth, { sigma: 0.005, rng: new Rng(11), rangeMax: 8, fov: Math.PI, beams: 181 });
+    const pts = subsample(prepareScan(scan, P.maxRange, P.clearDistance, P.matchPoints).match, 80);
+    const matcher = { precomp: new Precomputation(s.frozen!), field: frozenField(s.frozen!) };
+    const window = { linear: 2, angular: (30 * Math.PI) / 180 };
+    const byScore = verifyClosure(matcher, pts, guess, window, P);
+    expect(byScore.accepted).toBe(false);
+    if (!byScore.accepted) expect(byScore.reason).toBe('ambiguous');
+    const byMatch = verifyClosure(matcher, pts, guess, window, { ...P, closureRivalMustMatch: true });
+    expect(byMatch.accepted).toBe(true);
+    if (byMatch.accepted) expect(Math.hypot(byMatch.pose.x - truth.x, byMatch.pose.y - truth.y)).toBeLessThan(0.05);
+  });
+
+  it('identical doors every 2.5 m stay ambiguous when a rival must match too', () => {
+    const rng = new Rng(4);
+    const walls: Wall[] = [];
+    for (let k = -6; k <= 8; k++) {
+      const x = k * 2.5;
+      for (const side of [-1, 1]) {
+        const y = 0.8 * side;
+        const yd = 1.3 * side;
+        walls.push([x, y, x + 1.7, y], [x + 1.7, y, x + 1.7, yd], [x + 1.7, yd, x + 2.5, yd], [x + 2.5, yd, x + 2.5, y]);
+      }
+    }
+    const s = submapOf(walls, [-5, -2.5, 0, 2.5, 5, 7.5].map((x) => ({ x, y: 0, theta: 0 })), rng);
+    const prep = prepareScan(castScan(walls, { x: 0.3, y: 0, theta: 0 }, { sigma: 0.005, rng, rangeMax: 8 }), P.maxRange, P.clearDistance, P.matchPoints);
+    const matcher = { precomp: new Precomputation(s.frozen!), field: frozenField(s.frozen!) };
+    const v = verifyClosure(matcher, subsample(prep.match, 80), { x: 1.55, y: 0.05, theta: 0.02 }, { linear: 2, angular: (20 * Math.PI) / 180 }, { ...P, closureRivalMustMatch: true });
+    expect(v.accepted).toBe(false);
+    if (!v.accepted) expect(v.reason).toBe('ambiguous');
   });
 });
