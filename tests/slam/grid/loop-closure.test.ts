@@ -28,6 +28,20 @@ function verify(s: Submap, walls: Wall[], truth: Pose2, guess: Pose2, rng: Rng, 
   return verifyClosure(matcher, pts, guess, { linear: window, angular: (20 * Math.PI) / 180 }, P);
 }
 
+/** A 1.6 m corridor with 0.8 m door niches, 0.5 m deep, every 2.5 m on both sides. */
+function periodicDoors(): Wall[] {
+  const walls: Wall[] = [];
+  for (let k = -6; k <= 8; k++) {
+    const x = k * 2.5;
+    for (const side of [-1, 1]) {
+      const y = 0.8 * side;
+      const yd = 1.3 * side;
+      walls.push([x, y, x + 1.7, y], [x + 1.7, y, x + 1.7, yd], [x + 1.7, yd, x + 2.5, yd], [x + 2.5, yd, x + 2.5, y]);
+    }
+  }
+  return walls;
+}
+
 describe('loop closure verification', () => {
   it('accepts a true closure in a distinctive room and finds the pose from a 1 m / 10° error', () => {
     const rng = new Rng(3);
@@ -64,16 +78,7 @@ describe('loop closure verification', () => {
 
   it('rejects a candidate in a corridor with identical doors every 2.5 m as ambiguous', () => {
     const rng = new Rng(4);
-    // A 1.6 m corridor with 0.8 m door niches, 0.5 m deep, every 2.5 m on both sides.
-    const walls: Wall[] = [];
-    for (let k = -6; k <= 8; k++) {
-      const x = k * 2.5;
-      for (const side of [-1, 1]) {
-        const y = 0.8 * side;
-        const yd = 1.3 * side;
-        walls.push([x, y, x + 1.7, y], [x + 1.7, y, x + 1.7, yd], [x + 1.7, yd, x + 2.5, yd], [x + 2.5, yd, x + 2.5, y]);
-      }
-    }
+    const walls = periodicDoors();
     const s = submapOf(walls, [-5, -2.5, 0, 2.5, 5, 7.5].map((x) => ({ x, y: 0, theta: 0 })), rng);
     // True pose at x = 0.3; the guess sits halfway to the next period: both fit in the window.
     const v = verify(s, walls, { x: 0.3, y: 0, theta: 0 }, { x: 1.55, y: 0.05, theta: 0.02 }, rng, 2);
@@ -124,15 +129,7 @@ describe('loop closure verification', () => {
 
   it('identical doors every 2.5 m stay ambiguous when a rival must match too', () => {
     const rng = new Rng(4);
-    const walls: Wall[] = [];
-    for (let k = -6; k <= 8; k++) {
-      const x = k * 2.5;
-      for (const side of [-1, 1]) {
-        const y = 0.8 * side;
-        const yd = 1.3 * side;
-        walls.push([x, y, x + 1.7, y], [x + 1.7, y, x + 1.7, yd], [x + 1.7, yd, x + 2.5, yd], [x + 2.5, yd, x + 2.5, y]);
-      }
-    }
+    const walls = periodicDoors();
     const s = submapOf(walls, [-5, -2.5, 0, 2.5, 5, 7.5].map((x) => ({ x, y: 0, theta: 0 })), rng);
     const prep = prepareScan(castScan(walls, { x: 0.3, y: 0, theta: 0 }, { sigma: 0.005, rng, rangeMax: 8 }), P.maxRange, P.clearDistance, P.matchPoints);
     const matcher = { precomp: new Precomputation(s.frozen!), field: frozenField(s.frozen!) };
