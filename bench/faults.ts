@@ -55,11 +55,8 @@ function longRangeScene(): Scene {
   });
 }
 
-/**
- * A run through the hall with the true pose driving (so the route is the same for every profile),
- * its reports faulted, as a CARMEN log; cut short after `seconds` when given (the tests' share).
- */
-export async function longRangeLog(path: string, profile: FaultProfileName, seed: number, seconds?: number): Promise<void> {
+/** A run through the hall with the true pose driving (so the route is the same for every profile), its reports faulted, as a CARMEN log. */
+export async function longRangeLog(path: string, profile: FaultProfileName, seed: number): Promise<void> {
   let scene = longRangeScene();
   const p = FAULT_PROFILES[profile];
   scene = { ...scene, noise: { ...scene.noise, odometry: driftNoise(scene.noise.odometry, p.drift, turnSignFor(seed)).noise } };
@@ -70,7 +67,7 @@ export async function longRangeLog(path: string, profile: FaultProfileName, seed
     slam: 'oracle',
     seed,
     faults: p.faults,
-    maxSeconds: seconds ?? 600,
+    maxSeconds: 600,
     skipShortest: true,
     log: (rec) => {
       pending = pending.then(() => writer.write(rec));
@@ -78,7 +75,7 @@ export async function longRangeLog(path: string, profile: FaultProfileName, seed
   });
   await pending;
   await writer.close();
-  if (r.outcome !== 'reached' && seconds === undefined) throw new Error(`long-range run ${profile} seed ${seed}: ${r.outcome} (${r.reason})`);
+  if (r.outcome !== 'reached') throw new Error(`long-range run ${profile} seed ${seed}: ${r.outcome} (${r.reason})`);
 }
 
 interface Row {
