@@ -8,7 +8,7 @@
  * open lane, a pillar on the other lane's floor). Counted cell by cell, both ways, for every
  * pair of submaps, one from each part, that overlap.
  */
-import { compose, inverse, type Pose2 } from '../../core/pose.js';
+import { compose, inverse, inverseTransformPoint, type Point2, type Pose2 } from '../../core/pose.js';
 import { BYTE_TO_MATCH_PROB, type FrozenGrid } from './frozen-grid.js';
 import type { MatchGrid } from './match-grid.js';
 
@@ -39,14 +39,22 @@ const FREE_CELL = 0;
 const WALL_CELL = 1;
 const OTHER = 2;
 
-/** A map's cells as unseen, free, wall or neither, in its own frame. */
-export interface CellMap {
+/** Where a grid lies in its own frame. */
+export interface Extent {
   resolution: number;
   originX: number;
   originY: number;
   width: number;
   height: number;
+}
+
+/** A map's cells as unseen, free, wall or neither, in its own frame. */
+export interface CellMap extends Extent {
   cells: Int8Array;
+}
+
+function extentOf(g: Extent): Extent {
+  return { resolution: g.resolution, originX: g.originX, originY: g.originY, width: g.width, height: g.height };
 }
 
 function classify(p: number): number {
@@ -60,14 +68,14 @@ export function cellMapOf(g: MatchGrid): CellMap {
     const unseen = g.seen ? Number.isNaN(g.seen[k]!) : g.values[k] === Math.fround(g.outside);
     cells[k] = unseen ? UNSEEN : classify(g.values[k]!);
   }
-  return { resolution: g.resolution, originX: g.originX, originY: g.originY, width: g.width, height: g.height, cells };
+  return { ...extentOf(g), cells };
 }
 
 /** The cells of a finished submap's bytes (0 = never observed). */
 export function cellMapOfFrozen(f: FrozenGrid): CellMap {
   const cells = new Int8Array(f.width * f.height);
   for (let k = 0; k < cells.length; k++) cells[k] = f.data[k] === 0 ? UNSEEN : classify(BYTE_TO_MATCH_PROB[f.data[k]!]!);
-  return { resolution: f.resolution, originX: f.originX, originY: f.originY, width: f.width, height: f.height, cells };
+  return { ...extentOf(f), cells };
 }
 
 export interface MapAgreement {
@@ -125,15 +133,6 @@ export function mapAgreement(a: CellMap, b: CellMap, bToA: Pose2): MapAgreement 
   return out;
 }
 
-/** Where a grid lies in its own frame. */
-export interface Extent {
-  resolution: number;
-  originX: number;
-  originY: number;
-  width: number;
-  height: number;
-}
-
 /** A map (its cells built when first needed), where it lies, and the pose of its frame in a common one. */
 export interface PlacedMap {
   extent: Extent;
@@ -142,11 +141,9 @@ export interface PlacedMap {
 }
 
 /** Whether the map's extent holds the point `at` (common frame). */
-function holds(m: PlacedMap, at: { x: number; y: number }): boolean {
+function holds(m: PlacedMap, at: Point2): boolean {
   const f = m.extent;
-  const T = inverse(m.toCommon);
-  const x = T.x + Math.cos(T.theta) * at.x - Math.sin(T.theta) * at.y;
-  const y = T.y + Math.sin(T.theta) * at.x + Math.cos(T.theta) * at.y;
+  const { x, y } = inverseTransformPoint(m.toCommon, at);
   return x >= f.originX && y >= f.originY && x <= f.originX + f.width * f.resolution && y <= f.originY + f.height * f.resolution;
 }
 
@@ -156,7 +153,7 @@ function holds(m: PlacedMap, at: { x: number; y: number }): boolean {
  * correction, only near the join does drift not explain a disagreement (ACES `kidnap` seed 4's
  * true join: 0.4 % there, 25 % over the whole parts, 100 m of corridors each side).
  */
-export function agreementAt(a: readonly PlacedMap[], b: readonly PlacedMap[], at: { x: number; y: number }): MapAgreement {
+export function agreementAt(a: readonly PlacedMap[], b: readonly PlacedMap[], at: Point2): MapAgreement {
   const sum = { agree: 0, conflict: 0 };
   const nearA = a.filter((m) => holds(m, at)).map((m) => ({ m, cells: m.cells() }));
   const nearB = b.filter((m) => holds(m, at)).map((m) => ({ m, cells: m.cells() }));
