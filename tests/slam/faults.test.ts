@@ -216,6 +216,31 @@ describe('SLAM on faulty odometry', () => {
     }
   });
 
+  it('a repeated scan on a base that turns 10 % too far: its pose shares the odometry\'s error with the next matched scan, not all of it', () => {
+    // Circling (0.06 m and 11.5° a scan): every turn reported 10 % too large, with little noise.
+    const path = tour(160, 0.06, 1, () => ({ x: 0.06, y: 0, theta: 0.2 }));
+    const odom = noisyOdometry(path, 5, { trans: 0.02, rot: 0.05, turnScale: 1.1 });
+    const samples = plain(path, odom);
+    const repeated = samples.map((_, k) => k).filter((k) => k % 9 === 4);
+    for (const k of repeated) samples[k]!.repeat = true;
+    const r = run(createSlam('grid'), samples);
+    expect(r.notes.filter((n) => /repeated scan/.test(n)).length).toBe(repeated.length);
+    // Rotation error of the steps into and out of each repeated scan: the scan cannot place
+    // itself, so kept on the odometry alone it takes the whole error of the step in, and the
+    // next match takes it back on the step out.
+    const stepError = (est: Pose2[], k: number): number => {
+      const e = between(est[k - 1]!, est[k]!).theta - between(path[k - 1]!, path[k]!).theta;
+      return Math.abs(Math.atan2(Math.sin(e), Math.cos(e)));
+    };
+    let slam = 0, odo = 0;
+    for (const k of repeated) {
+      slam += stepError(r.est, k) + stepError(r.est, k + 1);
+      odo += 2 * stepError(odom, k);
+    }
+    expect(odo / (2 * repeated.length)).toBeGreaterThan((0.5 * Math.PI) / 180);
+    expect(slam).toBeLessThan(0.5 * odo);
+  });
+
   it('picked up and carried 1.2 m with the wheels in the air: found again, the map unharmed', () => {
     const path = tour(150);
     const odom = noisyOdometry(path);

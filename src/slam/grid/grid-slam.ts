@@ -246,7 +246,7 @@ export class GridSlam implements SlamEngine {
       // One scan is not enough to jump elsewhere in the map: kept out, the next scan confirms or not.
       this.predictor.relocalised(result.pose, step);
       this.reject(u, step, likely, kept, null);
-    } else if (accepted) this.accept(u, step, result!, littleOverlap, chained);
+    } else if (accepted) this.accept(u, step, result!, littleOverlap, { likely, chained });
     else this.reject(u, step, likely, kept, result);
   }
 
@@ -271,7 +271,7 @@ export class GridSlam implements SlamEngine {
   }
 
   /** A good match: trust it, learn the odometry's error and calibration from it, and make a node when moved enough. */
-  private accept(u: UpdateRecord, step: OdometryStep, result: MatchResult, littleOverlap: boolean, chained: Pose2): void {
+  private accept(u: UpdateRecord, step: OdometryStep, result: MatchResult, littleOverlap: boolean, { likely, chained }: { likely: Pose2; chained: Pose2 }): void {
     const P = this.params;
     // Confirmed somewhere else: the scans kept out since the engine began to fail (since the
     // carry, if one came after that) followed the odometry's chain from the wrong place; they
@@ -289,6 +289,8 @@ export class GridSlam implements SlamEngine {
       odometryError = odometryResidual(target.grid, u.scan.match, result.pose, compose(this.local, step.delta), P);
     }
     this.predictor.trusted(this.local, result.pose, step, odometryError, result.from);
+    // The scans kept on predictions since the last match share the chain's error (trajectory.ts).
+    if (movedFrom < 0 && result.from !== 'relocalised') this.traj.bridgeKept(likely, result.pose, u.stamp);
     if (result.from === 'relocalised') this.noteDoubt('relocalised', result.information ?? null);
     else if (result.from !== 'odometry' || step.jumped || step.frozen) this.noteDoubt('scan-only', result.information ?? null);
     else if (this.doubt && result.information) this.doubt.information = result.information;
@@ -356,7 +358,7 @@ export class GridSlam implements SlamEngine {
 
   /** The one end of every update: the scan's pose, the stamp for the next dt, the info. */
   private finishUpdate(u: UpdateRecord): SlamUpdate {
-    if (!u.info.nodeAdded) this.traj.recordScan(this.local);
+    if (!u.info.nodeAdded) this.traj.recordScan(this.local, u.stamp, u.info.corrected);
     this.predictor.endScan(u.stamp);
     const info = u.info;
     if (u.notes.length) info.note = u.notes.join('; ');

@@ -4,6 +4,7 @@
  * acting edges for graph distances. The insert stage adds nodes here; loop closure adds
  * edges; the optimiser moves the graph's poses, and with them every scan and submap.
  */
+import { motionTwist, twistPose } from '../../core/deskew.js';
 import { between, compose, inverse, type Pose2 } from '../../core/pose.js';
 import type { GridSlamParams } from './params.js';
 import { PoseGraph, type PoseEdge } from './pose-graph.js';
@@ -90,6 +91,10 @@ export function nodeDue(last: TrajectoryNode, local: Pose2, stamp: number, P: No
   return Math.hypot(rel.x, rel.y) >= P.nodeDistance || Math.abs(rel.theta) >= P.nodeAngle || stamp - last.stamp >= P.nodeTime;
 }
 
+/** A correction of the kept scans' chain larger than this [m], [rad] is a jump, not drift (see bridgeKept). */
+const BRIDGE_MAX_METRES = 1;
+const BRIDGE_MAX_RADIANS = Math.PI / 4;
+
 export class Trajectory {
   readonly graph = new PoseGraph();
   readonly nodes: TrajectoryNode[] = [];
@@ -98,6 +103,9 @@ export class Trajectory {
   /** Per scan: reference node and offset from it in the local frame. */
   private readonly scanNode: number[] = [];
   private readonly scanOffset: Pose2[] = [];
+  /** The last scan a match placed (local frame, stamp), and the scans kept on a prediction since (index, stamp). */
+  private lastMatched: { local: Pose2; stamp: number } | null = null;
+  private kept: { scan: number; stamp: number }[] = [];
 
   constructor(private readonly P: NodeParams) {}
 
@@ -137,6 +145,8 @@ export class Trajectory {
     this.nodes.push({ ...n, local: { ...n.local }, submaps: [] });
     this.scanNode.push(id);
     this.scanOffset.push({ x: 0, y: 0, theta: 0 });
+    this.lastMatched = { local: { ...n.local }, stamp: n.stamp };
+    this.kept = [];
     return id;
   }
 
@@ -147,11 +157,45 @@ export class Trajectory {
     return edge;
   }
 
-  /** Records a scan that made no node: its pose is kept relative to the last node. */
-  recordScan(local: Pose2): void {
+  /**
+   * Records a scan that made no node: its pose is kept relative to the last node. `matched`
+   * says whether a match placed it or it was kept on a prediction (see bridgeKept).
+   */
+  recordScan(local: Pose2, stamp: number, matched: boolean): void {
     const ref = this.nodes.length - 1;
+    if (matched) {
+      this.lastMatched = { local: { ...local }, stamp };
+      this.kept = [];
+    } else this.kept.push({ scan: this.scanNode.length, stamp });
     this.scanNode.push(ref);
     this.scanOffset.push(between(this.nodes[ref]!.local, local));
+  }
+
+  /**
+   * A scan matched at `matched` where the chain of predictions since the last match put it at
+   * `predicted` (local frame, both at `stamp`): the scans kept on that chain in between (a
+   * repeated scan, a rejected match, a held scan's guess) share the chain's error, so each is
+   * moved by its share of the correction by time, as one smooths a dead-reckoned stretch between
+   * two fixes. Without this a repeated scan keeps the odometry's whole error (Intel `real` seed 4,
+   * scan 149: 18.8°) and the next scan takes it back. A correction beyond BRIDGE_MAX is no chain
+   * error but a relocalisation's jump: the kept scans stay.
+   */
+  bridgeKept(predicted: Pose2, matched: Pose2, stamp: number): void {
+    const g = this.lastMatched;
+    const kept = this.kept;
+    this.kept = [];
+    if (!g || kept.length === 0) return;
+    const correction = compose(between(g.local, matched), inverse(between(g.local, predicted)));
+    if (Math.hypot(correction.x, correction.y) > BRIDGE_MAX_METRES || Math.abs(correction.theta) > BRIDGE_MAX_RADIANS) return;
+    const twist = motionTwist(correction, 1);
+    const span = stamp - g.stamp;
+    kept.forEach((k, i) => {
+      const share = span > 0 ? Math.min(1, Math.max(0, (k.stamp - g.stamp) / span)) : (i + 1) / (kept.length + 1);
+      const ref = this.scanNode[k.scan]!;
+      const pose = compose(this.nodes[ref]!.local, this.scanOffset[k.scan]!);
+      const moved = compose(g.local, compose(twistPose(twist, share), between(g.local, pose)));
+      this.scanOffset[k.scan] = between(this.nodes[ref]!.local, moved);
+    });
   }
 
   /**

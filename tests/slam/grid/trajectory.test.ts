@@ -35,9 +35,9 @@ describe('GridSlam trajectory (insert stage: nodes)', () => {
   it('keeps every scan relative to its node: when the graph moves, the scans move with it', () => {
     const t = new Trajectory(P);
     t.addNode(node(0));
-    t.recordScan({ x: 0.05, y: 0.01, theta: 0.02 });
+    t.recordScan({ x: 0.05, y: 0.01, theta: 0.02 }, 0, true);
     t.addNode(node(0.1));
-    t.recordScan({ x: 0.13, y: 0, theta: 0 });
+    t.recordScan({ x: 0.13, y: 0, theta: 0 }, 0, true);
     expect(t.scanCount).toBe(4);
     expect(t.scanPose(1)).toEqual({ x: 0.05, y: 0.01, theta: 0.02 });
     // The optimiser moves node 1 by 1 m sideways and turns it: its scan follows rigidly.
@@ -53,9 +53,9 @@ describe('GridSlam trajectory (insert stage: nodes)', () => {
   it('re-references the scans kept since the engine began to fail to the new segment\'s first node: a join moves them with it', () => {
     const t = new Trajectory(P);
     t.addNode(node(0));
-    t.recordScan({ x: 0.1, y: 0, theta: 0 }); // tracked
-    t.recordScan({ x: 0.2, y: 0, theta: 0.1 }); // the first refused
-    t.recordScan({ x: 0.3, y: 0.1, theta: 0.2 });
+    t.recordScan({ x: 0.1, y: 0, theta: 0 }, 0, true); // tracked
+    t.recordScan({ x: 0.2, y: 0, theta: 0.1 }, 0, true); // the first refused
+    t.recordScan({ x: 0.3, y: 0.1, theta: 0.2 }, 0, true);
     const id = t.addNode(node(0.4, 0.2, 1)); // the new segment
     t.rereference(2, id);
     // Nothing moved yet...
@@ -67,6 +67,27 @@ describe('GridSlam trajectory (insert stage: nodes)', () => {
     expect(t.scanPose(3).x).toBeCloseTo(want.x, 12);
     expect(t.scanPose(3).y).toBeCloseTo(want.y, 12);
     expect(t.scanPose(1)).toEqual({ x: 0.1, y: 0, theta: 0 });
+  });
+
+  it('scans kept on predictions between two matches share the chain\'s error by time; a jump leaves them', () => {
+    const t = new Trajectory(P);
+    t.addNode(node(0));
+    t.recordScan({ x: 0.1, y: 0, theta: 0 }, 0.1, true); // matched
+    // Two scans kept on an odometry that turns 0.05 rad a scan too far, then a match.
+    t.recordScan({ x: 0.2, y: 0, theta: 0.05 }, 0.2, false);
+    t.recordScan({ x: 0.3, y: 0.005, theta: 0.1 }, 0.3, false);
+    const predicted = { x: 0.4, y: 0.015, theta: 0.15 };
+    const matched = { x: 0.4, y: 0, theta: 0 };
+    t.bridgeKept(predicted, matched, 0.4);
+    t.recordScan(matched, 0.4, true);
+    // A third and two thirds of the correction: the headings the chain should have had.
+    expect(t.scanPose(2).theta).toBeCloseTo(0.05 - 0.15 / 3, 9);
+    expect(t.scanPose(3).theta).toBeCloseTo(0.1 - (2 * 0.15) / 3, 9);
+    expect(t.scanPose(1)).toEqual({ x: 0.1, y: 0, theta: 0 });
+    // A correction of metres is a relocalisation, not the chain's drift: the kept scan stays.
+    t.recordScan({ x: 0.5, y: 0, theta: 0 }, 0.5, false);
+    t.bridgeKept({ x: 0.6, y: 0, theta: 0 }, { x: 3, y: 2, theta: 1 }, 0.6);
+    expect(t.scanPose(5)).toEqual({ x: 0.5, y: 0, theta: 0 });
   });
 
   it('a join moves the part that does not hold the gauge rigidly, so that its edge holds exactly', () => {
