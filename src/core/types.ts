@@ -69,17 +69,23 @@ export interface DriveCommand {
 export const STOP: Readonly<DriveCommand> = Object.freeze({ left: 0, right: 0 });
 
 /**
- * An occupancy grid shaped like ROS nav_msgs/OccupancyGrid: row-major from the cell at
- * (originX, originY) (its lower-left corner), +x along a row, +y up the rows. Values are
- * occupancy probability in percent 0..100, or -1 for unknown.
+ * Where a row-major grid lies in its frame: cells of `resolution` [m] from the cell at
+ * (originX, originY) (its lower-left corner), +x along a row, +y up the rows.
  */
-export interface OccupancyGrid {
+export interface GridExtent {
   /** Cell edge [m]. */
   resolution: number;
   originX: number;
   originY: number;
   width: number;
   height: number;
+}
+
+/**
+ * An occupancy grid shaped like ROS nav_msgs/OccupancyGrid (see GridExtent). Values are
+ * occupancy probability in percent 0..100, or -1 for unknown.
+ */
+export interface OccupancyGrid extends GridExtent {
   data: Int8Array;
 }
 

@@ -8,20 +8,13 @@
  * its width to within the scans' own precision rather than a cell's.
  */
 import type { Point2 } from '../core/pose.js';
-import type { OccupancyGrid } from '../core/types.js';
+import type { GridExtent, OccupancyGrid } from '../core/types.js';
 
 export const FREE = 0;
 export const UNKNOWN = 1;
 export const OCCUPIED = 2;
 
-export interface PlanningGrid {
-  /** Cell edge [m]. */
-  resolution: number;
-  /** Lower-left corner of cell (0, 0) [m]. */
-  originX: number;
-  originY: number;
-  width: number;
-  height: number;
+export interface PlanningGrid extends GridExtent {
   /** FREE | UNKNOWN | OCCUPIED per cell, row-major. */
   state: Uint8Array;
   /**

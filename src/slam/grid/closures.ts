@@ -285,7 +285,7 @@ export class LoopCloser {
       const pair = anchor.segment === node.segment ? `${node.segment}` : `${anchor.segment}-${node.segment}`;
       const first = this.far.offer(edge, pair, poses, node.path, s);
       if (!first) return true;
-      const agreement = this.joins.joined(anchor.segment, node.segment) ? null : this.partsAgreement(edge, trajectory, submaps);
+      const agreement = across ? this.partsAgreement(edge, trajectory, submaps) : null;
       if (agreement && mapsDisagree(agreement)) {
         // Both matches put the node at a lookalike: the parts' maps say so (see map-agreement.ts).
         this.rejected++;

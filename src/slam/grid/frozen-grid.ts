@@ -4,6 +4,7 @@
  * field tables the matchers and the renderer read it through.
  */
 import { matchValue, ProbabilityGrid, UNKNOWN_MATCH_PROB } from './probability-grid.js';
+import type { GridExtent } from '../../core/types.js';
 import type { MatchGrid } from './match-grid.js';
 
 /** Probability levels a byte holds (1 + round(p · 254): 0 stays free for "unknown"). */
@@ -12,12 +13,7 @@ const BYTE_LEVELS = 254;
 const RENDER_P_MIN = 0.001;
 const RENDER_P_MAX = 0.999;
 
-export interface FrozenGrid {
-  resolution: number;
-  originX: number;
-  originY: number;
-  width: number;
-  height: number;
+export interface FrozenGrid extends GridExtent {
   /** 0 = unknown, else 1 + round(p · BYTE_LEVELS). */
   data: Uint8Array;
 }

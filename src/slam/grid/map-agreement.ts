@@ -9,6 +9,7 @@
  * pair of submaps, one from each part, that overlap.
  */
 import { compose, inverse, inverseTransformPoint, type Point2, type Pose2 } from '../../core/pose.js';
+import type { GridExtent } from '../../core/types.js';
 import { BYTE_TO_MATCH_PROB, type FrozenGrid } from './frozen-grid.js';
 import type { MatchGrid } from './match-grid.js';
 
@@ -39,21 +40,12 @@ const FREE_CELL = 0;
 const WALL_CELL = 1;
 const OTHER = 2;
 
-/** Where a grid lies in its own frame. */
-export interface Extent {
-  resolution: number;
-  originX: number;
-  originY: number;
-  width: number;
-  height: number;
-}
-
 /** A map's cells as unseen, free, wall or neither, in its own frame. */
-export interface CellMap extends Extent {
+export interface CellMap extends GridExtent {
   cells: Int8Array;
 }
 
-function extentOf(g: Extent): Extent {
+function extentOf(g: GridExtent): GridExtent {
   return { resolution: g.resolution, originX: g.originX, originY: g.originY, width: g.width, height: g.height };
 }
 
@@ -135,7 +127,7 @@ export function mapAgreement(a: CellMap, b: CellMap, bToA: Pose2): MapAgreement 
 
 /** A map (its cells built when first needed), where it lies, and the pose of its frame in a common one. */
 export interface PlacedMap {
-  extent: Extent;
+  extent: GridExtent;
   toCommon: Pose2;
   cells: () => CellMap;
 }

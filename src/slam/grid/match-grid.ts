@@ -4,6 +4,7 @@
  * [originX + ix·res, …); its value is taken at the cell centre for interpolation.
  */
 import type { Pose2 } from '../../core/pose.js';
+import type { GridExtent } from '../../core/types.js';
 
 /** Half-widths of a pose search window around a prediction: translation [m], rotation [rad]. */
 export interface SearchWindow {
@@ -17,12 +18,7 @@ export interface PriorWeights {
   rotation: number;
 }
 
-export interface MatchGrid {
-  resolution: number;
-  originX: number;
-  originY: number;
-  width: number;
-  height: number;
+export interface MatchGrid extends GridExtent {
   values: Float32Array;
   /** Value read outside the grid. */
   outside: number;
