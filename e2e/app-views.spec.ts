@@ -82,17 +82,22 @@ test('manual driving: holding S backs the robot up (no planner ever reverses)', 
   // wheels ramp from what they did: measure from a moment after the key is down, along the
   // heading the robot then has (teleop's S is a straight reverse).
   await page.waitForTimeout(800);
-  const before = await pose();
-  let after = before;
-  await expect
-    .poll(async () => {
-      after = await pose();
-      return (after.x - before.x) * Math.cos(before.theta) + (after.y - before.y) * Math.sin(before.theta);
-    }, { timeout: 6000, message: `moved from ${JSON.stringify(before)} to ${JSON.stringify(after)}` })
-    .toBeLessThan(-0.1);
+  const backed = async (from: { x: number; y: number; theta: number }) => {
+    let now = from;
+    await expect
+      .poll(async () => {
+        now = await pose();
+        return (now.x - from.x) * Math.cos(from.theta) + (now.y - from.y) * Math.sin(from.theta);
+      }, { timeout: 6000, message: `backing 10 cm from ${JSON.stringify(from)}` })
+      .toBeLessThan(-0.1);
+    return now;
+  };
+  // Backing up at all; then, once backing (under load the wheels may still have been ramping out
+  // of a turn after the 800 ms, CI: 0.23 rad), straight back: the heading stays where it was.
+  const before = await backed(await pose());
+  const after = await backed(before);
   await page.keyboard.up('s');
   await page.getByRole('button', { name: 'Pause' }).click();
-  // Straight back: the heading stayed where it was.
   expect(Math.abs(Math.atan2(Math.sin(after.theta - before.theta), Math.cos(after.theta - before.theta)))).toBeLessThan(0.2);
 });
 
