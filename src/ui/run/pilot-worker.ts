@@ -43,7 +43,6 @@ class RunSession {
   last: PilotFrame | null = null;
   running = false;
   pendingSteps = 0;
-  teleopActive = false;
 
   constructor(
     readonly robot: Robot,
