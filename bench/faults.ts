@@ -78,7 +78,7 @@ export async function longRangeLog(path: string, profile: FaultProfileName, seed
   if (r.outcome !== 'reached') throw new Error(`long-range run ${profile} seed ${seed}: ${r.outcome} (${r.reason})`);
 }
 
-interface Row {
+export interface Row {
   dataset: BenchDataset;
   profile: FaultProfileName;
   seed: number;
@@ -101,20 +101,36 @@ function list<T extends string>(v: string, allowed: readonly T[], what: string):
   return out;
 }
 
-/** What misses the targets: GridSlam's absolute bounds, and any engine worse than odometry. */
-function misses(r: Row, odo: TrajectoryScore): string[] {
+/**
+ * What misses the targets: GridSlam's absolute bounds, and any engine worse than odometry. A run
+ * whose route never came back to a place (no revisit pair: 100 scans apart within 2 m) has no
+ * revisit figure, and its revisit targets are not judged (NaN is no miss, and no pass).
+ */
+export function misses(r: Row, odo: TrajectoryScore): string[] {
   const out: string[] = [];
   const s = r.s;
+  const revisits = Number.isFinite(s.revisit.trans.mean);
   if (r.who === 'GridSlam') {
     if (!(s.local.trans.mean <= TARGET.localM)) out.push(`local ${s.local.trans.mean.toFixed(4)} m`);
     if (!(s.local.rot.mean <= TARGET.localDeg)) out.push(`local ${s.local.rot.mean.toFixed(3)}°`);
-    if (!(s.revisit.trans.mean <= TARGET.revisitM)) out.push(`revisit ${s.revisit.trans.mean.toFixed(4)} m`);
-    if (!(s.revisit.rot.mean <= TARGET.revisitDeg)) out.push(`revisit ${s.revisit.rot.mean.toFixed(3)}°`);
+    if (revisits && !(s.revisit.trans.mean <= TARGET.revisitM)) out.push(`revisit ${s.revisit.trans.mean.toFixed(4)} m`);
+    if (revisits && !(s.revisit.rot.mean <= TARGET.revisitDeg)) out.push(`revisit ${s.revisit.rot.mean.toFixed(3)}°`);
   }
-  if (!(s.revisit.trans.mean <= odo.revisit.trans.mean)) out.push(`revisit ${s.revisit.trans.mean.toFixed(3)} m worse than odometry's ${odo.revisit.trans.mean.toFixed(3)}`);
-  if (!(s.revisit.rot.mean <= odo.revisit.rot.mean)) out.push(`revisit ${s.revisit.rot.mean.toFixed(2)}° worse than odometry's ${odo.revisit.rot.mean.toFixed(2)}`);
+  if (revisits && !(s.revisit.trans.mean <= odo.revisit.trans.mean)) out.push(`revisit ${s.revisit.trans.mean.toFixed(3)} m worse than odometry's ${odo.revisit.trans.mean.toFixed(3)}`);
+  if (revisits && !(s.revisit.rot.mean <= odo.revisit.rot.mean)) out.push(`revisit ${s.revisit.rot.mean.toFixed(2)}° worse than odometry's ${odo.revisit.rot.mean.toFixed(2)}`);
   if (!(s.ate.rmse <= odo.ate.rmse)) out.push(`ATE ${s.ate.rmse.toFixed(3)} worse than odometry's ${odo.ate.rmse.toFixed(3)}`);
   return out;
+}
+
+/**
+ * Mean of the seeds' figures that exist (a seed whose route never came back has no revisit
+ * figure), and how many of `of` seeds it is over when not all: "0.1230 (2 of 3 seeds)".
+ */
+export function seedMean(values: readonly number[], digits: number): string {
+  const have = values.filter((v) => Number.isFinite(v));
+  if (have.length === 0) return 'NaN';
+  const m = (have.reduce((a, v) => a + v, 0) / have.length).toFixed(digits);
+  return have.length === values.length ? m : `${m} (${have.length} of ${values.length} seeds)`;
 }
 
 interface Options {
@@ -187,11 +203,12 @@ function printMeans(o: Options, all: Row[]): void {
       for (const who of ['odometry', ...o.engines.map(engineLabel)]) {
         const rs = all.filter((r) => r.dataset === dataset && r.profile === profile && r.who === who);
         const m = (f: (s: TrajectoryScore) => number): number => rs.reduce((a, r) => a + f(r.s), 0) / rs.length;
+        const seeds = (f: (s: TrajectoryScore) => number, digits: number): string => seedMean(rs.map((r) => f(r.s)), digits);
         const ms = rs.reduce((a, r) => a + r.msPerScan, 0) / rs.length;
         const rt = rs.reduce((a, r) => a + r.realTime, 0) / rs.length;
         const t = ms > 0 ? `${ms.toFixed(2)} ms (${rt.toFixed(0)}×)` : '';
         process.stdout.write(
-          `| ${dataset} | ${profile} | ${who} | ${m((s) => s.local.trans.mean).toFixed(4)} | ${m((s) => s.local.rot.mean).toFixed(3)} | ${m((s) => s.revisit.trans.mean).toFixed(4)} | ${m((s) => s.revisit.rot.mean).toFixed(3)} | ${m((s) => s.ate.rmse).toFixed(3)} | ${t} |\n`,
+          `| ${dataset} | ${profile} | ${who} | ${m((s) => s.local.trans.mean).toFixed(4)} | ${m((s) => s.local.rot.mean).toFixed(3)} | ${seeds((s) => s.revisit.trans.mean, 4)} | ${seeds((s) => s.revisit.rot.mean, 3)} | ${m((s) => s.ate.rmse).toFixed(3)} | ${t} |\n`,
         );
       }
     }
@@ -223,6 +240,8 @@ export async function run(args: string[]): Promise<void> {
     `\ntargets: GridSlam local ≤ ${TARGET.localM} m and ≤ ${TARGET.localDeg}°, revisit ≤ ${TARGET.revisitM} m and ≤ ${TARGET.revisitDeg}° (means, each seed); ` +
       `SeedSlam and GridSlam revisit and ATE never worse than odometry.\n`,
   );
+  const unjudged = all.filter((r) => r.who === 'odometry' && !Number.isFinite(r.s.revisit.trans.mean)).length;
+  if (unjudged > 0) process.stdout.write(`${unjudged} run(s) never came back to a place (no revisit pair: 100 scans apart within 2 m): revisit targets not judged there.\n`);
   const peak = Math.max(0, ...all.map((r) => r.peakMB ?? 0));
   process.stdout.write(`peak RSS of the bench process: ${peak.toFixed(0)} MB\n`);
   process.stdout.write(missed.length ? `${missed.length} run(s) miss a target:\n${missed.map((m) => '  ' + m).join('\n')}\n` : 'every run meets the targets\n');
