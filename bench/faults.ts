@@ -19,7 +19,7 @@ import { createCarmenFileWriter } from '../src/io/carmen/node.js';
 import { runMission } from '../src/pilot/mission.js';
 import { makeScene } from '../src/scene/defaults.js';
 import type { Scene } from '../src/scene/types.js';
-import { createSlam, type SlamName } from '../src/slam/index.js';
+import { createSlam, sensorNoiseOptions, type SlamName } from '../src/slam/index.js';
 import { DATASET_DIR, DATASETS, loadLog, odometryScore, runEngine, type Dataset } from './_grid-common.js';
 
 /** The targets for GridSlam on faulty odometry (docs/grid-slam.md): mean local and revisit errors. */
@@ -188,7 +188,8 @@ async function runOne(o: Options, dataset: BenchDataset, profile: FaultProfileNa
   const log = await loadLog(path, dataset);
   const rows: Row[] = [{ dataset, profile, seed, who: 'odometry', s: odometryScore(log), msPerScan: 0, realTime: 0 }];
   for (const e of o.engines) {
-    const r = runEngine(createSlam(e), log);
+    // The simulator's log: its laser's noise is known (the app tells GridSlam alike); a shared log's is not.
+    const r = runEngine(createSlam(e, dataset === LONG_RANGE ? sensorNoiseOptions(e, longRangeScene().noise.lidar) : {}), log);
     // CPU time, not wall time: the machine is shared, and the target is one core's throughput.
     rows.push({ dataset, profile, seed, who: engineLabel(e), s: r.score, msPerScan: (1000 * r.cpuSeconds) / log.scans.length, realTime: log.duration / r.cpuSeconds, peakMB: r.peakRssMB });
   }

@@ -12,7 +12,7 @@ import { absoluteTrajectoryError } from '../eval/ate.js';
 import { createPlanner, type PlannerName } from '../planner/index.js';
 import type { FaultCounts, OdometryFaultParams } from '../sim/odometry-faults.js';
 import { SimRobot } from '../sim/sim-robot.js';
-import { createSlam, SLAM_NAMES, type SlamName } from '../slam/index.js';
+import { createSlam, SLAM_NAMES, sensorNoiseOptions, type SlamName } from '../slam/index.js';
 import type { OutcomeKind, PilotFrame } from './frame.js';
 import { Pilot, worldToMap } from './pilot.js';
 import { OracleSlam, type OracleSlamOptions } from './oracle-slam.js';
@@ -100,7 +100,7 @@ export async function runMission(scene: Scene, o: MissionOptions): Promise<Missi
     o.slam === 'oracle'
       ? new OracleSlam(() => compose(mapFromWorld, robot.sim.truePose), mapBounds(scene, mapFromWorld))
       : typeof o.slam === 'string'
-        ? createSlam(o.slam, o.slamOptions ?? {})
+        ? createSlam(o.slam, { ...sensorNoiseOptions(o.slam, scene.noise.lidar), ...(o.slamOptions ?? {}) })
         : o.slam;
   const planner = typeof o.planner === 'string' ? createPlanner(o.planner, scene.robot, o.plannerOptions ?? {}) : o.planner;
   const recorder = o.log ? new CarmenRecorder(o.log, scene.robot) : null;

@@ -1,4 +1,5 @@
 import type { SlamEngine } from '../core/contracts.js';
+import type { LidarNoise } from '../core/params.js';
 import { SeedSlam } from './seed/index.js';
 import { GridSlam } from './grid/index.js';
 import { DeskewingSlam } from './deskewing.js';
@@ -44,4 +45,16 @@ export function innerEngine(slam: SlamEngine): SlamEngine {
   let e = slam;
   while (e instanceof StallSmoother || e instanceof DeskewingSlam) e = e.inner;
   return e;
+}
+
+/**
+ * Engine options for a laser whose range noise is known (the simulator's, the app's LDS): GridSlam
+ * fades each beam's free-space update over the last few σ before its return (insert-scan.ts).
+ * `seed` noise ρ(1 + u·f), u uniform in [−1, 1], has σ = f/√3 of the range. Nothing for SeedSlam,
+ * nor for an ideal laser; logs say nothing of their laser, so they get nothing either.
+ */
+export function sensorNoiseOptions(engine: SlamName, noise: LidarNoise): Record<string, number> {
+  if (engine !== 'grid' || noise.model === 'none') return {};
+  if (noise.model === 'seed') return { rangeNoiseShare: noise.f / Math.sqrt(3), rangeNoiseMin: 0 };
+  return { rangeNoiseShare: noise.sigmaRel, rangeNoiseMin: noise.sigmaMin };
 }

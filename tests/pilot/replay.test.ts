@@ -9,7 +9,7 @@ import type { SlamEngine, SlamMap } from '../../src/core/contracts.js';
 import { Rng } from '../../src/core/rng.js';
 import { runMission, WALL_CLOCK_FIELDS, type MissionResult } from '../../src/pilot/mission.js';
 import { narrowScenario } from '../../src/scene/narrow.js';
-import { createSlam } from '../../src/slam/index.js';
+import { createSlam, sensorNoiseOptions } from '../../src/slam/index.js';
 
 /** The engine with a map whose grid() takes `ms` more of wall time (a slow or busy machine); `slowed.calls` counts them. */
 function slowGrid(engine: SlamEngine, ms: number, slowed: { calls: number }): SlamEngine {
@@ -44,15 +44,15 @@ function replayable(r: MissionResult): Record<string, unknown> {
 }
 
 describe('exact replays', () => {
-  it('the same mission with map.grid() slowed by 60 ms a call ends the same, at the same second, along the same trajectory', async () => {
+  it('the same mission with map.grid() slowed by 80 ms a call ends the same, at the same second, along the same trajectory', async () => {
     const { scene } = narrowScenario('narrow-doors-045:3')!;
     const a = await runMission(scene, { planner: 'grid', slam: 'grid', maxSeconds: 120 });
     const slowed = { calls: 0 };
-    const b = await runMission(scene, { planner: 'grid', slam: slowGrid(createSlam('grid'), 60, slowed), maxSeconds: 120 });
+    const b = await runMission(scene, { planner: 'grid', slam: slowGrid(createSlam('grid', sensorNoiseOptions('grid', scene.noise.lidar)), 80, slowed), maxSeconds: 120 });
     expect(a.outcome).toBe('reached');
     // The planner asked for the map often enough to have been held up by seconds (compared by
     // count, not by the wall clock: a shared machine's load swings more than that).
-    expect(slowed.calls * 0.06).toBeGreaterThan(3);
+    expect(slowed.calls * 0.08).toBeGreaterThan(3);
     expect(replayable(b)).toEqual(replayable(a));
     expect(b.trueTrajectory).toEqual(a.trueTrajectory);
   }, 120_000);

@@ -20,7 +20,26 @@ export interface InsertParams {
   missLogOdds: number;
   minLogOdds: number;
   maxLogOdds: number;
+  /** The laser's range noise σ = rangeNoiseShare · r + rangeNoiseMin [m] (see traceBeams). */
+  rangeNoiseShare?: number;
+  rangeNoiseMin?: number;
 }
+
+/** Standard normal CDF (Abramowitz & Stegun 7.1.26 erf, |error| < 1.5e-7). */
+function normalCdf(z: number): number {
+  const x = Math.abs(z) / Math.SQRT2;
+  const t = 1 / (1 + 0.3275911 * x);
+  const erf = 1 - ((((1.061405429 * t - 1.453152027) * t + 1.421413741) * t - 0.284496736) * t + 0.254829592) * t * Math.exp(-x * x);
+  return z >= 0 ? 0.5 * (1 + erf) : 0.5 * (1 - erf);
+}
+/**
+ * A cell this many σ before a return is as likely free as the return is to lie within 2σ of its
+ * surface: its miss counts Φ(d/σ − BEFORE_SIGMAS) at distance d before the return, in full
+ * beyond BEFORE_SIGMAS + FULL_SIGMAS. Counting the miss from d alone (Φ(d/σ)) still left a wall
+ * seen from 12 m at 1 % noise 4 cm too far; from 2σ before, within a cell.
+ */
+const BEFORE_SIGMAS = 2;
+const FULL_SIGMAS = 3;
 
 /**
  * hits / clears: packed [x, y, …] beam end points in the robot frame [m] (the laser sits at
@@ -124,8 +143,21 @@ function traceBeams(grid: ProbabilityGrid, pose: Pose2, pts: Float64Array, inclu
     let tMaxX = dx !== 0 ? (dx > 0 ? ix + 1 - sx : sx - ix) * tDeltaX : Infinity;
     let tMaxY = dy !== 0 ? (dy > 0 ? iy + 1 - sy : sy - iy) * tDeltaY : Infinity;
     let n = Math.abs(endX - ix) + Math.abs(endY - iy);
+    // A return's range is uncertain by σ(r): a cell just before it was free only if the surface
+    // lay beyond it. Counting it free in full eats the near side of a wall seen from afar (1 %
+    // noise at 14 m: the wall's ridge 10 cm too far), and scans matched against such walls lag
+    // behind along a hall (sim-long: revisits 0.12 m, ATE 8 cm; with ideal ranges 2 mm, 5 mm).
+    const range = includeEnd ? 0 : Math.hypot(pts[i]!, pts[i + 1]!);
+    const sigma = (p.rangeNoiseShare ?? 0) * range + (p.rangeNoiseMin ?? 0);
+    // Cells before this fraction of the beam count free in full (all of them without a noise model).
+    const soft = range > 0 && sigma > 0 ? Math.max(0, 1 - ((BEFORE_SIGMAS + FULL_SIGMAS) * sigma) / range) : Infinity;
+    let tPrev = 0;
     for (; n > 0; n--) {
-      grid.update(ix, iy, missLogOdds, id, minL, maxL);
+      const tExit = Math.min(tMaxX, tMaxY);
+      const tMid = 0.5 * (tPrev + Math.min(1, tExit));
+      tPrev = tExit;
+      const w = tMid < soft ? 1 : normalCdf(((1 - tMid) * range) / sigma - BEFORE_SIGMAS);
+      grid.update(ix, iy, missLogOdds * w, id, minL, maxL);
       if (tMaxX < tMaxY) {
         ix += stepX;
         tMaxX += tDeltaX;

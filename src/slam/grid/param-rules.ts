@@ -36,6 +36,8 @@ export const GRID_SLAM_PARAM_RULES: ParamRules = {
   priorTranslationWeight: WEIGHT,
   priorRotationWeight: WEIGHT,
   odomPriorGain: { min: 0, max: 1000 },
+  rangeNoiseShare: { min: 0, max: 0.2 },
+  rangeNoiseMin: { min: 0, max: 1 },
   odomCalibrationDecay: SHARE,
   odomCalibrationMax: { min: 0, max: 0.5 },
   odomPriorSigmaBase: { min: 1e-6, max: 10 },

@@ -22,6 +22,12 @@ export interface GridSlamParams {
   /** Log-odds clamp, so a cell can still change its mind after many agreeing scans. */
   minLogOdds: number;
   maxLogOdds: number;
+  /**
+   * The laser's range noise σ = rangeNoiseShare · range + rangeNoiseMin [m]: a beam's free-space
+   * update fades out over the last few σ before its return (insert-scan.ts), 0 and 0 = none.
+   */
+  rangeNoiseShare: number;
+  rangeNoiseMin: number;
 
   /** 'use' odometry, 'ignore' it (LDS without wheels), or 'auto': ignore while it is absent / identity. */
   odometry: OdometryMode;
@@ -165,6 +171,11 @@ export const DEFAULT_GRID_SLAM_PARAMS: Readonly<GridSlamParams> = Object.freeze(
   // Clamp at p = 0.12 .. 0.97 (Cartographer's bounds).
   minLogOdds: Math.log(0.12 / 0.88),
   maxLogOdds: Math.log(0.97 / 0.03),
+  // Off unless the sensor is known (sensorNoiseOptions: the app and the simulator pass their LDS's
+  // 1 %): on the shared SICK logs 1 % + 1 cm was a wash (fr079 a little better, ACES `kidnap`
+  // seed 2 and `turn` seed 2 joined lookalikes, 11 and 42 m), and a centimetre alone no better.
+  rangeNoiseShare: 0,
+  rangeNoiseMin: 0,
 
   odometry: 'auto',
   // ~200 points constrain a 2D pose to millimetres; more only costs time.

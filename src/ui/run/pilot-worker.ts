@@ -51,7 +51,7 @@ class RunSession {
     readonly mode: 'sim' | 'robot',
   ) {
     this.worldFromMap = { ...scene.start };
-    this.slam = makeSlam(settings.slam);
+    this.slam = makeSlam(settings.slam, scene.noise.lidar);
     const planner = makePlanner(settings.planner, robot.params);
     this.pilot = new Pilot({
       robot,
