@@ -33,10 +33,9 @@ function normalCdf(z: number): number {
   return z >= 0 ? 0.5 * (1 + erf) : 0.5 * (1 - erf);
 }
 /**
- * A cell this many σ before a return is as likely free as the return is to lie within 2σ of its
- * surface: its miss counts Φ(d/σ − BEFORE_SIGMAS) at distance d before the return, in full
- * beyond BEFORE_SIGMAS + FULL_SIGMAS. Counting the miss from d alone (Φ(d/σ)) still left a wall
- * seen from 12 m at 1 % noise 4 cm too far; from 2σ before, within a cell.
+ * A cell d before a return gets Φ(d/σ − BEFORE_SIGMAS) of its miss: half at 2σ before it, and
+ * all of it beyond BEFORE_SIGMAS + FULL_SIGMAS (where Φ is 0.999). Φ(d/σ) alone (half a miss
+ * at the return itself) still left a wall seen from 12 m at 1 % noise 4 cm too far.
  */
 const BEFORE_SIGMAS = 2;
 const FULL_SIGMAS = 3;
