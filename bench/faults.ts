@@ -124,7 +124,7 @@ export function misses(r: Row, odo: TrajectoryScore): string[] {
 
 /**
  * Mean of the seeds' figures that exist (a seed whose route never came back has no revisit
- * figure), and how many of `of` seeds it is over when not all: "0.1230 (2 of 3 seeds)".
+ * figure), and over how many of the seeds when not all of them: "0.1230 (2 of 3 seeds)".
  */
 export function seedMean(values: readonly number[], digits: number): string {
   const have = values.filter((v) => Number.isFinite(v));
