@@ -36,7 +36,8 @@ export const GRID_SLAM_PARAM_RULES: ParamRules = {
   priorTranslationWeight: WEIGHT,
   priorRotationWeight: WEIGHT,
   odomPriorGain: { min: 0, max: 1000 },
-  rangeNoiseShare: { min: 0, max: 0.2 },
+  // As far as a scene's LDS noise goes (io/scene/checker.ts: 100 %, 1 m): sensorNoiseOptions passes it on.
+  rangeNoiseShare: { min: 0, max: 1 },
   rangeNoiseMin: { min: 0, max: 1 },
   odomCalibrationDecay: SHARE,
   odomCalibrationMax: { min: 0, max: 0.5 },

@@ -78,8 +78,10 @@ describe('sensorNoiseOptions: GridSlam told the laser noise the scene simulates'
     expect(sensorNoiseOptions('seed', DEFAULT_LIDAR_NOISE)).toEqual({});
   });
 
-  it('the engine accepts them (createSlam validates its options)', () => {
+  it('the engine accepts them, up to the noisiest laser a scene file may describe (100 %, 1 m)', () => {
     expect(() => createSlam('grid', sensorNoiseOptions('grid', DEFAULT_LIDAR_NOISE))).not.toThrow();
+    expect(() => createSlam('grid', sensorNoiseOptions('grid', { ...DEFAULT_LIDAR_NOISE, sigmaRel: 1, sigmaMin: 1 }))).not.toThrow();
+    expect(() => createSlam('grid', sensorNoiseOptions('grid', { ...DEFAULT_LIDAR_NOISE, model: 'seed', f: 1 }))).not.toThrow();
     expect(() => createSlam('grid', { rangeNoiseShare: -1 })).toThrow(/rangeNoiseShare/);
   });
 });
