@@ -163,6 +163,26 @@ describe('SLAM on faulty odometry', () => {
     expect(worstError(r.est, r.truth)).toBeLessThan(0.08);
   });
 
+  it('a stall over a turn on the spot that reverses (left, then back right, all frozen): each held scan where the scans put it', () => {
+    // A key-framed pace (a scan per 30° of turn): the robot stops, turns 60° left and 90° back
+    // right while the odometry repeats its last report, then drives on. The catch-up reports only
+    // the net 30°, so neither the frozen report (standing still) nor constant velocity (turning on
+    // the same way) is where the robot is: the scans must decide, in the frozen report's window.
+    const turns = [0.5, 0.5, -0.5, -0.5, -0.5].map((t) => (t * Math.PI) / 3);
+    const path = tour(80, 0.06, 2, (k) => (k >= 40 && k < 45 ? { x: 0, y: 0, theta: turns[k - 40]! } : null));
+    const odom = noisyOdometry(path);
+    const samples = plain(path, odom);
+    for (let k = 40; k < 45; k++) samples[k]!.odom = odom[39]!;
+    const r = run(createSlam('grid'), samples);
+    const T = compose(r.truth[0]!, { x: 0, y: 0, theta: 0 });
+    for (let k = 38; k < 48; k++) {
+      const e = compose(T, r.est[k]!);
+      const off = Math.abs(Math.atan2(Math.sin(e.theta - r.truth[k]!.theta), Math.cos(e.theta - r.truth[k]!.theta)));
+      expect((off * 180) / Math.PI, `scan ${k}`).toBeLessThan(2);
+    }
+    expect(worstError(r.est, r.truth)).toBeLessThan(0.05);
+  });
+
   it('slip bursts (a wheel spinning in place, the robot pushed sideways) do not carry the estimate or the map along', () => {
     const path = tour(140);
     const odom = noisyOdometry(path);

@@ -5,7 +5,8 @@
  *  - tracking: Gauss-Newton from the first hypothesis alone when it is a plausible odometry
  *    prediction in the right basin (the quick path); else, for each hypothesis, a coarse
  *    correlative search over its window, then Gauss-Newton on the coarse and the fine grid with
- *    its prior; the best score wins, a near tie goes to the more likely hypothesis, unless the
+ *    its prior (a hypothesis that `needs` a clear fit counts only from that score, and is skipped
+ *    when one already has it); the best score wins, a near tie goes to the more likely hypothesis, unless the
  *    previous scan agrees with another good match and not with it (scan-consistency.ts). One retry
  *    over a wider window, trusting the prediction less, when even the best scores badly;
  *  - relocalising (when lost, or when no hypothesis matched): branch and bound over a wide
@@ -256,9 +257,10 @@ function track(grid: ProbabilityGrid, pts: Float64Array, hypotheses: Hypothesis[
   const searched: Hypothesis[] = [];
   const good: { pose: Pose2; r: MatchResult; h: Hypothesis }[] = [];
   for (const h of hypotheses) {
-    if (covered(h, searched)) continue;
-    const r = matchLocal(grid, pts, { predicted: h.pose, window: h.window, prior: h.prior, tryQuick: searched.length === 0 && h.tryQuick }, P);
+    if (h.needs !== undefined ? best !== null && best.score >= h.needs : covered(h, searched)) continue;
+    let r = matchLocal(grid, pts, { predicted: h.pose, window: h.window, prior: h.prior, tryQuick: searched.length === 0 && h.tryQuick }, P);
     searched.push(h);
+    if (r && h.needs !== undefined && r.score < h.needs) r = null;
     if (r?.quick) return { best: { ...r, from: h.kind }, bestOf: h, quick: true };
     if (r && r.overlap >= P.minOverlap && r.score >= P.minMatchScore) good.push({ pose: r.pose, r: { ...r, from: h.kind }, h });
     if (r && better(r, best, P)) {

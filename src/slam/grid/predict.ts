@@ -12,7 +12,9 @@
  *    applied to that scan's pose — right after a stall's catch-up, whose one big step repeats
  *    motion already tracked while the odometry was frozen (offered only after such a freeze or jump);
  *  - constant velocity: the last trusted matched step again (the robot kept doing what it did);
- *  - stationary: where the robot was (a wheel spinning in place reports motion that is not).
+ *  - stationary: where the robot was (a wheel spinning in place reports motion that is not);
+ *  - moved while frozen: a frozen report's place searched without the pull of "it stood still",
+ *    counting only when the scan fits it clearly (a turn on the spot the odometry never reported).
  * Alternatives are only offered where the odometry gives reason to doubt it (frozen, or an
  * implausible step): where it looks sane it is the prediction, searched in its window.
  * A step faster than the robot can go (jumpSpeed, or far beyond the steps it has been making)
@@ -38,6 +40,7 @@ export type PredictParams = Pick<
   | 'searchAngularNoOdom'
   | 'priorTranslationWeightNoOdom'
   | 'priorRotationWeightNoOdom'
+  | 'quickMatchScore'
 > &
   OdometryErrorParams;
 
@@ -50,7 +53,7 @@ export interface Prediction {
   turnScale: number;
 }
 
-export type HypothesisKind = 'odometry' | 'since-anchor' | 'constant-velocity' | 'stationary' | 'relocalised';
+export type HypothesisKind = 'odometry' | 'since-anchor' | 'constant-velocity' | 'stationary' | 'relocalised' | 'moved-while-frozen';
 
 /** One place the robot may be, with how hard to pull toward it and how far around it to search. */
 export interface Hypothesis {
@@ -62,6 +65,12 @@ export interface Hypothesis {
   tryQuick: boolean;
   /** Expected error of the prediction [m], [rad] when its prior is a real belief (odometry); absent for weak guesses. */
   sigma?: StepSigma;
+  /**
+   * A match from here counts only from this score, and is not looked for when one already
+   * reached it: a guess that a carry would explain as well (the frozen report's place, searched
+   * without its pull) must fit clearly.
+   */
+  needs?: number;
 }
 
 /**
@@ -181,6 +190,14 @@ export class MotionPredictor {
     if (!step.jumped) out.push(odo);
     if (sinceHyp) out.push(sinceHyp);
     if (step.frozen || step.jumped) out.push(...cv);
+    // A frozen report pulls the match to "it stood still" as tightly as a step that barely moved,
+    // yet the scans said the robot moves (or the stall smoother would not have held them): the
+    // same window searched without that pull finds a turn on the spot that reversed, which
+    // neither standing still nor constant velocity is (Intel stall seed 1, scans 392–395: 87°
+    // off at 0.58 from constant velocity, while the scans fit 1.00 within the frozen window).
+    // Not after a gap: the robot may have been carried, a lookalike near the old place would
+    // fit as well (a lane alike along its axis: 0.81), and the verified wide search decides.
+    if (step.frozen && !step.jumped && !step.gap) out.push({ kind: 'moved-while-frozen', pose: odo.pose, window: odo.window, prior: weak, tryQuick: false, needs: P.quickMatchScore });
     // Alternatives compete only where the odometry gives reason to doubt it: along a corridor's
     // axis every pose scores alike, and a match would wander if standing still were always a candidate.
     if (step.jumped) out.push(odo, still);

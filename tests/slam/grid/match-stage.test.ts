@@ -92,6 +92,27 @@ describe('GridSlam match stage', () => {
     expect(both.result?.from).toBe('odometry');
   });
 
+  it('a frozen report\'s place searched without its pull: a turn the odometry never reported is found, but only a clear fit counts', () => {
+    // The odometry repeated itself while the robot turned 25°: its prior is that of a standstill.
+    const frozenAt = compose(truth, { x: 0, y: 0, theta: -0.44 });
+    const stillPrior = priorWeights(odomStep({ x: 0, y: 0, theta: 0 }), P);
+    const wide = { linear: P.searchLinearNoOdom, angular: P.searchAngularNoOdom };
+    const pinned: Hypothesis = { kind: 'odometry', pose: frozenAt, window: wide, prior: stillPrior, tryQuick: false };
+    const free: Hypothesis = { kind: 'moved-while-frozen', pose: frozenAt, window: wide, prior: weak, tryQuick: false, needs: P.quickMatchScore };
+    const alone = matchScan(submap, pts, { hypotheses: [pinned], local: frozenAt, lost: false, implausible: false }, P);
+    expect(angleErr(alone.result!.pose.theta, truth.theta)).toBeGreaterThan(0.3); // held at "it stood still"
+    const out = matchScan(submap, pts, { hypotheses: [pinned, free], local: frozenAt, lost: false, implausible: false }, P);
+    expect(out.result?.from).toBe('moved-while-frozen');
+    expect(out.result!.score).toBeGreaterThanOrEqual(P.quickMatchScore);
+    expectNear(out.result!.pose, truth, 0.02, 0.01);
+    // A fit short of what it needs does not count (a carry explains a frozen report as well).
+    const strict = matchScan(submap, pts, { hypotheses: [pinned, { ...free, needs: 1.01 }], local: frozenAt, lost: false, implausible: false }, P);
+    expect(strict.result?.from).toBe('odometry');
+    // Nor is it looked for when the pinned place already fits that well (a robot standing still).
+    const still = matchScan(submap, pts, { hypotheses: [{ ...pinned, pose: truth }, { ...free, pose: truth }], local: truth, lost: false, implausible: false }, P);
+    expect(still.result?.from).toBe('odometry');
+  });
+
   it('when lost, tracks only a wide search\'s place moved by odometry (the confirmation), else searches wide again', () => {
     const predicted = compose(truth, { x: 0.05, y: 0.05, theta: 0.05 });
     const tracked = matchScan(submap, pts, { hypotheses: [hyp(predicted)], local: truth, lost: false, implausible: false }, P);

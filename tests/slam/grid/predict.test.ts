@@ -147,7 +147,7 @@ describe('GridSlam predict stage', () => {
       const st = pred.observe({ stamp: t, pose: o }, t);
       expect(st.frozen).toBe(true);
       const h = pred.hypotheses(local, st);
-      expect(h.map((x) => x.kind)).toEqual(k === 0 ? ['odometry', 'constant-velocity'] : ['odometry', 'since-anchor', 'constant-velocity']);
+      expect(h.map((x) => x.kind)).toEqual(k === 0 ? ['odometry', 'constant-velocity', 'moved-while-frozen'] : ['odometry', 'since-anchor', 'constant-velocity', 'moved-while-frozen']);
       expectPose(h.find((x) => x.kind === 'constant-velocity')!.pose, compose(local, stepOf));
       const next = compose(local, stepOf);
       pred.trusted(local, next, st, null);
@@ -246,5 +246,12 @@ describe('GridSlam predict stage', () => {
     expect(still.window.linear).toBeGreaterThanOrEqual(P.searchLinearNoOdom);
     expect(still.window.angular).toBeGreaterThanOrEqual(P.searchAngularNoOdom);
     expect(still.tryQuick).toBe(false);
+    // The frozen report pulls as "it barely moved" does; the same place is also searched without
+    // that pull, and a match from there must fit clearly (a carry explains a frozen report too).
+    const free = pred.hypotheses(local, step).find((h) => h.kind === 'moved-while-frozen')!;
+    expectPose(free.pose, still.pose);
+    expect(free.window).toEqual(still.window);
+    expect(free.prior.rotation).toBeLessThan(still.prior.rotation / 10);
+    expect(free.needs).toBe(P.quickMatchScore);
   });
 });
