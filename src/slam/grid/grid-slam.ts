@@ -31,6 +31,7 @@ import { measuredStep } from '../odometry-guard.js';
 import { prepareScan, subsample } from './scan-points.js';
 import { SubmapManager } from './submaps.js';
 import { nodeDue, Trajectory, type StepDoubt } from './trajectory.js';
+import { placeKeptScans } from './place-kept.js';
 import { startRecord, type UpdateRecord } from './update-info.js';
 
 export type { GridSlamInfo } from './update-info.js';
@@ -219,10 +220,13 @@ export class GridSlam implements SlamEngine {
       this.predictor.untrusted();
       const id = this.insertNode(u);
       if (this.failingSince >= 0) this.traj.rereference(this.failingSince, id);
+      // The scans kept before it stay on the odometry: the new segment's map is too young to place them.
+      this.traj.takeUnplaced();
       this.failingSince = -1;
       u.notes.push(`first scan of map segment ${this.submaps.segment}`);
     } else {
       const tm = performance.now();
+      u.tried = true;
       if (mayBeCarried(step)) this.carriedAt = this.traj.scanCount;
       const carried = mayBeCarried(step) || this.health.carried;
       const previous = this.previousPoints ? { pose: this.local, points: this.previousPoints } : undefined;
@@ -358,7 +362,9 @@ export class GridSlam implements SlamEngine {
 
   /** The one end of every update: the scan's pose, the stamp for the next dt, the info. */
   private finishUpdate(u: UpdateRecord): SlamUpdate {
-    if (!u.info.nodeAdded) this.traj.recordScan(this.local, u.stamp, u.info.corrected);
+    // A scan the matcher was tried on and kept out is remembered for the map to place later.
+    if (!u.info.nodeAdded) this.traj.recordScan(this.local, u.stamp, u.info.corrected, u.tried && !u.info.corrected ? u.scan.match : undefined);
+    if (u.info.corrected && (u.info.score ?? 0) >= this.params.quickMatchScore) placeKeptScans(this.traj, this.submaps.matchTarget ?? null, this.params);
     this.predictor.endScan(u.stamp);
     const info = u.info;
     if (u.notes.length) info.note = u.notes.join('; ');

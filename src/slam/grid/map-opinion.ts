@@ -61,8 +61,8 @@ function pinnedResidual(g: GaussNewtonResult, odomPose: Pose2): { translation: n
  * ~2.5 cm and ~0.5° rms on real logs (fr079), so below 6 cm and 3° a disagreement proves nothing.
  */
 const ROBUST_PRIOR_SIGMAS = 4;
-const ROBUST_MIN_TRANSLATION = 0.06;
-const ROBUST_MIN_ROTATION = (3 * Math.PI) / 180;
+export const ROBUST_MIN_TRANSLATION = 0.06;
+export const ROBUST_MIN_ROTATION = (3 * Math.PI) / 180;
 /** ...and only when the map's own answer fits clearly better: the points' mean map value up by this much. */
 const ROBUST_MIN_GAIN = 0.05;
 

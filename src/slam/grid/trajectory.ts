@@ -94,6 +94,8 @@ export function nodeDue(last: TrajectoryNode, local: Pose2, stamp: number, P: No
 /** A correction of the kept scans' chain larger than this [m], [rad] is a jump, not drift (see bridgeKept). */
 const BRIDGE_MAX_METRES = 1;
 const BRIDGE_MAX_RADIANS = Math.PI / 4;
+/** Kept scans remembered for the map to place (the most recent): a longer run of them is a lost robot, placed by its new segment. */
+const MAX_UNPLACED = 12;
 
 export class Trajectory {
   readonly graph = new PoseGraph();
@@ -106,6 +108,8 @@ export class Trajectory {
   /** The last scan a match placed (local frame, stamp), and the scans kept on a prediction since (index, stamp). */
   private lastMatched: { local: Pose2; stamp: number } | null = null;
   private kept: { scan: number; stamp: number }[] = [];
+  /** Scans kept off the map since the last clear match, with their points (robot frame): the map may place them later. */
+  private unplaced: { scan: number; points: Float64Array }[] = [];
 
   constructor(private readonly P: NodeParams) {}
 
@@ -161,12 +165,16 @@ export class Trajectory {
    * Records a scan that made no node: its pose is kept relative to the last node. `matched`
    * says whether a match placed it or it was kept on a prediction (see bridgeKept).
    */
-  recordScan(local: Pose2, stamp: number, matched: boolean): void {
+  recordScan(local: Pose2, stamp: number, matched: boolean, points?: Float64Array): void {
     const ref = this.nodes.length - 1;
     if (matched) {
       this.lastMatched = { local: { ...local }, stamp };
       this.kept = [];
     } else this.kept.push({ scan: this.scanNode.length, stamp });
+    if (!matched && points) {
+      this.unplaced.push({ scan: this.scanNode.length, points: points.slice() });
+      if (this.unplaced.length > MAX_UNPLACED) this.unplaced.shift();
+    }
     this.scanNode.push(ref);
     this.scanOffset.push(between(this.nodes[ref]!.local, local));
   }
@@ -216,6 +224,24 @@ export class Trajectory {
       this.scanOffset[i] = between(to, correction ? compose(correction, local) : local);
       this.scanNode[i] = node;
     }
+  }
+
+  /** The scans kept off the map since this was last asked (see recordScan), oldest first. */
+  takeUnplaced(): { scan: number; points: Float64Array }[] {
+    const u = this.unplaced;
+    this.unplaced = [];
+    return u;
+  }
+
+  /** Local-frame pose of scan `i` as the trajectory has it now. */
+  scanLocal(i: number): Pose2 {
+    const ref = this.scanNode[i]!;
+    return compose(this.nodes[ref]!.local, this.scanOffset[i]!);
+  }
+
+  /** Puts scan `i` (one that made no node) at `local` (local frame), relative to its node as before. */
+  placeScan(i: number, local: Pose2): void {
+    this.scanOffset[i] = between(this.nodes[this.scanNode[i]!]!.local, local);
   }
 
   /** Map-frame pose of scan `i` (its node's optimised pose ⊕ the offset); the origin before any scan. */

@@ -40,6 +40,8 @@ export interface UpdateRecord {
   readonly info: GridSlamInfo;
   readonly notes: string[];
   readonly warnings: string[];
+  /** The matcher was run on this scan (not a repeat, not too few returns, not a segment's first). */
+  tried: boolean;
 }
 
 /** t0: performance.now() when the update started. */
@@ -66,5 +68,5 @@ export function startRecord(stamp: number, scan: PreparedScan, segment: number, 
     hypothesis: 'none',
     odometryError: { translation: 0, rotation: 0 },
   };
-  return { stamp, scan, t0, info, notes: [], warnings: [] };
+  return { stamp, scan, t0, info, notes: [], warnings: [], tried: false };
 }
