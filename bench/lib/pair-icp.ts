@@ -57,7 +57,7 @@ function lines(pts: Float64Array): Lines {
 export interface PairAlignment {
   /** The relative pose the two scans agree on (scan b in scan a's frame). */
   pose: Pose2;
-  /** Mean point-to-line distance [m] at the starting pose and at the end. */
+  /** Mean point-to-line distance [m] at the starting pose, and at the last iteration's (before its final step). */
   residualAtStart: number;
   residual: number;
   /** Point pairs used in the last iteration. */

@@ -364,7 +364,7 @@ export class GridSlam implements SlamEngine {
   private finishUpdate(u: UpdateRecord): SlamUpdate {
     // A scan the matcher was tried on and kept out is remembered for the map to place later.
     if (!u.info.nodeAdded) this.traj.recordScan(this.local, u.stamp, u.info.corrected, u.tried && !u.info.corrected ? u.scan.match : undefined);
-    if (u.info.corrected && (u.info.score ?? 0) >= this.params.quickMatchScore) placeKeptScans(this.traj, this.submaps.matchTarget ?? null, this.params);
+    if (u.info.corrected && (u.info.score ?? 0) >= this.params.quickMatchScore) placeKeptScans(this.traj, this.submaps.matchTarget, this.params);
     this.predictor.endScan(u.stamp);
     const info = u.info;
     if (u.notes.length) info.note = u.notes.join('; ');

@@ -26,17 +26,17 @@ const WIDEN = 2.5;
 const MAX_ANGULAR = Math.PI / 2;
 
 /** Matches the scans kept since the last call against `target` and moves those the map places clearly; returns how many moved. */
-export function placeKeptScans(traj: Trajectory, target: Submap | null, P: MatchParams): number {
+export function placeKeptScans(traj: Trajectory, target: Submap | null | undefined, P: MatchParams): number {
   const kept = traj.takeUnplaced();
   if (!target?.grid) return 0;
   const window = { linear: P.searchLinear * WIDEN, angular: Math.min(MAX_ANGULAR, P.searchAngular * WIDEN) };
   const prior = { translation: P.priorTranslationWeightNoOdom, rotation: P.priorRotationWeightNoOdom };
   let placed = 0;
   for (const k of kept) {
-    const r = matchLocal(target.grid, k.points, { predicted: traj.scanLocal(k.scan), window, prior, tryQuick: false }, P);
+    const from = traj.scanLocal(k.scan);
+    const r = matchLocal(target.grid, k.points, { predicted: from, window, prior, tryQuick: false }, P);
     if (!r || r.score < P.quickMatchScore || r.overlap < MIN_OVERLAP) continue;
     // Closer than the map's own scatter proves nothing (a slide along a corridor's free axis).
-    const from = traj.scanLocal(k.scan);
     if (Math.hypot(r.pose.x - from.x, r.pose.y - from.y) <= ROBUST_MIN_TRANSLATION && Math.abs(angleDiff(r.pose.theta, from.theta)) <= ROBUST_MIN_ROTATION) continue;
     traj.placeScan(k.scan, r.pose);
     placed++;

@@ -254,4 +254,23 @@ describe('GridSlam predict stage', () => {
     expect(free.prior.rotation).toBeLessThan(still.prior.rotation / 10);
     expect(free.needs).toBe(P.quickMatchScore);
   });
+
+  it('a frozen report after a gap in the scans (a possible carry) is not searched without its pull', () => {
+    const pred = new MotionPredictor(P);
+    let local: Pose2 = { x: 0, y: 0, theta: 0 };
+    for (let k = 0; k <= 3; k++) {
+      const step = pred.observe(odom(0.2 * k, 0.1 * k), 0.2 * k);
+      if (k > 0) {
+        const to = compose(local, step.delta!);
+        pred.trusted(local, to, step, null);
+        local = to;
+      }
+      pred.endScan(0.2 * k);
+    }
+    // The same report 2 s later (ten scan periods lost): the verified wide search decides, not a free one.
+    const step = pred.observe(odom(0.8, 0.1 * 3), 2.6);
+    expect(step.frozen).toBe(true);
+    expect(step.gap).toBe(true);
+    expect(pred.hypotheses(local, step).map((h) => h.kind)).not.toContain('moved-while-frozen');
+  });
 });
