@@ -34,12 +34,13 @@ function rig(scene: Scene = getPreset('seed-floor')!): Rig {
 
 const types = (sent: ToWorker[]): string[] => sent.map((m) => m.type);
 
-function frame(running: boolean, scans: number): FrameMsg {
+function frame(running: boolean, scans: number, ack?: number): FrameMsg {
   const empty = new Float64Array(0);
   return {
     type: 'frame',
     mode: 'sim',
     running,
+    ...(ack === undefined ? {} : { ack }),
     estPose: { x: 0, y: 0, theta: 0 },
     odomPose: { x: 0, y: 0, theta: 0 },
     traj: { from: 0, est: empty, odom: empty, truth: empty, t: empty, stamp: empty, err: empty },
@@ -75,7 +76,7 @@ describe('Session: the page side of a simulated run', () => {
     expect(r.session.editLocked).toBe(true);
     expect(r.session.canTeleop).toBe(true);
     r.session.setRunning(false);
-    expect(r.sent.at(-1)).toEqual({ type: 'pause' });
+    expect(r.sent.at(-1)).toEqual({ type: 'pause', seq: 2 });
     expect(r.session.editLocked).toBe(false);
     expect(r.session.canTeleop).toBe(false);
     expect(r.session.started).toBe(true);
@@ -101,6 +102,27 @@ describe('Session: the page side of a simulated run', () => {
     expect(r.notes).toEqual([{ message: 'the run stopped: boom', level: 'error' }]);
     r.session.fromWorker({ type: 'notice', message: 'map cannot be drawn', level: 'warn' });
     expect(r.notes.at(-1)).toEqual({ message: 'map cannot be drawn', level: 'warn' });
+  });
+
+  it('a frame the worker sent before it had the latest play or pause does not undo it, so Space toggles the right way', () => {
+    const r = rig();
+    r.session.setRunning(true); // play, seq 1
+    // The frame of the load, sent before the worker saw the play: it says "not running".
+    r.session.fromWorker(frame(false, 0, 0));
+    expect(r.session.running).toBe(true);
+    r.session.fromWorker(frame(true, 2, 1));
+    r.session.setRunning(!r.session.running); // Space: pause, seq 2
+    expect(r.sent.at(-1)).toEqual({ type: 'pause', seq: 2 });
+    // A frame still in flight from before the pause.
+    r.session.fromWorker(frame(true, 3, 1));
+    expect(r.session.running).toBe(false);
+    r.session.fromWorker(frame(false, 3, 2));
+    expect(r.session.running).toBe(false);
+    // The worker stopping on its own (an outcome) after the page's latest command is believed.
+    r.session.setRunning(true); // seq 3
+    r.session.fromWorker(frame(true, 4, 3));
+    r.session.fromWorker(frame(false, 5, 3));
+    expect(r.session.running).toBe(false);
   });
 });
 

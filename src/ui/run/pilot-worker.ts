@@ -126,6 +126,7 @@ class RunSession {
       this.outcome(),
       force,
     );
+    msg.ack = commandSeq;
     post(msg, transfer);
     if (this.frames.mapError && !this.mapErrorShown) {
       this.mapErrorShown = true;
@@ -164,6 +165,8 @@ let speed = DEFAULT_SPEED;
 /** Bumps on every reset so a loop still awaiting a step drops its result. */
 let generation = 0;
 let looping = false;
+/** The last play or pause command applied (its seq): every frame says it. */
+let commandSeq = 0;
 let anchor = { wall: 0, sim: 0 };
 
 function fail(message: string): void {
@@ -300,6 +303,7 @@ self.onmessage = (e: MessageEvent<ToWorker>) => {
       newSimSession(m.scene, m.settings);
       break;
     case 'play':
+      commandSeq = m.seq;
       if (!session) return;
       if (session.finished) {
         // Play after an outcome starts the mission again from the start.
@@ -311,6 +315,7 @@ self.onmessage = (e: MessageEvent<ToWorker>) => {
       void loop();
       break;
     case 'pause':
+      commandSeq = m.seq;
       if (!session) return;
       session.running = false;
       session.post(true);

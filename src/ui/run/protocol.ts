@@ -25,8 +25,9 @@ export const DEFAULT_SPEED: Speed = 16;
 
 export type ToWorker =
   | { type: 'load'; scene: Scene; settings: RunSettings }
-  | { type: 'play' }
-  | { type: 'pause' }
+  /** `seq` counts the page's play and pause commands; frames echo the last one applied (FrameMsg.ack). */
+  | { type: 'play'; seq: number }
+  | { type: 'pause'; seq: number }
   | { type: 'step'; scans: number }
   | { type: 'speed'; speed: Speed }
   /** Manual driving: a command held until the next one; null hands control back to the planner. */
@@ -97,6 +98,11 @@ export interface FrameMsg {
   type: 'frame';
   mode: 'sim' | 'robot' | 'replay';
   running: boolean;
+  /**
+   * The `seq` of the last play or pause the worker had applied when it sent this frame. A frame
+   * sent before it had the page's latest one says nothing of whether the run is on.
+   */
+  ack?: number;
   estPose: Pose2;
   odomPose: Pose2;
   truePose?: Pose2;

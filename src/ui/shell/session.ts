@@ -80,6 +80,8 @@ export class Session {
   /** The robot being driven, by its label; null in the simulator. */
   robotLabel: string | null = null;
   private hasPlayed = false;
+  /** Play and pause commands sent so far: the worker's frames say which one they follow (FrameMsg.ack). */
+  private commandSeq = 0;
   private sceneDirty = true;
   private replayTimer: ReturnType<typeof setInterval> | null = null;
   private nextExportId = 1;
@@ -140,7 +142,7 @@ export class Session {
     if (this.replay) return this.playReplay(on);
     this.pushScene();
     if (on) this.hasPlayed = true;
-    this.pilot.send({ type: on ? 'play' : 'pause' });
+    this.pilot.send({ type: on ? 'play' : 'pause', seq: ++this.commandSeq });
     this.showRunning(on);
   }
 
@@ -161,7 +163,9 @@ export class Session {
     switch (m.type) {
       case 'frame':
         this.run.apply(m);
-        if (m.running !== this.running) this.showRunning(m.running);
+        // A frame sent before the worker had the latest play or pause would undo it (and the next
+        // Space would then toggle the wrong way): only an up-to-date frame says whether it runs.
+        if (m.running !== this.running && (m.ack === undefined || m.ack === this.commandSeq)) this.showRunning(m.running);
         break;
       case 'error':
         this.host.notify(m.message, 'error');
