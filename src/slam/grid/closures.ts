@@ -160,6 +160,7 @@ const GLOBAL_EVERY = 4;
  */
 const GLOBAL_MIN_HIT_SHARE = 0.9;
 
+
 /** The stage's state: schedule, statistics and the closures found since the last optimisation. */
 export class LoopCloser {
   readonly stats: ClosureStats = { 'no-match': 0, 'low-score': 0, degenerate: 0, 'too-far': 0, ambiguous: 0, 'maps-disagree': 0, residual: 0, tried: 0 };
@@ -203,6 +204,42 @@ export class LoopCloser {
       for (const s of tries) this.tryClosure(id, s, dist.get(s.index) ?? Infinity, trajectory, submaps);
     }
     return this.notes;
+  }
+
+  /**
+   * End of run: the nodes (from `from` on) of parts not joined to segment 0's get the searches
+   * the live budget left out. Live, a global search comes every GLOBAL_EVERY closure searches,
+   * and what it finds waits for a second closure; a part that began near the end of the log
+   * (Intel `kidnap` seed 4: put down with 40 scans to go) ends unjoined, placed where the
+   * odometry, blind to the carry, put it. Here every such node tests the closures waiting for
+   * it, and global searches run evenly along those parts' path (every closureEveryMetres or
+   * farther, at most finalJoinSearches). A join found here passes the same checks as live.
+   * Returns the node to start from next time.
+   */
+  finalJoins(from: number, trajectory: Trajectory, submaps: SubmapManager): number {
+    const { nodes } = trajectory;
+    const apart = (id: number) => nodes[id]!.points.length >= 2 * MIN_CLOSURE_POINTS && !this.joins.joined(nodes[id]!.segment, 0);
+    let path = 0;
+    for (let id = from + 1; id < nodes.length; id++) if (apart(id) && apart(id - 1)) path += nodes[id]!.path - nodes[id - 1]!.path;
+    const budget = this.P.finalJoinSearches;
+    const spacing = Math.max(this.P.closureEveryMetres, path / Math.max(1, budget));
+    const saved = this.searchesSinceGlobal;
+    let searches = 0;
+    let last = -Infinity;
+    for (let id = from; id < nodes.length; id++) {
+      if (!apart(id)) continue;
+      const node = nodes[id]!;
+      for (const c of this.far.toConfirm(id, node.segment, node.path, nodes, trajectory.graph.poses)) {
+        this.tryClosure(id, c.submap, Infinity, trajectory, submaps, { predicted: c.predicted, window: CONFIRM_WINDOW });
+      }
+      if (!apart(id) || searches >= budget || node.path - last < spacing) continue;
+      last = node.path;
+      searches++;
+      this.searchesSinceGlobal = GLOBAL_EVERY;
+      this.globalSearch(id, trajectory, submaps);
+    }
+    this.searchesSinceGlobal = saved;
+    return nodes.length;
   }
 
   /** The optimiser dropped `n` loop edges that still disagreed, and has taken the pending ones into account. */

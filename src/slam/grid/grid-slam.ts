@@ -144,6 +144,8 @@ export class GridSlam implements SlamEngine {
     return this.traj.scanPose(this.traj.scanCount - 1);
   }
 
+  private finalFrom = 0;
+
   trajectory(): Pose2[] {
     this.flush();
     const out: Pose2[] = [];
@@ -153,6 +155,8 @@ export class GridSlam implements SlamEngine {
 
   /** Runs a pending optimisation (called before the trajectory or map is read). */
   flush(): void {
+    if (this.closures.pending > 0) this.optimize();
+    this.finalFrom = this.closures.finalJoins(this.finalFrom, this.traj, this.submaps);
     if (this.closures.pending > 0) this.optimize();
   }
 

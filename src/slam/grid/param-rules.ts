@@ -65,6 +65,7 @@ export const GRID_SLAM_PARAM_RULES: ParamRules = {
   closureEveryNodes: count(1, 1_000_000),
   closureCooldown: { min: 0, max: 10_000 },
   closureSubmapsPerSearch: count(0, 1000),
+  finalJoinSearches: count(0, 100_000),
   closureMaxDistance: { min: 0, max: 1000 },
   closureWindowBase: { min: 0, max: 20 },
   closureWindowPerMetre: { min: 0, max: 10 },

@@ -114,6 +114,11 @@ export interface GridSlamParams {
   closureCooldown: number;
   /** At most this many submaps are tried per search (nearest first). */
   closureSubmapsPerSearch: number;
+  /**
+   * When the trajectory is read at the end of a run, at most this many global searches for the
+   * parts not joined to the first (closures.ts, finalJoins); 0: none.
+   */
+  finalJoinSearches: number;
   /** Submaps whose centre is farther than this from the node are not tried [m]. */
   closureMaxDistance: number;
   /** Loop search half-window: base plus a share of the path since the submap was built [m], capped. */
@@ -251,6 +256,8 @@ export const DEFAULT_GRID_SLAM_PARAMS: Readonly<GridSlamParams> = Object.freeze(
   // A corridor tied to an old submap every metre is plenty; more closures only cost searches.
   closureCooldown: 1,
   closureSubmapsPerSearch: 2,
+  // 0.05–0.35 s each: at most a few seconds more at the end of a run that lost itself.
+  finalJoinSearches: 40,
   closureMaxDistance: 8,
   closureWindowBase: 0.5,
   closureWindowPerMetre: 0.05,
