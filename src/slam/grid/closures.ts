@@ -160,7 +160,6 @@ const GLOBAL_EVERY = 4;
  */
 const GLOBAL_MIN_HIT_SHARE = 0.9;
 
-
 /** The stage's state: schedule, statistics and the closures found since the last optimisation. */
 export class LoopCloser {
   readonly stats: ClosureStats = { 'no-match': 0, 'low-score': 0, degenerate: 0, 'too-far': 0, ambiguous: 0, 'maps-disagree': 0, residual: 0, tried: 0 };
@@ -213,16 +212,17 @@ export class LoopCloser {
    * (Intel `kidnap` seed 4: put down with 40 scans to go) ends unjoined, placed where the
    * odometry, blind to the carry, put it. Here every such node tests the closures waiting for
    * it, and global searches run evenly along those parts' path (every closureEveryMetres or
-   * farther, at most finalJoinSearches). A join found here passes the same checks as live.
-   * Returns the node to start from next time.
+   * farther, at most finalJoinSearches; 0: no pass). A join found here passes the same checks
+   * as live. Returns the node to start from next time.
    */
   finalJoins(from: number, trajectory: Trajectory, submaps: SubmapManager): number {
     const { nodes } = trajectory;
+    const budget = this.P.finalJoinSearches;
+    if (budget === 0) return nodes.length;
     const apart = (id: number) => nodes[id]!.points.length >= 2 * MIN_CLOSURE_POINTS && !this.joins.joined(nodes[id]!.segment, 0);
     let path = 0;
     for (let id = from + 1; id < nodes.length; id++) if (apart(id) && apart(id - 1)) path += nodes[id]!.path - nodes[id - 1]!.path;
-    const budget = this.P.finalJoinSearches;
-    const spacing = Math.max(this.P.closureEveryMetres, path / Math.max(1, budget));
+    const spacing = Math.max(this.P.closureEveryMetres, path / budget);
     const saved = this.searchesSinceGlobal;
     let searches = 0;
     let last = -Infinity;

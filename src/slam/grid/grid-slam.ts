@@ -153,7 +153,10 @@ export class GridSlam implements SlamEngine {
     return out;
   }
 
-  /** Runs a pending optimisation (called before the trajectory or map is read). */
+  /**
+   * Before the trajectory is read: a pending optimisation, then the end-of-run searches for the
+   * parts not joined (closures.ts, finalJoins; each node once) and the optimisation they call for.
+   */
   flush(): void {
     if (this.closures.pending > 0) this.optimize();
     this.finalFrom = this.closures.finalJoins(this.finalFrom, this.traj, this.submaps);

@@ -90,25 +90,56 @@ describe('GridSlam joining a segment that started where the robot was put down',
   });
 });
 
+/**
+ * From B west through the corridor into A and back to B, then carried back into A (before scan
+ * `carriedAt`) and driven `after` scans round a circle there: small submaps (8 scans) make A's
+ * lie among many.
+ */
+function longBefore(after: number): { walls: Wall[]; truth: Pose2[]; carriedAt: number } {
+  const truth: Pose2[] = [];
+  for (let k = 0; k <= 105; k++) truth.push({ x: 12 - 0.1 * k, y: 2 + 0.1 * Math.sin(k / 8), theta: Math.PI });
+  for (let k = 1; k <= 30; k++) truth.push({ x: 1.5, y: 2, theta: Math.PI - (Math.PI * k) / 30 });
+  for (let k = 1; k <= 105; k++) truth.push({ x: 1.5 + 0.1 * k, y: 2 - 0.1 * Math.sin(k / 8), theta: 0 });
+  const carriedAt = truth.length;
+  for (let k = 0; k < after; k++) {
+    const a = -Math.PI / 2 + (2 * Math.PI * k) / 80;
+    truth.push({ x: 2.2 + 0.9 * Math.cos(a), y: 2 + 0.9 * Math.sin(a), theta: a + Math.PI / 2 });
+  }
+  return { walls: twoRooms(), truth, carriedAt };
+}
+
 describe('GridSlam put down in a room it mapped long before', () => {
   it('finds that room among many finished submaps, by what the scans look like, and joins the new segment to it', () => {
-    const walls = twoRooms();
-    const truth: Pose2[] = [];
-    // From B west through the corridor into A and back to B: small submaps, A's in the middle of many.
-    for (let k = 0; k <= 105; k++) truth.push({ x: 12 - 0.1 * k, y: 2 + 0.1 * Math.sin(k / 8), theta: Math.PI });
-    for (let k = 1; k <= 30; k++) truth.push({ x: 1.5, y: 2, theta: Math.PI - (Math.PI * k) / 30 });
-    for (let k = 1; k <= 105; k++) truth.push({ x: 1.5 + 0.1 * k, y: 2 - 0.1 * Math.sin(k / 8), theta: 0 });
-    const carriedAt = truth.length;
-    // Carried back into A, then driven twice round a circle there.
-    for (let k = 0; k <= 160; k++) {
-      const a = -Math.PI / 2 + (2 * Math.PI * k) / 80;
-      truth.push({ x: 2.2 + 0.9 * Math.cos(a), y: 2 + 0.9 * Math.sin(a), theta: a + Math.PI / 2 });
-    }
+    // Driven twice round the circle after the carry.
+    const { walls, truth, carriedAt } = longBefore(161);
     const slam = new GridSlam({ submapScans: 8 });
     const infos = drive(slam, walls, truth, carriedAt, new Rng(7));
     // Not found in the active submaps (B's): a new segment, placed by a guess in B.
     expect(infos.some((i) => /started map segment 1/.test(i.warning ?? ''))).toBe(true);
     expectEndAsTruth(slam, truth);
+  });
+
+  it('at the end of the run, joins a part the live searches left apart, and only when asked to', () => {
+    // No closure search runs live (a budget spent elsewhere, or a log that ends soon after the
+    // carry): reading the trajectory gives the new segment the searches left out.
+    const noLive = { submapScans: 8, closureEveryNodes: 1_000_000, closureEveryMetres: 10_000 };
+    const endError = (finalJoinSearches?: number) => {
+      const { walls, truth, carriedAt } = longBefore(45);
+      const slam = new GridSlam({ ...noLive, ...(finalJoinSearches === undefined ? {} : { finalJoinSearches }) });
+      const infos = drive(slam, walls, truth, carriedAt, new Rng(7));
+      expect(infos.some((i) => /started map segment 1/.test(i.warning ?? ''))).toBe(true);
+      const end = () => {
+        const traj = slam.trajectory();
+        const est = between(traj[0]!, traj[traj.length - 1]!), tru = between(truth[0]!, truth[truth.length - 1]!);
+        return Math.hypot(est.x - tru.x, est.y - tru.y);
+      };
+      const first = end();
+      // Read again, the trajectory is the same: each node is searched once.
+      expect(end()).toBe(first);
+      return first;
+    };
+    expect(endError(0)).toBeGreaterThan(1);
+    expect(endError()).toBeLessThan(0.1);
   });
 });
 
