@@ -260,15 +260,23 @@ export class LoopCloser {
     const others = submaps.all.filter((s) => s.finished && s.frozen!.width > 0 && !this.joins.joined(s.segment, segment));
     if (others.length === 0) return;
     this.searchesSinceGlobal = 0;
-    const { nodes, graph } = trajectory;
-    const profile = scanProfile(nodes[id]!.points);
-    const alike = mostAlike(others, (s, n) => viewDistance(profile, this.view(s, n, nodes)).cost);
+    const alike = this.alikePlace(trajectory.nodes[id]!.points, others, trajectory);
     if (!alike) return;
+    const placed = { predicted: alike.predicted, window: { linear: this.P.closureWindowMax, angular: Math.PI }, minHitShare: GLOBAL_MIN_HIT_SHARE };
+    this.tryClosure(id, alike.submap, Infinity, trajectory, submaps, placed);
+  }
+
+  /**
+   * Among the nodes of `among` (finished submaps), the one whose view is most like the scan
+   * `points` (robot frame): its submap, and where it was in that submap's frame.
+   */
+  alikePlace(points: Float64Array, among: readonly Submap[], trajectory: Trajectory): { submap: Submap; predicted: Pose2 } | null {
+    const { nodes, graph } = trajectory;
+    const profile = scanProfile(points);
+    const alike = mostAlike(among, (s, n) => viewDistance(profile, this.view(s, n, nodes)).cost);
+    if (!alike) return null;
     const { submap: s, node: n } = alike;
-    // Where that node was in its submap's frame (see GLOBAL_EVERY).
-    const predicted = compose(nodes[s.anchorNode]!.local, between(graph.poses[s.anchorNode]!, graph.poses[n]!));
-    const placed = { predicted, window: { linear: this.P.closureWindowMax, angular: Math.PI }, minHitShare: GLOBAL_MIN_HIT_SHARE };
-    this.tryClosure(id, s, Infinity, trajectory, submaps, placed);
+    return { submap: s, predicted: compose(nodes[s.anchorNode]!.local, between(graph.poses[s.anchorNode]!, graph.poses[n]!)) };
   }
 
   /** The view from node `n`'s place in submap `s` (where its scan went in), cast when first asked. */

@@ -32,6 +32,7 @@ import { prepareScan, subsample } from './scan-points.js';
 import { SubmapManager } from './submaps.js';
 import { nodeDue, Trajectory, type StepDoubt } from './trajectory.js';
 import { placeKeptScans } from './place-kept.js';
+import { adoptFailing, MAX_ORPHAN_GROUPS, placeOrphans, type OrphanGroup } from './orphans.js';
 import { startRecord, type UpdateRecord } from './update-info.js';
 
 export type { GridSlamInfo } from './update-info.js';
@@ -145,6 +146,8 @@ export class GridSlam implements SlamEngine {
   }
 
   private finalFrom = 0;
+  /** Scans between two carries that never matched, for the end of the run (orphans.ts). */
+  private orphans: OrphanGroup[] = [];
 
   trajectory(): Pose2[] {
     this.flush();
@@ -155,12 +158,15 @@ export class GridSlam implements SlamEngine {
 
   /**
    * Before the trajectory is read: a pending optimisation, then the end-of-run searches for the
-   * parts not joined (closures.ts, finalJoins; each node once) and the optimisation they call for.
+   * parts not joined (closures.ts, finalJoins; each node once) and the optimisation they call
+   * for, and for the scans between two carries (orphans.ts).
    */
   flush(): void {
     if (this.closures.pending > 0) this.optimize();
     this.finalFrom = this.closures.finalJoins(this.finalFrom, this.traj, this.submaps);
     if (this.closures.pending > 0) this.optimize();
+    if (this.params.finalJoinSearches > 0) placeOrphans(this.orphans, this.traj, this.closures, this.submaps, this.params);
+    this.orphans = [];
   }
 
   /** Loop-closure edges currently acting (for tests and diagnostics). */
@@ -226,9 +232,10 @@ export class GridSlam implements SlamEngine {
       this.advance(likely);
       this.predictor.untrusted();
       const id = this.insertNode(u);
-      if (this.failingSince >= 0) this.traj.rereference(this.failingSince, id);
       // The scans kept before it stay on the odometry: the new segment's map is too young to place them.
-      this.traj.takeUnplaced();
+      const run = { failingSince: this.failingSince, carriedAt: this.carriedAt, carried: mayBeCarried(step) };
+      const orphans = adoptFailing(this.traj, id, run, this.traj.takeUnplaced(), CLOSURE_POINTS);
+      if (orphans) this.orphans = [...this.orphans, orphans].slice(-MAX_ORPHAN_GROUPS);
       this.failingSince = -1;
       u.notes.push(`first scan of map segment ${this.submaps.segment}`);
     } else {

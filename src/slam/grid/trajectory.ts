@@ -244,6 +244,12 @@ export class Trajectory {
     this.scanOffset[i] = between(this.nodes[this.scanNode[i]!]!.local, local);
   }
 
+  /** Puts scan `i` (one that made no node) at `local` in the local frame of node `node`'s segment, relative to that node from now on. */
+  anchorScan(i: number, node: number, local: Pose2): void {
+    this.scanNode[i] = node;
+    this.scanOffset[i] = between(this.nodes[node]!.local, local);
+  }
+
   /** Map-frame pose of scan `i` (its node's optimised pose ⊕ the offset); the origin before any scan. */
   scanPose(i: number): Pose2 {
     if (i < 0) return { x: 0, y: 0, theta: 0 };

@@ -26,14 +26,15 @@ function twoRooms(): Wall[] {
   ];
 }
 
-/** Drives `slam` along `truth` in `walls`, one scan every 0.2 s (a laser of `fov` rad), carried before scan `carriedAt`: the odometry misses the carry, and 5 s of scans are lost. */
-function drive(slam: GridSlam, walls: Wall[], truth: Pose2[], carriedAt: number, rng: Rng, fov = 2 * Math.PI): GridSlamInfo[] {
+/** Drives `slam` along `truth` in `walls`, one scan every 0.2 s (a laser of `fov` rad), carried before scan `carriedAt` (or each of them): the odometry misses the carry, and 5 s of scans are lost. */
+function drive(slam: GridSlam, walls: Wall[], truth: Pose2[], carriedAt: number | number[], rng: Rng, fov = 2 * Math.PI): GridSlamInfo[] {
+  const carries = new Set(Array.isArray(carriedAt) ? carriedAt : [carriedAt]);
   let odom: Pose2 = { x: 0, y: 0, theta: 0 };
   const infos: GridSlamInfo[] = [];
   let stamp = 0;
   for (let k = 0; k < truth.length; k++) {
-    if (k > 0 && k !== carriedAt) odom = compose(odom, between(truth[k - 1]!, truth[k]!));
-    stamp += k === carriedAt ? 5 : 0.2;
+    if (k > 0 && !carries.has(k)) odom = compose(odom, between(truth[k - 1]!, truth[k]!));
+    stamp += carries.has(k) ? 5 : 0.2;
     const u = slam.update(castScan(walls, truth[k]!, { sigma: 0.005, rng, stamp, rangeMax: 8, fov, beams: fov < 2 * Math.PI ? 181 : 360 }), { stamp, pose: odom });
     infos.push(u.info as GridSlamInfo);
   }
@@ -140,6 +141,27 @@ describe('GridSlam put down in a room it mapped long before', () => {
     };
     expect(endError(0)).toBeGreaterThan(1);
     expect(endError()).toBeLessThan(0.1);
+  });
+});
+
+describe('GridSlam carried twice before a new segment began', () => {
+  it('places the scans between the two carries, which no match placed, where they were', () => {
+    const { walls, truth } = longBefore(0);
+    const first = truth.length;
+    // Carried into A: six scans there, none of which the wide search around B finds.
+    for (let k = 0; k < 6; k++) truth.push({ x: 1.2 + 0.1 * k, y: 2.6 - 0.05 * k, theta: -0.3 });
+    const second = truth.length;
+    // Carried again, back into B: the new segment's first scan, then a drive west there.
+    for (let k = 0; k < 40; k++) truth.push({ x: 12 - 0.08 * k, y: 2.1, theta: Math.PI });
+    const slam = new GridSlam({ submapScans: 8 });
+    const infos = drive(slam, walls, truth, [first, second], new Rng(9));
+    expect(infos[second]!.note ?? '').toMatch(/first scan of map segment 1/);
+    const traj = slam.trajectory();
+    for (let k = first; k < second; k++) {
+      const est = between(traj[0]!, traj[k]!), tru = between(truth[0]!, truth[k]!);
+      expect(Math.hypot(est.x - tru.x, est.y - tru.y), `scan ${k}`).toBeLessThan(0.1);
+      expect(Math.abs(Math.atan2(Math.sin(est.theta - tru.theta), Math.cos(est.theta - tru.theta))), `scan ${k}`).toBeLessThan(0.05);
+    }
   });
 });
 
