@@ -33,6 +33,9 @@ const FIND_MIN_HIT_SHARE = 0.9;
 /** The second scan is searched this far around where the find and the odometry put it, and must land within half of it. */
 const CONFIRM: SearchWindow = { linear: 0.6, angular: (8 * Math.PI) / 180 };
 
+/** Scans tried as a find, over all groups: each is a global search (0.05–0.35 s). */
+const MAX_TRIES = 24;
+
 /** What a find needs: the view that leads it, the submaps' matchers, the checks. */
 interface OrphanSearch {
   /** The finished submap and the pose (its frame) of the node whose view is most like `points`, or null. */
@@ -46,12 +49,14 @@ export function placeOrphans(groups: readonly OrphanGroup[], traj: Trajectory, c
   const finished = submaps.all.filter((s) => s.finished && s.frozen!.width > 0);
   const search: OrphanSearch = { alike: (pts) => closer.alikePlace(pts, finished, traj), matcher: (s) => submaps.matcher(s), params };
   let moved = 0;
+  let tries = 0;
   for (const g of groups) {
     if (g.scans.length < 2) continue;
     const local = g.scans.map((i) => traj.scanLocal(i));
     // The middle scan first, then the others outwards: a corridor's scan may have a rival where another's has none.
     const order = g.scans.map((_, k) => k).sort((a, b) => Math.abs(a - (g.scans.length >> 1)) - Math.abs(b - (g.scans.length >> 1)));
     for (const k of order) {
+      if (tries++ >= MAX_TRIES) return moved;
       const place = findOrphan(g, local, k, search);
       if (!place) continue;
       g.scans.forEach((i, j) => traj.anchorScan(i, place.submap.anchorNode, compose(place.pose, between(local[k]!, local[j]!))));
