@@ -17,6 +17,24 @@ function feed(pred: MotionPredictor, steps: { stamp: number; pose: Pose2 }[]) {
   return last;
 }
 
+/**
+ * Odometry reports 0.2 s apart, each 0.1 m further on, scans 0..last, each step confirmed by the
+ * scans (trusted); returns the last pose and the next scan's stamp.
+ */
+function confirmedSteps(pred: MotionPredictor, last: number): { local: Pose2; t: number } {
+  let local: Pose2 = { x: 0, y: 0, theta: 0 };
+  for (let k = 0; k <= last; k++) {
+    const step = pred.observe(odom(0.2 * k, 0.1 * k), 0.2 * k);
+    if (k > 0) {
+      const to = compose(local, step.delta!);
+      pred.trusted(local, to, step, null);
+      local = to;
+    }
+    pred.endScan(0.2 * k);
+  }
+  return { local, t: 0.2 * (last + 1) };
+}
+
 function expectPose(p: Pose2, q: Pose2): void {
   expect(p.x).toBeCloseTo(q.x, 12);
   expect(p.y).toBeCloseTo(q.y, 12);
@@ -192,18 +210,8 @@ describe('GridSlam predict stage', () => {
   });
   it('after odometry the stall smoother spread (estimated), the catch-up scan searches the measured motion since the last measured agreement first', () => {
     const pred = new MotionPredictor(P);
-    let local: Pose2 = { x: 0, y: 0, theta: 0 };
-    let t = 0;
     // Measured steps of 0.1 m that the scans confirm: the anchor follows them up to x = 0.5.
-    for (let k = 0; k <= 5; k++, t += 0.2) {
-      const step = pred.observe(odom(t, 0.1 * k), t);
-      if (k > 0) {
-        const to = compose(local, step.delta!);
-        pred.trusted(local, to, step, null);
-        local = to;
-      }
-      pred.endScan(t);
-    }
+    let { local, t } = confirmedSteps(pred, 5);
     // Two held scans with spread guesses (0.6, 0.7); the scans put the robot at 0.65 and 0.8.
     for (const [guess, matched] of [[0.6, 0.65], [0.7, 0.8]] as const) {
       const step = pred.observe({ ...odom(t, guess), estimated: true }, t);
@@ -229,16 +237,7 @@ describe('GridSlam predict stage', () => {
   });
   it('a frozen report (the odometry repeated itself while the robot had been moving) is searched as widely as no odometry', () => {
     const pred = new MotionPredictor(P);
-    let local: Pose2 = { x: 0, y: 0, theta: 0 };
-    for (let k = 0; k <= 3; k++) {
-      const step = pred.observe(odom(0.2 * k, 0.1 * k), 0.2 * k);
-      if (k > 0) {
-        const to = compose(local, step.delta!);
-        pred.trusted(local, to, step, null);
-        local = to;
-      }
-      pred.endScan(0.2 * k);
-    }
+    const { local } = confirmedSteps(pred, 3);
     // The very same report again (a stall).
     const step = pred.observe(odom(0.8, 0.1 * 3), 0.8);
     expect(step.frozen).toBe(true);
@@ -257,16 +256,7 @@ describe('GridSlam predict stage', () => {
 
   it('a frozen report after a gap in the scans (a possible carry) is not searched without its pull', () => {
     const pred = new MotionPredictor(P);
-    let local: Pose2 = { x: 0, y: 0, theta: 0 };
-    for (let k = 0; k <= 3; k++) {
-      const step = pred.observe(odom(0.2 * k, 0.1 * k), 0.2 * k);
-      if (k > 0) {
-        const to = compose(local, step.delta!);
-        pred.trusted(local, to, step, null);
-        local = to;
-      }
-      pred.endScan(0.2 * k);
-    }
+    const { local } = confirmedSteps(pred, 3);
     // The same report 2 s later (ten scan periods lost): the verified wide search decides, not a free one.
     const step = pred.observe(odom(0.8, 0.1 * 3), 2.6);
     expect(step.frozen).toBe(true);
