@@ -248,6 +248,23 @@ export function better(b: MatchResult, a: MatchResult | null, P: Pick<MatchParam
 }
 
 /**
+ * The score a retry over the wider window must reach. A wide, loosely anchored search finds
+ * something passable almost anywhere (0.57 in a cluttered room 1 m off): it must match well, and
+ * clearly well after an implausible step or a rejected scan (ACES kidnap seed 3: 180° turned
+ * round in a corridor at 0.72). Within the hypothesis's own window it is that search done better
+ * (its correlative step missed the peak, or a local optimum held it): the usual score will do
+ * (ACES turn seed 2: three scans in a row 0.2 m and 3° from their retries, each rejected at
+ * 0.34–0.48, and the robot lost), unless the scan before was rejected. That scan was kept where the prediction put it, so this
+ * one's prediction is chained from a pose no scan confirmed, and a passable fit near it proves
+ * little (Intel kidnap seed 1: carried 1.96 m with no stamp gap, scan 744 rejected, scan 745
+ * retried at 0.54 about 1.9 m along the corridor from the truth, and 45 scans followed it).
+ */
+function retryNeeds(inWindow: boolean, req: MatchRequest, P: MatchParams): number {
+  if (inWindow) return req.afterRejected ? Math.max(P.minMatchScore, RETRY_MIN_SCORE) : P.minMatchScore;
+  return req.implausible || req.afterRejected ? P.quickMatchScore : Math.max(P.minMatchScore, RETRY_MIN_SCORE);
+}
+
+/**
  * Tracking: each hypothesis searched in its window (the first may take the quick path); the best
  * result wins (see better).
  */
@@ -294,15 +311,8 @@ export function matchScan(target: Submap, pts: Float64Array, req: MatchRequest, 
       const wide = { linear: h.window.linear * RETRY_WIDEN, angular: Math.min(RETRY_MAX_ANGULAR, h.window.angular * RETRY_WIDEN) };
       const weak = { translation: h.prior.translation * RETRY_PRIOR_SHARE, rotation: h.prior.rotation * RETRY_PRIOR_SHARE };
       const retry = matchLocal(grid, pts, { predicted: h.pose, window: wide, prior: weak, tryQuick: false }, P);
-      // A wide, loosely anchored search finds something passable almost anywhere (0.57 in a cluttered
-      // room 1 m off): it must match well, and clearly well after an implausible step or a
-      // rejected scan (ACES kidnap seed 3: 180° turned round in a corridor at 0.72). Within the
-      // hypothesis's own window it is that search done better (its correlative step missed the
-      // peak, or a local optimum held it): the usual score will do (ACES turn seed 2: three scans in
-      // a row 0.2 m and 3° from their retries, each rejected at 0.34–0.48, and the robot lost).
       const inWindow = withinWindow(retry?.pose, h);
-      const needed = inWindow ? P.minMatchScore : req.implausible || req.afterRejected ? P.quickMatchScore : Math.max(P.minMatchScore, RETRY_MIN_SCORE);
-      if (retry && retry.score > best.score && retry.score >= needed && retry.overlap >= P.minOverlap) {
+      if (retry && retry.score > best.score && retry.score >= retryNeeds(inWindow, req, P) && retry.overlap >= P.minOverlap) {
         best = { ...retry, from: h.kind };
         note = inWindow ? 'matched on a wider search, within the first window (the first search stopped short of the peak)' : 'matched on a wider search (odometry off by more than the window)';
       }

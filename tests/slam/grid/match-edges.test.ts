@@ -167,20 +167,30 @@ describe('GridSlam match stage at its edges', () => {
     expect(judgeMatch(after.result, P).accepted).toBe(false);
   });
 
-  it('a retry that lands inside the hypothesis window needs only the usual score, also after a rejected scan', () => {
+  it('a retry that lands inside the hypothesis window needs only the usual score, but not right after a rejected scan', () => {
     // Three walls the submap never saw: the right pose scores 0.57, below the 0.7 a wide retry needs elsewhere.
     const extra: Wall[] = [[-0.5, -0.5, 1.6, -0.5], [2.0, -0.2, 2.0, 1.2], [0.2, 1.0, 1.4, 1.3]];
     const cluttered = points([...walls, ...extra], truth, new Rng(5));
     // 0.2 m off (inside the 0.3 m window) under a firm prior: the tracking search stops short of the peak.
     const off = compose(truth, { x: 0.2, y: -0.1, theta: 0.05 });
     const firm = { translation: 5, rotation: 5 };
-    for (const afterRejected of [false, true]) {
-      const out = matchScan(submap, cluttered, { hypotheses: [hyp(off, 'odometry', false, firm)], local: off, lost: false, implausible: false, afterRejected }, P);
-      expect(out.note).toMatch(/wider search/);
-      expect(out.result!.score).toBeLessThan(0.7);
-      expect(judgeMatch(out.result, P).accepted).toBe(true);
-      expect(dist(out.result!.pose, truth)).toBeLessThan(0.05);
-    }
+    const tracking = matchScan(submap, cluttered, { hypotheses: [hyp(off, 'odometry', false, firm)], local: off, lost: false, implausible: false }, P);
+    expect(tracking.note).toMatch(/wider search/);
+    expect(tracking.result!.score).toBeLessThan(0.7);
+    expect(judgeMatch(tracking.result, P).accepted).toBe(true);
+    expect(dist(tracking.result!.pose, truth)).toBeLessThan(0.05);
+    // After a rejected scan the prediction is chained from a pose no scan confirmed: a passable fit
+    // near it (Intel kidnap seed 1: 1.9 m along a corridor from the truth at 0.54) is not taken.
+    const afterRejected = matchScan(submap, cluttered, { hypotheses: [hyp(off, 'odometry', false, firm)], local: off, lost: false, implausible: false, afterRejected: true }, P);
+    expect(afterRejected.note ?? '').not.toMatch(/wider search/);
+    expect(judgeMatch(afterRejected.result, P).accepted).toBe(false);
+    // A fit that clears 0.7 is still taken there (one unseen wall, not three).
+    const fewer = points([...walls, ...extra.slice(0, 1)], truth, new Rng(5));
+    const clear = matchScan(submap, fewer, { hypotheses: [hyp(off, 'odometry', false, firm)], local: off, lost: false, implausible: false, afterRejected: true }, P);
+    expect(clear.note).toMatch(/within the first window/);
+    expect(clear.result!.score).toBeGreaterThanOrEqual(0.7);
+    expect(judgeMatch(clear.result, P).accepted).toBe(true);
+    expect(dist(clear.result!.pose, truth)).toBeLessThan(0.05);
     // The same scan found by a retry outside the window (0.45 m off) is not taken at that score.
     const far = compose(truth, { x: 0.45, y: 0.3, theta: 0 });
     const outside = matchScan(submap, cluttered, { hypotheses: [hyp(far, 'odometry', false, firm)], local: far, lost: false, implausible: false }, P);
