@@ -1,0 +1,44 @@
+import { beforeAll, describe, expect, it } from 'vitest';
+import { spawnSync } from 'node:child_process';
+import { mkdtempSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { datasetPath, REPO_ROOT, requireShared } from '../../../bench/lib/shared-data.js';
+import { main } from '../../../src/cli/main.js';
+
+/**
+ * Loop closures that are right must win over a scan-matching chain that went wrong. On ACES with
+ * rotation that lies (`rumbo log corrupt --faults turn --seed 3`) one tracking step into half-seen
+ * map (scan 251, 56 % of its points on seen cells) came out 0.47 m off. Three closures from the
+ * start's submap to scans 248–251 were within 8 cm of the truth, yet with loop edges yielding
+ * beyond 3σ (9 cm) the chain's many small residuals outweighed them: 0.27 m stayed between the
+ * start and the return, and the run's revisits were 0.174 m, 1.6°.
+ */
+let score: { revisit: { trans: { mean: number }; rot: { mean: number }; count: number }; ate: { rmse: number } };
+let odometry: typeof score;
+
+function rumbo(...args: string[]): string {
+  const r = spawnSync(process.execPath, [join(REPO_ROOT, 'bin', 'rumbo.js'), ...args], { cwd: REPO_ROOT, encoding: 'utf8', timeout: 120_000 });
+  if (r.status !== 0) throw new Error(`rumbo ${args.join(' ')}: exit ${r.status}\n${r.stderr}`);
+  return r.stdout;
+}
+
+beforeAll(async () => {
+  const dir = mkdtempSync(join(tmpdir(), 'rumbo-closure-pull-'));
+  const log = join(dir, 'turn.log');
+  rumbo('log', 'corrupt', '--in', requireShared(datasetPath('aces-corrected.log.gz')), '--out', log, '--faults', 'turn', '--seed', '3', '--quiet');
+  // In this process, so a mutation test sees the engine it runs.
+  expect(await main(['slam', '--engine', 'grid', '--log', log, '--out', join(dir, 'poses.tsv'), '--quiet'])).toBe(0);
+  score = JSON.parse(rumbo('eval', '--log', log, '--est', join(dir, 'poses.tsv'))) as typeof score;
+  odometry = JSON.parse(rumbo('eval', '--log', log, '--est', 'odometry')) as typeof score;
+}, 180_000);
+
+describe('rumbo slam --engine grid on ACES whose base turns 10 % wrong (seed 3)', () => {
+  it('closes the loop back to the start: revisits within 0.12 m and 1.2°, where the odometry is off by tens of metres', () => {
+    expect(score.revisit.count).toBeGreaterThan(500);
+    expect(odometry.revisit.trans.mean).toBeGreaterThan(10);
+    expect(score.revisit.trans.mean).toBeLessThan(0.12);
+    expect(score.revisit.rot.mean).toBeLessThan(1.2);
+    expect(score.ate.rmse).toBeLessThan(0.2);
+  });
+});
