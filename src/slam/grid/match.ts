@@ -254,10 +254,11 @@ export function better(b: MatchResult, a: MatchResult | null, P: Pick<MatchParam
  * round in a corridor at 0.72). Within the hypothesis's own window it is that search done better
  * (its correlative step missed the peak, or a local optimum held it): the usual score will do
  * (ACES turn seed 2: three scans in a row 0.2 m and 3° from their retries, each rejected at
- * 0.34–0.48, and the robot lost), unless the scan before was rejected. That scan was kept where the prediction put it, so this
- * one's prediction is chained from a pose no scan confirmed, and a passable fit near it proves
- * little (Intel kidnap seed 1: carried 1.96 m with no stamp gap, scan 744 rejected, scan 745
- * retried at 0.54 about 1.9 m along the corridor from the truth, and 45 scans followed it).
+ * 0.34–0.48, and the robot lost), unless the scan before was rejected. That scan was kept where
+ * the prediction put it, so this one's prediction is chained from a pose no scan confirmed, and
+ * a passable fit near it proves little (Intel kidnap seed 1: carried 1.96 m with no stamp gap,
+ * scan 744 rejected, scan 745 retried at 0.54 about 1.9 m along the corridor from the truth,
+ * and 45 scans followed it).
  */
 function retryNeeds(inWindow: boolean, req: MatchRequest, P: MatchParams): number {
   if (inWindow) return req.afterRejected ? Math.max(P.minMatchScore, RETRY_MIN_SCORE) : P.minMatchScore;
