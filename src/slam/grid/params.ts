@@ -289,7 +289,7 @@ export const DEFAULT_GRID_SLAM_PARAMS: Readonly<GridSlamParams> = Object.freeze(
   loopSigmaXY: 0.03,
   loopSigmaTheta: (0.7 * Math.PI) / 180,
   // A verified closure yields to the chain only beyond 6σ (18 cm). At 3σ (9 cm) the chain's own
-  // error after one weak step outweighed three right closures: ACES turn seed 3 left 0.27 m
+  // error after one weak step outweighed a right closure 9σ off it: ACES turn seed 3 left 0.27 m
   // between the start and the return, revisits 0.174 m (0.099 at 6σ). At 8σ a doubtful closure
   // bent Intel kidnap seed 1 (revisits 0.065 → 0.171 m): loop edges still off by closureMaxResidual
   // after the optimisation are dropped in either case.

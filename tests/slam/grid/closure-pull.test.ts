@@ -9,10 +9,10 @@ import { main } from '../../../src/cli/main.js';
 /**
  * Loop closures that are right must win over a scan-matching chain that went wrong. On ACES with
  * rotation that lies (`rumbo log corrupt --faults turn --seed 3`) one tracking step into half-seen
- * map (scan 251, 56 % of its points on seen cells) came out 0.47 m off. Three closures from the
- * start's submap to scans 248–251 were within 8 cm of the truth, yet with loop edges yielding
- * beyond 3σ (9 cm) the chain's many small residuals outweighed them: 0.27 m stayed between the
- * start and the return, and the run's revisits were 0.174 m, 1.6°.
+ * map (scan 251, 56 % of its points on seen cells) came out 0.47 m off. The closure from the
+ * start's submap to scan 251 was within 4 cm of the truth, yet with loop edges yielding beyond
+ * 3σ (9 cm) the chain's many small residuals outweighed it: 0.27 m stayed between the start and
+ * the return, and the run's revisits were 0.174 m, 1.6°.
  */
 let score: { revisit: { trans: { mean: number }; rot: { mean: number }; count: number }; ate: { rmse: number } };
 let odometry: typeof score;
