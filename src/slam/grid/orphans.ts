@@ -59,7 +59,7 @@ export function placeOrphans(groups: readonly OrphanGroup[], traj: Trajectory, c
       if (tries++ >= MAX_TRIES) return moved;
       const place = findOrphan(g, local, k, search);
       if (!place) continue;
-      g.scans.forEach((i, j) => traj.anchorScan(i, place.submap.anchorNode, compose(place.pose, between(local[k]!, local[j]!))));
+      g.scans.forEach((i, j) => traj.placeScan(i, compose(place.pose, between(local[k]!, local[j]!)), place.submap.anchorNode));
       moved += g.scans.length;
       break;
     }

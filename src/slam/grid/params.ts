@@ -116,7 +116,8 @@ export interface GridSlamParams {
   closureSubmapsPerSearch: number;
   /**
    * When the trajectory is read at the end of a run, at most this many global searches for the
-   * parts not joined to the first (closures.ts, finalJoins); 0: none.
+   * parts not joined to the first (closures.ts, finalJoins); 0: none, and no end-of-run find of
+   * the scans between two carries either (orphans.ts).
    */
   finalJoinSearches: number;
   /** Submaps whose centre is farther than this from the node are not tried [m]. */
@@ -158,7 +159,7 @@ export interface GridSlamParams {
   /** Standard deviations of loop-closure edges [m], [rad]. */
   loopSigmaXY: number;
   loopSigmaTheta: number;
-  /** Huber threshold on the whitened loop-edge error (in σ). */
+  /** Huber threshold on the whitened error (in σ) of loop edges, and of the step into a relocalised node. */
   huberDelta: number;
 }
 

@@ -239,13 +239,11 @@ export class Trajectory {
     return compose(this.nodes[ref]!.local, this.scanOffset[i]!);
   }
 
-  /** Puts scan `i` (one that made no node) at `local` (local frame), relative to its node as before. */
-  placeScan(i: number, local: Pose2): void {
-    this.scanOffset[i] = between(this.nodes[this.scanNode[i]!]!.local, local);
-  }
-
-  /** Puts scan `i` (one that made no node) at `local` in the local frame of node `node`'s segment, relative to that node from now on. */
-  anchorScan(i: number, node: number, local: Pose2): void {
+  /**
+   * Puts scan `i` (one that made no node) at `local` in the local frame of node `node`'s segment,
+   * relative to that node from now on (by default the node it hangs from already).
+   */
+  placeScan(i: number, local: Pose2, node = this.scanNode[i]!): void {
     this.scanNode[i] = node;
     this.scanOffset[i] = between(this.nodes[node]!.local, local);
   }
