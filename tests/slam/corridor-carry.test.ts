@@ -29,7 +29,13 @@ describe('carried along a corridor, odometry blind to the carry', () => {
     for (let k = 0; k < truth.length; k++) {
       if (k > 0 && k !== 12 && k !== 13) {
         const s = between(truth[k - 1]!, truth[k]!);
-        odom = compose(odom, { x: s.x * (1 + rng.gaussian(0, 0.03)), y: s.y, theta: s.theta + rng.gaussian(0, 0.01) });
+        // Wheel odometry: 3 % of the distance, 0.01 rad of turn, and the travel half that turn
+        // error aside (it turned while it drove), as `rumbo log corrupt` and the simulator do.
+        const d = 1 + rng.gaussian(0, 0.03);
+        const e = rng.gaussian(0, 0.01);
+        const c = Math.cos(e / 2);
+        const sn = Math.sin(e / 2);
+        odom = compose(odom, { x: (c * s.x - sn * s.y) * d, y: (sn * s.x + c * s.y) * d, theta: s.theta + e });
       }
       if (k === 12) continue;
       const scan = castScan(walls, truth[k]!, { beams: 181, fov: Math.PI, rangeMax: 8, sigma: 0.01, rng, stamp: k * period });

@@ -3,7 +3,13 @@
  * (Kohlbrecher et al. 2011, "Hector SLAM"), with Cartographer-style priors that hold the
  * pose where the map says nothing (a corridor's long axis).
  *
- * cost(ξ) = (1/N) Σ (1 − M(T_ξ p_k))² + wT |t − t0|² + wR (θ − θ0)²
+ * cost(ξ) = (1/N) Σ (1 − M(T_ξ p_k))² + wT |t − c(θ)|² + wR (θ − θ0)²
+ *
+ * where c(θ) = t0, or with a pivot p (where the odometry step behind the prior began) t0 turned
+ * about p by (θ − θ0)/2: a robot that turned while driving sent its travel along its mean heading,
+ * so a step whose turn the odometry misjudged by e went out e/2 off (the corrupter's model, and a
+ * random walk's mean given its end). Without it a badly turning base pulls every long step
+ * sideways by d·e/2 (ACES `turn`: 1 m steps, σ_e ≈ 0.25 rad, 12 cm against the prior's 5 cm σ).
  */
 import type { Pose2 } from '../../core/pose.js';
 import { sampleBilinear, type MatchGrid } from './match-grid.js';
@@ -29,7 +35,43 @@ export interface GaussNewtonResult {
 
 const tmp = new Float64Array(3);
 
-function cost(g: MatchGrid, pts: Float64Array, x: number, y: number, th: number, prior: Pose2, wT: number, wR: number): number {
+/**
+ * Where the translation prior pulls at heading th (out[0..1]) and its derivative in θ (out[2..3]):
+ * the prior's translation turned about the pivot by half the heading's change, or, with a σ, by
+ * at most half of PIVOT_SIGMAS·σ (a smooth tanh cap).
+ */
+function target(prior: Pose2, pivot: Pivot | undefined, th: number, out: Float64Array): void {
+  if (!pivot) {
+    out[0] = prior.x;
+    out[1] = prior.y;
+    out[2] = 0;
+    out[3] = 0;
+    return;
+  }
+  let h = (th - prior.theta) / 2;
+  let dh = 0.5;
+  if (pivot.sigma !== undefined) {
+    const L = (PIVOT_SIGMAS * pivot.sigma) / 2;
+    const t = Math.tanh((th - prior.theta) / (2 * L));
+    h = L * t;
+    dh = (1 - t * t) / 2;
+  }
+  const c = Math.cos(h);
+  const s = Math.sin(h);
+  const vx = prior.x - pivot.x;
+  const vy = prior.y - pivot.y;
+  const rx = c * vx - s * vy;
+  const ry = s * vx + c * vy;
+  out[0] = pivot.x + rx;
+  out[1] = pivot.y + ry;
+  // ∂c/∂θ: the turned lever, perpendicular to it, times ∂h/∂θ.
+  out[2] = -ry * dh;
+  out[3] = rx * dh;
+}
+
+const tgt = new Float64Array(4);
+
+function cost(g: MatchGrid, pts: Float64Array, x: number, y: number, th: number, prior: Pose2, pivot: Pivot | undefined, wT: number, wR: number): number {
   const c = Math.cos(th);
   const s = Math.sin(th);
   const n = pts.length >> 1;
@@ -40,15 +82,32 @@ function cost(g: MatchGrid, pts: Float64Array, x: number, y: number, th: number,
     const r = 1 - sampleBilinear(g, x + c * px - s * py, y + s * px + c * py, tmp);
     sum += r * r;
   }
-  const dx = x - prior.x;
-  const dy = y - prior.y;
+  target(prior, pivot, th, tgt);
+  const dx = x - tgt[0]!;
+  const dy = y - tgt[1]!;
   const dth = th - prior.theta;
   return sum / Math.max(1, n) + wT * (dx * dx + dy * dy) + wR * dth * dth;
 }
 
+/**
+ * Where the odometry motion behind a prior began [m]. With `sigma` (the motion's expected rotation
+ * error [rad]) the travel turns with the heading only up to PIVOT_SIGMAS·σ of change: set for the
+ * motion since the anchor, which spans several steps (see predict.ts).
+ */
+export interface Pivot {
+  x: number;
+  y: number;
+  sigma?: number;
+}
+
+/** A capped pivot turns the travel with at most this many σ of heading change. */
+const PIVOT_SIGMAS = 3;
+
 export interface GaussNewtonOptions {
   /** Where the priors pull (usually the prediction). */
   prior: Pose2;
+  /** Where the odometry step behind the prior began: its translation then turns with θ (see cost). */
+  pivot?: Pivot;
   /** Prior weights wT [1/m²], wR [1/rad²], in units of the mean squared map residual. */
   translationWeight: number;
   rotationWeight: number;
@@ -63,13 +122,13 @@ const CONVERGED_STEP = 1e-5;
 
 /** Refines `init` so the points (robot frame, packed [x, y, …]) land on occupied cells. */
 export function gaussNewtonMatch(g: MatchGrid, pts: Float64Array, init: Pose2, o: GaussNewtonOptions): GaussNewtonResult {
-  const { prior, translationWeight: wT, rotationWeight: wR, iterations: maxIterations } = o;
+  const { prior, pivot, translationWeight: wT, rotationWeight: wR, iterations: maxIterations } = o;
   const n = pts.length >> 1;
   let x = init.x;
   let y = init.y;
   // Keep θ unwrapped next to the prior so the prior term is a plain difference.
   let th = prior.theta + wrapPi(init.theta - prior.theta);
-  let current = cost(g, pts, x, y, th, prior, wT, wR);
+  let current = cost(g, pts, x, y, th, prior, pivot, wT, wR);
   const info = new Float64Array(9);
   let it = 0;
   for (; it < maxIterations; it++) {
@@ -101,11 +160,15 @@ export function gaussNewtonMatch(g: MatchGrid, pts: Float64Array, init: Pose2, o
     info[3] = h01 * inv; info[4] = h11 * inv; info[5] = h12 * inv;
     info[6] = h02 * inv; info[7] = h12 * inv; info[8] = h22 * inv;
     // Normal equations H Δ = −∇cost/2, with ∇(data)/2 = −(1/N) Σ ∇M r.
-    const a00 = h00 * inv + wT, a01 = h01 * inv, a02 = h02 * inv;
-    const a11 = h11 * inv + wT, a12 = h12 * inv, a22 = h22 * inv + wR;
-    const r0 = b0 * inv - wT * (x - prior.x);
-    const r1 = b1 * inv - wT * (y - prior.y);
-    const r2 = b2 * inv - wR * (th - prior.theta);
+    // The translation prior's residual t − c(θ) has Jacobian [I | −q], q = ∂c/∂θ.
+    target(prior, pivot, th, tgt);
+    const q0 = tgt[2]!, q1 = tgt[3]!;
+    const e0 = x - tgt[0]!, e1 = y - tgt[1]!;
+    const a00 = h00 * inv + wT, a01 = h01 * inv, a02 = h02 * inv - wT * q0;
+    const a11 = h11 * inv + wT, a12 = h12 * inv - wT * q1, a22 = h22 * inv + wR + wT * (q0 * q0 + q1 * q1);
+    const r0 = b0 * inv - wT * e0;
+    const r1 = b1 * inv - wT * e1;
+    const r2 = b2 * inv + wT * (q0 * e0 + q1 * e1) - wR * (th - prior.theta);
     const d = solve3(a00, a01, a02, a11, a12, a22, r0, r1, r2);
     if (!d) break;
     let step = 1;
@@ -114,7 +177,7 @@ export function gaussNewtonMatch(g: MatchGrid, pts: Float64Array, init: Pose2, o
       const nx = x + step * d[0]!;
       const ny = y + step * d[1]!;
       const nth = th + step * d[2]!;
-      const nc = cost(g, pts, nx, ny, nth, prior, wT, wR);
+      const nc = cost(g, pts, nx, ny, nth, prior, pivot, wT, wR);
       if (nc <= current) {
         x = nx;
         y = ny;

@@ -20,7 +20,7 @@ import { angleDiff } from '../../core/angle.js';
 import type { Pose2 } from '../../core/pose.js';
 import { Precomputation } from './branch-and-bound.js';
 import { correlativeSearch } from './correlative-search.js';
-import { gaussNewtonMatch } from './gauss-newton-matcher.js';
+import { gaussNewtonMatch, type Pivot } from './gauss-newton-matcher.js';
 import { verifyClosure } from './loop-closure.js';
 import { robustPrior } from './map-opinion.js';
 import { matchFields } from './probability-grid.js';
@@ -72,6 +72,8 @@ export interface LocalMatchOptions {
   predicted: Pose2;
   window: SearchWindow;
   prior: PriorWeights;
+  /** Where the odometry step behind the prediction began (gauss-newton-matcher.ts cost). */
+  pivot?: Pivot;
   /** Try Gauss-Newton from the prediction alone first. */
   tryQuick: boolean;
 }
@@ -167,7 +169,7 @@ export function matchLocal(g: ProbabilityGrid, pts: Float64Array, o: LocalMatchO
   const { coarse, fine } = matchFields(g);
   const { predicted } = o;
   // Priors pull toward the prediction: where the map is ambiguous (a corridor's axis) odometry decides.
-  const gn = { prior: predicted, translationWeight: o.prior.translation, rotationWeight: o.prior.rotation, iterations: P.gaussNewtonIterations };
+  const gn = { prior: predicted, pivot: o.pivot, translationWeight: o.prior.translation, rotationWeight: o.prior.rotation, iterations: P.gaussNewtonIterations };
   if (o.tryQuick) {
     // A good prediction lands in the right basin; Gauss-Newton alone confirms it.
     const gq = gaussNewtonMatch(fine, pts, predicted, gn);
@@ -276,7 +278,7 @@ function track(grid: ProbabilityGrid, pts: Float64Array, hypotheses: Hypothesis[
   const good: { pose: Pose2; r: MatchResult; h: Hypothesis }[] = [];
   for (const h of hypotheses) {
     if (h.needs !== undefined ? best !== null && best.score >= h.needs : covered(h, searched)) continue;
-    let r = matchLocal(grid, pts, { predicted: h.pose, window: h.window, prior: h.prior, tryQuick: searched.length === 0 && h.tryQuick }, P);
+    let r = matchLocal(grid, pts, { predicted: h.pose, window: h.window, prior: h.prior, pivot: h.pivot, tryQuick: searched.length === 0 && h.tryQuick }, P);
     searched.push(h);
     if (r && h.needs !== undefined && r.score < h.needs) r = null;
     if (r?.quick) return { best: { ...r, from: h.kind }, bestOf: h, quick: true };

@@ -23,6 +23,7 @@ export const GRID_SLAM_PARAM_RULES: ParamRules = {
   minLogOdds: { min: -20, max: -0.01 },
   maxLogOdds: { min: 0.01, max: 20 },
   odometry: { oneOf: ['auto', 'use', 'ignore'] },
+  odomTravel: { oneOf: ['turned', 'fixed'] },
   matchPoints: count(10, 5000),
   searchLinear: { min: 0, max: 5 },
   searchAngular: ANGLE,

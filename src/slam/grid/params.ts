@@ -31,6 +31,13 @@ export interface GridSlamParams {
 
   /** 'use' odometry, 'ignore' it (LDS without wheels), or 'auto': ignore while it is absent / identity. */
   odometry: OdometryMode;
+  /**
+   * Where the odometry prior holds the travel: 'turned' with the heading the scan finds, about
+   * the step's start by half the heading's change (gauss-newton-matcher.ts; the motion since the
+   * anchor within 3σ of its rotation error), or 'fixed' where the odometry put it (until the
+   * eighteenth round).
+   */
+  odomTravel: 'turned' | 'fixed';
   /** Points kept for scan matching (voxel filter grows until at most this many remain). */
   matchPoints: number;
   /** Half-width of the per-scan correlative search window with odometry [m] and [rad]. */
@@ -184,6 +191,8 @@ export const DEFAULT_GRID_SLAM_PARAMS: Readonly<GridSlamParams> = Object.freeze(
   rangeNoiseMin: 0,
 
   odometry: 'auto',
+  // A base that misjudges a turn by e sends its travel e/2 aside: fixed, ACES `turn` erred 3.6 cm a step (2.9 turned).
+  odomTravel: 'turned',
   // ~200 points constrain a 2D pose to millimetres; more only costs time.
   matchPoints: 220,
   // Wheel odometry of a small robot drifts by cm and a few degrees per scan at most.

@@ -23,6 +23,7 @@
  */
 import { between, compose, type Pose2 } from '../../core/pose.js';
 import type { Odometry } from '../../core/types.js';
+import type { Pivot } from './gauss-newton-matcher.js';
 import type { PriorWeights, SearchWindow } from './match-grid.js';
 import { OdometryErrorModel, type OdometryErrorParams, type StepSigma } from './odometry-error.js';
 import { measuredStep, OdometryGuard, type OdometryStep } from '../odometry-guard.js';
@@ -31,6 +32,7 @@ import type { GridSlamParams } from './params.js';
 export type PredictParams = Pick<
   GridSlamParams,
   | 'odometry'
+  | 'odomTravel'
   | 'jumpSpeed'
   | 'jumpAngularSpeed'
   | 'jumpDistance'
@@ -65,6 +67,8 @@ export interface Hypothesis {
   tryQuick: boolean;
   /** Expected error of the prediction [m], [rad] when its prior is a real belief (odometry); absent for weak guesses. */
   sigma?: StepSigma;
+  /** Where the measured odometry motion behind the prediction began: its travel turns with the matched heading (gauss-newton-matcher.ts). */
+  pivot?: Pivot;
   /**
    * A match from here counts only from this score, and is not looked for when one already
    * reached it: a guess that a carry would explain as well (the frozen report's place, searched
@@ -165,24 +169,29 @@ export class MotionPredictor {
     // A frozen report says little of the motion: "it stood still" is then searched as widely
     // as having no odometry at all.
     const learnt = this.error.window(d);
+    const turned = P.odomTravel === 'turned';
     const odo: Hypothesis = {
       kind: 'odometry',
       pose: compose(local, scaled),
       window: step.frozen ? { linear: Math.max(learnt.linear, P.searchLinearNoOdom), angular: Math.max(learnt.angular, P.searchAngularNoOdom) } : learnt,
       prior: step.jumped ? weak : this.error.prior(d),
       tryQuick: !step.jumped && !step.frozen,
-      ...(step.jumped ? {} : { sigma: this.error.sigma(d) }),
+      ...(step.jumped ? {} : { sigma: this.error.sigma(d), ...(turned ? { pivot: { x: local.x, y: local.y } } : {}) }),
     };
+    // The motion since the anchor spans several steps: its travel turns with the heading only
+    // within 3σ of its rotation error, as a multi-metre lever turned further holds nothing (ACES
+    // stall seed 2's catch-up: a lookalike 5 m off at 0.61; uncapped it took it, 8 m revisits).
     const since = this.guard.sinceAnchor(step);
-    const sinceHyp: Hypothesis | null = since
-      ? { kind: 'since-anchor', pose: since.pose, window: this.error.window(since.motion), prior: this.error.prior(since.motion), tryQuick: false, sigma: this.error.sigma(since.motion) }
+    const sinceSigma = since ? this.error.sigma(since.motion) : null;
+    const sinceHyp: Hypothesis | null = since && sinceSigma
+      ? { kind: 'since-anchor', pose: since.pose, window: this.error.window(since.motion), prior: this.error.prior(since.motion), tryQuick: false, sigma: sinceSigma, ...(turned ? { pivot: { x: since.from.x, y: since.from.y, sigma: sinceSigma.rotation } } : {}) }
       : null;
     if (step.estimated && !step.jumped) {
       // A guessed increment (a stall spread by time): where it puts the robot is one place the
       // scan may confirm, held no more tightly than the robot keeping on as it did. At the
       // catch-up scan (a measured pose after guessed ones) the odometry's own motion since the
       // last scan it agreed on comes first: it is measured, the guess before it is not.
-      const { sigma: _measured, ...guess } = odo;
+      const { sigma: _measured, pivot: _from, ...guess } = odo;
       if (sinceHyp && !step.estimatedPose) out.push(sinceHyp);
       out.push({ ...guess, prior: weak, tryQuick: false }, ...cv);
       return out;

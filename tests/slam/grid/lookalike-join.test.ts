@@ -40,8 +40,10 @@ describe('joining map segments in a building that repeats itself', () => {
   it('refuses the join at the turned twin when it comes up', () => {
     // With rivals judged by score alone across segments (the eleventh round's rule), segment 3
     // is not joined where it truly is before the twin comes up; the maps must refuse the twin.
+    // And the odometry's travel held where it put it (until the eighteenth round): turned with the
+    // matched heading (the default) this run's segments are placed otherwise, and no twin comes up.
     // createSlam('grid')'s stack, with a hand on the engine inside.
-    const grid = new GridSlam({ rivalAcrossParts: 'score' });
+    const grid = new GridSlam({ rivalAcrossParts: 'score', odomTravel: 'fixed' });
     const slam = new StallSmoother(new DeskewingSlam(grid));
     const refused: string[] = [];
     for (let i = 0; i < log.scans.length; i++) {

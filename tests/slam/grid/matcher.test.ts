@@ -84,4 +84,34 @@ describe('scan matcher', () => {
       expect(angleErr(got.theta, truth.theta)).toBeLessThan((1 * Math.PI) / 180);
     }
   });
+
+  it('a step whose turn the odometry misjudged: the travel of the prior turns with the matched heading about where the step began', () => {
+    // The robot drove 1.2 m while turning 0.4 rad; its base reported 0.6 rad, and (turning while
+    // it drove) sent the travel out half that error, 0.1 rad, to the left: the prediction is
+    // 0.12 m beside the truth and 0.2 rad off. The map decides the heading (weak rotation prior),
+    // and a firm translation prior (σ ≈ 4 cm) then holds the travel where the misjudged turn put
+    // it, unless it turns with the heading the scan found.
+    const from = { x: -0.5, y: -0.6, theta: 0.2 };
+    const step = { x: 1.2 * Math.cos(0.2), y: 1.2 * Math.sin(0.2), theta: 0.4 };
+    const truth = compose(from, step);
+    const tilt = 0.1;
+    const reported = { x: Math.cos(tilt) * step.x - Math.sin(tilt) * step.y, y: Math.sin(tilt) * step.x + Math.cos(tilt) * step.y, theta: step.theta + 2 * tilt };
+    const predicted = compose(from, reported);
+    expect(Math.hypot(predicted.x - truth.x, predicted.y - truth.y)).toBeGreaterThan(0.1);
+    const seen = [from, { x: 0.2, y: -0.3, theta: 0.4 }, { x: 0.8, y: 0.2, theta: 0.7 }, { x: 1.5, y: -0.5, theta: -0.3 }];
+    const map = fineField(gridFrom(seen.map((p) => ({ scan: castScan(walls, p, { sigma: 0.002, rng }), pose: p }))));
+    const pts = prepareScan(castScan(walls, truth, { sigma: 0.002, rng }), P.maxRange, P.clearDistance, P.matchPoints).match;
+    const weights = { prior: predicted, translationWeight: 4, rotationWeight: 0.05, iterations: 20 };
+    const init = { x: truth.x + 0.03, y: truth.y - 0.02, theta: truth.theta + 0.02 };
+    const plain = gaussNewtonMatch(map, pts, init, weights).pose;
+    const turned = gaussNewtonMatch(map, pts, init, { ...weights, pivot: { x: from.x, y: from.y } }).pose;
+    // Held by the prior where the reported turn sent it: 3 cm off (the map alone ends 1 cm off).
+    expect(Math.hypot(plain.x - truth.x, plain.y - truth.y)).toBeGreaterThan(0.02);
+    expect(Math.hypot(turned.x - truth.x, turned.y - truth.y)).toBeLessThan(0.01);
+    expect(angleErr(turned.theta, truth.theta)).toBeLessThan((0.5 * Math.PI) / 180);
+    // A motion expected to misjudge its turn by σ = 0.01 rad turns its travel by at most 1.5σ:
+    // a heading 0.2 rad off is not its error, and the travel stays about where it said.
+    const capped = gaussNewtonMatch(map, pts, init, { ...weights, pivot: { x: from.x, y: from.y, sigma: 0.01 } }).pose;
+    expect(Math.hypot(capped.x - truth.x, capped.y - truth.y)).toBeGreaterThan(0.02);
+  });
 });
