@@ -51,10 +51,11 @@ function target(prior: Pose2, pivot: Pivot | undefined, th: number, out: Float64
   let h = (th - prior.theta) / 2;
   let dh = 0.5;
   if (pivot.sigma !== undefined) {
-    const L = (PIVOT_SIGMAS * pivot.sigma) / 2;
-    const t = Math.tanh((th - prior.theta) / (2 * L));
+    // A σ of 0 (or NaN) allows no turn: the travel stays where the odometry put it.
+    const L = pivot.sigma > 0 ? (PIVOT_SIGMAS * pivot.sigma) / 2 : 0;
+    const t = L > 0 ? Math.tanh((th - prior.theta) / (2 * L)) : 0;
     h = L * t;
-    dh = (1 - t * t) / 2;
+    dh = L > 0 ? (1 - t * t) / 2 : 0;
   }
   const c = Math.cos(h);
   const s = Math.sin(h);

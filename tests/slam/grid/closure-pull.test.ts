@@ -1,10 +1,5 @@
 import { beforeAll, describe, expect, it } from 'vitest';
-import { spawnSync } from 'node:child_process';
-import { mkdtempSync } from 'node:fs';
-import { tmpdir } from 'node:os';
-import { join } from 'node:path';
-import { datasetPath, REPO_ROOT, requireShared } from '../../../bench/lib/shared-data.js';
-import { main } from '../../../src/cli/main.js';
+import { gridSlamOnCorruptedAces, type EvalScore } from './rumbo-cli.js';
 
 /**
  * Loop closures that are right must win over a scan-matching chain that went wrong. On ACES with
@@ -19,23 +14,11 @@ import { main } from '../../../src/cli/main.js';
  * holding the travel where the reported turn sent it, the local error was 0.035 m (0.029 m on the
  * log without faults); turned about the step's start by half the heading the scan found, 0.028 m.
  */
-let score: { local: { trans: { mean: number }; rot: { mean: number } }; revisit: { trans: { mean: number }; rot: { mean: number }; count: number }; ate: { rmse: number } };
-let odometry: typeof score;
-
-function rumbo(...args: string[]): string {
-  const r = spawnSync(process.execPath, [join(REPO_ROOT, 'bin', 'rumbo.js'), ...args], { cwd: REPO_ROOT, encoding: 'utf8', timeout: 120_000 });
-  if (r.status !== 0) throw new Error(`rumbo ${args.join(' ')}: exit ${r.status}\n${r.stderr}`);
-  return r.stdout;
-}
+let score: EvalScore;
+let odometry: EvalScore;
 
 beforeAll(async () => {
-  const dir = mkdtempSync(join(tmpdir(), 'rumbo-closure-pull-'));
-  const log = join(dir, 'turn.log');
-  rumbo('log', 'corrupt', '--in', requireShared(datasetPath('aces-corrected.log.gz')), '--out', log, '--faults', 'turn', '--seed', '3', '--quiet');
-  // In this process, so a mutation test sees the engine it runs.
-  expect(await main(['slam', '--engine', 'grid', '--log', log, '--out', join(dir, 'poses.tsv'), '--quiet'])).toBe(0);
-  score = JSON.parse(rumbo('eval', '--log', log, '--est', join(dir, 'poses.tsv'))) as typeof score;
-  odometry = JSON.parse(rumbo('eval', '--log', log, '--est', 'odometry')) as typeof score;
+  ({ score, odometry } = await gridSlamOnCorruptedAces('turn', 3));
 }, 180_000);
 
 describe('rumbo slam --engine grid on ACES whose base turns 10 % wrong (seed 3)', () => {

@@ -1,10 +1,9 @@
 import { beforeAll, describe, expect, it } from 'vitest';
-import { spawnSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { gunzipSync } from 'fflate';
-import { datasetPath, REPO_ROOT, requireShared } from '../../../bench/lib/shared-data.js';
+import { datasetPath, requireShared } from '../../../bench/lib/shared-data.js';
 import type { OccupancyGrid } from '../../../src/core/types.js';
 import { readCarmenFile } from '../../../src/io/carmen/node.js';
 import { laserRecordToScan } from '../../../src/io/carmen/scan.js';
@@ -12,6 +11,7 @@ import { DEFAULT_MAP_THRESHOLDS } from '../../../src/io/map/map-server.js';
 import { readMapServerFiles } from '../../../src/io/map/node.js';
 import { GridSlam } from '../../../src/slam/grid/index.js';
 import { main } from '../../../src/cli/main.js';
+import { rumbo, type EvalScore } from './rumbo-cli.js';
 
 /**
  * GridSlam on a real robot's log, the way a user runs it: `rumbo log corrupt` (the shared
@@ -21,20 +21,8 @@ import { main } from '../../../src/cli/main.js';
  */
 const PREFIX = 500;
 
-interface Score {
-  local: { trans: { mean: number }; rot: { mean: number }; count: number };
-  revisit: { trans: { mean: number }; rot: { mean: number }; count: number };
-  ate: { rmse: number };
-}
-
-function rumbo(...args: string[]): string {
-  const r = spawnSync(process.execPath, [join(REPO_ROOT, 'bin', 'rumbo.js'), ...args], { cwd: REPO_ROOT, encoding: 'utf8', timeout: 120_000 });
-  if (r.status !== 0) throw new Error(`rumbo ${args.join(' ')}: exit ${r.status}\n${r.stderr}`);
-  return r.stdout;
-}
-
-let slam: Score;
-let odometry: Score;
+let slam: EvalScore;
+let odometry: EvalScore;
 let dir = '';
 
 beforeAll(async () => {
@@ -51,8 +39,8 @@ beforeAll(async () => {
   rumbo('log', 'corrupt', '--in', join(dir, 'prefix.log'), '--out', join(dir, 'c.log'), '--seed', '1', '--quiet');
   // In this process (the command's own entry point), so a mutation test sees the engine it runs.
   expect(await main(['slam', '--engine', 'grid', '--log', join(dir, 'c.log'), '--out', join(dir, 'poses.tsv'), '--map', join(dir, 'map.yaml'), '--quiet'])).toBe(0);
-  slam = JSON.parse(rumbo('eval', '--log', join(dir, 'c.log'), '--est', join(dir, 'poses.tsv'))) as Score;
-  odometry = JSON.parse(rumbo('eval', '--log', join(dir, 'c.log'), '--est', 'odometry')) as Score;
+  slam = JSON.parse(rumbo('eval', '--log', join(dir, 'c.log'), '--est', join(dir, 'poses.tsv'))) as EvalScore;
+  odometry = JSON.parse(rumbo('eval', '--log', join(dir, 'c.log'), '--est', 'odometry')) as EvalScore;
 }, 180_000);
 
 describe(`rumbo slam --engine grid on the first ${PREFIX} scans of Freiburg 079, corrupted (seed 1)`, () => {
