@@ -44,15 +44,15 @@ function replayable(r: MissionResult): Record<string, unknown> {
 }
 
 describe('exact replays', () => {
-  it('the same mission with map.grid() slowed by 80 ms a call ends the same, at the same second, along the same trajectory', async () => {
+  it('the same mission with map.grid() slowed by 100 ms a call ends the same, at the same second, along the same trajectory', async () => {
     const { scene } = narrowScenario('narrow-doors-045:3')!;
     const a = await runMission(scene, { planner: 'grid', slam: 'grid', maxSeconds: 120 });
     const slowed = { calls: 0 };
-    const b = await runMission(scene, { planner: 'grid', slam: slowGrid(createSlam('grid', sensorNoiseOptions('grid', scene.noise.lidar)), 80, slowed), maxSeconds: 120 });
+    const b = await runMission(scene, { planner: 'grid', slam: slowGrid(createSlam('grid', sensorNoiseOptions('grid', scene.noise.lidar)), 100, slowed), maxSeconds: 120 });
     expect(a.outcome).toBe('reached');
     // The planner asked for the map often enough to have been held up by seconds (compared by
     // count, not by the wall clock: a shared machine's load swings more than that).
-    expect(slowed.calls * 0.08).toBeGreaterThan(3);
+    expect(slowed.calls * 0.1).toBeGreaterThan(3);
     expect(replayable(b)).toEqual(replayable(a));
     expect(b.trueTrajectory).toEqual(a.trueTrajectory);
   }, 120_000);
