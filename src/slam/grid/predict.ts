@@ -182,10 +182,12 @@ export class MotionPredictor {
     // within 3σ of its rotation error, as a multi-metre lever turned further holds nothing (ACES
     // stall seed 2's catch-up: a lookalike 5 m off at 0.61; uncapped it took it, 8 m revisits).
     const since = this.guard.sinceAnchor(step);
-    const sinceSigma = since ? this.error.sigma(since.motion) : null;
-    const sinceHyp: Hypothesis | null = since && sinceSigma
-      ? { kind: 'since-anchor', pose: since.pose, window: this.error.window(since.motion), prior: this.error.prior(since.motion), tryQuick: false, sigma: sinceSigma, ...(turned ? { pivot: { x: since.from.x, y: since.from.y, sigma: sinceSigma.rotation } } : {}) }
-      : null;
+    let sinceHyp: Hypothesis | null = null;
+    if (since) {
+      const sigma = this.error.sigma(since.motion);
+      const pivot = turned ? { pivot: { x: since.from.x, y: since.from.y, sigma: sigma.rotation } } : {};
+      sinceHyp = { kind: 'since-anchor', pose: since.pose, window: this.error.window(since.motion), prior: this.error.prior(since.motion), tryQuick: false, sigma, ...pivot };
+    }
     if (step.estimated && !step.jumped) {
       // A guessed increment (a stall spread by time): where it puts the robot is one place the
       // scan may confirm, held no more tightly than the robot keeping on as it did. At the
