@@ -58,6 +58,13 @@ export interface Odometry {
    * as a measurement to trust or to learn the odometry's error from.
    */
   estimated?: boolean;
+  /**
+   * The odometry froze here while the scans said the robot moved, and what it reported next was
+   * no catch-up (the stall smoother's verdict): whatever moved the robot, the wheels did not
+   * measure it. A carry looks like this (picked up, put down, then ordinary steps), and so does
+   * a stall whose motion cancelled (a turn and back); the engine must let the scan decide.
+   */
+  unmeasured?: boolean;
 }
 
 /** Wheel surface speeds [m/s], what the steppers do. Positive drives forward. */

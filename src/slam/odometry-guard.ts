@@ -55,6 +55,8 @@ export interface OdometryStep {
   estimated: boolean;
   /** This scan's odometry pose itself was estimated (not only the one before it). */
   estimatedPose: boolean;
+  /** The odometry did not measure the motion to this scan although the scans moved (Odometry.unmeasured). */
+  unmeasured: boolean;
   /** One line describing an implausible step, when there was one. */
   warning?: string;
 }
@@ -160,7 +162,7 @@ export class OdometryGuard {
     const dt = Number.isFinite(this.lastStamp) && Number.isFinite(stamp) ? stamp - this.lastStamp : 0;
     const gap = this.period.observe(dt);
     const estimated = odometry?.estimated === true;
-    const step: OdometryStep = { useOdom, delta: null, jumped: false, frozen: false, dt, odom: useOdom ? odomPose : null, gap, estimated: estimated || this.lastEstimated, estimatedPose: estimated };
+    const step: OdometryStep = { useOdom, delta: null, jumped: false, frozen: false, dt, odom: useOdom ? odomPose : null, gap, estimated: estimated || this.lastEstimated, estimatedPose: estimated, unmeasured: odometry?.unmeasured === true };
     this.lastEstimated = estimated;
     if (useOdom && this.lastOdom && odomPose) {
       const delta = between(this.lastOdom, odomPose);

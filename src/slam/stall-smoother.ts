@@ -205,7 +205,7 @@ export class StallSmoother implements SlamEngine {
       const pose = motion ? compose(from, partOf(motion, t)) : from;
       // A spread pose is a guess. Without a catch-up the frozen report stands as it is: the
       // robot may have been carried (a pick-up), and the engine's own guard must see it frozen.
-      this.pass(h.scan, motion ? { stamp: h.stamp, pose, estimated: true } : { stamp: h.stamp, pose });
+      this.pass(h.scan, motion ? { stamp: h.stamp, pose, estimated: true } : { stamp: h.stamp, pose, unmeasured: true });
     });
   }
 

@@ -38,9 +38,12 @@ describe('StallSmoother interpolation of a caught-up motion', () => {
 class Recorder implements SlamEngine {
   readonly name = 'recorder';
   readonly got: Pose2[] = [];
+  /** What each scan's odometry said of itself: measured, a guess (estimated), or motion it did not measure. */
+  readonly kinds: ('measured' | 'estimated' | 'unmeasured')[] = [];
   readonly map = { grid: () => null } as unknown as SlamMap;
   update(scan: Scan, odometry: Odometry): SlamUpdate {
     this.got.push({ ...odometry.pose });
+    this.kinds.push(odometry.estimated ? 'estimated' : odometry.unmeasured ? 'unmeasured' : 'measured');
     return { pose: { ...odometry.pose }, map: this.map, info: { corrected: false, elapsedMs: 0, stamp: scan.stamp } } as unknown as SlamUpdate;
   }
   pose(): Pose2 {
@@ -59,10 +62,14 @@ function scanAt(k: number): Scan {
 }
 
 function feed(odoms: Pose2[], stamps: number[] = odoms.map((_, k) => 0.2 * k)): Pose2[] {
+  return feedRecorded(odoms, stamps).got;
+}
+
+function feedRecorded(odoms: Pose2[], stamps: number[] = odoms.map((_, k) => 0.2 * k)): Recorder {
   const inner = new Recorder();
   const s = new StallSmoother(inner);
   odoms.forEach((p, k) => s.update({ ...scanAt(k), stamp: stamps[k]! }, { stamp: stamps[k]!, pose: p }));
-  return inner.got;
+  return inner;
 }
 
 describe('StallSmoother on what real links do', () => {
@@ -70,19 +77,24 @@ describe('StallSmoother on what real links do', () => {
 
   it('a stall of 3 scans and its catch-up: the held scans get the motion spread over them', () => {
     const odoms = [0, 1, 2, 3, 4, 4, 4, 4, 8, 9].map((k) => straight(k));
-    const got = feed(odoms);
+    const { got, kinds } = feedRecorded(odoms);
     expect(got.length).toBe(10);
     for (let k = 5; k <= 7; k++) expect(got[k]!.x).toBeCloseTo(0.1 * k, 6);
+    // The spread poses are a guess the scans must confirm; the catch-up itself is measured.
+    expect(kinds).toEqual([...Array(5).fill('measured'), 'estimated', 'estimated', 'estimated', 'measured', 'measured']);
   });
 
   it('a pick-up (the odometry misses one scan, then ordinary steps) is no catch-up: nothing is invented', () => {
     // Scan 5 reports no motion (set down after being carried); scan 6 moves an ordinary step.
     const odoms = [0, 1, 2, 3, 4, 4, 5, 6].map((k) => straight(k));
-    const got = feed(odoms);
+    const { got, kinds } = feedRecorded(odoms);
     expect(got.length).toBe(8);
-    // The held scan keeps the frozen odometry rather than half of the next ordinary step.
+    // The held scan keeps the frozen odometry rather than half of the next ordinary step, and
+    // says that the motion to it was not measured: the engine must let its scan decide where it is
+    // (Intel kidnap seed 3, scan 813: carried 1.9 m in 9 s, which was no gap, and tracked 1.9 m off).
     expect(got[5]!.x).toBeCloseTo(0.4, 9);
     expect(got[6]!.x).toBeCloseTo(0.5, 9);
+    expect(kinds).toEqual([...Array(5).fill('measured'), 'unmeasured', 'measured', 'measured']);
   });
 
   it('after one held scan, a step a little longer than usual is no catch-up; one carrying two steps is', () => {

@@ -151,9 +151,7 @@ export class GridSlam implements SlamEngine {
 
   trajectory(): Pose2[] {
     this.flush();
-    const out: Pose2[] = [];
-    for (let i = 0; i < this.traj.scanCount; i++) out.push(this.traj.scanPose(i));
-    return out;
+    return Array.from({ length: this.traj.scanCount }, (_, i) => this.traj.scanPose(i));
   }
 
   /**
@@ -244,7 +242,7 @@ export class GridSlam implements SlamEngine {
       if (mayBeCarried(step)) this.carriedAt = this.traj.scanCount;
       const carried = mayBeCarried(step) || this.health.carried;
       const previous = this.previousPoints ? { pose: this.local, points: this.previousPoints } : undefined;
-      const outcome = matchScan(target, u.scan.match, { hypotheses, local: this.local, lost: this.health.lost, implausible: step.jumped, carried, afterRejected: this.health.failures > 0, previous }, this.params);
+      const outcome = matchScan(target, u.scan.match, { hypotheses, local: this.local, lost: this.health.lost, implausible: step.jumped, carried, unmeasured: step.frozen && step.unmeasured, afterRejected: this.health.failures > 0, previous }, this.params);
       u.info.matchMs = performance.now() - tm;
       if (outcome.note) u.notes.push(outcome.note);
       this.judge(u, step, { likely, chained: prediction.pose }, kept, outcome.result, outcome.quick);
@@ -263,6 +261,7 @@ export class GridSlam implements SlamEngine {
     if (result?.from === 'wide-search') {
       // One scan is not enough to jump elsewhere in the map: kept out, the next scan confirms or not.
       this.predictor.relocalised(result.pose, step);
+      u.found = result.pose;
       this.reject(u, step, likely, kept, null);
     } else if (accepted) this.accept(u, step, result!, littleOverlap, { likely, chained });
     else this.reject(u, step, likely, kept, result);
@@ -377,8 +376,8 @@ export class GridSlam implements SlamEngine {
   /** The one end of every update: the scan's pose, the stamp for the next dt, the info. */
   private finishUpdate(u: UpdateRecord): SlamUpdate {
     // A scan the matcher was tried on and kept out is remembered for the map to place later.
-    if (!u.info.nodeAdded) this.traj.recordScan(this.local, u.stamp, u.info.corrected, u.tried && !u.info.corrected ? u.scan.match : undefined);
-    if (u.info.corrected && (u.info.score ?? 0) >= this.params.quickMatchScore) placeKeptScans(this.traj, this.submaps.matchTarget, this.params);
+    if (!u.info.nodeAdded) this.traj.recordScan(this.local, u.stamp, u.info.corrected, u.tried && !u.info.corrected ? { points: u.scan.match, found: u.found } : undefined);
+    if (u.info.corrected && (u.info.score ?? 0) >= this.params.quickMatchScore) placeKeptScans(this.traj, this.submaps.matchTarget, this.params, { pose: this.local, points: u.scan.match });
     this.predictor.endScan(u.stamp);
     const info = u.info;
     if (u.notes.length) info.note = u.notes.join('; ');

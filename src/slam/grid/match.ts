@@ -95,6 +95,11 @@ export interface MatchRequest {
    */
   carried?: boolean;
   /**
+   * The odometry froze while the scans moved and never caught up (Odometry.unmeasured): a carry
+   * with no stamp gap, or a stall whose motion cancelled. Tracked, but a match short of clear
+   * competes with the verified wide search (which wins by RELOCALIZE_MARGIN). */
+  unmeasured?: boolean;
+  /**
    * The previous scan was rejected, so the pose this scan is predicted from is a guess (a
    * hypothesis the scans did not confirm): a loosely anchored retry must match clearly well.
    */
@@ -329,9 +334,10 @@ export function matchScan(target: Submap, pts: Float64Array, req: MatchRequest, 
   const needed = req.carried ? P.quickMatchScore : P.minMatchScore;
   const good = best !== null && (seen ? best.score >= needed : !strict);
   if (strict && !good) best = null;
-  if (!good && (strict || req.implausible)) {
+  const unclear = req.unmeasured === true && (best?.score ?? 0) < P.quickMatchScore;
+  if ((!good && (strict || req.implausible)) || unclear) {
     const centres = [...req.hypotheses.map((h) => h.pose), req.local];
-    const window = req.carried ? { linear: P.closureWindowMax, angular: Math.PI } : RELOCALIZE_WINDOW;
+    const window = req.carried || req.unmeasured ? { linear: P.closureWindowMax, angular: Math.PI } : RELOCALIZE_WINDOW;
     const r = relocalize(target, pts, centres, P, window);
     if (r && r.score >= (best?.score ?? 0) + RELOCALIZE_MARGIN) {
       return { result: r, quick: false, note: `a wide search found a verified place (score ${r.score.toFixed(2)}): the next scan must confirm it` };

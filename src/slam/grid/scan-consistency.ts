@@ -116,6 +116,15 @@ export function witnessed<T extends { pose: Pose2 }>(candidates: readonly T[], b
   return out?.c ?? null;
 }
 
+/**
+ * Whether two scans at their poses (one local frame) agree: enough of their points fall where
+ * both see, and at most AGREES of them look through the other's surfaces.
+ */
+export function agree(a: PreviousScan, b: PreviousScan): boolean {
+  const s = seeThroughShare(a.points, b.points, between(a.pose, b.pose));
+  return s <= AGREES;
+}
+
 /** The previous scan's judge for this scan's candidate poses (the local frame): the share seen through. */
 export function witness(previous: PreviousScan, current: Float64Array): (pose: Pose2) => number {
   return (pose) => seeThroughShare(previous.points, current, between(previous.pose, pose));

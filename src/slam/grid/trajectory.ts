@@ -97,6 +97,13 @@ const BRIDGE_MAX_RADIANS = Math.PI / 4;
 /** Kept scans remembered for the map to place (the most recent): a longer run of them is a lost robot, placed by its new segment. */
 const MAX_UNPLACED = 12;
 
+/** A scan kept off the map: its points (robot frame, packed), and where a verified wide search found it, if one did (local frame). */
+export interface KeptScan {
+  scan: number;
+  points: Float64Array;
+  found?: Pose2;
+}
+
 export class Trajectory {
   readonly graph = new PoseGraph();
   readonly nodes: TrajectoryNode[] = [];
@@ -109,7 +116,7 @@ export class Trajectory {
   private lastMatched: { local: Pose2; stamp: number } | null = null;
   private kept: { scan: number; stamp: number }[] = [];
   /** Scans kept off the map since the last clear match, with their points (robot frame): the map may place them later. */
-  private unplaced: { scan: number; points: Float64Array }[] = [];
+  private unplaced: KeptScan[] = [];
 
   constructor(private readonly P: NodeParams) {}
 
@@ -165,14 +172,14 @@ export class Trajectory {
    * Records a scan that made no node: its pose is kept relative to the last node. `matched`
    * says whether a match placed it or it was kept on a prediction (see bridgeKept).
    */
-  recordScan(local: Pose2, stamp: number, matched: boolean, points?: Float64Array): void {
+  recordScan(local: Pose2, stamp: number, matched: boolean, kept?: { points: Float64Array; found?: Pose2 }): void {
     const ref = this.nodes.length - 1;
     if (matched) {
       this.lastMatched = { local: { ...local }, stamp };
       this.kept = [];
     } else this.kept.push({ scan: this.scanNode.length, stamp });
-    if (!matched && points) {
-      this.unplaced.push({ scan: this.scanNode.length, points: points.slice() });
+    if (!matched && kept) {
+      this.unplaced.push({ scan: this.scanNode.length, points: kept.points.slice(), found: kept.found && { ...kept.found } });
       if (this.unplaced.length > MAX_UNPLACED) this.unplaced.shift();
     }
     this.scanNode.push(ref);
@@ -227,7 +234,7 @@ export class Trajectory {
   }
 
   /** The scans kept off the map since this was last asked (see recordScan), oldest first. */
-  takeUnplaced(): { scan: number; points: Float64Array }[] {
+  takeUnplaced(): KeptScan[] {
     const u = this.unplaced;
     this.unplaced = [];
     return u;

@@ -3,6 +3,7 @@
  * goes through the stages; GridSlam.finishUpdate closes it.
  */
 import type { SlamInfo } from '../../core/contracts.js';
+import type { Pose2 } from '../../core/pose.js';
 import type { PreparedScan } from './scan-points.js';
 
 export interface GridSlamInfo extends SlamInfo {
@@ -42,6 +43,8 @@ export interface UpdateRecord {
   readonly warnings: string[];
   /** The matcher was run on this scan (not a repeat, not too few returns, not a segment's first). */
   tried: boolean;
+  /** Where a verified wide search placed this scan while it waits for the next to confirm (local frame). */
+  found?: Pose2;
 }
 
 /** t0: performance.now() when the update started. */

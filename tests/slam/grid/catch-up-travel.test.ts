@@ -1,5 +1,5 @@
 import { beforeAll, describe, expect, it } from 'vitest';
-import { gridSlamOnCorruptedAces, type EvalScore } from './rumbo-cli.js';
+import { gridSlamOnCorrupted, type EvalScore } from './rumbo-cli.js';
 
 /**
  * A stall over a turn on a key-framed log, with a base that turns badly (`rumbo log corrupt
@@ -14,7 +14,7 @@ let score: EvalScore;
 let odometry: EvalScore;
 
 beforeAll(async () => {
-  ({ score, odometry } = await gridSlamOnCorruptedAces('real', 1));
+  ({ score, odometry } = await gridSlamOnCorrupted('aces', 'real', 1));
 }, 180_000);
 
 describe('rumbo slam --engine grid on ACES with the real fault mix (seed 1)', () => {

@@ -1,5 +1,5 @@
 import { beforeAll, describe, expect, it } from 'vitest';
-import { gridSlamOnCorruptedAces, type EvalScore } from './rumbo-cli.js';
+import { gridSlamOnCorrupted, type EvalScore } from './rumbo-cli.js';
 
 /**
  * Loop closures that are right must win over a scan-matching chain that went wrong. On ACES with
@@ -18,7 +18,7 @@ let score: EvalScore;
 let odometry: EvalScore;
 
 beforeAll(async () => {
-  ({ score, odometry } = await gridSlamOnCorruptedAces('turn', 3));
+  ({ score, odometry } = await gridSlamOnCorrupted('aces', 'turn', 3));
 }, 180_000);
 
 describe('rumbo slam --engine grid on ACES whose base turns 10 % wrong (seed 3)', () => {

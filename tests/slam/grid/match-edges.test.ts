@@ -14,7 +14,7 @@ import { castScan, clutteredRoom, type CastOptions, type Wall } from './syntheti
 
 const walls = clutteredRoom();
 const truth: Pose2 = { x: 0.8, y: 0.3, theta: 0.2 };
-const odomStep = (delta: Pose2 | null): OdometryStep => ({ useOdom: delta !== null, delta, jumped: false, frozen: false, dt: 0.2, odom: delta, gap: false, estimated: false, estimatedPose: false });
+const odomStep = (delta: Pose2 | null): OdometryStep => ({ useOdom: delta !== null, delta, jumped: false, frozen: false, dt: 0.2, odom: delta, gap: false, estimated: false, estimatedPose: false, unmeasured: false });
 const longPrior = priorWeights(odomStep({ x: 1, y: 0, theta: 0.5 }), P);
 const weak = { translation: P.priorTranslationWeightNoOdom, rotation: P.priorRotationWeightNoOdom };
 const window = { linear: P.searchLinear, angular: P.searchAngular };

@@ -31,7 +31,8 @@ function expectNear(p: Pose2, q: Pose2, metres: number, radians: number): void {
   expect(angleErr(p.theta, q.theta)).toBeLessThan(radians);
 }
 
-const odomStep = (delta: Pose2 | null, jumped = false): OdometryStep => ({ useOdom: delta !== null, delta, jumped, frozen: false, dt: 0.2, odom: delta, gap: false, estimated: false, estimatedPose: false });
+const out = (o: { result: MatchResult | null }): string | undefined => o.result?.from;
+const odomStep = (delta: Pose2 | null, jumped = false): OdometryStep => ({ useOdom: delta !== null, delta, jumped, frozen: false, dt: 0.2, odom: delta, gap: false, estimated: false, estimatedPose: false, unmeasured: false });
 const hyp = (pose: Pose2, kind: Hypothesis['kind'] = 'odometry', prior = priorWeights(odomStep({ x: 1, y: 0, theta: 0.5 }), P)): Hypothesis => ({
   kind,
   pose,
@@ -78,6 +79,21 @@ describe('GridSlam match stage', () => {
     const plain = matchScan(submap, pts, { hypotheses: [hyp(local, 'odometry', weak)], local, lost: false, implausible: false }, P);
     expect(plain.result?.from).not.toBe('wide-search');
     expect(judgeMatch(plain.result, P).accepted).toBe(false);
+  });
+
+  it('after motion the odometry did not measure (frozen, no catch-up), a fit short of clear competes with the verified wide search', () => {
+    // Intel kidnap seed 3, scan 813: carried 1.9 m with no stamp gap, tracked near the pick-up place at 0.51.
+    const local = { x: truth.x - 0.9, y: truth.y + 0.7, theta: truth.theta + 1.5 };
+    const req = { hypotheses: [hyp(local, 'constant-velocity', weak)], local, lost: false, implausible: false };
+    const unmeasured = matchScan(submap, pts, { ...req, unmeasured: true }, P);
+    expect(out(unmeasured)).toBe('wide-search');
+    expectNear(unmeasured.result!.pose, truth, 0.02, 0.02);
+    expect(out(matchScan(submap, pts, req, P))).not.toBe('wide-search');
+    // A clear fit where the hypothesis is stands: the wide search is not even asked.
+    const near = { x: truth.x + 0.03, y: truth.y - 0.02, theta: truth.theta + 0.02 };
+    const clear = matchScan(submap, pts, { ...req, hypotheses: [hyp(near, 'constant-velocity', weak)], local: near, unmeasured: true }, P);
+    expect(out(clear)).toBe('constant-velocity');
+    expect(clear.result!.score).toBeGreaterThanOrEqual(P.quickMatchScore);
   });
 
   it('lets the scan decide between hypotheses: the one in the right basin wins, a near tie goes to the first', () => {

@@ -1,6 +1,7 @@
 /**
  * Scans kept off the map are placed by it once the engine matches clearly again (place-kept.ts):
- * only the reported trajectory moves, only onto a clear match, and only within reach.
+ * only the reported trajectory moves, only onto a clear match, and only within reach (of its
+ * chain, or of a wide search's place that the scan which matched agrees with).
  */
 import { describe, expect, it } from 'vitest';
 import { compose, type Pose2 } from '../../../src/core/pose.js';
@@ -34,7 +35,7 @@ describe('kept scans placed by the map', () => {
   function keptAt(reported: Pose2, seen: Pose2 = truth): { traj: Trajectory; scan: number } {
     const traj = new Trajectory(P);
     traj.addNode({ local: { x: 0, y: 0, theta: 0 }, stamp: 0, path: 0, segment: 0, points: new Float64Array(0) });
-    traj.recordScan(reported, 1, false, points(seen));
+    traj.recordScan(reported, 1, false, { points: points(seen) });
     return { traj, scan: traj.scanCount - 1 };
   }
 
@@ -66,12 +67,40 @@ describe('kept scans placed by the map', () => {
     expect(angleErr(far.traj.scanLocal(far.scan).theta, truth.theta)).toBeGreaterThan(1);
   });
 
+  it('a kept scan off by more than the search reaches is placed at its wide-search place when the scan that matched agrees', () => {
+    // Kept 100° and 1.2 m off (the chain through a stall over a turn), while a verified wide
+    // search had found it 0.15 m and 6° from its place (Intel real seed 1, scan 339).
+    const reported = compose(truth, { x: -1, y: 0.7, theta: 1.75 });
+    const found = compose(truth, { x: 0.1, y: -0.1, theta: 0.1 });
+    const next = { x: 1.1, y: 0.1, theta: 0.1 };
+    const keptFound = (): { traj: Trajectory; scan: number } => {
+      const traj = new Trajectory(P);
+      traj.addNode({ local: { x: 0, y: 0, theta: 0 }, stamp: 0, path: 0, segment: 0, points: new Float64Array(0) });
+      traj.recordScan(reported, 1, false, { points: points(truth), found });
+      return { traj, scan: traj.scanCount - 1 };
+    };
+    const a = keptFound();
+    expect(placeKeptScans(a.traj, submap, P, { pose: next, points: points(next) })).toBe(1);
+    const p = a.traj.scanLocal(a.scan);
+    expect(Math.hypot(p.x - truth.x, p.y - truth.y)).toBeLessThan(0.03);
+    expect(angleErr(p.theta, truth.theta)).toBeLessThan(0.02);
+    // The scan that matched saw it otherwise (the same scan, matched 0.6 m and 50° elsewhere):
+    // the wide search's place stays unproven, and the kept scan where its chain put it.
+    const b = keptFound();
+    expect(placeKeptScans(b.traj, submap, P, { pose: compose(next, { x: 0.4, y: -0.45, theta: 0.9 }), points: points(next) })).toBe(0);
+    expect(b.traj.scanLocal(b.scan)).toEqual(reported);
+    // No witness at all: the chain's search alone, which does not reach.
+    const c = keptFound();
+    expect(placeKeptScans(c.traj, submap, P)).toBe(0);
+    expect(c.traj.scanLocal(c.scan)).toEqual(reported);
+  });
+
   it('a scan kept without its points (a repeat, too few returns) is not searched, and the count stays bounded', () => {
     const traj = new Trajectory(P);
     traj.addNode({ local: { x: 0, y: 0, theta: 0 }, stamp: 0, path: 0, segment: 0, points: new Float64Array(0) });
     traj.recordScan(compose(truth, { x: 0, y: 0, theta: 0.5 }), 1, false);
     expect(placeKeptScans(traj, submap, P)).toBe(0);
-    for (let i = 0; i < 40; i++) traj.recordScan(compose(truth, { x: 0, y: 0, theta: 0.5 }), 2 + i, false, points(truth));
+    for (let i = 0; i < 40; i++) traj.recordScan(compose(truth, { x: 0, y: 0, theta: 0.5 }), 2 + i, false, { points: points(truth) });
     expect(placeKeptScans(traj, submap, P)).toBe(12); // the 12 most recent of 40
   });
 });

@@ -21,14 +21,14 @@ export function rumbo(...args: string[]): string {
 }
 
 /**
- * As a user would: `rumbo log corrupt --faults <profile> --seed <seed>` on the shared ACES log,
- * `rumbo slam --engine grid` (in this process, so a mutation test sees the engine it runs), and
- * `rumbo eval` of its poses and of the log's odometry.
+ * As a user would: `rumbo log corrupt --faults <profile> --seed <seed>` on a shared log
+ * (`aces`, `intel`), `rumbo slam --engine grid` (in this process, so a mutation test sees the
+ * engine it runs), and `rumbo eval` of its poses and of the log's odometry.
  */
-export async function gridSlamOnCorruptedAces(faults: string, seed: number): Promise<{ score: EvalScore; odometry: EvalScore }> {
-  const dir = mkdtempSync(join(tmpdir(), `rumbo-aces-${faults}-`));
+export async function gridSlamOnCorrupted(dataset: 'aces' | 'intel', faults: string, seed: number): Promise<{ score: EvalScore; odometry: EvalScore }> {
+  const dir = mkdtempSync(join(tmpdir(), `rumbo-${dataset}-${faults}-`));
   const log = join(dir, `${faults}.log`);
-  rumbo('log', 'corrupt', '--in', requireShared(datasetPath('aces-corrected.log.gz')), '--out', log, '--faults', faults, '--seed', String(seed), '--quiet');
+  rumbo('log', 'corrupt', '--in', requireShared(datasetPath(`${dataset}-corrected.log.gz`)), '--out', log, '--faults', faults, '--seed', String(seed), '--quiet');
   expect(await main(['slam', '--engine', 'grid', '--log', log, '--out', join(dir, 'poses.tsv'), '--quiet'])).toBe(0);
   return {
     score: JSON.parse(rumbo('eval', '--log', log, '--est', join(dir, 'poses.tsv'))) as EvalScore,

@@ -71,7 +71,7 @@ describe('the match stage asks the previous scan when hypotheses compete', () =>
     const last = taken[taken.length - 1]!;
     const truth = compose(last, { x: 2, y: -0.05, theta: -0.02 });
     const pts = points(truth, rng);
-    const frozen: OdometryStep = { useOdom: true, delta: { x: 0, y: 0, theta: 0 }, jumped: false, frozen: true, dt: 0.4, odom: { x: 0, y: 0, theta: 0 }, gap: false, estimated: false, estimatedPose: false };
+    const frozen: OdometryStep = { useOdom: true, delta: { x: 0, y: 0, theta: 0 }, jumped: false, frozen: true, dt: 0.4, odom: { x: 0, y: 0, theta: 0 }, gap: false, estimated: false, estimatedPose: false, unmeasured: false };
     const weak = { translation: P.priorTranslationWeightNoOdom, rotation: P.priorRotationWeightNoOdom };
     const hypotheses: Hypothesis[] = [
       // The frozen odometry's "it stood still", searched as widely as no odometry, with its prior.
