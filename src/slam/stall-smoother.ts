@@ -119,8 +119,10 @@ export class StallSmoother implements SlamEngine {
       return this.holding(scan);
     }
     if (this.held.length > 0) {
-      if (frozen) this.release(null, scan.stamp); // held too long: a stop, not a stall
-      else this.release(odom && this.isCatchUp(odom, scan.stamp) ? odom : null, scan.stamp);
+      // Held too long: a stop or a lost link, not a stall; the engine's guard judges the frozen
+      // report as any other (a robot standing among walking people is not a carry each time).
+      if (frozen) this.release(null, scan.stamp, false);
+      else this.release(odom && this.isCatchUp(odom, scan.stamp) ? odom : null, scan.stamp, true);
     } else if (odom && this.lastOdom && !frozen) {
       const d = between(this.lastOdom, odom);
       const dt = this.lastStep?.dt ?? 0;
@@ -189,9 +191,10 @@ export class StallSmoother implements SlamEngine {
   /**
    * Gives the held scans to the engine: with the caught-up motion spread over them by time when
    * the odometry moved again (`now`), marked `estimated` (a guess the engine checks against the
-   * scans and does not learn from), else with the frozen odometry.
+   * scans and does not learn from), else with the frozen odometry, marked `unmeasured` when the
+   * odometry then moved (`moved`: an ordinary step, no catch-up; the motion while held is unknown).
    */
-  private release(now: Pose2 | null, nowStamp: number): void {
+  private release(now: Pose2 | null, nowStamp: number, moved: boolean): void {
     const from = this.frozenOdom!;
     const held = this.held;
     this.held = [];
@@ -205,7 +208,7 @@ export class StallSmoother implements SlamEngine {
       const pose = motion ? compose(from, partOf(motion, t)) : from;
       // A spread pose is a guess. Without a catch-up the frozen report stands as it is: the
       // robot may have been carried (a pick-up), and the engine's own guard must see it frozen.
-      this.pass(h.scan, motion ? { stamp: h.stamp, pose, estimated: true } : { stamp: h.stamp, pose, unmeasured: true });
+      this.pass(h.scan, motion ? { stamp: h.stamp, pose, estimated: true } : { stamp: h.stamp, pose, unmeasured: moved });
     });
   }
 

@@ -130,6 +130,15 @@ describe('StallSmoother on what real links do', () => {
     expect(got[6]!.theta).toBeCloseTo(Math.PI / 3, 6);
   });
 
+  it('a hold that outlasts any stall (a robot standing among walking people) hands its scans on frozen, not as motion unmeasured', () => {
+    // The scans change every time (scanAt), the odometry stays put for 12 scans after moving.
+    const odoms = [0, 1, 2, 3, 4, ...Array(12).fill(4), 5].map((k) => straight(k));
+    const { got, kinds } = feedRecorded(odoms);
+    expect(got.length).toBe(odoms.length);
+    expect(kinds.slice(5, 13)).toEqual(Array(8).fill('measured'));
+    expect(kinds).not.toContain('estimated');
+  });
+
   it('odometry that never moved is no odometry: nothing is held', () => {
     const got = feed(Array.from({ length: 6 }, () => I()));
     expect(got.length).toBe(6);
