@@ -94,10 +94,7 @@ export interface MatchRequest {
    * the wide search decides, over the loop-closure cap and any heading.
    */
   carried?: boolean;
-  /**
-   * The odometry froze while the scans moved and never caught up (Odometry.unmeasured): a carry
-   * with no stamp gap, or a stall whose motion cancelled. Tracked, but a match short of clear
-   * competes with the verified wide search (which wins by RELOCALIZE_MARGIN). */
+  /** Odometry.unmeasured (a carry with no stamp gap?): a match short of clear competes with the verified wide search. */
   unmeasured?: boolean;
   /**
    * The previous scan was rejected, so the pose this scan is predicted from is a guess (a

@@ -10,13 +10,15 @@
  * off as kept; the scans kept on such chains made up 0.10–0.15° of the mean local rotation error
  * of the Intel `real` and `stall` runs.
  *
- * A kept scan whose chain is off by more than this search reaches may still have been placed by
- * a verified wide search while it waited for the next scan to confirm it. That place is searched
- * too when the chain's fails, and taken when the scan that now matched clearly agrees with it:
- * joined at the two matches, neither scan looks through surfaces the other sees
- * (scan-consistency.ts). The next scan may confirm the wait by another hypothesis (the
- * odometry's motion since the anchor) without taking the wide search's place, and then nothing
- * moved it: Intel `real` seed 1, scan 339, found at 0.98 and kept 44° off its place until now.
+ * A kept scan whose chain is off by more than this search reaches may still have been found by
+ * a verified wide search while it waited for the next scan to confirm it, and it lies one step
+ * from the scan after it. So, newest first, a scan the chain's search does not place is searched
+ * again from its wide-search place and from the pose of the scan after it (the clear match, or
+ * the kept scan just placed), and taken there when that scan agrees with it: joined at the two
+ * poses, neither looks through surfaces the other sees (scan-consistency.ts). The next scan may
+ * confirm the wait by another hypothesis (the odometry's motion since the anchor) without taking
+ * the wide search's place, and then nothing moved it: Intel `real` seed 1, scan 339, found at
+ * 0.98 and kept 44° off its place until the nineteenth round.
  */
 import { angleDiff } from '../../core/angle.js';
 import type { Pose2 } from '../../core/pose.js';
@@ -38,7 +40,7 @@ const MAX_ANGULAR = Math.PI / 2;
 /**
  * Matches the scans kept since the last call against `target` and moves those the map places
  * clearly; returns how many moved. `matched`: the scan that just matched clearly (its pose in
- * the local frame, its points), the witness for a kept scan's wide-search place.
+ * the local frame, its points), the first witness for the starts other than the chain's.
  */
 export function placeKeptScans(traj: Trajectory, target: Submap | null | undefined, P: MatchParams, matched?: PreviousScan): number {
   const kept = traj.takeUnplaced();
