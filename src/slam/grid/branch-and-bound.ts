@@ -17,6 +17,8 @@ const MAX_STEP_RANGE = 8;
 const PAD = (1 << (BNB_DEPTH - 1)) - 1;
 /** The precomputed levels hold match probabilities scaled to a byte, 0..LEVEL_SCALE. */
 const LEVEL_SCALE = 255;
+/** A frozen byte's level-0 value; unknown cells (byte 0) score 0: a closure must land on seen structure. */
+const BYTE_TO_LEVEL = Uint8Array.from({ length: 256 }, (_, v) => (v === 0 ? 0 : Math.round(BYTE_TO_MATCH_PROB[v]! * LEVEL_SCALE)));
 
 export class Precomputation {
   readonly width: number;
@@ -39,35 +41,36 @@ export class Precomputation {
     this.stride = stride;
     const base = new Uint8Array(stride * rows);
     for (let y = 0; y < f.height; y++) {
-      for (let x = 0; x < f.width; x++) {
-        const v = f.data[y * f.width + x]!;
-        // Unknown cells score 0: a closure must land on seen structure.
-        base[(y + PAD) * stride + x + PAD] = v === 0 ? 0 : Math.round(BYTE_TO_MATCH_PROB[v]! * LEVEL_SCALE);
-      }
+      const src = f.data.subarray(y * f.width, (y + 1) * f.width);
+      const dst = (y + PAD) * stride + PAD;
+      for (let x = 0; x < f.width; x++) base[dst + x] = BYTE_TO_LEVEL[src[x]!]!;
     }
     this.levels = [base];
+    const across = new Uint8Array(stride * rows);
     for (let h = 1; h < BNB_DEPTH; h++) {
       const prev = this.levels[h - 1]!;
       const s = 1 << (h - 1);
+      // Max of the block's two halves along x, then along y (the part of a block past the edge counts nothing).
+      for (let y = 0; y < rows; y++) {
+        const r = y * stride;
+        for (let x = 0; x < stride; x++) {
+          const a = prev[r + x]!;
+          const b = x + s < stride ? prev[r + x + s]! : 0;
+          across[r + x] = a > b ? a : b;
+        }
+      }
       const next = new Uint8Array(stride * rows);
       for (let y = 0; y < rows; y++) {
-        const y2 = y + s < rows ? y + s : -1;
+        const r = y * stride;
+        if (y + s >= rows) {
+          next.set(across.subarray(r, r + stride), r);
+          continue;
+        }
+        const r2 = r + s * stride;
         for (let x = 0; x < stride; x++) {
-          const x2 = x + s < stride ? x + s : -1;
-          let m = prev[y * stride + x]!;
-          if (x2 >= 0) {
-            const v = prev[y * stride + x2]!;
-            if (v > m) m = v;
-          }
-          if (y2 >= 0) {
-            const v = prev[y2 * stride + x]!;
-            if (v > m) m = v;
-            if (x2 >= 0) {
-              const v2 = prev[y2 * stride + x2]!;
-              if (v2 > m) m = v2;
-            }
-          }
-          next[y * stride + x] = m;
+          const a = across[r + x]!;
+          const b = across[r2 + x]!;
+          next[r + x] = a > b ? a : b;
         }
       }
       this.levels.push(next);
@@ -195,6 +198,51 @@ function candidateScore(pc: Precomputation, lat: Lattice, level: number, a: numb
   return sum / (LEVEL_SCALE * n);
 }
 
+/**
+ * The bounds of a block's four children at once (offsets (ox, oy) + {0, half}², all within the
+ * window): the same sums as four candidateScore calls, but each point's cell is found once and
+ * its four lookups mostly share cache lines, where the search spends its time waiting on memory.
+ * out[k] for child k = (dy ? 2 : 0) + (dx ? 1 : 0).
+ */
+function childScores(pc: Precomputation, lat: Lattice, level: number, a: number, ox: number, oy: number, half: number, out: Float64Array): void {
+  const L = pc.levels[level]!;
+  const { n, cells, inner, edge } = lat;
+  const stride = pc.stride;
+  const w = pc.width;
+  const h = pc.height;
+  let s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+  const shift = oy * stride + ox;
+  const up = half * stride;
+  for (let i = a * n, end = i + lat.innerCount[a]!; i < end; i++) {
+    const k = inner[i]! + shift;
+    s0 += L[k]!;
+    s1 += L[k + half]!;
+    s2 += L[k + up]!;
+    s3 += L[k + up + half]!;
+  }
+  for (let i = a * n, end = i + lat.edgeCount[a]!; i < end; i++) {
+    const k = edge[i]!;
+    const x = cells[(a * n + k) * 2]! + ox;
+    const y = cells[(a * n + k) * 2 + 1]! + oy;
+    const inX0 = x >= -PAD && x < w, inX1 = x + half >= -PAD && x + half < w;
+    if (y >= -PAD && y < h) {
+      const row = (y + PAD) * stride + PAD;
+      if (inX0) s0 += L[row + x]!;
+      if (inX1) s1 += L[row + x + half]!;
+    }
+    if (y + half >= -PAD && y + half < h) {
+      const row = (y + half + PAD) * stride + PAD;
+      if (inX0) s2 += L[row + x]!;
+      if (inX1) s3 += L[row + x + half]!;
+    }
+  }
+  const total = LEVEL_SCALE * n;
+  out[0] = s0 / total;
+  out[1] = s1 / total;
+  out[2] = s2 / total;
+  out[3] = s3 / total;
+}
+
 /** Top-level candidates (2^top × 2^top translations each) for every angle, best first. */
 function topCandidates(pc: Precomputation, lat: Lattice, top: number): Candidate[] {
   const topSize = 1 << top;
@@ -235,6 +283,7 @@ export function branchAndBound(pc: Precomputation, pts: Float64Array, center: Po
   };
   let best: Candidate | null = null;
   let bestScore = minScore;
+  const four = new Float64Array(4);
   // Depth first, best child first; a subtree is pruned once its bound cannot beat the best leaf.
   const recurse = (list: Candidate[], level: number): void => {
     for (const cd of list) {
@@ -249,13 +298,16 @@ export function branchAndBound(pc: Precomputation, pts: Float64Array, center: Po
       if (disc && blockInDisc(cd, level)) continue;
       const half = 1 << (level - 1);
       const kids: Candidate[] = [];
+      const all = cd.ox + half <= wCells && cd.oy + half <= wCells;
+      if (all) childScores(pc, lat, level - 1, cd.a, cd.ox, cd.oy, half, four);
       for (let dy = 0; dy <= half; dy += half) {
         const oy = cd.oy + dy;
         if (oy > wCells) continue;
         for (let dx = 0; dx <= half; dx += half) {
           const ox = cd.ox + dx;
           if (ox > wCells) continue;
-          kids.push({ a: cd.a, ox, oy, score: candidateScore(pc, lat, level - 1, cd.a, ox, oy) });
+          const score = all ? four[(dy ? 2 : 0) + (dx ? 1 : 0)]! : candidateScore(pc, lat, level - 1, cd.a, ox, oy);
+          kids.push({ a: cd.a, ox, oy, score });
         }
       }
       kids.sort((p, q) => q.score - p.score);

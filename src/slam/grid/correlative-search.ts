@@ -40,6 +40,8 @@ export function correlativeSearch(g: MatchGrid, pts: Float64Array, center: Pose2
   const side = 2 * nLin + 1;
   const u = new Float64Array(n);
   const v = new Float64Array(n);
+  const row = new Int32Array(n);
+  const outside = g.outside;
   let best = -Infinity;
   let bestScore = 0;
   let bx = center.x;
@@ -60,13 +62,18 @@ export function correlativeSearch(g: MatchGrid, pts: Float64Array, center: Pose2
     const angPen = nAng > 0 ? Math.abs(a) / nAng : 0;
     for (let iy = 0; iy < side; iy++) {
       const oy = (iy - nLin) * stepCells;
+      // A point's row is the same for every translation along x: found once per row of candidates (−1: off the grid).
+      for (let k = 0; k < n; k++) {
+        const cy = Math.floor(v[k]! + oy);
+        row[k] = cy >= 0 && cy < h ? cy * w : -1;
+      }
       for (let ix = 0; ix < side; ix++) {
         const ox = (ix - nLin) * stepCells;
         let sum = 0;
         for (let k = 0; k < n; k++) {
           const cx = Math.floor(u[k]! + ox);
-          const cy = Math.floor(v[k]! + oy);
-          sum += cx >= 0 && cy >= 0 && cx < w && cy < h ? vals[cy * w + cx]! : g.outside;
+          const r = row[k]!;
+          sum += r >= 0 && cx >= 0 && cx < w ? vals[r + cx]! : outside;
         }
         const score = n > 0 ? sum / n : 0;
         const linPen = nLin > 0 ? Math.hypot(ix - nLin, iy - nLin) / nLin : 0;

@@ -12,8 +12,63 @@ const HIT_RADIUS = 1.2;
 /** σ of the hit footprint in cells: 0.5 cell keeps walls one cell thick yet gap-free at 1° beam spacing. */
 const HIT_SIGMA = 0.5;
 const INV_TWO_SIGMA2 = 1 / (2 * HIT_SIGMA * HIT_SIGMA);
-/** Scratch: flat cell index → largest hit share of the current scan. */
-const splat = new Map<number, number>();
+/**
+ * Scratch for one scan's hits: flat cell index → largest share, an open-addressing table in typed
+ * arrays (a Map of numbers cost a tenth of all insertion time on fr079), emptied per scan.
+ */
+class CellShares {
+  size = 0;
+  keys = new Int32Array(1024);
+  shares = new Float64Array(1024);
+  private slotOf = new Int32Array(1024);
+  private slots = new Int32Array(2048).fill(-1);
+
+  clear(): void {
+    for (let i = 0; i < this.size; i++) this.slots[this.slotOf[i]!] = -1;
+    this.size = 0;
+  }
+
+  /** Raises cell k's share to at least `share`. */
+  raise(k: number, share: number): void {
+    if (2 * (this.size + 1) > this.slots.length) this.grow();
+    const mask = this.slots.length - 1;
+    let slot = Math.imul(k, 0x9e3779b1) & mask;
+    for (;;) {
+      const e = this.slots[slot]!;
+      if (e < 0) break;
+      if (this.keys[e] === k) {
+        if (share > this.shares[e]!) this.shares[e] = share;
+        return;
+      }
+      slot = (slot + 1) & mask;
+    }
+    const e = this.size++;
+    this.slots[slot] = e;
+    this.slotOf[e] = slot;
+    this.keys[e] = k;
+    this.shares[e] = share;
+  }
+
+  private grow(): void {
+    const n = this.size;
+    const keys = new Int32Array(this.keys.length * 2);
+    const shares = new Float64Array(this.keys.length * 2);
+    keys.set(this.keys.subarray(0, n));
+    shares.set(this.shares.subarray(0, n));
+    this.keys = keys;
+    this.shares = shares;
+    this.slotOf = new Int32Array(keys.length);
+    this.slots = new Int32Array(keys.length * 2).fill(-1);
+    const mask = this.slots.length - 1;
+    for (let e = 0; e < n; e++) {
+      let slot = Math.imul(keys[e]!, 0x9e3779b1) & mask;
+      while (this.slots[slot]! >= 0) slot = (slot + 1) & mask;
+      this.slots[slot] = e;
+      this.slotOf[e] = slot;
+    }
+  }
+}
+const splat = new CellShares();
 
 export interface InsertParams {
   hitLogOdds: number;
@@ -105,16 +160,14 @@ function splatHits(grid: ProbabilityGrid, pose: Pose2, hits: Float64Array, id: n
         const dx = ii + 0.5 - u;
         const d2 = dx * dx + dy * dy;
         if (d2 > HIT_RADIUS * HIT_RADIUS) continue;
-        const share = Math.exp(-d2 * INV_TWO_SIGMA2);
-        const k = j * w + ii;
-        const old = splat.get(k);
-        if (old === undefined || share > old) splat.set(k, share);
+        splat.raise(j * w + ii, Math.exp(-d2 * INV_TWO_SIGMA2));
       }
     }
   }
-  for (const [k, share] of splat) {
+  for (let e = 0; e < splat.size; e++) {
+    const k = splat.keys[e]!;
     const ix = k % w;
-    grid.update(ix, (k - ix) / w, p.hitLogOdds * share, id, p.minLogOdds, p.maxLogOdds);
+    grid.update(ix, (k - ix) / w, p.hitLogOdds * splat.shares[e]!, id, p.minLogOdds, p.maxLogOdds);
   }
 }
 
@@ -126,6 +179,7 @@ function traceBeams(grid: ProbabilityGrid, pose: Pose2, pts: Float64Array, inclu
   const sx = (pose.x - grid.originX) * inv;
   const sy = (pose.y - grid.originY) * inv;
   const { minLogOdds: minL, maxLogOdds: maxL, missLogOdds } = p;
+  const { stamp, width } = grid;
   for (let i = 0; i + 1 < pts.length; i += 2) {
     const ex = (pose.x + c * pts[i]! - s * pts[i + 1]! - grid.originX) * inv;
     const ey = (pose.y + s * pts[i]! + c * pts[i + 1]! - grid.originY) * inv;
@@ -155,8 +209,11 @@ function traceBeams(grid: ProbabilityGrid, pose: Pose2, pts: Float64Array, inclu
       const tExit = Math.min(tMaxX, tMaxY);
       const tMid = 0.5 * (tPrev + Math.min(1, tExit));
       tPrev = tExit;
-      const w = tMid < soft ? 1 : normalCdf(((1 - tMid) * range) / sigma - BEFORE_SIGMAS);
-      grid.update(ix, iy, missLogOdds * w, id, minL, maxL);
+      // A cell this scan already updated keeps that update (grid.update would refuse it): no weight needed.
+      if (stamp[iy * width + ix] !== id) {
+        const w = tMid < soft ? 1 : normalCdf(((1 - tMid) * range) / sigma - BEFORE_SIGMAS);
+        grid.update(ix, iy, missLogOdds * w, id, minL, maxL);
+      }
       if (tMaxX < tMaxY) {
         ix += stepX;
         tMaxX += tDeltaX;
