@@ -35,6 +35,8 @@ export interface ClosureStats {
   'maps-disagree': number;
   residual: number;
   tried: number;
+  /** Searches at any heading (across parts no join tied, and global ones): each costs about 70 searches within the caps (fr079). */
+  anyHeading: number;
 }
 
 /** A node with fewer closure points than this (x, y pairs) is not searched: too little to verify. */
@@ -74,16 +76,23 @@ export function closureCandidates(
  * Search half-windows for a node `graphDistance` metres (through the graph) from the submap:
  * small right after a closure, wide after a long loop, capped. Across segments that no graph
  * path joins yet (a segment starts where the engine lost itself: after a pick-up, at a guess of
- * where it was put down), the linear cap and any heading: the guess may be turned round.
+ * where it was put down), the linear cap and any heading: the guess may be turned round. Parts a
+ * join has tied (`samePart`) are placed by the graph like one segment: the caps of both windows.
+ * (Searched at any heading, fr079 `kidnap` seed 2 spent 11.7 s of its 110 s on 88 such searches.)
  */
-export function closureWindow(graphDistance: number, sameSegment: boolean, P: GridSlamParams): SearchWindow {
+export function closureWindow(graphDistance: number, samePart: boolean, P: GridSlamParams): SearchWindow {
   if (Number.isFinite(graphDistance)) {
     return {
       linear: Math.min(P.closureWindowMax, P.closureWindowBase + P.closureWindowPerMetre * graphDistance),
       angular: Math.min(P.closureAngularWindow, P.closureAngularBase + P.closureAngularPerMetre * graphDistance),
     };
   }
-  return { linear: P.closureWindowMax, angular: sameSegment ? P.closureAngularWindow : Math.PI };
+  return { linear: P.closureWindowMax, angular: samePart ? P.closureAngularWindow : Math.PI };
+}
+
+/** The window of a search from a node of segment `nodeSegment` in a submap of `submapSegment`: by the part they are in (segments joins tied count as one). */
+export function partWindow(graphDistance: number, submapSegment: number, nodeSegment: number, joins: SegmentJoins, P: GridSlamParams): SearchWindow {
+  return closureWindow(graphDistance, joins.joined(submapSegment, nodeSegment), P);
 }
 
 /** Graph distance [m] beyond which both windows are at their caps (no need to search farther). */
@@ -162,7 +171,7 @@ const GLOBAL_MIN_HIT_SHARE = 0.9;
 
 /** The stage's state: schedule, statistics and the closures found since the last optimisation. */
 export class LoopCloser {
-  readonly stats: ClosureStats = { 'no-match': 0, 'low-score': 0, degenerate: 0, 'too-far': 0, ambiguous: 0, 'maps-disagree': 0, residual: 0, tried: 0 };
+  readonly stats: ClosureStats = { 'no-match': 0, 'low-score': 0, degenerate: 0, 'too-far': 0, ambiguous: 0, 'maps-disagree': 0, residual: 0, tried: 0, anyHeading: 0 };
   /** Loop edges acting now (accepted, not dropped by the optimiser). */
   accepted = 0;
   /** Candidates that failed verification, plus loop edges the optimiser dropped. */
@@ -298,15 +307,16 @@ export class LoopCloser {
     const poses = trajectory.graph.poses;
     // Where the graph believes the node is, in the submap's frame.
     const predicted = placed?.predicted ?? compose(anchor.local, between(poses[s.anchorNode]!, poses[id]!));
-    const window = placed?.window ?? closureWindow(graphDistance, anchor.segment === node.segment, P);
+    const across = !this.joins.joined(anchor.segment, node.segment);
+    const window = placed?.window ?? partWindow(graphDistance, anchor.segment, node.segment, this.joins, P);
     const matcher = submaps.matcher(s);
     this.stats.tried++;
+    if (window.angular >= Math.PI) this.stats.anyHeading++;
     // Across parts no closure has joined, a rival must also match (loop-closure.ts, hasRival):
     // such a closure acts only once a second agrees and the parts' maps agree at the join, and a
     // flank of the right peak taken for a rival kept segments apart (Intel `kidnap` seed 1,
     // revisits 0.81 → 0.31 m). Within a part a closure acts at once: the score alone decides
     // (as the only rule everywhere, Intel `kidnap` seed 1 went to 11.9 m).
-    const across = !this.joins.joined(anchor.segment, node.segment);
     const strict = placed?.minHitShare === undefined ? P : { ...P, closureMinHitShare: Math.max(P.closureMinHitShare, placed.minHitShare) };
     const checks = across && P.rivalAcrossParts === 'match' ? { ...strict, closureRivalMustMatch: true } : strict;
     const verdict = verifyClosure(matcher, node.points, predicted, window, checks);

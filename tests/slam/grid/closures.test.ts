@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { Rng } from '../../../src/core/rng.js';
-import { ClosureScheduler, closureCandidates, closureHorizon, closureWindow } from '../../../src/slam/grid/closures.js';
+import { ClosureScheduler, closureCandidates, closureHorizon, closureWindow, partWindow } from '../../../src/slam/grid/closures.js';
 import { FarClosures } from '../../../src/slam/grid/far-closures.js';
 import { SegmentJoins } from '../../../src/slam/grid/segment-joins.js';
 import { between, compose, type Pose2 } from '../../../src/core/pose.js';
@@ -116,6 +116,20 @@ describe('GridSlam closure scheduling', () => {
     // Beyond the horizon both windows are at their caps: no need to search the graph farther.
     expect(closureWindow(closureHorizon(P), true, P)).toEqual(caps);
     expect(closureWindow(closureHorizon(P) * 0.9, true, P)).not.toEqual(caps);
+  });
+
+  it('searches segments a chain of joins tied like one segment, beyond the graph horizon too: a heading within the cap, not any', () => {
+    const j = new SegmentJoins();
+    j.join(1, 0);
+    j.join(3, 1);
+    const caps = { linear: P.closureWindowMax, angular: P.closureAngularWindow };
+    // Segment 3 was put down after a carry and joined to 0 through 1: the graph places it.
+    expect(partWindow(Infinity, 0, 3, j, P)).toEqual(caps);
+    expect(partWindow(Infinity, 3, 3, j, P)).toEqual(caps);
+    expect(partWindow(10, 0, 3, j, P)).toEqual(closureWindow(10, true, P));
+    // Segment 2 no join has reached: where the graph put it may be turned round.
+    expect(partWindow(Infinity, 0, 2, j, P)).toEqual({ linear: P.closureWindowMax, angular: Math.PI });
+    expect(partWindow(Infinity, 2, 3, j, P).angular).toBe(Math.PI);
   });
 
   it('joins two segments only when a second closure from elsewhere agrees on where the one lies in the other', () => {
