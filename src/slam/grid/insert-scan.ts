@@ -14,7 +14,8 @@ const HIT_SIGMA = 0.5;
 const INV_TWO_SIGMA2 = 1 / (2 * HIT_SIGMA * HIT_SIGMA);
 /**
  * Scratch for one scan's hits: flat cell index → largest share, an open-addressing table in typed
- * arrays (a Map of numbers cost a tenth of all insertion time on fr079), emptied per scan.
+ * arrays, emptied per scan (with a Map of numbers, merging the hits took a third of insertion's
+ * CPU on fr079).
  */
 class CellShares {
   size = 0;
