@@ -20,6 +20,46 @@ const LEVEL_SCALE = 255;
 /** A frozen byte's level-0 value; unknown cells (byte 0) score 0: a closure must land on seen structure. */
 const BYTE_TO_LEVEL = Uint8Array.from({ length: 256 }, (_, v) => (v === 0 ? 0 : Math.round(BYTE_TO_MATCH_PROB[v]! * LEVEL_SCALE)));
 
+/** Per byte lane, the larger of two words of four unsigned bytes (no lane borrows from the next). */
+function max4(a: number, b: number): number {
+  // Top bit of each lane: a's low seven bits ≥ b's, then a ≥ b with the top bits compared too.
+  const low = ((a | 0x80808080) - (b & 0x7f7f7f7f)) & 0x80808080;
+  const ge = ((a & ~b) | (~(a ^ b) & low)) & 0x80808080;
+  const mask = (ge >>> 7) * 0xff;
+  return ((a & mask) | (b & ~mask)) >>> 0;
+}
+
+/**
+ * out[x] = max(src[x], src[x + s]) per byte along each row of `words` words, bytes past the row's
+ * end counting 0. The bytes s ahead of a word are the word shifted down by s bytes, filled from the
+ * next (little-endian: a lower address is a lower byte).
+ */
+function maxAlongRows(src: Uint32Array, out: Uint32Array, words: number, rows: number, s: number): void {
+  const ws = s >> 2;
+  const bits = (s & 3) * 8;
+  // Words whose bytes ahead all lie in the row, then the row's last words.
+  const full = Math.max(0, words - ws - (bits === 0 ? 0 : 1));
+  for (let y = 0; y < rows; y++) {
+    const r = y * words;
+    if (bits === 0) for (let j = r, end = r + full; j < end; j++) out[j] = max4(src[j]!, src[j + ws]!);
+    else for (let j = r, end = r + full; j < end; j++) out[j] = max4(src[j]!, (src[j + ws]! >>> bits) | (src[j + ws + 1]! << (32 - bits)));
+    for (let j = full; j < words; j++) {
+      const lo = j + ws < words ? src[r + j + ws]! : 0;
+      out[r + j] = max4(src[r + j]!, bits === 0 ? lo : lo >>> bits);
+    }
+  }
+}
+
+let scratch = new Uint32Array(0);
+/** A reused buffer of at least n words (the row maxima of one level, overwritten by the next). */
+function scratchWords(n: number): Uint32Array {
+  if (scratch.length < n) scratch = new Uint32Array(n);
+  return scratch;
+}
+
+/** The level builds assume a lower address holds the lower byte of a word. */
+if (new Uint8Array(new Uint32Array([1]).buffer)[0] !== 1) throw new Error('branch-and-bound: needs a little-endian platform');
+
 export class Precomputation {
   readonly width: number;
   readonly height: number;
@@ -36,44 +76,39 @@ export class Precomputation {
     this.originX = f.originX;
     this.originY = f.originY;
     this.resolution = f.resolution;
-    const stride = f.width + PAD + 1;
+    // Rows of whole 32-bit words, so the levels are built four cells at a time (the columns past
+    // width + PAD stay 0, as cells past the row's end counted before).
+    const stride = (f.width + PAD + 4) & ~3;
     const rows = f.height + PAD + 1;
     this.stride = stride;
-    const base = new Uint8Array(stride * rows);
+    const cells = stride * rows;
+    // One buffer for all levels: seven allocations of a submap's size each were a build's slowest part.
+    const buffer = new ArrayBuffer(cells * BNB_DEPTH);
+    const base = new Uint8Array(buffer, 0, cells);
     for (let y = 0; y < f.height; y++) {
       const src = f.data.subarray(y * f.width, (y + 1) * f.width);
       const dst = (y + PAD) * stride + PAD;
       for (let x = 0; x < f.width; x++) base[dst + x] = BYTE_TO_LEVEL[src[x]!]!;
     }
     this.levels = [base];
-    const across = new Uint8Array(stride * rows);
+    const words = stride >> 2;
+    const across = scratchWords(words * rows);
     for (let h = 1; h < BNB_DEPTH; h++) {
-      const prev = this.levels[h - 1]!;
+      const prev = new Uint32Array(buffer, (h - 1) * cells, words * rows);
+      const next = new Uint32Array(buffer, h * cells, words * rows);
       const s = 1 << (h - 1);
       // Max of the block's two halves along x, then along y (the part of a block past the edge counts nothing).
+      maxAlongRows(prev, across, words, rows, s);
       for (let y = 0; y < rows; y++) {
-        const r = y * stride;
-        for (let x = 0; x < stride; x++) {
-          const a = prev[r + x]!;
-          const b = x + s < stride ? prev[r + x + s]! : 0;
-          across[r + x] = a > b ? a : b;
-        }
-      }
-      const next = new Uint8Array(stride * rows);
-      for (let y = 0; y < rows; y++) {
-        const r = y * stride;
+        const r = y * words;
         if (y + s >= rows) {
-          next.set(across.subarray(r, r + stride), r);
+          next.set(across.subarray(r, r + words), r);
           continue;
         }
-        const r2 = r + s * stride;
-        for (let x = 0; x < stride; x++) {
-          const a = across[r + x]!;
-          const b = across[r2 + x]!;
-          next[r + x] = a > b ? a : b;
-        }
+        const r2 = r + s * words;
+        for (let j = 0; j < words; j++) next[r + j] = max4(across[r + j]!, across[r2 + j]!);
       }
-      this.levels.push(next);
+      this.levels.push(new Uint8Array(buffer, h * cells, cells));
     }
   }
 
@@ -258,6 +293,27 @@ function topCandidates(pc: Precomputation, lat: Lattice, top: number): Candidate
   return out.sort((p, q) => q.score - p.score);
 }
 
+/** A block's children (at most four), best first; equal scores keep their order (a stable sort). */
+class Children {
+  n = 0;
+  readonly score = new Float64Array(4);
+  readonly ox = new Int32Array(4);
+  readonly oy = new Int32Array(4);
+
+  add(ox: number, oy: number, score: number): void {
+    let j = this.n++;
+    while (j > 0 && this.score[j - 1]! < score) {
+      this.score[j] = this.score[j - 1]!;
+      this.ox[j] = this.ox[j - 1]!;
+      this.oy[j] = this.oy[j - 1]!;
+      j--;
+    }
+    this.score[j] = score;
+    this.ox[j] = ox;
+    this.oy[j] = oy;
+  }
+}
+
 /**
  * Finds the pose in [center ± window.linear] × [θ ± window.angular] that maximises the mean
  * probability under the points (robot frame, packed). Returns null unless some candidate
@@ -276,46 +332,55 @@ export function branchAndBound(pc: Precomputation, pts: Float64Array, center: Po
   });
   const inDisc = (x: number, y: number): boolean => Math.hypot(x - disc!.x, y - disc!.y) < disc!.r;
   // Every translation of the block (2^level offsets from ox, oy, within the window) is in the disc: its four corners are.
-  const blockInDisc = (cd: Candidate, level: number): boolean => {
-    const x0 = center.x + cd.ox * res, x1 = center.x + Math.min(wCells, cd.ox + (1 << level) - 1) * res;
-    const y0 = center.y + cd.oy * res, y1 = center.y + Math.min(wCells, cd.oy + (1 << level) - 1) * res;
+  const blockInDisc = (ox: number, oy: number, level: number): boolean => {
+    const x0 = center.x + ox * res, x1 = center.x + Math.min(wCells, ox + (1 << level) - 1) * res;
+    const y0 = center.y + oy * res, y1 = center.y + Math.min(wCells, oy + (1 << level) - 1) * res;
     return inDisc(x0, y0) && inDisc(x1, y0) && inDisc(x0, y1) && inDisc(x1, y1);
   };
   let best: Candidate | null = null;
   let bestScore = minScore;
   const four = new Float64Array(4);
+  // Each level's children, in typed arrays: the search visits millions of blocks at any heading,
+  // and an object and an array per block kept the collector busy.
+  const kids = Array.from({ length: BNB_DEPTH }, () => new Children());
+  /** A leaf beating the best: taken unless excluded; true when taken (its siblings score no more). */
+  const leaf = (a: number, ox: number, oy: number, score: number): boolean => {
+    const cd = { a, ox, oy, score };
+    const p = leafPose(cd);
+    if (exclude?.(p.x, p.y, p.theta) || (disc && inDisc(p.x, p.y))) return false;
+    best = cd;
+    bestScore = score;
+    return true;
+  };
   // Depth first, best child first; a subtree is pruned once its bound cannot beat the best leaf.
-  const recurse = (list: Candidate[], level: number): void => {
-    for (const cd of list) {
-      if (cd.score <= bestScore) break;
-      if (level === 0) {
-        const p = leafPose(cd);
-        if (exclude?.(p.x, p.y, p.theta) || (disc && inDisc(p.x, p.y))) continue;
-        best = cd;
-        bestScore = cd.score;
-        break;
+  const expand = (a: number, ox0: number, oy0: number, level: number): void => {
+    if (disc && blockInDisc(ox0, oy0, level)) return;
+    const half = 1 << (level - 1);
+    const k = kids[level - 1]!;
+    const all = ox0 + half <= wCells && oy0 + half <= wCells;
+    if (all) childScores(pc, lat, level - 1, a, ox0, oy0, half, four);
+    k.n = 0;
+    for (let dy = 0; dy <= half; dy += half) {
+      const oy = oy0 + dy;
+      if (oy > wCells) continue;
+      for (let dx = 0; dx <= half; dx += half) {
+        const ox = ox0 + dx;
+        if (ox <= wCells) k.add(ox, oy, all ? four[(dy ? 2 : 0) + (dx ? 1 : 0)]! : candidateScore(pc, lat, level - 1, a, ox, oy));
       }
-      if (disc && blockInDisc(cd, level)) continue;
-      const half = 1 << (level - 1);
-      const kids: Candidate[] = [];
-      const all = cd.ox + half <= wCells && cd.oy + half <= wCells;
-      if (all) childScores(pc, lat, level - 1, cd.a, cd.ox, cd.oy, half, four);
-      for (let dy = 0; dy <= half; dy += half) {
-        const oy = cd.oy + dy;
-        if (oy > wCells) continue;
-        for (let dx = 0; dx <= half; dx += half) {
-          const ox = cd.ox + dx;
-          if (ox > wCells) continue;
-          const score = all ? four[(dy ? 2 : 0) + (dx ? 1 : 0)]! : candidateScore(pc, lat, level - 1, cd.a, ox, oy);
-          kids.push({ a: cd.a, ox, oy, score });
-        }
-      }
-      kids.sort((p, q) => q.score - p.score);
-      recurse(kids, level - 1);
+    }
+    for (let i = 0; i < k.n; i++) {
+      const score = k.score[i]!;
+      if (score <= bestScore) break;
+      if (level === 1) {
+        if (leaf(a, k.ox[i]!, k.oy[i]!, score)) break;
+      } else expand(a, k.ox[i]!, k.oy[i]!, level - 1);
     }
   };
   const top = BNB_DEPTH - 1;
-  recurse(topCandidates(pc, lat, top), top);
+  for (const cd of topCandidates(pc, lat, top)) {
+    if (cd.score <= bestScore) break;
+    expand(cd.a, cd.ox, cd.oy, top);
+  }
   if (!best) return null;
   return { pose: leafPose(best), score: bestScore };
 }

@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { Rng } from '../../../src/core/rng.js';
-import { branchAndBound, Precomputation } from '../../../src/slam/grid/branch-and-bound.js';
+import { BNB_DEPTH, branchAndBound, Precomputation } from '../../../src/slam/grid/branch-and-bound.js';
 import { BYTE_TO_MATCH_PROB, type FrozenGrid } from '../../../src/slam/grid/frozen-grid.js';
 import type { Pose2 } from '../../../src/core/pose.js';
 
@@ -123,5 +123,36 @@ describe('branchAndBound', () => {
     // A pose excluded is skipped: the next best lies elsewhere (off the wall, scoring less).
     const other = branchAndBound(pc, pts, center, { window, minScore: 0, exclude: (x) => Math.abs(x - hit.pose.x) < 0.2 });
     expect(other === null || other.score < hit.score).toBe(true);
+  });
+});
+
+describe('Precomputation', () => {
+  it('holds at every cell of every level the largest base value of the block starting there, for every row length', () => {
+    const rng = new Rng(5);
+    const pad = (1 << (BNB_DEPTH - 1)) - 1;
+    // Widths 1..13 cover every row length modulo the four cells built at once; values past 127 test the top bit.
+    for (let width = 1; width <= 13; width++) {
+      const height = 1 + Math.floor(rng.uniform() * 9);
+      const data = new Uint8Array(width * height);
+      for (let i = 0; i < data.length; i++) data[i] = rng.uniform() < 0.2 ? 0 : 1 + Math.floor(rng.uniform() * 255);
+      const pc = new Precomputation({ width, height, originX: 0, originY: 0, resolution: RES, data });
+      const base = (x: number, y: number): number => {
+        if (x < 0 || y < 0 || x >= width || y >= height) return 0;
+        const v = data[y * width + x]!;
+        return v === 0 ? 0 : Math.round(BYTE_TO_MATCH_PROB[v]! * 255);
+      };
+      let wrong = 0;
+      for (let h = 0; h < BNB_DEPTH; h++) {
+        const size = 1 << h;
+        for (let y = -pad; y < height; y++) {
+          for (let x = -pad; x < width; x++) {
+            let m = 0;
+            for (let dy = 0; dy < size; dy++) for (let dx = 0; dx < size; dx++) m = Math.max(m, base(x + dx, y + dy));
+            if (pc.levels[h]![(y + pad) * pc.stride + x + pad] !== m) wrong++;
+          }
+        }
+      }
+      expect(wrong, `width ${width}, height ${height}`).toBe(0);
+    }
   });
 });
