@@ -5,7 +5,7 @@
  * drag the whole map. The linear systems are solved by the block sparse Cholesky.
  */
 import type { Pose2 } from '../../core/pose.js';
-import { BlockSparseSystem, solveBlockSparse } from './sparse-cholesky.js';
+import { BlockCholesky } from './sparse-cholesky.js';
 
 export interface PoseEdge {
   from: number;
@@ -119,11 +119,14 @@ export class PoseGraph {
     let lambda = LM_INITIAL_LAMBDA;
     let current = initialCost;
     let it = 0;
+    // The acting edges and the sparsity pattern stay put over the iterations: ordered and laid out once.
+    const pattern = new EdgePattern(n, this.edges);
+    const chol = new BlockCholesky(n, pattern.keys);
     for (; it < maxIterations; it++) {
-      const sys = this.linearize();
-      this.gaugeAndDamp(sys, lambda);
+      const sys = this.linearize(pattern);
+      this.gaugeAndDamp(sys.diag, lambda);
       const saved = this.poses.map((p) => ({ ...p }));
-      const dx = solveBlockSparse(sys);
+      const dx = chol.solve(sys.diag, sys.off, sys.rhs);
       if (!dx) {
         lambda *= LM_LAMBDA_FACTOR;
         continue;
@@ -148,15 +151,18 @@ export class PoseGraph {
   }
 
   /** The Gauss-Newton system JᵀΩJ Δ = −JᵀΩe of all acting edges at the current poses (IRLS weights). */
-  private linearize(): BlockSparseSystem {
-    const sys = new BlockSparseSystem(this.poses.length);
+  private linearize(pattern: EdgePattern): { diag: Float64Array; off: Float64Array; rhs: Float64Array } {
+    const n = this.poses.length;
+    const diag = new Float64Array(9 * n);
+    const off = new Float64Array(9 * pattern.keys.length);
+    const rhs = new Float64Array(3 * n);
     const err = new Float64Array(3);
     const A = new Float64Array(9);
     const B = new Float64Array(9);
     const blk = new Float64Array(9);
     const om = new Float64Array(9);
-    for (const e of this.edges) {
-      if (!e.enabled) continue;
+    for (let q = 0; q < pattern.edges.length; q++) {
+      const e = pattern.edges[q]!;
       const a = this.poses[e.from]!;
       const b = this.poses[e.to]!;
       this.edgeError(e, err);
@@ -171,38 +177,24 @@ export class PoseGraph {
       }
       // Hessian blocks JᵀΩJ and gradient JᵀΩe.
       const full = e.info !== undefined;
-      const addJtJ = (P: Float64Array, Q: Float64Array): void => {
-        for (let r = 0; r < 3; r++)
-          for (let c = 0; c < 3; c++) {
-            let s = 0;
-            if (full) for (let k = 0; k < 3; k++) for (let l = 0; l < 3; l++) s += P[3 * k + r]! * om[3 * k + l]! * Q[3 * l + c]!;
-            else for (let k = 0; k < 3; k++) s += P[3 * k + r]! * om[4 * k]! * Q[3 * k + c]!;
-            blk[3 * r + c] = s;
-          }
-      };
-      addJtJ(A, A);
-      sys.addBlock(e.from, e.from, blk);
-      addJtJ(B, B);
-      sys.addBlock(e.to, e.to, blk);
-      addJtJ(A, B);
-      sys.addBlock(e.from, e.to, blk);
-      for (const [node, J] of [[e.from, A], [e.to, B]] as const) {
-        let g0 = 0, g1 = 0, g2 = 0;
-        for (let k = 0; k < 3; k++) {
-          const we = om[3 * k]! * err[0]! + om[3 * k + 1]! * err[1]! + om[3 * k + 2]! * err[2]!;
-          g0 += J[3 * k]! * we;
-          g1 += J[3 * k + 1]! * we;
-          g2 += J[3 * k + 2]! * we;
-        }
-        sys.addRhs(node, -g0, -g1, -g2);
-      }
+      jtOmegaJ(A, om, A, full, blk);
+      for (let k = 0; k < 9; k++) diag[9 * e.from + k]! += blk[k]!;
+      jtOmegaJ(B, om, B, full, blk);
+      for (let k = 0; k < 9; k++) diag[9 * e.to + k]! += blk[k]!;
+      jtOmegaJ(A, om, B, full, blk);
+      const t = pattern.slot[q]!;
+      // H[from][to], kept as the lower block H[max][min] (transposed when from < to).
+      if (t < 0) for (let k = 0; k < 9; k++) diag[9 * e.from + k]! += blk[k]!;
+      else if (e.from > e.to) for (let k = 0; k < 9; k++) off[9 * t + k]! += blk[k]!;
+      else for (let r = 0; r < 3; r++) for (let c = 0; c < 3; c++) off[9 * t + 3 * r + c]! += blk[3 * c + r]!;
+      addGradient(rhs, e.from, A, om, err);
+      addGradient(rhs, e.to, B, om, err);
     }
-    return sys;
+    return { diag, off, rhs };
   }
 
   /** Pins the fixed nodes (gauge) and adds the Levenberg–Marquardt damping λ(1 + diag). */
-  private gaugeAndDamp(sys: BlockSparseSystem, lambda: number): void {
-    const d = sys.diag;
+  private gaugeAndDamp(d: Float64Array, lambda: number): void {
     for (let i = 0; i < this.poses.length; i++) {
       if (this.fixed.has(i)) {
         d[9 * i]! += GAUGE_INFO;
@@ -225,6 +217,62 @@ export class PoseGraph {
     }
     return maxStep;
   }
+}
+
+/**
+ * The acting edges of one optimisation, and where each edge's off-diagonal block goes: slot[q]
+ * indexes keys (H[i][j], i > j, as i·n + j, in the order the edges first reach them), or −1 for an
+ * edge from a node to itself.
+ */
+class EdgePattern {
+  readonly edges: PoseEdge[];
+  readonly slot: Int32Array;
+  readonly keys: number[] = [];
+
+  constructor(n: number, all: readonly PoseEdge[]) {
+    this.edges = all.filter((e) => e.enabled);
+    this.slot = new Int32Array(this.edges.length);
+    const index = new Map<number, number>();
+    this.edges.forEach((e, q) => {
+      if (e.from === e.to) {
+        this.slot[q] = -1;
+        return;
+      }
+      const key = Math.max(e.from, e.to) * n + Math.min(e.from, e.to);
+      let t = index.get(key);
+      if (t === undefined) {
+        t = this.keys.length;
+        index.set(key, t);
+        this.keys.push(key);
+      }
+      this.slot[q] = t;
+    });
+  }
+}
+
+/** out = Pᵀ Ω Q (3×3, row-major), Ω full or (when !full) diagonal. */
+function jtOmegaJ(P: Float64Array, om: Float64Array, Q: Float64Array, full: boolean, out: Float64Array): void {
+  for (let r = 0; r < 3; r++)
+    for (let c = 0; c < 3; c++) {
+      let s = 0;
+      if (full) for (let k = 0; k < 3; k++) for (let l = 0; l < 3; l++) s += P[3 * k + r]! * om[3 * k + l]! * Q[3 * l + c]!;
+      else for (let k = 0; k < 3; k++) s += P[3 * k + r]! * om[4 * k]! * Q[3 * k + c]!;
+      out[3 * r + c] = s;
+    }
+}
+
+/** rhs[node] −= Jᵀ Ω e. */
+function addGradient(rhs: Float64Array, node: number, J: Float64Array, om: Float64Array, err: Float64Array): void {
+  let g0 = 0, g1 = 0, g2 = 0;
+  for (let k = 0; k < 3; k++) {
+    const we = om[3 * k]! * err[0]! + om[3 * k + 1]! * err[1]! + om[3 * k + 2]! * err[2]!;
+    g0 += J[3 * k]! * we;
+    g1 += J[3 * k + 1]! * we;
+    g2 += J[3 * k + 2]! * we;
+  }
+  rhs[3 * node]! += -g0;
+  rhs[3 * node + 1]! += -g1;
+  rhs[3 * node + 2]! += -g2;
 }
 
 /** eᵀ Ω e for a row-major 3×3 Ω. */
