@@ -72,7 +72,20 @@ function target(prior: Pose2, pivot: Pivot | undefined, th: number, out: Float64
 
 const tgt = new Float64Array(4);
 
-function cost(g: MatchGrid, pts: Float64Array, x: number, y: number, th: number, prior: Pose2, pivot: Pivot | undefined, wT: number, wR: number): number {
+/**
+ * Two buffers of (M, ∂M/∂x, ∂M/∂y) per point: the pose's samples, kept by the cost so the next
+ * linearisation (at the pose the line search accepted) and the final quality need not sample again.
+ */
+let samplesAt = new Float64Array(0);
+let samplesTried = new Float64Array(0);
+
+function ensureSamples(n: number): void {
+  if (samplesAt.length >= 3 * n) return;
+  samplesAt = new Float64Array(3 * n);
+  samplesTried = new Float64Array(3 * n);
+}
+
+function cost(g: MatchGrid, pts: Float64Array, x: number, y: number, th: number, prior: Pose2, pivot: Pivot | undefined, wT: number, wR: number, out: Float64Array): number {
   const c = Math.cos(th);
   const s = Math.sin(th);
   const n = pts.length >> 1;
@@ -80,7 +93,11 @@ function cost(g: MatchGrid, pts: Float64Array, x: number, y: number, th: number,
   for (let k = 0; k < n; k++) {
     const px = pts[2 * k]!;
     const py = pts[2 * k + 1]!;
-    const r = 1 - sampleBilinear(g, x + c * px - s * py, y + s * px + c * py, tmp);
+    const m = sampleBilinear(g, x + c * px - s * py, y + s * px + c * py, tmp);
+    out[3 * k] = m;
+    out[3 * k + 1] = tmp[1]!;
+    out[3 * k + 2] = tmp[2]!;
+    const r = 1 - m;
     sum += r * r;
   }
   target(prior, pivot, th, tgt);
@@ -129,7 +146,8 @@ export function gaussNewtonMatch(g: MatchGrid, pts: Float64Array, init: Pose2, o
   let y = init.y;
   // Keep θ unwrapped next to the prior so the prior term is a plain difference.
   let th = prior.theta + wrapPi(init.theta - prior.theta);
-  let current = cost(g, pts, x, y, th, prior, pivot, wT, wR);
+  ensureSamples(n);
+  let current = cost(g, pts, x, y, th, prior, pivot, wT, wR, samplesAt);
   const info = new Float64Array(9);
   let it = 0;
   for (; it < maxIterations; it++) {
@@ -140,9 +158,9 @@ export function gaussNewtonMatch(g: MatchGrid, pts: Float64Array, init: Pose2, o
     for (let k = 0; k < n; k++) {
       const px = pts[2 * k]!;
       const py = pts[2 * k + 1]!;
-      const m = sampleBilinear(g, x + c * px - s * py, y + s * px + c * py, tmp);
-      const gx = tmp[1]!;
-      const gy = tmp[2]!;
+      const m = samplesAt[3 * k]!;
+      const gx = samplesAt[3 * k + 1]!;
+      const gy = samplesAt[3 * k + 2]!;
       const r = 1 - m;
       // ∂r/∂ξ = −∇M · ∂(T p)/∂ξ; the sign cancels in JᵀJ and flips the gradient below.
       const jth = gx * (-s * px - c * py) + gy * (c * px - s * py);
@@ -178,8 +196,9 @@ export function gaussNewtonMatch(g: MatchGrid, pts: Float64Array, init: Pose2, o
       const nx = x + step * d[0]!;
       const ny = y + step * d[1]!;
       const nth = th + step * d[2]!;
-      const nc = cost(g, pts, nx, ny, nth, prior, pivot, wT, wR);
+      const nc = cost(g, pts, nx, ny, nth, prior, pivot, wT, wR, samplesTried);
       if (nc <= current) {
+        [samplesAt, samplesTried] = [samplesTried, samplesAt];
         x = nx;
         y = ny;
         th = nth;
@@ -195,7 +214,7 @@ export function gaussNewtonMatch(g: MatchGrid, pts: Float64Array, init: Pose2, o
       break;
     }
   }
-  const q = qualityAt(g, pts, x, y, th);
+  const q = qualityAt(g, pts, x, y, th, samplesAt);
   return { pose: { x, y, theta: wrapPi(th) }, score: q.score, knownScore: q.knownScore, overlap: q.overlap, information: info, iterations: it };
 }
 
@@ -203,12 +222,12 @@ export function gaussNewtonMatch(g: MatchGrid, pts: Float64Array, init: Pose2, o
 const WALL_VALUE = 0.5;
 
 /**
- * Match quality of the points at a pose: mean value, the share of points on observed cells
+ * Match quality of the points at a pose (`samples`: their values there, if known): mean value, the share of points on observed cells
  * (overlap), and among those the share that touch an occupied cell (p > WALL_VALUE in the
  * 2×2 interpolation neighbourhood): the knownScore. A scan that matches puts nearly all its
  * points on walls; a wrong pose puts them in space the map knows is free.
  */
-export function qualityAt(g: MatchGrid, pts: Float64Array, x: number, y: number, th: number): { score: number; knownScore: number; overlap: number } {
+export function qualityAt(g: MatchGrid, pts: Float64Array, x: number, y: number, th: number, samples?: Float64Array): { score: number; knownScore: number; overlap: number } {
   const n = pts.length >> 1;
   const c = Math.cos(th);
   const s = Math.sin(th);
@@ -226,7 +245,7 @@ export function qualityAt(g: MatchGrid, pts: Float64Array, x: number, y: number,
     const py = pts[2 * k + 1]!;
     const wx = x + c * px - s * py;
     const wy = y + s * px + c * py;
-    sum += sampleBilinear(g, wx, wy, tmp);
+    sum += samples ? samples[3 * k]! : sampleBilinear(g, wx, wy, tmp);
     const u = (wx - g.originX) * inv - 0.5;
     const v = (wy - g.originY) * inv - 0.5;
     const i0 = Math.floor(u);
