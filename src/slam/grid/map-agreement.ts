@@ -85,6 +85,21 @@ export function mapsDisagree(a: MapAgreement): boolean {
 
 /** What `onto` holds within REACH cells of cell (u, v): a wall, only seen free floor, or neither. */
 function around(onto: CellMap, u: number, v: number): number {
+  const w = onto.width;
+  if (u >= REACH && v >= REACH && u + REACH < w && v + REACH < onto.height) {
+    // Inside the map: no bounds to check, and the cell itself first (a wall on a wall is the usual answer).
+    const cells = onto.cells;
+    if (cells[v * w + u] === WALL_CELL) return WALL_CELL;
+    let free = 0;
+    for (let j = v - REACH; j <= v + REACH; j++) {
+      for (let k = j * w + u - REACH, end = k + 2 * REACH; k <= end; k++) {
+        const c = cells[k]!;
+        if (c === WALL_CELL) return WALL_CELL;
+        if (c === FREE_CELL) free++;
+      }
+    }
+    return free === (2 * REACH + 1) * (2 * REACH + 1) ? FREE_CELL : OTHER;
+  }
   let free = 0;
   for (let j = v - REACH; j <= v + REACH; j++) {
     for (let i = u - REACH; i <= u + REACH; i++) {
