@@ -231,7 +231,9 @@ class Children {
   readonly ox = new Int32Array(4);
   readonly oy = new Int32Array(4);
 
-  add(ox: number, oy: number, score: number): void {
+  /** Adds the child at (ox, oy) scoring scores[q] (read here: a number passed to a call left un-inlined is boxed on the heap). */
+  add(ox: number, oy: number, scores: Float64Array, q: number): void {
+    const score = scores[q]!;
     let j = this.n++;
     while (j > 0 && this.score[j - 1]! < score) {
       this.score[j] = this.score[j - 1]!;
@@ -296,7 +298,10 @@ export function branchAndBound(pc: Precomputation, pts: Float64Array, center: Po
       if (oy > wCells) continue;
       for (let dx = 0; dx <= half; dx += half) {
         const ox = ox0 + dx;
-        if (ox <= wCells) k.add(ox, oy, all ? four[(dy ? 2 : 0) + (dx ? 1 : 0)]! : candidateScore(pc, lat, level - 1, a, ox, oy));
+        if (ox > wCells) continue;
+        const q = (dy ? 2 : 0) + (dx ? 1 : 0);
+        if (!all) four[q] = candidateScore(pc, lat, level - 1, a, ox, oy);
+        k.add(ox, oy, four, q);
       }
     }
     for (let i = 0; i < k.n; i++) {

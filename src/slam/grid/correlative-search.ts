@@ -49,6 +49,9 @@ export function correlativeSearch(g: MatchGrid, pts: Float64Array, center: Pose2
   let bth = center.theta;
   let count = 0;
   const stepCells = linearStep * inv;
+  // The offset's handicap, the same for every angle: computed once, not per candidate.
+  const linPens = new Float64Array(side * side);
+  for (let iy = 0; iy < side; iy++) for (let ix = 0; ix < side; ix++) linPens[iy * side + ix] = nLin > 0 ? Math.hypot(ix - nLin, iy - nLin) / nLin : 0;
   for (let a = -nAng; a <= nAng; a++) {
     const th = center.theta + a * angularStep;
     const c = Math.cos(th);
@@ -76,7 +79,7 @@ export function correlativeSearch(g: MatchGrid, pts: Float64Array, center: Pose2
           sum += r >= 0 && cx >= 0 && cx < w ? vals[r + cx]! : outside;
         }
         const score = n > 0 ? sum / n : 0;
-        const linPen = nLin > 0 ? Math.hypot(ix - nLin, iy - nLin) / nLin : 0;
+        const linPen = linPens[iy * side + ix]!;
         const adj = score - tieBreak * (linPen + angPen);
         count++;
         if (adj > best) {

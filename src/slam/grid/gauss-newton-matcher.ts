@@ -33,7 +33,6 @@ export interface GaussNewtonResult {
   iterations: number;
 }
 
-const tmp = new Float64Array(3);
 
 /**
  * Where the translation prior pulls at heading th (out[0..1]) and its derivative in θ (out[2..3]):
@@ -86,18 +85,11 @@ function ensureSamples(n: number): void {
 }
 
 function cost(g: MatchGrid, pts: Float64Array, x: number, y: number, th: number, prior: Pose2, pivot: Pivot | undefined, wT: number, wR: number, out: Float64Array): number {
-  const c = Math.cos(th);
-  const s = Math.sin(th);
   const n = pts.length >> 1;
+  sampleBilinear(g, pts, x, y, th, out);
   let sum = 0;
   for (let k = 0; k < n; k++) {
-    const px = pts[2 * k]!;
-    const py = pts[2 * k + 1]!;
-    const m = sampleBilinear(g, x + c * px - s * py, y + s * px + c * py, tmp);
-    out[3 * k] = m;
-    out[3 * k + 1] = tmp[1]!;
-    out[3 * k + 2] = tmp[2]!;
-    const r = 1 - m;
+    const r = 1 - out[3 * k]!;
     sum += r * r;
   }
   target(prior, pivot, th, tgt);
@@ -198,7 +190,9 @@ export function gaussNewtonMatch(g: MatchGrid, pts: Float64Array, init: Pose2, o
       const nth = th + step * d[2]!;
       const nc = cost(g, pts, nx, ny, nth, prior, pivot, wT, wR, samplesTried);
       if (nc <= current) {
-        [samplesAt, samplesTried] = [samplesTried, samplesAt];
+        const kept = samplesAt;
+        samplesAt = samplesTried;
+        samplesTried = kept;
         x = nx;
         y = ny;
         th = nth;
@@ -237,6 +231,11 @@ export function qualityAt(g: MatchGrid, pts: Float64Array, x: number, y: number,
   const h = g.height;
   const vals = g.values;
   const seenArr = g.seen;
+  let at = samples;
+  if (!at) {
+    at = new Float64Array(3 * n);
+    sampleBilinear(g, pts, x, y, th, at);
+  }
   let sum = 0;
   let known = 0;
   let onWall = 0;
@@ -245,7 +244,7 @@ export function qualityAt(g: MatchGrid, pts: Float64Array, x: number, y: number,
     const py = pts[2 * k + 1]!;
     const wx = x + c * px - s * py;
     const wy = y + s * px + c * py;
-    sum += samples ? samples[3 * k]! : sampleBilinear(g, wx, wy, tmp);
+    sum += at[3 * k]!;
     const u = (wx - g.originX) * inv - 0.5;
     const v = (wy - g.originY) * inv - 0.5;
     const i0 = Math.floor(u);

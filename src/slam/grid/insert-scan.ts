@@ -96,6 +96,23 @@ function normalCdf(z: number): number {
 const BEFORE_SIGMAS = 2;
 const FULL_SIGMAS = 3;
 
+/** A scan's world box (x0, y0, x1, y1), in a typed array: a closure over four numbers boxed each update on the heap. */
+const box = new Float64Array(4);
+
+/** Extends `box` by the points (robot frame, packed) placed at `pose`. */
+function extendBox(pose: Pose2, pts: Float64Array): void {
+  const c = Math.cos(pose.theta);
+  const s = Math.sin(pose.theta);
+  for (let i = 0; i + 1 < pts.length; i += 2) {
+    const wx = pose.x + c * pts[i]! - s * pts[i + 1]!;
+    const wy = pose.y + s * pts[i]! + c * pts[i + 1]!;
+    if (wx < box[0]!) box[0] = wx;
+    if (wx > box[2]!) box[2] = wx;
+    if (wy < box[1]!) box[1] = wy;
+    if (wy > box[3]!) box[3] = wy;
+  }
+}
+
 /**
  * hits / clears: packed [x, y, …] beam end points in the robot frame [m] (the laser sits at
  * the robot origin); `id` must be unique per insertion into this grid (a positive integer).
@@ -108,27 +125,13 @@ export function insertScan(
   id: number,
   p: InsertParams,
 ): void {
-  const c = Math.cos(pose.theta);
-  const s = Math.sin(pose.theta);
-  let x0 = pose.x;
-  let y0 = pose.y;
-  let x1 = pose.x;
-  let y1 = pose.y;
-  const bbox = (pts: Float64Array): void => {
-    for (let i = 0; i + 1 < pts.length; i += 2) {
-      const wx = pose.x + c * pts[i]! - s * pts[i + 1]!;
-      const wy = pose.y + s * pts[i]! + c * pts[i + 1]!;
-      if (wx < x0) x0 = wx;
-      if (wx > x1) x1 = wx;
-      if (wy < y0) y0 = wy;
-      if (wy > y1) y1 = wy;
-    }
-  };
-  bbox(hits);
-  bbox(clears);
+  box[0] = box[2] = pose.x;
+  box[1] = box[3] = pose.y;
+  extendBox(pose, hits);
+  extendBox(pose, clears);
   // Two cells of margin: DDA rounding may step one cell past the box of its end points.
   const m = 2 * grid.resolution;
-  grid.ensureContains(x0 - m, y0 - m, x1 + m, y1 + m);
+  grid.ensureContains(box[0]! - m, box[1]! - m, box[2]! + m, box[3]! + m);
   // Hits first, so a cell that is both hit and crossed in one scan counts as hit.
   splatHits(grid, pose, hits, id, p);
   traceBeams(grid, pose, hits, false, id, p);

@@ -26,56 +26,62 @@ export interface MatchGrid extends GridExtent {
   seen?: Float32Array;
 }
 
+/** Cell (i, j)'s value, `outside` off the grid. */
+function valueAt(g: MatchGrid, i: number, j: number): number {
+  return i >= 0 && j >= 0 && i < g.width && j < g.height ? g.values[j * g.width + i]! : g.outside;
+}
+
 /**
- * Bilinear interpolation of the grid at world (x, y) with its gradient [1/m], written into
- * out[0..2] = (M, dM/dx, dM/dy). Returns M.
+ * Bilinear interpolation of the grid, with its gradient [1/m], at the points (robot frame,
+ * packed [x, y, …]) placed at pose (x, y, θ): out[3k..3k+3) = (M, ∂M/∂x, ∂M/∂y) of point k.
+ * All the points in one call: called per point, the sampler was left un-inlined and every call
+ * boxed its coordinates on the heap (a third of the bytes a GridSlam run allocated, on fr079).
  */
-export function sampleBilinear(g: MatchGrid, x: number, y: number, out: Float64Array): number {
+export function sampleBilinear(g: MatchGrid, pts: Float64Array, x: number, y: number, th: number, out: Float64Array): void {
+  const c = Math.cos(th);
+  const s = Math.sin(th);
   const inv = 1 / g.resolution;
-  const u = (x - g.originX) * inv - 0.5;
-  const v = (y - g.originY) * inv - 0.5;
-  const i0 = Math.floor(u);
-  const j0 = Math.floor(v);
-  const fu = u - i0;
-  const fv = v - j0;
   const w = g.width;
+  const h = g.height;
   const vals = g.values;
-  let m00: number, m10: number, m01: number, m11: number;
-  if (i0 >= 0 && j0 >= 0 && i0 + 1 < w && j0 + 1 < g.height) {
-    const k = j0 * w + i0;
-    m00 = vals[k]!;
-    m10 = vals[k + 1]!;
-    m01 = vals[k + w]!;
-    m11 = vals[k + w + 1]!;
-  } else {
-    const at = (i: number, j: number): number =>
-      i >= 0 && j >= 0 && i < w && j < g.height ? vals[j * w + i]! : g.outside;
-    m00 = at(i0, j0);
-    m10 = at(i0 + 1, j0);
-    m01 = at(i0, j0 + 1);
-    m11 = at(i0 + 1, j0 + 1);
+  const n = pts.length >> 1;
+  for (let p = 0; p < n; p++) {
+    const px = pts[2 * p]!;
+    const py = pts[2 * p + 1]!;
+    const u = (x + c * px - s * py - g.originX) * inv - 0.5;
+    const v = (y + s * px + c * py - g.originY) * inv - 0.5;
+    const i0 = Math.floor(u);
+    const j0 = Math.floor(v);
+    const fu = u - i0;
+    const fv = v - j0;
+    let m00: number, m10: number, m01: number, m11: number;
+    if (i0 >= 0 && j0 >= 0 && i0 + 1 < w && j0 + 1 < h) {
+      const k = j0 * w + i0;
+      m00 = vals[k]!;
+      m10 = vals[k + 1]!;
+      m01 = vals[k + w]!;
+      m11 = vals[k + w + 1]!;
+    } else {
+      m00 = valueAt(g, i0, j0);
+      m10 = valueAt(g, i0 + 1, j0);
+      m01 = valueAt(g, i0, j0 + 1);
+      m11 = valueAt(g, i0 + 1, j0 + 1);
+    }
+    const a = (1 - fu) * m00 + fu * m10;
+    const b = (1 - fu) * m01 + fu * m11;
+    out[3 * p] = (1 - fv) * a + fv * b;
+    out[3 * p + 1] = ((1 - fv) * (m10 - m00) + fv * (m11 - m01)) * inv;
+    out[3 * p + 2] = (b - a) * inv;
   }
-  const a = (1 - fu) * m00 + fu * m10;
-  const b = (1 - fu) * m01 + fu * m11;
-  const m = (1 - fv) * a + fv * b;
-  out[0] = m;
-  out[1] = ((1 - fv) * (m10 - m00) + fv * (m11 - m01)) * inv;
-  out[2] = (b - a) * inv;
-  return m;
 }
 
 /** Mean bilinear value of the points (robot frame, packed) placed at pose (x, y, θ). */
 export function meanScore(g: MatchGrid, pts: Float64Array, x: number, y: number, theta: number): number {
-  const c = Math.cos(theta);
-  const s = Math.sin(theta);
-  const tmp = new Float64Array(3);
-  let sum = 0;
   const n = pts.length >> 1;
-  for (let k = 0; k < n; k++) {
-    const px = pts[2 * k]!;
-    const py = pts[2 * k + 1]!;
-    sum += sampleBilinear(g, x + c * px - s * py, y + s * px + c * py, tmp);
-  }
+  const samples = new Float64Array(3 * n);
+  sampleBilinear(g, pts, x, y, theta, samples);
+  let sum = 0;
+  for (let k = 0; k < n; k++) sum += samples[3 * k]!;
   return n > 0 ? sum / n : 0;
 }
 
