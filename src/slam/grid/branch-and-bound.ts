@@ -248,14 +248,38 @@ class Children {
 }
 
 /**
+ * What a search with these points, centre and window starts from, whatever its minimum score and
+ * exclusions: the lattice and the sorted top candidates. A check for a second peak searches again
+ * with the first one's neighbourhood left out, and reuses them (searchPrepared).
+ */
+export interface PreparedSearch {
+  pc: Precomputation;
+  center: Pose2;
+  lat: Lattice;
+  tops: TopCandidates;
+}
+
+/** The search's lattice and top candidates; null when there is nothing to search (no points, an empty grid). */
+export function prepareSearch(pc: Precomputation, pts: Float64Array, center: Pose2, window: SearchWindow): PreparedSearch | null {
+  if (pts.length >> 1 === 0 || pc.width === 0) return null;
+  const lat = lattice(pc, pts, center, window);
+  return { pc, center, lat, tops: topCandidates(pc, lat, BNB_DEPTH - 1) };
+}
+
+/**
  * Finds the pose in [center ± window.linear] × [θ ± window.angular] that maximises the mean
  * probability under the points (robot frame, packed). Returns null unless some candidate
- * beats minScore.
+ * beats minScore (o.window is the window searched; searchPrepared searches a prepared one).
  */
 export function branchAndBound(pc: Precomputation, pts: Float64Array, center: Pose2, o: BranchAndBoundOptions): BnbResult | null {
+  const prepared = prepareSearch(pc, pts, center, o.window);
+  return prepared ? searchPrepared(prepared, o) : null;
+}
+
+/** branchAndBound over a prepared search (its window; o.window is not read). */
+export function searchPrepared(prepared: PreparedSearch, o: Omit<BranchAndBoundOptions, 'window'>): BnbResult | null {
+  const { pc, center, lat, tops } = prepared;
   const { minScore, exclude, excludeDisc: disc } = o;
-  if (pts.length >> 1 === 0 || pc.width === 0) return null;
-  const lat = lattice(pc, pts, center, o.window);
   const { wCells } = lat;
   const res = pc.resolution;
   const leafPose = (cd: Candidate): Pose2 => ({
@@ -313,7 +337,6 @@ export function branchAndBound(pc: Precomputation, pts: Float64Array, center: Po
     }
   };
   const top = BNB_DEPTH - 1;
-  const tops = topCandidates(pc, lat, top);
   for (let q = 0; q < tops.count; q++) {
     if (tops.score[q]! <= bestScore) break;
     expand(tops.a[q]!, tops.ox[q]!, tops.oy[q]!, top);

@@ -14,7 +14,7 @@
  *     periodic doors: rejected as ambiguous).
  */
 import type { Pose2 } from '../../core/pose.js';
-import { branchAndBound } from './branch-and-bound.js';
+import { prepareSearch, searchPrepared, type PreparedSearch } from './branch-and-bound.js';
 import { gaussNewtonMatch, minTranslationEigen, type GaussNewtonOptions, type GaussNewtonResult } from './gauss-newton-matcher.js';
 import type { SearchWindow } from './match-grid.js';
 import type { SubmapMatcher } from './submap.js';
@@ -60,13 +60,12 @@ function refineOptions(prior: Pose2, P: ClosureCheckParams): GaussNewtonOptions 
  */
 const MAX_RIVALS = 3;
 
-function hasRival(matcher: SubmapMatcher, points: Float64Array, predicted: Pose2, window: SearchWindow, bestScore: number, best: GaussNewtonResult, P: ClosureCheckParams): boolean {
+function hasRival(matcher: SubmapMatcher, points: Float64Array, search: PreparedSearch, bestScore: number, best: GaussNewtonResult, P: ClosureCheckParams): boolean {
   const ex = P.closureExclusion;
   const tried: Pose2[] = [];
   const near = (x: number, y: number) => tried.some((q) => Math.hypot(x - q.x, y - q.y) <= ex);
   for (let k = 0; k < MAX_RIVALS; k++) {
-    const second = branchAndBound(matcher.precomp, points, predicted, {
-      window,
+    const second = searchPrepared(search, {
       minScore: bestScore * P.closureAmbiguityRatio,
       excludeDisc: { x: best.pose.x, y: best.pose.y, r: ex },
       ...(tried.length > 0 ? { exclude: near } : {}),
@@ -96,13 +95,15 @@ export function verifyClosure(
   // Refining the prediction first gives branch and bound a good bound to prune with.
   const g0 = gaussNewtonMatch(field, points, predicted, refineOptions(predicted, P));
   const bound = Math.max(P.closureMinScore, g0.score * BNB_BOUND_SHARE);
-  const hit = branchAndBound(precomp, points, predicted, { window, minScore: bound }) ?? (g0.score >= P.closureMinScore ? { pose: g0.pose, score: g0.score } : null);
+  // The same lattice and top candidates serve the search for a second peak (hasRival).
+  const search = prepareSearch(precomp, points, predicted, window);
+  const hit = (search && searchPrepared(search, { minScore: bound })) ?? (g0.score >= P.closureMinScore ? { pose: g0.pose, score: g0.score } : null);
   if (!hit) return { accepted: false, reason: 'no-match', score: g0.score };
   const gn = gaussNewtonMatch(field, points, hit.pose, refineOptions(hit.pose, P));
   if (gn.knownScore < P.closureMinHitShare || gn.overlap < P.closureMinOverlap) return { accepted: false, reason: 'low-score', score: gn.knownScore };
   if (minTranslationEigen(gn.information) < P.closureMinConstraint) return { accepted: false, reason: 'degenerate', score: gn.knownScore };
   const capped = window.linear >= P.closureWindowMax;
   if (!capped && Math.hypot(gn.pose.x - predicted.x, gn.pose.y - predicted.y) > window.linear) return { accepted: false, reason: 'too-far', score: gn.knownScore };
-  if (hasRival(matcher, points, predicted, window, hit.score, gn, P)) return { accepted: false, reason: 'ambiguous', score: gn.knownScore };
+  if (search && hasRival(matcher, points, search, hit.score, gn, P)) return { accepted: false, reason: 'ambiguous', score: gn.knownScore };
   return { accepted: true, pose: gn.pose, score: gn.knownScore };
 }
