@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { Rng } from '../../../src/core/rng.js';
-import { BNB_DEPTH, branchAndBound, Precomputation } from '../../../src/slam/grid/branch-and-bound.js';
+import { BNB_DEPTH, branchAndBound, Precomputation, prepareSearch, searchPrepared } from '../../../src/slam/grid/branch-and-bound.js';
 import { BYTE_TO_MATCH_PROB, type FrozenGrid } from '../../../src/slam/grid/frozen-grid.js';
 import type { Pose2 } from '../../../src/core/pose.js';
 
@@ -95,6 +95,11 @@ describe('branchAndBound', () => {
       const byLeaf = branchAndBound(pc, pts, center, { window, minScore, exclude: (x, y) => Math.hypot(x - disc.x, y - disc.y) < disc.r });
       const byDisc = branchAndBound(pc, pts, center, { window, minScore, excludeDisc: disc });
       expect(byDisc?.score, `case ${t}`).toBe(byLeaf?.score);
+      // One prepared search serves all three, as a closure check's rival searches reuse its first: the same answers.
+      const prepared = prepareSearch(pc, pts, center, window)!;
+      expect(searchPrepared(prepared, { minScore: 0 })).toEqual(first);
+      expect(searchPrepared(prepared, { minScore, excludeDisc: disc })).toEqual(byDisc);
+      expect(searchPrepared(prepared, { minScore, exclude: (x, y) => Math.hypot(x - disc.x, y - disc.y) < disc.r })).toEqual(byLeaf);
       if (byDisc) expect(Math.hypot(byDisc.pose.x - disc.x, byDisc.pose.y - disc.y)).toBeGreaterThanOrEqual(disc.r);
       found += byDisc ? 1 : 0;
     }

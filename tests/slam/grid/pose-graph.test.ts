@@ -2,7 +2,7 @@ import { describe, expect, it } from 'vitest';
 import { between, type Pose2 } from '../../../src/core/pose.js';
 import { Rng } from '../../../src/core/rng.js';
 import { PoseGraph } from '../../../src/slam/grid/pose-graph.js';
-import { BlockSparseSystem, solveBlockSparse } from '../../../src/slam/grid/sparse-cholesky.js';
+import { BlockCholesky, BlockSparseSystem, solveBlockSparse } from '../../../src/slam/grid/sparse-cholesky.js';
 import { angleErr } from './helpers.js';
 
 describe('block sparse Cholesky', () => {
@@ -41,6 +41,40 @@ describe('block sparse Cholesky', () => {
       let s = 0;
       for (let c = 0; c < 3 * n; c++) s += dense[r]![c]! * x[c]!;
       expect(s).toBeCloseTo(b[r]!, 9);
+    }
+  });
+});
+
+describe('block Cholesky of one pattern', () => {
+  it('solves system after system of the same pattern, as each optimisation iteration does', () => {
+    const rng = new Rng(3);
+    const n = 9;
+    const pairs: [number, number][] = [];
+    for (let i = 1; i < n; i++) pairs.push([i, i - 1]);
+    pairs.push([8, 0], [5, 1], [7, 3]);
+    const chol = new BlockCholesky(n, pairs.map(([i, j]) => i * n + j));
+    for (let round = 0; round < 3; round++) {
+      // H = I + Σ JᵀJ over the pairs, with new numbers each round; off-diagonal blocks in the pattern's order.
+      const dense = Array.from({ length: 3 * n }, (_, r) => Float64Array.from({ length: 3 * n }, (_, c) => (r === c ? 1 : 0)));
+      for (const [a, b] of pairs) {
+        const J = Array.from({ length: 3 }, () => Array.from({ length: 6 }, () => rng.gaussian()));
+        const idx = [3 * a, 3 * a + 1, 3 * a + 2, 3 * b, 3 * b + 1, 3 * b + 2];
+        for (let r = 0; r < 6; r++) for (let c = 0; c < 6; c++) dense[idx[r]!]![idx[c]!]! += J.reduce((s, row) => s + row[r]! * row[c]!, 0);
+      }
+      const diag = new Float64Array(9 * n);
+      for (let i = 0; i < n; i++) for (let r = 0; r < 3; r++) for (let c = 0; c < 3; c++) diag[9 * i + 3 * r + c] = dense[3 * i + r]![3 * i + c]!;
+      const off = new Float64Array(9 * pairs.length);
+      pairs.forEach(([i, j], t) => {
+        for (let r = 0; r < 3; r++) for (let c = 0; c < 3; c++) off[9 * t + 3 * r + c] = dense[3 * i + r]![3 * j + c]!;
+      });
+      const b = Float64Array.from({ length: 3 * n }, () => rng.gaussian());
+      const x = chol.solve(diag, off, b)!;
+      expect(x, `round ${round}`).not.toBeNull();
+      for (let r = 0; r < 3 * n; r++) {
+        let s = 0;
+        for (let c = 0; c < 3 * n; c++) s += dense[r]![c]! * x[c]!;
+        expect(s, `round ${round}, row ${r}`).toBeCloseTo(b[r]!, 9);
+      }
     }
   });
 });
