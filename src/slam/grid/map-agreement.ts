@@ -43,6 +43,17 @@ const OTHER = 2;
 /** A map's cells as unseen, free, wall or neither, in its own frame. */
 export interface CellMap extends GridExtent {
   cells: Int8Array;
+  /** The wall cells' indices, row-major: a long-range map is mostly floor, and only its walls are compared. */
+  walls: Int32Array;
+}
+
+function wallsOf(cells: Int8Array): Int32Array {
+  let n = 0;
+  for (let k = 0; k < cells.length; k++) if (cells[k] === WALL_CELL) n++;
+  const walls = new Int32Array(n);
+  n = 0;
+  for (let k = 0; k < cells.length; k++) if (cells[k] === WALL_CELL) walls[n++] = k;
+  return walls;
 }
 
 function extentOf(g: GridExtent): GridExtent {
@@ -60,14 +71,14 @@ export function cellMapOf(g: MatchGrid): CellMap {
     const unseen = g.seen ? Number.isNaN(g.seen[k]!) : g.values[k] === Math.fround(g.outside);
     cells[k] = unseen ? UNSEEN : classify(g.values[k]!);
   }
-  return { ...extentOf(g), cells };
+  return { ...extentOf(g), cells, walls: wallsOf(cells) };
 }
 
 /** The cells of a finished submap's bytes (0 = never observed). */
 export function cellMapOfFrozen(f: FrozenGrid): CellMap {
   const cells = new Int8Array(f.width * f.height);
   for (let k = 0; k < cells.length; k++) cells[k] = f.data[k] === 0 ? UNSEEN : classify(BYTE_TO_MATCH_PROB[f.data[k]!]!);
-  return { ...extentOf(f), cells };
+  return { ...extentOf(f), cells, walls: wallsOf(cells) };
 }
 
 export interface MapAgreement {
@@ -116,16 +127,16 @@ function wallsOnto(from: CellMap, onto: CellMap, T: Pose2, out: MapAgreement): v
   const c = Math.cos(T.theta), s = Math.sin(T.theta);
   const r = from.resolution;
   const inv = 1 / onto.resolution;
-  for (let j = 0; j < from.height; j++) {
-    for (let i = 0; i < from.width; i++) {
-      if (from.cells[j * from.width + i] !== WALL_CELL) continue;
-      const x = from.originX + (i + 0.5) * r, y = from.originY + (j + 0.5) * r;
-      const u = Math.floor((T.x + c * x - s * y - onto.originX) * inv);
-      const v = Math.floor((T.y + s * x + c * y - onto.originY) * inv);
-      const there = around(onto, u, v);
-      if (there === WALL_CELL) out.agree++;
-      else if (there === FREE_CELL) out.conflict++;
-    }
+  for (let q = 0; q < from.walls.length; q++) {
+    const k = from.walls[q]!;
+    const i = k % from.width;
+    const j = (k - i) / from.width;
+    const x = from.originX + (i + 0.5) * r, y = from.originY + (j + 0.5) * r;
+    const u = Math.floor((T.x + c * x - s * y - onto.originX) * inv);
+    const v = Math.floor((T.y + s * x + c * y - onto.originY) * inv);
+    const there = around(onto, u, v);
+    if (there === WALL_CELL) out.agree++;
+    else if (there === FREE_CELL) out.conflict++;
   }
 }
 
