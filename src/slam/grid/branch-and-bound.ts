@@ -110,22 +110,69 @@ function lattice(pc: Precomputation, pts: Float64Array, center: Pose2, window: S
   return { n, dTheta, nAng, wCells, cells, inner, innerCount, edge, edgeCount };
 }
 
-/** Upper bound (exact at level 0) of the mean probability of a candidate at angle index a, offset (ox, oy) cells. */
-function candidateScore(pc: Precomputation, lat: Lattice, level: number, a: number, ox: number, oy: number): number {
-  return candidateSum(pc, lat, level, a, ox, oy) / (LEVEL_SCALE * lat.n);
+/**
+ * The points a block's lookups read, at one angle (a): `inner` ones (level indices at zero offset,
+ * inner[innerFrom..innerTo)) stay on the padded levels at every offset of the block, so they need
+ * no bounds check; `edge` ones (point indices) are checked. A point off the levels at every
+ * offset is in neither (it scores 0).
+ */
+interface PointLists {
+  a: number;
+  inner: Int32Array;
+  innerFrom: number;
+  innerTo: number;
+  edge: Int32Array;
+  edgeFrom: number;
+  edgeTo: number;
 }
 
-/** The candidate's sum of level values under its points (a whole number). */
-function candidateSum(pc: Precomputation, lat: Lattice, level: number, a: number, ox: number, oy: number): number {
+/** The lattice's lists for angle a: good for every offset of the window. */
+function windowLists(lat: Lattice, a: number): PointLists {
+  const { n } = lat;
+  return { a, inner: lat.inner, innerFrom: a * n, innerTo: a * n + lat.innerCount[a]!, edge: lat.edge, edgeFrom: a * n, edgeTo: a * n + lat.edgeCount[a]! };
+}
+
+/**
+ * Fills `out` with the lists for the offsets [ox0, ox1] × [oy0, oy1] at angle a: a top candidate's
+ * block, a third or less of a wide window, so many points the window's lists check (near the
+ * submap's edge, or off it for the block) need no check or no lookup at all there.
+ */
+function blockLists(pc: Precomputation, lat: Lattice, a: number, ox0: number, oy0: number, ox1: number, oy1: number, out: PointLists): void {
+  const { n, cells, wCells } = lat;
+  const { width: w, height: h, stride } = pc;
+  let ni = 0, ne = 0;
+  for (let k = 0; k < n; k++) {
+    const x = cells[(a * n + k) * 2]!, y = cells[(a * n + k) * 2 + 1]!;
+    // The points the lattice left out of the window's lists stay out (see lattice).
+    if (x + wCells < 0 || y + wCells < 0 || x - wCells >= w || y - wCells >= h) continue;
+    if (x + ox1 < -PAD || y + oy1 < -PAD || x + ox0 >= w || y + oy0 >= h) continue;
+    if (x + ox0 >= -PAD && y + oy0 >= -PAD && x + ox1 < w && y + oy1 < h) out.inner[ni++] = (y + PAD) * stride + x + PAD;
+    else out.edge[ne++] = k;
+  }
+  out.a = a;
+  out.innerFrom = 0;
+  out.innerTo = ni;
+  out.edgeFrom = 0;
+  out.edgeTo = ne;
+}
+
+/** Upper bound (exact at level 0) of the mean probability of a candidate at offset (ox, oy) cells. */
+function candidateScore(pc: Precomputation, lat: Lattice, pl: PointLists, level: number, ox: number, oy: number): number {
+  return candidateSum(pc, lat, pl, level, ox, oy) / (LEVEL_SCALE * lat.n);
+}
+
+/** The candidate's sum of level values under its points (a whole number: the same in any order). */
+function candidateSum(pc: Precomputation, lat: Lattice, pl: PointLists, level: number, ox: number, oy: number): number {
   const L = pc.levels[level]!;
-  const { n, cells, inner, edge } = lat;
+  const { n, cells } = lat;
+  const { a, inner, edge } = pl;
   const stride = pc.stride;
   const w = pc.width;
   const h = pc.height;
   let sum = 0;
   const shift = oy * stride + ox;
-  for (let i = a * n, end = i + lat.innerCount[a]!; i < end; i++) sum += L[inner[i]! + shift]!;
-  for (let i = a * n, end = i + lat.edgeCount[a]!; i < end; i++) {
+  for (let i = pl.innerFrom; i < pl.innerTo; i++) sum += L[inner[i]! + shift]!;
+  for (let i = pl.edgeFrom; i < pl.edgeTo; i++) {
     const k = edge[i]!;
     const x = cells[(a * n + k) * 2]! + ox;
     const y = cells[(a * n + k) * 2 + 1]! + oy;
@@ -141,23 +188,24 @@ function candidateSum(pc: Precomputation, lat: Lattice, level: number, a: number
  * its four lookups mostly share cache lines, where the search spends its time waiting on memory.
  * out[k] for child k = (dy ? 2 : 0) + (dx ? 1 : 0).
  */
-function childScores(pc: Precomputation, lat: Lattice, level: number, a: number, ox: number, oy: number, half: number, out: Float64Array): void {
+function childScores(pc: Precomputation, lat: Lattice, pl: PointLists, level: number, ox: number, oy: number, half: number, out: Float64Array): void {
   const L = pc.levels[level]!;
-  const { n, cells, inner, edge } = lat;
+  const { n, cells } = lat;
+  const { a, inner, edge } = pl;
   const stride = pc.stride;
   const w = pc.width;
   const h = pc.height;
   let s0 = 0, s1 = 0, s2 = 0, s3 = 0;
   const shift = oy * stride + ox;
   const up = half * stride;
-  for (let i = a * n, end = i + lat.innerCount[a]!; i < end; i++) {
+  for (let i = pl.innerFrom; i < pl.innerTo; i++) {
     const k = inner[i]! + shift;
     s0 += L[k]!;
     s1 += L[k + half]!;
     s2 += L[k + up]!;
     s3 += L[k + up + half]!;
   }
-  for (let i = a * n, end = i + lat.edgeCount[a]!; i < end; i++) {
+  for (let i = pl.edgeFrom; i < pl.edgeTo; i++) {
     const k = edge[i]!;
     const x = cells[(a * n + k) * 2]! + ox;
     const y = cells[(a * n + k) * 2 + 1]! + oy;
@@ -204,9 +252,10 @@ function topCandidates(pc: Precomputation, lat: Lattice, top: number): TopCandid
   const most = LEVEL_SCALE * n;
   let i = 0;
   for (let a = 0; a <= 2 * lat.nAng; a++) {
+    const pl = windowLists(lat, a);
     for (let oy = -wCells; oy <= wCells; oy += topSize) {
       for (let ox = -wCells; ox <= wCells; ox += topSize) {
-        keys[i] = (most - candidateSum(pc, lat, top, a, ox, oy)) * count + i;
+        keys[i] = (most - candidateSum(pc, lat, pl, top, ox, oy)) * count + i;
         i++;
       }
     }
@@ -297,6 +346,8 @@ export function searchPrepared(prepared: PreparedSearch, o: Omit<BranchAndBoundO
   let best: Candidate | null = null;
   let bestScore = minScore;
   const four = new Float64Array(4);
+  // The points of the top candidate being searched (its block's lists; every block below it is inside).
+  const block: PointLists = { a: 0, inner: new Int32Array(lat.n), innerFrom: 0, innerTo: 0, edge: new Int32Array(lat.n), edgeFrom: 0, edgeTo: 0 };
   // Each level's children, in typed arrays: the search visits millions of blocks at any heading,
   // and an object and an array per block kept the collector busy.
   const kids = Array.from({ length: BNB_DEPTH }, () => new Children());
@@ -315,7 +366,7 @@ export function searchPrepared(prepared: PreparedSearch, o: Omit<BranchAndBoundO
     const half = 1 << (level - 1);
     const k = kids[level - 1]!;
     const all = ox0 + half <= wCells && oy0 + half <= wCells;
-    if (all) childScores(pc, lat, level - 1, a, ox0, oy0, half, four);
+    if (all) childScores(pc, lat, block, level - 1, ox0, oy0, half, four);
     k.n = 0;
     for (let dy = 0; dy <= half; dy += half) {
       const oy = oy0 + dy;
@@ -324,7 +375,7 @@ export function searchPrepared(prepared: PreparedSearch, o: Omit<BranchAndBoundO
         const ox = ox0 + dx;
         if (ox > wCells) continue;
         const q = (dy ? 2 : 0) + (dx ? 1 : 0);
-        if (!all) four[q] = candidateScore(pc, lat, level - 1, a, ox, oy);
+        if (!all) four[q] = candidateScore(pc, lat, block, level - 1, ox, oy);
         k.add(ox, oy, four, q);
       }
     }
@@ -339,7 +390,9 @@ export function searchPrepared(prepared: PreparedSearch, o: Omit<BranchAndBoundO
   const top = BNB_DEPTH - 1;
   for (let q = 0; q < tops.count; q++) {
     if (tops.score[q]! <= bestScore) break;
-    expand(tops.a[q]!, tops.ox[q]!, tops.oy[q]!, top);
+    const a = tops.a[q]!, ox = tops.ox[q]!, oy = tops.oy[q]!;
+    blockLists(pc, lat, a, ox, oy, Math.min(wCells, ox + (1 << top) - 1), Math.min(wCells, oy + (1 << top) - 1), block);
+    expand(a, ox, oy, top);
   }
   if (!best) return null;
   return { pose: leafPose(best), score: bestScore };
