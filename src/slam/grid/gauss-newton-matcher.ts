@@ -216,10 +216,11 @@ export function gaussNewtonMatch(g: MatchGrid, pts: Float64Array, init: Pose2, o
 const WALL_VALUE = 0.5;
 
 /**
- * Match quality of the points at a pose (`samples`: their values there, if known): mean value, the share of points on observed cells
+ * Match quality of the points at a pose: mean value, the share of points on observed cells
  * (overlap), and among those the share that touch an occupied cell (p > WALL_VALUE in the
  * 2×2 interpolation neighbourhood): the knownScore. A scan that matches puts nearly all its
- * points on walls; a wrong pose puts them in space the map knows is free.
+ * points on walls; a wrong pose puts them in space the map knows is free. `samples`: the
+ * points' samples at that pose (sampleBilinear), when the caller has them.
  */
 export function qualityAt(g: MatchGrid, pts: Float64Array, x: number, y: number, th: number, samples?: Float64Array): { score: number; knownScore: number; overlap: number } {
   const n = pts.length >> 1;
