@@ -75,16 +75,6 @@ export function sampleBilinear(g: MatchGrid, pts: Float64Array, x: number, y: nu
   }
 }
 
-/** Mean bilinear value of the points (robot frame, packed) placed at pose (x, y, θ). */
-export function meanScore(g: MatchGrid, pts: Float64Array, x: number, y: number, theta: number): number {
-  const n = pts.length >> 1;
-  const samples = new Float64Array(3 * n);
-  sampleBilinear(g, pts, x, y, theta, samples);
-  let sum = 0;
-  for (let k = 0; k < n; k++) sum += samples[3 * k]!;
-  return n > 0 ? sum / n : 0;
-}
-
 export interface MatchResult {
   pose: Pose2;
   /** Share of the points on observed cells that touch walls (GaussNewtonResult.knownScore). */
