@@ -6,51 +6,6 @@
  */
 import { MinHeap } from '../../core/heap.js';
 
-export class BlockSparseSystem {
-  readonly n: number;
-  /** Diagonal blocks, 9 per node (row-major). */
-  readonly diag: Float64Array;
-  /** Off-diagonal blocks H[i][j] for i > j, keyed i·n + j. */
-  readonly off = new Map<number, Float64Array>();
-  readonly rhs: Float64Array;
-
-  constructor(n: number) {
-    this.n = n;
-    this.diag = new Float64Array(9 * n);
-    this.rhs = new Float64Array(3 * n);
-  }
-
-  /** Adds the 3×3 block `b` (row-major) to H[i][j] (and, implicitly, its transpose to H[j][i]). */
-  addBlock(i: number, j: number, b: ArrayLike<number>): void {
-    if (i === j) {
-      for (let k = 0; k < 9; k++) this.diag[9 * i + k]! += b[k]!;
-      return;
-    }
-    let r = i;
-    let c = j;
-    let transpose = false;
-    if (i < j) {
-      r = j;
-      c = i;
-      transpose = true;
-    }
-    const key = r * this.n + c;
-    let blk = this.off.get(key);
-    if (!blk) {
-      blk = new Float64Array(9);
-      this.off.set(key, blk);
-    }
-    if (!transpose) for (let k = 0; k < 9; k++) blk[k]! += b[k]!;
-    else for (let p = 0; p < 3; p++) for (let q = 0; q < 3; q++) blk[3 * p + q]! += b[3 * q + p]!;
-  }
-
-  addRhs(i: number, v0: number, v1: number, v2: number): void {
-    this.rhs[3 * i]! += v0;
-    this.rhs[3 * i + 1]! += v1;
-    this.rhs[3 * i + 2]! += v2;
-  }
-}
-
 /** Minimum-degree elimination order of the block graph. Returns order[k] = node eliminated k-th. */
 export function minimumDegreeOrder(n: number, edges: Iterable<[number, number]>): Int32Array {
   const adj: Set<number>[] = [];
@@ -89,17 +44,6 @@ export function minimumDegreeOrder(n: number, edges: Iterable<[number, number]>)
     adj[v]!.clear();
   }
   return order;
-}
-
-/**
- * Solves H x = rhs for the block system. Returns null when H is not positive definite.
- * The system is consumed (its blocks are overwritten by the factor).
- */
-export function solveBlockSparse(sys: BlockSparseSystem): Float64Array | null {
-  const off = new Float64Array(9 * sys.off.size);
-  let t = 0;
-  for (const blk of sys.off.values()) off.set(blk, 9 * t++);
-  return new BlockCholesky(sys.n, [...sys.off.keys()]).solve(sys.diag, off, sys.rhs);
 }
 
 /**

@@ -2,51 +2,11 @@ import { describe, expect, it } from 'vitest';
 import { between, type Pose2 } from '../../../src/core/pose.js';
 import { Rng } from '../../../src/core/rng.js';
 import { PoseGraph } from '../../../src/slam/grid/pose-graph.js';
-import { BlockCholesky, BlockSparseSystem, solveBlockSparse } from '../../../src/slam/grid/sparse-cholesky.js';
+import { BlockCholesky } from '../../../src/slam/grid/sparse-cholesky.js';
 import { angleErr } from './helpers.js';
 
-describe('block sparse Cholesky', () => {
-  it('solves a random sparse SPD block system like dense elimination does', () => {
-    const rng = new Rng(11);
-    const n = 12;
-    const dense = Array.from({ length: 3 * n }, () => new Float64Array(3 * n));
-    const sys = new BlockSparseSystem(n);
-    // H = Σ JᵀJ over random pairs (SPD once every node has a diagonal term).
-    const pairs: [number, number][] = [];
-    for (let i = 1; i < n; i++) pairs.push([i - 1, i]);
-    pairs.push([0, 7], [3, 11], [2, 9]);
-    for (const [a, b] of pairs) {
-      const J = Array.from({ length: 3 }, () => Array.from({ length: 6 }, () => rng.gaussian()));
-      const idx = [3 * a, 3 * a + 1, 3 * a + 2, 3 * b, 3 * b + 1, 3 * b + 2];
-      const blk = (p: number, q: number): number[] => {
-        const out: number[] = [];
-        for (let r = 0; r < 3; r++) for (let c = 0; c < 3; c++) out.push(J.reduce((s, row) => s + row[p + r]! * row[q + c]!, 0));
-        return out;
-      };
-      sys.addBlock(a, a, blk(0, 0));
-      sys.addBlock(b, b, blk(3, 3));
-      sys.addBlock(a, b, blk(0, 3));
-      for (let r = 0; r < 6; r++) for (let c = 0; c < 6; c++) dense[idx[r]!]![idx[c]!]! += J.reduce((s, row) => s + row[r]! * row[c]!, 0);
-    }
-    for (let i = 0; i < n; i++) {
-      sys.addBlock(i, i, [1, 0, 0, 0, 1, 0, 0, 0, 1]);
-      for (let k = 0; k < 3; k++) dense[3 * i + k]![3 * i + k]! += 1;
-    }
-    const b = Array.from({ length: 3 * n }, () => rng.gaussian());
-    for (let i = 0; i < n; i++) sys.addRhs(i, b[3 * i]!, b[3 * i + 1]!, b[3 * i + 2]!);
-    const x = solveBlockSparse(sys)!;
-    expect(x).not.toBeNull();
-    // Check H x = b against the dense copy.
-    for (let r = 0; r < 3 * n; r++) {
-      let s = 0;
-      for (let c = 0; c < 3 * n; c++) s += dense[r]![c]! * x[c]!;
-      expect(s).toBeCloseTo(b[r]!, 9);
-    }
-  });
-});
-
 describe('block Cholesky of one pattern', () => {
-  it('solves system after system of the same pattern, as each optimisation iteration does', () => {
+  it('solves random sparse SPD block systems like dense elimination, system after system of one pattern, as each optimisation iteration does', () => {
     const rng = new Rng(3);
     const n = 9;
     const pairs: [number, number][] = [];
